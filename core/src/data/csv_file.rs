@@ -1,0 +1,254 @@
+//! Demonstrations from and to CSV: one row per time sample, named columns for the task
+//! parameters, the time and the outputs, and optionally a column that names the demonstration.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use super::task::{Demonstration, Task};
+use crate::atomic_file::write_atomically;
+use crate::error::{Error, Result};
+
+/// Most data rows a CSV may have; more is refused rather than exhausting memory.
+pub const MAX_ROWS: usize = 5_000_000;
+
+/// Which columns of a CSV hold what.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CsvColumns {
+    /// Task-parameter columns, in network input order.
+    pub params: Vec<String>,
+    /// Time column.
+    pub time: String,
+    /// Output columns.
+    pub outputs: Vec<String>,
+    /// Column whose value names the demonstration a row belongs to. Without it, a new
+    /// demonstration starts whenever the task parameters change from one row to the next.
+    pub demo: Option<String>,
+}
+
+/// Reads demonstrations from a CSV file.
+///
+/// Every named column must exist exactly once; every cell must be a finite number; rows of one
+/// demonstration must share their task parameters and have strictly increasing time; every
+/// demonstration needs at least two time steps.
+pub fn read_demonstrations(path: &Path, columns: &CsvColumns) -> Result<Vec<Demonstration>> {
+    let err = |line: Option<u64>, column: Option<&str>, reason: String| Error::InvalidCsv {
+        path: path.to_path_buf(),
+        line,
+        column: column.map(str::to_string),
+        reason,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| match e.into_kind() {
+            csv::ErrorKind::Io(source) => Error::Io {
+                path: path.to_path_buf(),
+                action: "reading",
+                source,
+            },
+            other => err(None, None, format!("{other:?}")),
+        })?;
+    let header = reader
+        .headers()
+        .map_err(|e| err(Some(1), None, csv_reason(&e)))?
+        .clone();
+    let find = |name: &str| -> Result<usize> {
+        let hits: Vec<usize> = header
+            .iter()
+            .enumerate()
+            .filter(|(_, h)| *h == name)
+            .map(|(i, _)| i)
+            .collect();
+        match hits.as_slice() {
+            [i] => Ok(*i),
+            [] => Err(err(
+                Some(1),
+                Some(name),
+                format!(
+                    "no such column; the header has: {}",
+                    header.iter().collect::<Vec<_>>().join(", ")
+                ),
+            )),
+            _ => Err(err(
+                Some(1),
+                Some(name),
+                format!("column appears {} times in the header", hits.len()),
+            )),
+        }
+    };
+    let mut named: Vec<&str> = columns.params.iter().map(String::as_str).collect();
+    named.push(&columns.time);
+    named.extend(columns.outputs.iter().map(String::as_str));
+    for (i, a) in named.iter().enumerate() {
+        if named[..i].contains(a) {
+            return Err(err(None, Some(a), "named for more than one role".into()));
+        }
+    }
+    let param_idx = columns
+        .params
+        .iter()
+        .map(|c| find(c))
+        .collect::<Result<Vec<_>>>()?;
+    let time_idx = find(&columns.time)?;
+    let out_idx = columns
+        .outputs
+        .iter()
+        .map(|c| find(c))
+        .collect::<Result<Vec<_>>>()?;
+    let demo_idx = columns.demo.as_deref().map(find).transpose()?;
+
+    let mut demos: Vec<Demonstration> = Vec::new();
+    let mut first_line: Vec<u64> = Vec::new();
+    let mut by_name: HashMap<String, usize> = HashMap::new();
+    let mut current: Option<usize> = None;
+    let mut rows = 0usize;
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            let line = e.position().map(|p| p.line());
+            err(line, None, csv_reason(&e))
+        })?;
+        let line = record.position().map_or(0, |p| p.line());
+        rows += 1;
+        if rows > MAX_ROWS {
+            return Err(err(
+                Some(line),
+                None,
+                format!("more than {MAX_ROWS} data rows"),
+            ));
+        }
+        let cell = |idx: usize| -> Result<f64> {
+            let name = &header[idx];
+            let text = record.get(idx).unwrap_or("");
+            if text.is_empty() {
+                return Err(err(Some(line), Some(name), "missing value".into()));
+            }
+            let v: f64 = text
+                .parse()
+                .map_err(|_| err(Some(line), Some(name), format!("`{text}` is not a number")))?;
+            if !v.is_finite() {
+                return Err(err(
+                    Some(line),
+                    Some(name),
+                    format!("`{text}` is not finite"),
+                ));
+            }
+            Ok(v)
+        };
+        let gamma = param_idx
+            .iter()
+            .map(|&i| cell(i))
+            .collect::<Result<Vec<_>>>()?;
+        let t = cell(time_idx)?;
+        let values = out_idx
+            .iter()
+            .map(|&i| cell(i))
+            .collect::<Result<Vec<_>>>()?;
+        let target = match demo_idx {
+            Some(i) => {
+                let name = record.get(i).unwrap_or("").to_string();
+                if name.is_empty() {
+                    return Err(err(Some(line), Some(&header[i]), "missing value".into()));
+                }
+                *by_name.entry(name).or_insert(demos.len())
+            }
+            None => match current {
+                Some(c) if demos[c].gamma == gamma => c,
+                _ => demos.len(),
+            },
+        };
+        if target == demos.len() {
+            if demo_idx.is_none() {
+                if let Some(j) = demos.iter().position(|d| d.gamma == gamma) {
+                    return Err(err(
+                        Some(line),
+                        None,
+                        format!(
+                            "the demonstration with these task parameters started at line {} \
+                             and is interrupted; keep each demonstration's rows together or name \
+                             demonstrations with a demo column",
+                            first_line[j]
+                        ),
+                    ));
+                }
+            }
+            demos.push(Demonstration {
+                gamma: gamma.clone(),
+                time: Vec::new(),
+                values: Vec::new(),
+            });
+            first_line.push(line);
+        }
+        let demo = &mut demos[target];
+        if demo.gamma != gamma {
+            return Err(err(
+                Some(line),
+                None,
+                format!(
+                    "task parameters differ from those of the same demonstration at line {}",
+                    first_line[target]
+                ),
+            ));
+        }
+        if let Some(&last) = demo.time.last() {
+            if t <= last {
+                return Err(err(
+                    Some(line),
+                    Some(&columns.time),
+                    format!("time {t} does not increase (previous sample: {last})"),
+                ));
+            }
+        }
+        demo.time.push(t);
+        demo.values.extend(values);
+        current = Some(target);
+    }
+    if demos.is_empty() {
+        return Err(err(None, None, "no data rows".into()));
+    }
+    for (demo, line) in demos.iter().zip(&first_line) {
+        if demo.time.len() < 2 {
+            return Err(err(
+                Some(*line),
+                None,
+                "demonstration starting here has fewer than two time steps".into(),
+            ));
+        }
+    }
+    Ok(demos)
+}
+
+fn csv_reason(e: &csv::Error) -> String {
+    match e.kind() {
+        csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } => format!("row has {len} cells, the header has {expected_len}"),
+        csv::ErrorKind::Utf8 { .. } => "not valid UTF-8".to_string(),
+        _ => e.to_string(),
+    }
+}
+
+/// Writes a task's demonstrations as CSV (columns `demo`, parameters, time, outputs), atomically.
+///
+/// Numbers are written in Rust's shortest round-trip form, so reading the file back is lossless.
+pub fn write_task(path: &Path, task: &Task) -> Result<()> {
+    write_atomically(path, |w| {
+        let mut out = csv::Writer::from_writer(w);
+        let mut header = vec!["demo".to_string()];
+        header.extend(task.params.iter().cloned());
+        header.push(task.time.clone());
+        header.extend(task.outputs.iter().cloned());
+        out.write_record(&header).map_err(std::io::Error::other)?;
+        let d = task.outputs.len();
+        for (k, demo) in task.demos.iter().enumerate() {
+            for i in 0..demo.len() {
+                let mut row = vec![k.to_string()];
+                row.extend(demo.gamma.iter().map(f64::to_string));
+                row.push(demo.time[i].to_string());
+                row.extend(demo.value(i, d).iter().map(f64::to_string));
+                out.write_record(&row).map_err(std::io::Error::other)?;
+            }
+        }
+        out.flush()?;
+        Ok(())
+    })
+}

@@ -1,0 +1,288 @@
+//! The model file, format version 1 (SPEC §2): JSON, read with validation, written atomically.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::{validate, Model, SubNetwork};
+use crate::atomic_file::write_atomically;
+use crate::domain::{Domain, Interval, Workspace};
+use crate::error::{Error, Result};
+use crate::network::Network;
+use crate::units::UnitCounts;
+
+/// Value of the `"format"` key.
+pub const FORMAT_NAME: &str = "eqln-model";
+/// The format version this build reads and writes.
+pub const FORMAT_VERSION: u64 = 1;
+/// Largest model file accepted, in bytes (a 1x three-layer model is a few kB).
+pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ModelFile {
+    pub format: String,
+    pub version: u64,
+    pub params: Vec<String>,
+    pub time: String,
+    pub outputs: Vec<String>,
+    pub domain: DomainFile,
+    pub workspace: Option<WorkspaceFile>,
+    pub networks: Vec<NetworkFile>,
+    #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
+    pub training: serde_json::Value,
+    #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
+    pub meta: serde_json::Value,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct DomainFile {
+    pub feature_box: Vec<Interval>,
+    pub training_box: Vec<Interval>,
+    pub time: Interval,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct WorkspaceFile {
+    pub min: Vec<f64>,
+    pub max: Vec<f64>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct NetworkFile {
+    pub outputs: Vec<usize>,
+    pub hidden: Vec<HiddenFile>,
+    pub output: LinearFile,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct HiddenFile {
+    pub units: UnitCounts,
+    pub weights: Vec<Vec<f64>>,
+    pub bias: Vec<f64>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LinearFile {
+    pub weights: Vec<Vec<f64>>,
+    pub bias: Vec<f64>,
+}
+
+/// Just enough of a file to report a wrong format or version before anything else.
+#[derive(Deserialize)]
+struct Probe {
+    format: Option<serde_json::Value>,
+    version: Option<serde_json::Value>,
+}
+
+impl Model {
+    /// Reads and validates a model file.
+    pub fn load(path: &Path) -> Result<Model> {
+        let io = |source| Error::Io {
+            path: path.to_path_buf(),
+            action: "reading",
+            source,
+        };
+        let len = std::fs::metadata(path).map_err(io)?.len();
+        if len > MAX_FILE_BYTES {
+            return Err(Error::InvalidModel {
+                path: path.to_path_buf(),
+                place: "file".into(),
+                reason: format!("{len} bytes is over the limit of {MAX_FILE_BYTES}"),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(io)?;
+        Model::from_json(&text, path)
+    }
+
+    /// Parses and validates a model from JSON text; `origin` names it in errors.
+    pub fn from_json(text: &str, origin: &Path) -> Result<Model> {
+        let syntax = |e: &serde_json::Error, reason: String| Error::ModelSyntax {
+            path: origin.to_path_buf(),
+            line: e.line(),
+            column: e.column(),
+            reason,
+        };
+        if let Ok(probe) = serde_json::from_str::<Probe>(text) {
+            let invalid = |place: &str, reason: String| Error::InvalidModel {
+                path: origin.to_path_buf(),
+                place: place.into(),
+                reason,
+            };
+            match probe.format {
+                Some(serde_json::Value::String(f)) if f == FORMAT_NAME => {}
+                Some(other) => {
+                    return Err(invalid(
+                        "format",
+                        format!("expected \"{FORMAT_NAME}\", found {other}"),
+                    ))
+                }
+                None => {
+                    return Err(invalid(
+                        "format",
+                        format!("missing; an eqln model has \"format\": \"{FORMAT_NAME}\""),
+                    ))
+                }
+            }
+            match probe.version {
+                Some(v) if v.as_u64() == Some(FORMAT_VERSION) => {}
+                Some(v) => return Err(invalid(
+                    "version",
+                    format!(
+                        "version {v} is not supported; this build reads version {FORMAT_VERSION}"
+                    ),
+                )),
+                None => return Err(invalid("version", "missing".into())),
+            }
+        }
+        let mut de = serde_json::Deserializer::from_str(text);
+        let file: ModelFile = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let place = e.path().to_string();
+            let inner = e.into_inner();
+            let what = strip_position(&inner.to_string());
+            let reason = if place == "." {
+                what
+            } else {
+                format!("at {place}: {what}")
+            };
+            syntax(&inner, reason)
+        })?;
+        de.end()
+            .map_err(|e| syntax(&e, "trailing characters after the model".into()))?;
+        validate::model_file(&file).map_err(|(place, reason)| Error::InvalidModel {
+            path: origin.to_path_buf(),
+            place,
+            reason,
+        })?;
+        Ok(from_file(file))
+    }
+
+    /// The model as pretty-printed JSON text (numbers in shortest round-trip form).
+    pub fn to_json(&self) -> String {
+        let file = to_file(self);
+        // Serialising plain structs of finite numbers and strings cannot fail.
+        serde_json::to_string_pretty(&file).unwrap_or_default() + "\n"
+    }
+
+    /// Writes the model to `path` atomically (temporary file + rename).
+    pub fn save(&self, path: &Path) -> Result<()> {
+        let text = self.to_json();
+        write_atomically(path, |w| w.write_all(text.as_bytes()))
+    }
+}
+
+/// serde_json appends " at line L column C"; the error type carries those separately.
+fn strip_position(message: &str) -> String {
+    match message.rfind(" at line ") {
+        Some(i) => message[..i].to_string(),
+        None => message.to_string(),
+    }
+}
+
+fn from_file(file: ModelFile) -> Model {
+    let inputs = file.params.len() + 1;
+    let networks = file
+        .networks
+        .into_iter()
+        .map(|net| {
+            let arch = crate::network::Architecture {
+                inputs,
+                hidden: net.hidden.iter().map(|h| h.units).collect(),
+                outputs: net.outputs.len(),
+            };
+            let mut params = Vec::with_capacity(arch.parameter_count());
+            for layer in &net.hidden {
+                params.extend(layer.weights.iter().flatten());
+                params.extend(&layer.bias);
+            }
+            params.extend(net.output.weights.iter().flatten());
+            params.extend(&net.output.bias);
+            let network = match Network::from_params(arch, params) {
+                Some(n) => n,
+                None => unreachable!("validated model has consistent parameter counts"),
+            };
+            SubNetwork {
+                outputs: net.outputs,
+                network,
+            }
+        })
+        .collect();
+    Model {
+        params: file.params,
+        time: file.time,
+        outputs: file.outputs,
+        domain: Domain {
+            feature_box: file.domain.feature_box,
+            training_box: file.domain.training_box,
+            time: file.domain.time,
+        },
+        workspace: file.workspace.map(|w| Workspace {
+            min: w.min,
+            max: w.max,
+        }),
+        networks,
+        training: file.training,
+        meta: file.meta,
+    }
+}
+
+fn to_file(model: &Model) -> ModelFile {
+    let networks = model
+        .networks
+        .iter()
+        .map(|sub| {
+            let net = &sub.network;
+            let layer = |l: usize| {
+                let s = net.shapes()[l];
+                (
+                    (0..s.rows).map(|r| net.weight_row(l, r).to_vec()).collect(),
+                    net.bias(l).to_vec(),
+                )
+            };
+            let hidden = net
+                .architecture()
+                .hidden
+                .iter()
+                .enumerate()
+                .map(|(l, units)| {
+                    let (weights, bias) = layer(l);
+                    HiddenFile {
+                        units: *units,
+                        weights,
+                        bias,
+                    }
+                })
+                .collect();
+            let (weights, bias) = layer(net.architecture().hidden.len());
+            NetworkFile {
+                outputs: sub.outputs.clone(),
+                hidden,
+                output: LinearFile { weights, bias },
+            }
+        })
+        .collect();
+    ModelFile {
+        format: FORMAT_NAME.into(),
+        version: FORMAT_VERSION,
+        params: model.params.clone(),
+        time: model.time.clone(),
+        outputs: model.outputs.clone(),
+        domain: DomainFile {
+            feature_box: model.domain.feature_box.clone(),
+            training_box: model.domain.training_box.clone(),
+            time: model.domain.time,
+        },
+        workspace: model.workspace.as_ref().map(|w| WorkspaceFile {
+            min: w.min.clone(),
+            max: w.max.clone(),
+        }),
+        networks,
+        training: model.training.clone(),
+        meta: model.meta.clone(),
+    }
+}

@@ -1,0 +1,105 @@
+//! A trained model: named inputs and outputs, domain, workspace, and one or more networks that
+//! share the inputs and whose outputs concatenate (SPEC §2).
+
+mod file;
+mod validate;
+
+pub use file::{FORMAT_NAME, FORMAT_VERSION};
+
+use crate::domain::{Domain, Workspace};
+use crate::network::{Network, Scratch};
+
+/// One network of a model and the model outputs it produces.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SubNetwork {
+    /// Model output index of each of the network's outputs, in order.
+    pub outputs: Vec<usize>,
+    /// The network; its inputs are the model's `[params..., time]`.
+    pub network: Network,
+}
+
+/// A trained TP-EQLN model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// Names of the task parameters, in network input order.
+    pub params: Vec<String>,
+    /// Name of the time input (after the parameters).
+    pub time: String,
+    /// Names of the outputs.
+    pub outputs: Vec<String>,
+    /// Feature box, training box and time range.
+    pub domain: Domain,
+    /// Workspace bounds, if the model has any.
+    pub workspace: Option<Workspace>,
+    /// The networks; together they produce every output exactly once.
+    pub networks: Vec<SubNetwork>,
+    /// Free-form training record (configuration, seed, metrics).
+    pub training: serde_json::Value,
+    /// Free-form metadata (tool and version).
+    pub meta: serde_json::Value,
+}
+
+/// Reusable buffers for [`Model::evaluate_with`].
+#[derive(Clone, Debug)]
+pub struct ModelScratch {
+    input: Vec<f64>,
+    out: Vec<f64>,
+    nets: Vec<Scratch>,
+}
+
+impl Model {
+    /// Buffers for allocation-free evaluation of this model.
+    pub fn scratch(&self) -> ModelScratch {
+        let widest = self
+            .networks
+            .iter()
+            .map(|n| n.outputs.len())
+            .max()
+            .unwrap_or(0);
+        ModelScratch {
+            input: vec![0.0; self.params.len() + 1],
+            out: vec![0.0; widest],
+            nets: self
+                .networks
+                .iter()
+                .map(|n| Scratch::new(&n.network))
+                .collect(),
+        }
+    }
+
+    /// Evaluates every output at `(gamma, t)` into `out`, allocating nothing.
+    pub fn evaluate_with(
+        &self,
+        gamma: &[f64],
+        t: f64,
+        scratch: &mut ModelScratch,
+        out: &mut [f64],
+    ) {
+        let n = self.params.len();
+        scratch.input[..n].copy_from_slice(gamma);
+        scratch.input[n] = t;
+        for (sub, s) in self.networks.iter().zip(&mut scratch.nets) {
+            let k = sub.outputs.len();
+            sub.network
+                .forward_with(&scratch.input, s, &mut scratch.out[..k]);
+            for (&o, &v) in sub.outputs.iter().zip(&scratch.out[..k]) {
+                out[o] = v;
+            }
+        }
+    }
+
+    /// Evaluates every output at `(gamma, t)`.
+    pub fn evaluate(&self, gamma: &[f64], t: f64) -> Vec<f64> {
+        let mut out = vec![0.0; self.outputs.len()];
+        self.evaluate_with(gamma, t, &mut self.scratch(), &mut out);
+        out
+    }
+
+    /// Number of parameters that are not exactly zero, over all networks.
+    pub fn nonzero_count(&self) -> usize {
+        self.networks
+            .iter()
+            .map(|n| n.network.nonzero_count())
+            .sum()
+    }
+}

@@ -1,0 +1,280 @@
+//! Training TP-EQLN models (paper §3.3–3.4): parallel restarts, each a three-phase run, and
+//! selection of one start per network using training-domain data only.
+
+mod adam;
+mod config;
+pub mod loss;
+mod run;
+
+pub use adam::Adam;
+pub use config::{
+    InitConfig, Preset, TrainConfig, PAPER_L1, PAPER_LEARNING_RATE, PAPER_PENALTY,
+    PAPER_PENALTY_EVERY, PAPER_PHASE_ENDS, PAPER_PRUNE_THRESHOLD,
+};
+pub use run::Outcome;
+
+use rayon::prelude::*;
+use serde_json::json;
+
+use crate::data::{Samples, Split, Task};
+use crate::domain::Workspace;
+use crate::error::{Error, Result};
+use crate::evaluate::evaluate;
+use crate::model::{Model, SubNetwork};
+use run::{run, RunData};
+
+/// A progress report, sent every 0.5 % of the epochs of every start.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    /// Network index within the model.
+    pub network: usize,
+    /// Restart index.
+    pub restart: usize,
+    /// 0-based epoch just finished.
+    pub epoch: usize,
+    /// Total epochs.
+    pub epochs: usize,
+    /// Phase of that epoch (1, 2 or 3).
+    pub phase: u8,
+    /// Mean loss over the epoch's mini-batches.
+    pub loss: f64,
+}
+
+/// One point of a start's loss history (recorded every 1 % of the epochs).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct HistoryPoint {
+    /// 0-based epoch.
+    pub epoch: usize,
+    /// Phase of the epoch.
+    pub phase: u8,
+    /// Mean loss over the epoch.
+    pub loss: f64,
+    /// Parameters not exactly zero at the end of the epoch.
+    pub nonzero: usize,
+}
+
+/// Summary of one start.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RestartSummary {
+    /// Restart index.
+    pub restart: usize,
+    /// How it ended.
+    pub outcome: Outcome,
+    /// MSE on the samples it was fitted to.
+    pub fit_mse: f64,
+    /// MSE on the held-out training-domain samples, if any were held out.
+    pub holdout_mse: Option<f64>,
+    /// Parameters not exactly zero.
+    pub nonzero: usize,
+    /// Loss history.
+    pub history: Vec<HistoryPoint>,
+}
+
+impl RestartSummary {
+    /// The selection score: held-out MSE if there is a hold-out, else the fit MSE; infinite for
+    /// a start that diverged.
+    pub fn score(&self) -> f64 {
+        match self.outcome {
+            Outcome::Diverged { .. } => f64::INFINITY,
+            Outcome::Completed => self.holdout_mse.unwrap_or(self.fit_mse),
+        }
+    }
+}
+
+/// Everything a training run produced.
+#[derive(Clone, Debug)]
+pub struct TrainReport {
+    /// The trained model with its training record.
+    pub model: Model,
+    /// Per network: every start's summary.
+    pub restarts: Vec<Vec<RestartSummary>>,
+    /// Per network: the selected start.
+    pub selected: Vec<usize>,
+}
+
+/// Picks the start with the lowest score; ties go to fewer non-zero parameters, then the lower
+/// index. `None` when every start diverged.
+pub fn select(summaries: &[RestartSummary]) -> Option<usize> {
+    summaries
+        .iter()
+        .filter(|s| s.outcome == Outcome::Completed && s.score().is_finite())
+        .min_by(|a, b| {
+            a.score()
+                .total_cmp(&b.score())
+                .then(a.nonzero.cmp(&b.nonzero))
+                .then(a.restart.cmp(&b.restart))
+        })
+        .map(|s| s.restart)
+}
+
+/// Trains a model on a task's training demonstrations.
+///
+/// `groups` lists, per network, the output columns it produces (every output exactly once);
+/// pass `&[]` for one network producing all outputs. Starts run in parallel on rayon's pool and
+/// the result does not depend on the number of threads.
+pub fn train(
+    task: &Task,
+    config: &TrainConfig,
+    groups: &[Vec<usize>],
+    progress: &(dyn Fn(&Progress) + Sync),
+) -> Result<TrainReport> {
+    let config = config.clone().check()?;
+    let d = task.outputs.len();
+    let all: Vec<Vec<usize>> = vec![(0..d).collect()];
+    let groups = if groups.is_empty() { &all[..] } else { groups };
+    check_groups(groups, d)?;
+    let mut networks = Vec::with_capacity(groups.len());
+    let mut restarts = Vec::with_capacity(groups.len());
+    let mut selected = Vec::with_capacity(groups.len());
+    for (g, columns) in groups.iter().enumerate() {
+        let (fit, holdout) = Samples::training_split(task, columns, config.holdout_every);
+        if fit.is_empty() {
+            return Err(Error::InvalidTask {
+                task: task.name.clone(),
+                reason: "no training samples".into(),
+            });
+        }
+        let workspace = task.workspace.as_ref().map(|w| Workspace {
+            min: columns.iter().map(|&c| w.min[c]).collect(),
+            max: columns.iter().map(|&c| w.max[c]).collect(),
+        });
+        let data = RunData {
+            fit: &fit,
+            holdout: &holdout,
+            domain: &task.domain,
+            workspace: workspace.as_ref(),
+            network: g,
+        };
+        let results: Vec<_> = (0..config.restarts)
+            .into_par_iter()
+            .map(|r| run(&data, &config, r, progress))
+            .collect();
+        let summaries: Vec<RestartSummary> = results
+            .iter()
+            .enumerate()
+            .map(|(r, res)| RestartSummary {
+                restart: r,
+                outcome: res.outcome,
+                fit_mse: res.fit_mse,
+                holdout_mse: res.holdout_mse,
+                nonzero: res.network.nonzero_count(),
+                history: res.history.clone(),
+            })
+            .collect();
+        let Some(best) = select(&summaries) else {
+            let (restart, epoch, loss) = summaries
+                .iter()
+                .find_map(|s| match s.outcome {
+                    Outcome::Diverged { epoch, loss } => Some((s.restart, epoch, loss)),
+                    Outcome::Completed => None,
+                })
+                .unwrap_or((0, 0, f64::NAN));
+            return Err(Error::Diverged {
+                epoch,
+                restart,
+                loss,
+            });
+        };
+        let Some(result) = results.into_iter().nth(best) else {
+            unreachable!("selected start {best} exists");
+        };
+        networks.push(SubNetwork {
+            outputs: columns.clone(),
+            network: result.network,
+        });
+        restarts.push(summaries);
+        selected.push(best);
+    }
+    let mut model = Model {
+        params: task.params.clone(),
+        time: task.time.clone(),
+        outputs: task.outputs.clone(),
+        domain: task.domain.clone(),
+        workspace: task.workspace.clone(),
+        networks,
+        training: serde_json::Value::Null,
+        meta: json!({ "tool": "eqln", "version": env!("CARGO_PKG_VERSION") }),
+    };
+    model.training = training_record(task, &config, &model, &restarts, &selected);
+    Ok(TrainReport {
+        model,
+        restarts,
+        selected,
+    })
+}
+
+fn check_groups(groups: &[Vec<usize>], d: usize) -> Result<()> {
+    let mut seen = vec![false; d];
+    for g in groups {
+        if g.is_empty() {
+            return Err(Error::InvalidConfig {
+                field: "networks",
+                reason: "a network must produce at least one output".into(),
+            });
+        }
+        for &c in g {
+            if c >= d || seen[c] {
+                return Err(Error::InvalidConfig {
+                    field: "networks",
+                    reason: format!("output {c} is out of range or produced twice"),
+                });
+            }
+            seen[c] = true;
+        }
+    }
+    if seen.iter().any(|s| !s) {
+        return Err(Error::InvalidConfig {
+            field: "networks",
+            reason: "every output must be produced by one network".into(),
+        });
+    }
+    Ok(())
+}
+
+fn training_record(
+    task: &Task,
+    config: &TrainConfig,
+    model: &Model,
+    restarts: &[Vec<RestartSummary>],
+    selected: &[usize],
+) -> serde_json::Value {
+    let eval = evaluate(model, task);
+    let nets: Vec<_> = restarts
+        .iter()
+        .zip(selected)
+        .map(|(summaries, &best)| {
+            json!({
+                "selected_restart": best,
+                "restarts": summaries.iter().map(|s| json!({
+                    "restart": s.restart,
+                    "outcome": match s.outcome {
+                        Outcome::Completed => json!("completed"),
+                        Outcome::Diverged { epoch, .. } => json!({ "diverged_at_epoch": epoch }),
+                    },
+                    "fit_mse": finite_or_null(s.fit_mse),
+                    "holdout_mse": s.holdout_mse.map(finite_or_null),
+                    "nonzero_parameters": s.nonzero,
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    json!({
+        "task": task.name,
+        "config": config,
+        "networks": nets,
+        "metrics": {
+            "training_mse": eval.mean(Split::Training),
+            "extrapolation_mse": eval.mean(Split::Extrapolation),
+            "extrapolation_note": "measured after training; never used for selection",
+            "nonzero_parameters": model.nonzero_count(),
+        },
+    })
+}
+
+fn finite_or_null(v: f64) -> serde_json::Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        serde_json::Value::Null
+    }
+}

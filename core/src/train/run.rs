@@ -1,0 +1,226 @@
+//! One training start: initialisation, the three phases (§3.4), the penalty epochs (§3.3),
+//! magnitude pruning, and divergence detection.
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::adam::Adam;
+use super::config::TrainConfig;
+use super::loss::{data_term, l1_term, mse, penalty_term};
+use super::{HistoryPoint, Progress};
+use crate::data::Samples;
+use crate::domain::{Domain, Workspace};
+use crate::network::{Architecture, BatchWorkspace, Network};
+
+/// What one network is trained on.
+pub(crate) struct RunData<'a> {
+    /// Samples the optimizer fits.
+    pub fit: &'a Samples,
+    /// Held-out samples from the training domain, for selection (may be empty).
+    pub holdout: &'a Samples,
+    /// Domain from which penalty inputs are drawn.
+    pub domain: &'a Domain,
+    /// Workspace bounds of this network's outputs, if the penalty applies.
+    pub workspace: Option<&'a Workspace>,
+    /// Index of the network within the model (for progress reports).
+    pub network: usize,
+}
+
+/// How a start ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Outcome {
+    /// All epochs ran.
+    Completed,
+    /// The loss stopped being finite in this epoch.
+    Diverged {
+        /// 0-based epoch.
+        epoch: usize,
+        /// The loss value.
+        loss: f64,
+    },
+}
+
+/// The result of one start.
+pub(crate) struct RunResult {
+    pub network: Network,
+    pub outcome: Outcome,
+    pub history: Vec<HistoryPoint>,
+    pub fit_mse: f64,
+    pub holdout_mse: Option<f64>,
+}
+
+/// Draws a standard normal number (Box–Muller; one of the pair is discarded for simplicity).
+fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = 1.0 - rng.random::<f64>();
+    let u2: f64 = rng.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+/// A network with weights `N(0, gain² / fan_in)` and biases `N(0, bias_std²)`.
+pub(crate) fn initial_network(
+    arch: Architecture,
+    config: &TrainConfig,
+    rng: &mut ChaCha8Rng,
+) -> Network {
+    let mut net = Network::zeros(arch);
+    let shapes = net.shapes().to_vec();
+    let params = net.params_mut();
+    for s in shapes {
+        let std = config.init.weight_gain / (s.cols.max(1) as f64).sqrt();
+        for p in &mut params[s.weight_range()] {
+            *p = std * standard_normal(rng);
+        }
+        for p in &mut params[s.bias_range()] {
+            *p = config.init.bias_std * standard_normal(rng);
+        }
+    }
+    net
+}
+
+/// Network outputs for every sample, computed in chunks through a batch workspace.
+pub(crate) fn predict(net: &Network, samples: &Samples, ws: &mut BatchWorkspace) -> Vec<f64> {
+    let mut out = Vec::with_capacity(samples.len() * net.outputs());
+    let cap = ws.capacity().max(1);
+    let k = samples.inputs;
+    for start in (0..samples.len()).step_by(cap) {
+        let m = cap.min(samples.len() - start);
+        out.extend_from_slice(net.forward_batch(&samples.x[start * k..(start + m) * k], m, ws));
+    }
+    out
+}
+
+/// Trains one start. Deterministic in `(config, restart, data)`.
+pub(crate) fn run(
+    data: &RunData<'_>,
+    config: &TrainConfig,
+    restart: usize,
+    progress: &(dyn Fn(&Progress) + Sync),
+) -> RunResult {
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    rng.set_stream(restart as u64 + ((data.network as u64) << 32));
+    let (fit, d, k) = (data.fit, data.fit.outputs, data.fit.inputs);
+    let arch = Architecture {
+        inputs: k,
+        hidden: config.hidden.clone(),
+        outputs: d,
+    };
+    let mut net = initial_network(arch, config, &mut rng);
+    let n = fit.len();
+    let batch = config.batch_size.min(n).max(1);
+    let penalty_n = if data.workspace.is_some() && config.penalty > 0.0 {
+        config.penalty_samples
+    } else {
+        0
+    };
+    let mut ws = BatchWorkspace::new(&net, batch.max(penalty_n));
+    let p = net.params().len();
+    let mut grad = vec![0.0; p];
+    let mut grad_out = vec![0.0; batch.max(penalty_n) * d];
+    let mut alive = vec![true; p];
+    let mut adam = Adam::new(p);
+    let mut order: Vec<usize> = (0..n).collect();
+    let mut bx = vec![0.0; batch * k];
+    let mut by = vec![0.0; batch * d];
+    let mut px = vec![0.0; penalty_n * k];
+    let mut history = Vec::new();
+    let record_every = (config.epochs / 100).max(1);
+    let report_every = (config.epochs / 200).max(1);
+    let mut outcome = Outcome::Completed;
+
+    for epoch in 0..config.epochs {
+        let phase = config.phase(epoch);
+        let lr = config.learning_rate_at(epoch);
+        let l1 = if phase == 2 { config.l1 } else { 0.0 };
+        let penalty_on = penalty_n > 0 && (epoch + 1) % config.penalty_every == 0;
+        // Fisher–Yates shuffle of the sample order.
+        for i in (1..n).rev() {
+            let j = rng.random_range(0..=i);
+            order.swap(i, j);
+        }
+        let mut epoch_loss = 0.0;
+        for chunk in order.chunks(batch) {
+            let m = chunk.len();
+            for (slot, &s) in chunk.iter().enumerate() {
+                bx[slot * k..(slot + 1) * k].copy_from_slice(&fit.x[s * k..(s + 1) * k]);
+                by[slot * d..(slot + 1) * d].copy_from_slice(&fit.y[s * d..(s + 1) * d]);
+            }
+            grad.fill(0.0);
+            let pred = net.forward_batch(&bx[..m * k], m, &mut ws);
+            let mut loss = data_term(pred, &by[..m * d], m, &mut grad_out[..m * d]);
+            net.backward_batch(&bx[..m * k], m, &mut ws, &grad_out[..m * d], &mut grad);
+            if penalty_on {
+                if let Some(bounds) = data.workspace {
+                    for row in px.chunks_exact_mut(k) {
+                        data.domain.sample_extrapolation_input(&mut rng, row);
+                    }
+                    let pred = net.forward_batch(&px, penalty_n, &mut ws);
+                    loss +=
+                        penalty_term(pred, bounds, config.penalty, &mut grad_out[..penalty_n * d]);
+                    net.backward_batch(
+                        &px,
+                        penalty_n,
+                        &mut ws,
+                        &grad_out[..penalty_n * d],
+                        &mut grad,
+                    );
+                }
+            }
+            if l1 > 0.0 {
+                loss += l1_term(net.params(), l1, &mut grad);
+            }
+            for (g, &a) in grad.iter_mut().zip(&alive) {
+                if !a {
+                    *g = 0.0;
+                }
+            }
+            adam.step(net.params_mut(), &grad, lr);
+            if phase == 3 {
+                for (i, w) in net.params_mut().iter_mut().enumerate() {
+                    if alive[i] && w.abs() < config.prune_threshold {
+                        alive[i] = false;
+                        adam.reset(i);
+                    }
+                    if !alive[i] {
+                        *w = 0.0;
+                    }
+                }
+            }
+            epoch_loss += loss * m as f64 / n as f64;
+        }
+        if !epoch_loss.is_finite() {
+            outcome = Outcome::Diverged {
+                epoch,
+                loss: epoch_loss,
+            };
+            break;
+        }
+        if epoch % record_every == 0 || epoch + 1 == config.epochs {
+            history.push(HistoryPoint {
+                epoch,
+                phase,
+                loss: epoch_loss,
+                nonzero: net.nonzero_count(),
+            });
+        }
+        if epoch % report_every == 0 || epoch + 1 == config.epochs {
+            progress(&Progress {
+                network: data.network,
+                restart,
+                epoch,
+                epochs: config.epochs,
+                phase,
+                loss: epoch_loss,
+            });
+        }
+    }
+    let fit_mse = mse(&predict(&net, fit, &mut ws), &fit.y);
+    let holdout_mse = (!data.holdout.is_empty())
+        .then(|| mse(&predict(&net, data.holdout, &mut ws), &data.holdout.y));
+    RunResult {
+        network: net,
+        outcome,
+        history,
+        fit_mse,
+        holdout_mse,
+    }
+}

@@ -1,0 +1,141 @@
+//! What the user typed: clap's view of the command line. Turning these into a validated plan is
+//! the job of `source` and the commands.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+/// Learn robot skills as equations (TP-EQLN) from a few demonstrations.
+#[derive(Parser, Debug)]
+#[command(name = "eqln", version, about, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Train a model on a built-in task or a CSV of demonstrations.
+    Train(TrainArgs),
+    /// Measure a model's MSE per demonstration on a task or CSV.
+    Eval(EvalArgs),
+    /// Train the toy task with the default preset and show how well it extrapolates.
+    Demo(DemoArgs),
+    /// Write a built-in task's demonstrations to CSV.
+    Dataset(DatasetArgs),
+}
+
+/// Where demonstrations come from.
+#[derive(Args, Debug, Clone)]
+pub struct DataArgs {
+    /// Built-in task: toy, phi1, phi2, phi3, phi4.
+    #[arg(long, conflicts_with = "csv")]
+    pub task: Option<String>,
+    /// CSV file of demonstrations, one row per time sample.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Column naming the demonstration of each row (default: a new demonstration starts
+    /// whenever the task parameters change).
+    #[arg(long, requires = "csv")]
+    pub demo_column: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct TrainArgs {
+    #[command(flatten)]
+    pub data: DataArgs,
+    /// CSV: task-parameter columns, comma-separated, in network input order.
+    #[arg(long, value_delimiter = ',', requires = "csv")]
+    pub params: Vec<String>,
+    /// CSV: the time column.
+    #[arg(long, requires = "csv")]
+    pub time: Option<String>,
+    /// CSV: output columns, comma-separated.
+    #[arg(long, value_delimiter = ',', requires = "csv")]
+    pub outputs: Vec<String>,
+    /// CSV: the training box, e.g. `g1=0.155:0.33,g2=-0.5:-0.4` (default: every demonstration).
+    #[arg(long, requires = "csv")]
+    pub train_box: Option<String>,
+    /// CSV: the feature box (default: the box spanned by all demonstrations).
+    #[arg(long, requires = "csv")]
+    pub feature_box: Option<String>,
+    /// CSV: workspace bounds per output for the penalty term, e.g. `x=-0.9:0.9,y=-0.9:0.9`.
+    #[arg(long, requires = "csv")]
+    pub workspace: Option<String>,
+    /// CSV: hidden layers (default 1).
+    #[arg(long, requires = "csv")]
+    pub layers: Option<usize>,
+    /// CSV: units of each type per hidden layer, `k` in `k x {I, sin, cos, sigma, x, sech}` (default 2).
+    #[arg(long, requires = "csv")]
+    pub units: Option<usize>,
+    /// Split the outputs over several networks, e.g. `x,y,z;qw,qx,qy,qz` (default: one network).
+    #[arg(long)]
+    pub networks: Option<String>,
+    /// Training preset: `default` (eqln's measured best) or `paper` (the paper's numbers).
+    #[arg(long, default_value = "default")]
+    pub preset: String,
+    #[command(flatten)]
+    pub overrides: ConfigOverrides,
+    /// Where to write the model.
+    #[arg(short = 'o', long)]
+    pub output: PathBuf,
+    /// Do not show a progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Values that override the preset.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ConfigOverrides {
+    /// Total epochs E.
+    #[arg(long)]
+    pub epochs: Option<usize>,
+    /// Mini-batch size.
+    #[arg(long)]
+    pub batch_size: Option<usize>,
+    /// Seed of all training randomness.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Independent starts, trained in parallel; the best on training-domain data is kept.
+    #[arg(long)]
+    pub restarts: Option<usize>,
+    /// Adam learning rate.
+    #[arg(long)]
+    pub lr: Option<f64>,
+    /// L1 weight lambda_{W,b} in phase 2.
+    #[arg(long)]
+    pub l1: Option<f64>,
+}
+
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    /// The model file.
+    pub model: PathBuf,
+    #[command(flatten)]
+    pub data: DataArgs,
+    /// Print machine-readable JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct DemoArgs {
+    /// Folder for the demo's outputs.
+    #[arg(long, default_value = "eqln-demo")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub overrides: ConfigOverrides,
+    /// Do not show a progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct DatasetArgs {
+    /// Built-in task: toy, phi1, phi2, phi3, phi4.
+    #[arg(long)]
+    pub task: String,
+    /// Where to write the CSV.
+    #[arg(short = 'o', long)]
+    pub output: PathBuf,
+}

@@ -1,0 +1,44 @@
+//! `eqln`: learn a robot skill from demonstrations as equations (TP-EQLN).
+//!
+//! The binary is thin: argument parsing and printing. The work lives in `eqln-core`.
+
+mod args;
+mod commands;
+mod progress;
+mod source;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(code) => code,
+        Err(err) => {
+            if is_broken_pipe(&err) {
+                return ExitCode::SUCCESS;
+            }
+            eprintln!("eqln: error: {err:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> anyhow::Result<ExitCode> {
+    let cli = args::Cli::parse();
+    match cli.command {
+        args::Command::Train(a) => commands::train::run(a),
+        args::Command::Eval(a) => commands::eval::run(a),
+        args::Command::Demo(a) => commands::demo::run(a),
+        args::Command::Dataset(a) => commands::dataset::run(a),
+    }
+}
+
+/// Writing to a closed pipe (`eqln eval … | head`) is not an error.
+fn is_broken_pipe(err: &anyhow::Error) -> bool {
+    err.chain().any(|cause| {
+        cause
+            .downcast_ref::<std::io::Error>()
+            .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}

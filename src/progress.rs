@@ -1,0 +1,59 @@
+//! The training progress bar: one bar over all starts, hidden when stderr is not a terminal.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use eqln_core::train::Progress;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// A progress bar fed by the trainer's callback from several threads.
+pub struct TrainingBar {
+    bar: ProgressBar,
+    done: Vec<AtomicUsize>,
+    restarts: usize,
+}
+
+impl TrainingBar {
+    /// A bar for `networks × restarts` starts of `epochs` each.
+    pub fn new(networks: usize, restarts: usize, epochs: usize, quiet: bool) -> TrainingBar {
+        let starts = networks * restarts;
+        let target = if quiet {
+            ProgressDrawTarget::hidden()
+        } else {
+            ProgressDrawTarget::stderr()
+        };
+        let bar = ProgressBar::with_draw_target(Some((starts * epochs) as u64), target);
+        let style = ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:30}] {percent:>3}% {msg} (eta {eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> ");
+        bar.set_style(style);
+        TrainingBar {
+            bar,
+            done: (0..starts).map(|_| AtomicUsize::new(0)).collect(),
+            restarts,
+        }
+    }
+
+    /// Records a progress report.
+    pub fn update(&self, p: &Progress) {
+        let slot = p.network * self.restarts + p.restart;
+        if let Some(done) = self.done.get(slot) {
+            let before = done.swap(p.epoch + 1, Ordering::Relaxed);
+            self.bar.inc((p.epoch + 1).saturating_sub(before) as u64);
+        }
+        self.bar.set_message(format!(
+            "start {} phase {} epoch {}/{} loss {:.3e}",
+            p.restart,
+            p.phase,
+            p.epoch + 1,
+            p.epochs,
+            p.loss
+        ));
+    }
+
+    /// Removes the bar from the terminal.
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}

@@ -1,0 +1,187 @@
+//! Turning `--task` / `--csv` arguments into a validated task, and matching tasks to models.
+
+use std::path::Path;
+
+use anyhow::{anyhow, bail, Context, Result};
+use eqln_core::data::csv_file::{read_demonstrations, CsvColumns};
+use eqln_core::data::{BuiltinTask, Task};
+use eqln_core::domain::{bounding_box, Domain, Interval, Workspace};
+use eqln_core::model::Model;
+
+use crate::args::DataArgs;
+
+/// Parses `name=lo:hi,name=lo:hi` against a list of known names; unnamed entries stay `None`.
+pub fn parse_ranges(flag: &str, text: &str, names: &[String]) -> Result<Vec<Option<Interval>>> {
+    let mut out = vec![None; names.len()];
+    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (name, range) = item
+            .split_once('=')
+            .ok_or_else(|| anyhow!("{flag} `{item}`: expected NAME=LO:HI"))?;
+        let i = names.iter().position(|n| n == name.trim()).ok_or_else(|| {
+            anyhow!(
+                "{flag} `{item}`: `{}` is not one of {}",
+                name.trim(),
+                names.join(", ")
+            )
+        })?;
+        let (lo, hi) = range
+            .split_once(':')
+            .ok_or_else(|| anyhow!("{flag} `{item}`: expected LO:HI after `=`"))?;
+        let num = |s: &str| -> Result<f64> {
+            let v: f64 = s
+                .trim()
+                .parse()
+                .map_err(|_| anyhow!("{flag} `{item}`: `{}` is not a number", s.trim()))?;
+            if !v.is_finite() {
+                bail!("{flag} `{item}`: `{}` is not finite", s.trim());
+            }
+            Ok(v)
+        };
+        let (lo, hi) = (num(lo)?, num(hi)?);
+        if lo > hi {
+            bail!("{flag} `{item}`: {lo} is above {hi}");
+        }
+        if out[i].replace([lo, hi]).is_some() {
+            bail!("{flag}: `{}` is given twice", name.trim());
+        }
+    }
+    Ok(out)
+}
+
+/// A built-in task by name.
+pub fn builtin(name: &str) -> Result<(BuiltinTask, Task)> {
+    let kind = BuiltinTask::from_name(name)?;
+    Ok((kind, kind.task()))
+}
+
+/// What `eqln train --csv` needs to build a task.
+pub struct CsvTaskSpec<'a> {
+    pub path: &'a Path,
+    pub columns: CsvColumns,
+    pub train_box: Option<&'a str>,
+    pub feature_box: Option<&'a str>,
+    pub workspace: Option<&'a str>,
+}
+
+/// A task from a CSV: boxes default to the span of the demonstrations.
+pub fn csv_task(spec: &CsvTaskSpec<'_>) -> Result<Task> {
+    let demos = read_demonstrations(spec.path, &spec.columns)?;
+    let params = &spec.columns.params;
+    let span = bounding_box(demos.iter().map(|d| d.gamma.as_slice())).unwrap_or_default();
+    let pick = |flag: &str, text: Option<&str>, default: &[Interval]| -> Result<Vec<Interval>> {
+        let given = match text {
+            Some(t) => parse_ranges(flag, t, params)?,
+            None => vec![None; params.len()],
+        };
+        Ok(given
+            .into_iter()
+            .zip(default)
+            .map(|(g, d)| g.unwrap_or(*d))
+            .collect())
+    };
+    let training_box = pick("--train-box", spec.train_box, &span)?;
+    let union: Vec<Interval> = span
+        .iter()
+        .zip(&training_box)
+        .map(|(s, t)| [s[0].min(t[0]), s[1].max(t[1])])
+        .collect();
+    let feature_box = pick("--feature-box", spec.feature_box, &union)?;
+    for (i, (f, t)) in feature_box.iter().zip(&training_box).enumerate() {
+        if t[0] < f[0] || t[1] > f[1] {
+            bail!(
+                "the training box of `{}` [{}, {}] is not inside its feature box [{}, {}]",
+                params[i],
+                t[0],
+                t[1],
+                f[0],
+                f[1]
+            );
+        }
+    }
+    let time = bounding_box(
+        demos
+            .iter()
+            .flat_map(|d| d.time.iter().map(std::slice::from_ref)),
+    )
+    .and_then(|b| b.first().copied())
+    .unwrap_or([0.0, 1.0]);
+    let workspace = match spec.workspace {
+        None => None,
+        Some(text) => {
+            let ranges = parse_ranges("--workspace", text, &spec.columns.outputs)?;
+            let mut ws = Workspace {
+                min: Vec::new(),
+                max: Vec::new(),
+            };
+            for (name, r) in spec.columns.outputs.iter().zip(ranges) {
+                let [lo, hi] =
+                    r.ok_or_else(|| anyhow!("--workspace: no bounds for output `{name}`"))?;
+                ws.min.push(lo);
+                ws.max.push(hi);
+            }
+            Some(ws)
+        }
+    };
+    let name = spec
+        .path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "csv".into());
+    let task = Task::new(
+        name,
+        params.clone(),
+        spec.columns.time.clone(),
+        spec.columns.outputs.clone(),
+        Domain {
+            feature_box,
+            training_box,
+            time,
+        },
+        workspace,
+        demos,
+    )
+    .with_context(|| format!("{}", spec.path.display()))?;
+    Ok(task)
+}
+
+/// The task to evaluate `model` on: a built-in task with the same names, or a CSV read with the
+/// model's column names and split by the model's training box.
+pub fn task_for_model(model: &Model, data: &DataArgs) -> Result<Task> {
+    if let Some(name) = &data.task {
+        let (_, task) = builtin(name)?;
+        if task.params != model.params || task.outputs != model.outputs {
+            bail!(
+                "the model has parameters [{}] and outputs [{}], task `{name}` has [{}] and [{}]",
+                model.params.join(", "),
+                model.outputs.join(", "),
+                task.params.join(", "),
+                task.outputs.join(", ")
+            );
+        }
+        return Ok(task);
+    }
+    let Some(path) = &data.csv else {
+        bail!("give the demonstrations with --task NAME or --csv FILE");
+    };
+    let columns = CsvColumns {
+        params: model.params.clone(),
+        time: model.time.clone(),
+        outputs: model.outputs.clone(),
+        demo: data.demo_column.clone(),
+    };
+    let demos = read_demonstrations(path, &columns)?;
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "csv".into());
+    Ok(Task::new(
+        name,
+        model.params.clone(),
+        model.time.clone(),
+        model.outputs.clone(),
+        model.domain.clone(),
+        model.workspace.clone(),
+        demos,
+    )
+    .with_context(|| format!("{}", path.display()))?)
+}
