@@ -16,7 +16,7 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Train a model on a built-in task or a CSV of demonstrations.
-    Train(TrainArgs),
+    Train(Box<TrainArgs>),
     /// Measure a model's MSE per demonstration on a task or CSV.
     Eval(EvalArgs),
     /// Train the toy task with the default preset and show how well it extrapolates.
@@ -105,6 +105,10 @@ pub struct ConfigOverrides {
     /// L1 weight lambda_{W,b} in phase 2.
     #[arg(long)]
     pub l1: Option<f64>,
+    /// JSON file whose keys override the preset's configuration (same keys as the `config`
+    /// object in a model's `training` record; see docs/training.md). Applied before the flags.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]

@@ -27,7 +27,7 @@ fn main() -> ExitCode {
 fn run() -> anyhow::Result<ExitCode> {
     let cli = args::Cli::parse();
     match cli.command {
-        args::Command::Train(a) => commands::train::run(a),
+        args::Command::Train(a) => commands::train::run(*a),
         args::Command::Eval(a) => commands::eval::run(a),
         args::Command::Demo(a) => commands::demo::run(a),
         args::Command::Dataset(a) => commands::dataset::run(a),

@@ -174,7 +174,7 @@ pub fn task_for_model(model: &Model, data: &DataArgs) -> Result<Task> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "csv".into());
-    Ok(Task::new(
+    let task = Task::new(
         name,
         model.params.clone(),
         model.time.clone(),
@@ -183,5 +183,6 @@ pub fn task_for_model(model: &Model, data: &DataArgs) -> Result<Task> {
         model.workspace.clone(),
         demos,
     )
-    .with_context(|| format!("{}", path.display()))?)
+    .with_context(|| format!("{}", path.display()))?;
+    Ok(task)
 }

@@ -220,6 +220,17 @@ impl UnitCounts {
     }
 }
 
+impl UnitBlock {
+    /// Pre-activations each unit of the block consumes (2 for products, else 1).
+    pub fn width(&self) -> usize {
+        if self.kind == UnitKind::Mul {
+            2
+        } else {
+            1
+        }
+    }
+}
+
 /// A run of units of one type inside a layer, as yielded by [`UnitCounts::blocks`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct UnitBlock {

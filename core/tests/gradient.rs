@@ -1,5 +1,7 @@
 //! Analytical gradients of the full loss (data + L1 + penalty) against central differences.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use eqln_core::domain::Workspace;
 use eqln_core::network::{Architecture, BatchWorkspace, Network};
 use eqln_core::train::loss::{data_term, l1_term, penalty_term};
@@ -38,6 +40,7 @@ fn objective(net: &Network, p: &Problem, grad: &mut [f64]) -> f64 {
     loss
 }
 
+#[allow(clippy::needless_range_loop)] // i indexes the network parameters and the gradient alike
 fn check(hidden: Vec<UnitCounts>, l1: f64, penalty: f64, seed: u64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (inputs, outputs, n, pn) = (3, 2, 7, 5);

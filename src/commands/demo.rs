@@ -18,7 +18,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
     let config = apply_overrides(
         TrainConfig::for_task(Preset::Default, kind),
         &args.overrides,
-    );
+    )?;
     println!(
         "eqln demo: learning the toy function of the paper's §3.5 from {} of its {} gammas \
          ({} epochs × {} starts)",

@@ -7,15 +7,36 @@ pub mod train;
 
 use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{bail, Context, Result};
 use eqln_core::data::Task;
 use eqln_core::train::{train, TrainConfig, TrainReport};
 
 use crate::args::ConfigOverrides;
 use crate::progress::TrainingBar;
 
-/// Applies command-line overrides to a preset's configuration.
-pub fn apply_overrides(mut config: TrainConfig, o: &ConfigOverrides) -> TrainConfig {
+/// Applies command-line overrides to a preset's configuration: first `--config FILE`, merged
+/// key by key, then the individual flags.
+pub fn apply_overrides(config: TrainConfig, o: &ConfigOverrides) -> Result<TrainConfig> {
+    let mut config = match &o.config {
+        None => config,
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            let patch: serde_json::Value = serde_json::from_str(&text)
+                .with_context(|| format!("{}: not valid JSON", path.display()))?;
+            if !patch.is_object() {
+                bail!(
+                    "{}: expected a JSON object of configuration keys",
+                    path.display()
+                );
+            }
+            let mut base = serde_json::to_value(&config)?;
+            merge(&mut base, patch);
+            serde_json::from_value(base).with_context(|| {
+                format!("{}: not a valid training configuration", path.display())
+            })?
+        }
+    };
     if let Some(v) = o.epochs {
         config.epochs = v;
     }
@@ -35,7 +56,24 @@ pub fn apply_overrides(mut config: TrainConfig, o: &ConfigOverrides) -> TrainCon
     if let Some(v) = o.l1 {
         config.l1 = v;
     }
-    config
+    Ok(config)
+}
+
+/// Recursively overwrites `base` with the keys of `patch`.
+fn merge(base: &mut serde_json::Value, patch: serde_json::Value) {
+    match (base, patch) {
+        (serde_json::Value::Object(b), serde_json::Value::Object(p)) => {
+            for (k, v) in p {
+                match b.get_mut(&k) {
+                    Some(slot) if slot.is_object() && v.is_object() => merge(slot, v),
+                    _ => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (b, p) => *b = p,
+    }
 }
 
 /// Trains with a progress bar and returns the report and the wall time in seconds.

@@ -59,7 +59,7 @@ pub fn run(args: TrainArgs) -> Result<ExitCode> {
         None => Vec::new(),
         Some(text) => parse_groups(text, &task.outputs)?,
     };
-    let config = apply_overrides(TrainConfig::preset(preset, &net), &args.overrides);
+    let config = apply_overrides(TrainConfig::preset(preset, &net), &args.overrides)?;
     let (mut report, seconds) = train_with_bar(&task, &config, &groups, args.quiet)?;
     if let Some(training) = report.model.training.as_object_mut() {
         training.insert("preset".into(), preset.name().into());

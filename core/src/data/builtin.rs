@@ -113,10 +113,11 @@ impl BuiltinTask {
     }
 
     /// Network and schedule from the paper's Table 2. The toy task's epochs are not given in the
-    /// paper; we use the 20 000 that §4 calls enough for the other tasks.
+    /// paper (§3.5 gives only the layer and batch size); we use 10 000, which our experiments
+    /// show is enough for it (docs/training.md).
     pub fn network_preset(self) -> NetworkPreset {
         let (layers, k, batch_size, epochs) = match self {
-            BuiltinTask::Toy => (1, 1, 150, 20_000),
+            BuiltinTask::Toy => (1, 1, 150, 10_000),
             BuiltinTask::Phi1 | BuiltinTask::Phi2 | BuiltinTask::Phi3 => (3, 1, 150, 20_000),
             BuiltinTask::Phi4 => (1, 2, 50, 5_000),
         };
@@ -124,6 +125,17 @@ impl BuiltinTask {
             hidden: vec![UnitCounts::uniform(k); layers],
             batch_size,
             epochs,
+        }
+    }
+
+    /// Starts of the `default` preset for this task (ours, not the paper's): the toy task's
+    /// loss has many basins that fit the training gammas but extrapolate badly (about one
+    /// start in five finds the generating structure), so it gets 16; the others get
+    /// [`crate::train::DEFAULT_RESTARTS`].
+    pub fn default_restarts(self) -> usize {
+        match self {
+            BuiltinTask::Toy => 16,
+            _ => crate::train::DEFAULT_RESTARTS,
         }
     }
 

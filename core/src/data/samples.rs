@@ -28,11 +28,7 @@ impl Samples {
 
     /// Number of samples.
     pub fn len(&self) -> usize {
-        if self.inputs == 0 {
-            0
-        } else {
-            self.x.len() / self.inputs
-        }
+        self.x.len().checked_div(self.inputs).unwrap_or(0)
     }
 
     /// Whether there are no samples.

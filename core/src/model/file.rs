@@ -131,12 +131,14 @@ impl Model {
             }
             match probe.version {
                 Some(v) if v.as_u64() == Some(FORMAT_VERSION) => {}
-                Some(v) => return Err(invalid(
-                    "version",
-                    format!(
+                Some(v) => {
+                    return Err(invalid(
+                        "version",
+                        format!(
                         "version {v} is not supported; this build reads version {FORMAT_VERSION}"
                     ),
-                )),
+                    ))
+                }
                 None => return Err(invalid("version", "missing".into())),
             }
         }

@@ -6,7 +6,7 @@
 //! transcendental call. Nothing here allocates once the workspace is sized.
 
 use super::{dot, Network};
-use crate::units::{value_and_derivative, UnitKind};
+use crate::units::{sigmoid, UnitBlock, UnitCounts, UnitKind};
 
 /// Buffers for a batched forward/backward pass of one network, sized for a batch capacity.
 #[derive(Clone, Debug)]
@@ -77,6 +77,7 @@ impl Network {
         for (l, counts) in self.arch.hidden.iter().enumerate() {
             let shape = self.shapes[l];
             let (rows, cols, outs) = (shape.rows, shape.cols, counts.outputs());
+            let blocks = nonempty_blocks(counts);
             let w = &self.params[shape.weight_range()];
             let b = &self.params[shape.bias_range()];
             let (before, rest) = ws.out.split_at_mut(l);
@@ -92,19 +93,14 @@ impl Network {
                 }
                 let y = &mut out[s * outs..(s + 1) * outs];
                 let d = &mut deriv[s * outs..(s + 1) * outs];
-                for block in counts.blocks() {
-                    let (o, c) = (block.output, block.count);
-                    if block.kind == UnitKind::Mul {
-                        for i in 0..c {
-                            y[o + i] = z[block.pre + 2 * i] * z[block.pre + 2 * i + 1];
-                        }
-                    } else {
-                        for i in 0..c {
-                            let (v, dv) = value_and_derivative(block.kind, z[block.pre + i]);
-                            y[o + i] = v;
-                            d[o + i] = dv;
-                        }
-                    }
+                for block in &blocks {
+                    let (o, c, p) = (block.output, block.count, block.pre);
+                    activate(
+                        block.kind,
+                        &z[p..p + c * block.width()],
+                        &mut y[o..o + c],
+                        &mut d[o..o + c],
+                    );
                 }
             }
         }
@@ -144,6 +140,7 @@ impl Network {
             } else {
                 let counts = &self.arch.hidden[l];
                 let outs = counts.outputs();
+                let blocks = nonempty_blocks(counts);
                 let gy = &ws.grad_out[..n * outs];
                 let z = &ws.pre[l];
                 let d = &ws.deriv[l];
@@ -153,7 +150,7 @@ impl Network {
                     let ds = &d[s * outs..(s + 1) * outs];
                     let zs = &z[s * rows..(s + 1) * rows];
                     let gps = &mut gp[s * rows..(s + 1) * rows];
-                    for block in counts.blocks() {
+                    for block in &blocks {
                         let (o, c, p) = (block.output, block.count, block.pre);
                         if block.kind == UnitKind::Mul {
                             for i in 0..c {
@@ -162,8 +159,12 @@ impl Network {
                                 gps[p + 2 * i + 1] = g * zs[p + 2 * i];
                             }
                         } else {
-                            for i in 0..c {
-                                gps[p + i] = gys[o + i] * ds[o + i];
+                            for ((gp, &gy), &dv) in gps[p..p + c]
+                                .iter_mut()
+                                .zip(&gys[o..o + c])
+                                .zip(&ds[o..o + c])
+                            {
+                                *gp = gy * dv;
                             }
                         }
                     }
@@ -198,6 +199,55 @@ impl Network {
                         }
                     }
                 }
+            }
+        }
+    }
+}
+
+/// The blocks of a layer that have units, gathered once per layer and batch.
+fn nonempty_blocks(counts: &UnitCounts) -> Vec<UnitBlock> {
+    counts.blocks().filter(|b| b.count > 0).collect()
+}
+
+/// Applies one block's unit type to its pre-activations `z`, writing values to `y` and, for
+/// single-input units, derivatives to `d`. The unit type is matched once per block so that
+/// each inner loop is a single function.
+#[inline]
+fn activate(kind: UnitKind, z: &[f64], y: &mut [f64], d: &mut [f64]) {
+    match kind {
+        UnitKind::Id => {
+            y.copy_from_slice(z);
+            d.fill(1.0);
+        }
+        UnitKind::Sin => {
+            for ((y, d), &z) in y.iter_mut().zip(d).zip(z) {
+                (*y, *d) = z.sin_cos();
+            }
+        }
+        UnitKind::Cos => {
+            for ((y, d), &z) in y.iter_mut().zip(d).zip(z) {
+                let (s, c) = z.sin_cos();
+                (*y, *d) = (c, -s);
+            }
+        }
+        UnitKind::Sigmoid => {
+            for ((y, d), &z) in y.iter_mut().zip(d).zip(z) {
+                let s = sigmoid(z);
+                (*y, *d) = (s, s * (1.0 - s));
+            }
+        }
+        UnitKind::Mul => {
+            for (y, pair) in y.iter_mut().zip(z.chunks_exact(2)) {
+                *y = pair[0] * pair[1];
+            }
+        }
+        UnitKind::Sech => {
+            for ((y, d), &z) in y.iter_mut().zip(d).zip(z) {
+                let e = (-z.abs()).exp();
+                let den = 1.0 + e * e;
+                let sech = 2.0 * e / den;
+                let tanh = (1.0 - e * e) / den;
+                (*y, *d) = (sech, -sech * tanh.copysign(z));
             }
         }
     }

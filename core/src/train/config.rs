@@ -19,6 +19,21 @@ pub const PAPER_PRUNE_THRESHOLD: f64 = 0.01;
 /// The paper's phase boundaries as fractions of `E`, §3.4 (phase 2 is `[E/4, 3E/4)`).
 pub const PAPER_PHASE_ENDS: [f64; 2] = [0.25, 0.75];
 
+/// Default preset: L1 weight, 100× below the paper's (docs/training.md, "L1 weight").
+pub const DEFAULT_L1: f64 = PAPER_L1 / 100.0;
+/// Default preset: the learning rate ends phase 3 at this fraction of its start.
+pub const DEFAULT_FINAL_LR_FRACTION: f64 = 0.05;
+/// Default preset: independent starts.
+pub const DEFAULT_RESTARTS: usize = 8;
+/// Default preset: every 10th time step of each training demonstration is held out for selection.
+pub const DEFAULT_HOLDOUT_EVERY: usize = 10;
+/// Initialisation of both presets (the paper gives none): weights `N(0, 0.25 / fan_in)`, zero
+/// biases. Smaller than unit gain finds the generating structure of the toy task more often.
+pub const DEFAULT_INIT: InitConfig = InitConfig {
+    weight_gain: 0.5,
+    bias_std: 0.0,
+};
+
 /// Named presets selectable on the command line.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -116,10 +131,8 @@ impl TrainConfig {
             penalty_samples: net.batch_size,
             prune_threshold: PAPER_PRUNE_THRESHOLD,
             phase_ends: PAPER_PHASE_ENDS,
-            init: InitConfig {
-                weight_gain: 1.0,
-                bias_std: 0.1,
-            },
+            // The paper gives no initialisation; both presets share ours (docs/training.md).
+            init: DEFAULT_INIT,
             seed: 0,
             restarts: 1,
             holdout_every: 0,
@@ -127,13 +140,14 @@ impl TrainConfig {
     }
 
     /// eqln's default: the paper's schedule and network with the changes `docs/training.md`
-    /// justifies by measurement.
+    /// justifies by measurement — L1 100× weaker, the learning rate falling 20× over phase 3,
+    /// and [`DEFAULT_RESTARTS`] starts selected on held-out training-domain samples.
     pub fn default_for(net: &NetworkPreset) -> TrainConfig {
         TrainConfig {
-            l1: PAPER_L1 / 100.0,
-            final_lr_fraction: 0.05,
-            restarts: 16,
-            holdout_every: 10,
+            l1: DEFAULT_L1,
+            final_lr_fraction: DEFAULT_FINAL_LR_FRACTION,
+            restarts: DEFAULT_RESTARTS,
+            holdout_every: DEFAULT_HOLDOUT_EVERY,
             ..TrainConfig::paper(net)
         }
     }
@@ -148,7 +162,11 @@ impl TrainConfig {
 
     /// A preset's configuration for a built-in task (network and schedule from Table 2).
     pub fn for_task(preset: Preset, task: BuiltinTask) -> TrainConfig {
-        TrainConfig::preset(preset, &task.network_preset())
+        let mut config = TrainConfig::preset(preset, &task.network_preset());
+        if preset == Preset::Default {
+            config.restarts = task.default_restarts();
+        }
+        config
     }
 
     /// Checks every value, returning the configuration unchanged when all are usable.

@@ -8,10 +8,11 @@ mod run;
 
 pub use adam::Adam;
 pub use config::{
-    InitConfig, Preset, TrainConfig, PAPER_L1, PAPER_LEARNING_RATE, PAPER_PENALTY,
+    InitConfig, Preset, TrainConfig, DEFAULT_FINAL_LR_FRACTION, DEFAULT_HOLDOUT_EVERY,
+    DEFAULT_INIT, DEFAULT_L1, DEFAULT_RESTARTS, PAPER_L1, PAPER_LEARNING_RATE, PAPER_PENALTY,
     PAPER_PENALTY_EVERY, PAPER_PHASE_ENDS, PAPER_PRUNE_THRESHOLD,
 };
-pub use run::Outcome;
+pub use run::{Outcome, TrainData, Trainer};
 
 use rayon::prelude::*;
 use serde_json::json;
@@ -21,7 +22,7 @@ use crate::domain::Workspace;
 use crate::error::{Error, Result};
 use crate::evaluate::evaluate;
 use crate::model::{Model, SubNetwork};
-use run::{run, RunData};
+use run::run;
 
 /// A progress report, sent every 0.5 % of the epochs of every start.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -138,7 +139,7 @@ pub fn train(
             min: columns.iter().map(|&c| w.min[c]).collect(),
             max: columns.iter().map(|&c| w.max[c]).collect(),
         });
-        let data = RunData {
+        let data = TrainData {
             fit: &fit,
             holdout: &holdout,
             domain: &task.domain,

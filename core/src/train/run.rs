@@ -13,7 +13,7 @@ use crate::domain::{Domain, Workspace};
 use crate::network::{Architecture, BatchWorkspace, Network};
 
 /// What one network is trained on.
-pub(crate) struct RunData<'a> {
+pub struct TrainData<'a> {
     /// Samples the optimizer fits.
     pub fit: &'a Samples,
     /// Held-out samples from the training domain, for selection (may be empty).
@@ -89,117 +89,169 @@ pub(crate) fn predict(net: &Network, samples: &Samples, ws: &mut BatchWorkspace)
     out
 }
 
-/// Trains one start. Deterministic in `(config, restart, data)`.
-pub(crate) fn run(
-    data: &RunData<'_>,
-    config: &TrainConfig,
-    restart: usize,
-    progress: &(dyn Fn(&Progress) + Sync),
-) -> RunResult {
-    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    rng.set_stream(restart as u64 + ((data.network as u64) << 32));
-    let (fit, d, k) = (data.fit, data.fit.outputs, data.fit.inputs);
-    let arch = Architecture {
-        inputs: k,
-        hidden: config.hidden.clone(),
-        outputs: d,
-    };
-    let mut net = initial_network(arch, config, &mut rng);
-    let n = fit.len();
-    let batch = config.batch_size.min(n).max(1);
-    let penalty_n = if data.workspace.is_some() && config.penalty > 0.0 {
-        config.penalty_samples
-    } else {
-        0
-    };
-    let mut ws = BatchWorkspace::new(&net, batch.max(penalty_n));
-    let p = net.params().len();
-    let mut grad = vec![0.0; p];
-    let mut grad_out = vec![0.0; batch.max(penalty_n) * d];
-    let mut alive = vec![true; p];
-    let mut adam = Adam::new(p);
-    let mut order: Vec<usize> = (0..n).collect();
-    let mut bx = vec![0.0; batch * k];
-    let mut by = vec![0.0; batch * d];
-    let mut px = vec![0.0; penalty_n * k];
-    let mut history = Vec::new();
-    let record_every = (config.epochs / 100).max(1);
-    let report_every = (config.epochs / 200).max(1);
-    let mut outcome = Outcome::Completed;
+/// One start in progress: the network, optimizer state, pruning mask and buffers.
+///
+/// [`run`] drives it through every epoch; benchmarks drive single epochs.
+pub struct Trainer<'a> {
+    data: &'a TrainData<'a>,
+    config: &'a TrainConfig,
+    rng: ChaCha8Rng,
+    net: Network,
+    ws: BatchWorkspace,
+    grad: Vec<f64>,
+    grad_out: Vec<f64>,
+    alive: Vec<bool>,
+    adam: Adam,
+    order: Vec<usize>,
+    bx: Vec<f64>,
+    by: Vec<f64>,
+    px: Vec<f64>,
+    batch: usize,
+    penalty_n: usize,
+    epoch: usize,
+}
 
-    for epoch in 0..config.epochs {
+impl<'a> Trainer<'a> {
+    /// Initialises start `restart`: its random stream is `(config.seed, restart, network)`.
+    pub fn new(data: &'a TrainData<'a>, config: &'a TrainConfig, restart: usize) -> Trainer<'a> {
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+        rng.set_stream(restart as u64 + ((data.network as u64) << 32));
+        let (fit, d, k) = (data.fit, data.fit.outputs, data.fit.inputs);
+        let arch = Architecture {
+            inputs: k,
+            hidden: config.hidden.clone(),
+            outputs: d,
+        };
+        let net = initial_network(arch, config, &mut rng);
+        let n = fit.len();
+        let batch = config.batch_size.min(n).max(1);
+        let penalty_n = if data.workspace.is_some() && config.penalty > 0.0 {
+            config.penalty_samples
+        } else {
+            0
+        };
+        let p = net.params().len();
+        Trainer {
+            data,
+            config,
+            rng,
+            ws: BatchWorkspace::new(&net, batch.max(penalty_n)),
+            grad: vec![0.0; p],
+            grad_out: vec![0.0; batch.max(penalty_n) * d],
+            alive: vec![true; p],
+            adam: Adam::new(p),
+            order: (0..n).collect(),
+            bx: vec![0.0; batch * k],
+            by: vec![0.0; batch * d],
+            px: vec![0.0; penalty_n * k],
+            net,
+            batch,
+            penalty_n,
+            epoch: 0,
+        }
+    }
+
+    /// The network as it is now.
+    pub fn network(&self) -> &Network {
+        &self.net
+    }
+
+    /// Runs the next epoch (its phase, learning rate and penalty follow from its index) and
+    /// returns its loss: the sample-weighted mean of the mini-batch losses.
+    pub fn epoch(&mut self) -> f64 {
+        let config = self.config;
+        let data = self.data;
+        let epoch = self.epoch;
+        self.epoch += 1;
+        let (fit, d, k) = (data.fit, data.fit.outputs, data.fit.inputs);
+        let n = fit.len();
         let phase = config.phase(epoch);
         let lr = config.learning_rate_at(epoch);
         let l1 = if phase == 2 { config.l1 } else { 0.0 };
-        let penalty_on = penalty_n > 0 && (epoch + 1) % config.penalty_every == 0;
+        let penalty_on = self.penalty_n > 0 && (epoch + 1) % config.penalty_every == 0;
         // Fisher–Yates shuffle of the sample order.
         for i in (1..n).rev() {
-            let j = rng.random_range(0..=i);
-            order.swap(i, j);
+            let j = self.rng.random_range(0..=i);
+            self.order.swap(i, j);
         }
         let mut epoch_loss = 0.0;
-        for chunk in order.chunks(batch) {
+        for chunk in self.order.chunks(self.batch) {
             let m = chunk.len();
             for (slot, &s) in chunk.iter().enumerate() {
-                bx[slot * k..(slot + 1) * k].copy_from_slice(&fit.x[s * k..(s + 1) * k]);
-                by[slot * d..(slot + 1) * d].copy_from_slice(&fit.y[s * d..(s + 1) * d]);
+                self.bx[slot * k..(slot + 1) * k].copy_from_slice(&fit.x[s * k..(s + 1) * k]);
+                self.by[slot * d..(slot + 1) * d].copy_from_slice(&fit.y[s * d..(s + 1) * d]);
             }
-            grad.fill(0.0);
-            let pred = net.forward_batch(&bx[..m * k], m, &mut ws);
-            let mut loss = data_term(pred, &by[..m * d], m, &mut grad_out[..m * d]);
-            net.backward_batch(&bx[..m * k], m, &mut ws, &grad_out[..m * d], &mut grad);
+            self.grad.fill(0.0);
+            let (bx, gout) = (&self.bx[..m * k], &mut self.grad_out[..m * d]);
+            let pred = self.net.forward_batch(bx, m, &mut self.ws);
+            let mut loss = data_term(pred, &self.by[..m * d], m, gout);
+            self.net
+                .backward_batch(bx, m, &mut self.ws, gout, &mut self.grad);
             if penalty_on {
                 if let Some(bounds) = data.workspace {
-                    for row in px.chunks_exact_mut(k) {
-                        data.domain.sample_extrapolation_input(&mut rng, row);
+                    let pn = self.penalty_n;
+                    for row in self.px.chunks_exact_mut(k) {
+                        data.domain.sample_extrapolation_input(&mut self.rng, row);
                     }
-                    let pred = net.forward_batch(&px, penalty_n, &mut ws);
-                    loss +=
-                        penalty_term(pred, bounds, config.penalty, &mut grad_out[..penalty_n * d]);
-                    net.backward_batch(
-                        &px,
-                        penalty_n,
-                        &mut ws,
-                        &grad_out[..penalty_n * d],
-                        &mut grad,
-                    );
+                    let gout = &mut self.grad_out[..pn * d];
+                    let pred = self.net.forward_batch(&self.px, pn, &mut self.ws);
+                    loss += penalty_term(pred, bounds, config.penalty, gout);
+                    self.net
+                        .backward_batch(&self.px, pn, &mut self.ws, gout, &mut self.grad);
                 }
             }
             if l1 > 0.0 {
-                loss += l1_term(net.params(), l1, &mut grad);
+                loss += l1_term(self.net.params(), l1, &mut self.grad);
             }
-            for (g, &a) in grad.iter_mut().zip(&alive) {
+            for (g, &a) in self.grad.iter_mut().zip(&self.alive) {
                 if !a {
                     *g = 0.0;
                 }
             }
-            adam.step(net.params_mut(), &grad, lr);
+            self.adam.step(self.net.params_mut(), &self.grad, lr);
             if phase == 3 {
-                for (i, w) in net.params_mut().iter_mut().enumerate() {
-                    if alive[i] && w.abs() < config.prune_threshold {
-                        alive[i] = false;
-                        adam.reset(i);
+                let threshold = config.prune_threshold;
+                for (i, w) in self.net.params_mut().iter_mut().enumerate() {
+                    if self.alive[i] && w.abs() < threshold {
+                        self.alive[i] = false;
+                        self.adam.reset(i);
                     }
-                    if !alive[i] {
+                    if !self.alive[i] {
                         *w = 0.0;
                     }
                 }
             }
             epoch_loss += loss * m as f64 / n as f64;
         }
-        if !epoch_loss.is_finite() {
-            outcome = Outcome::Diverged {
-                epoch,
-                loss: epoch_loss,
-            };
+        epoch_loss
+    }
+}
+
+/// Trains one start through every epoch. Deterministic in `(config, restart, data)`.
+pub(crate) fn run(
+    data: &TrainData<'_>,
+    config: &TrainConfig,
+    restart: usize,
+    progress: &(dyn Fn(&Progress) + Sync),
+) -> RunResult {
+    let mut trainer = Trainer::new(data, config, restart);
+    let mut history = Vec::new();
+    let record_every = (config.epochs / 100).max(1);
+    let report_every = (config.epochs / 200).max(1);
+    let mut outcome = Outcome::Completed;
+    for epoch in 0..config.epochs {
+        let loss = trainer.epoch();
+        if !loss.is_finite() {
+            outcome = Outcome::Diverged { epoch, loss };
             break;
         }
+        let phase = config.phase(epoch);
         if epoch % record_every == 0 || epoch + 1 == config.epochs {
             history.push(HistoryPoint {
                 epoch,
                 phase,
-                loss: epoch_loss,
-                nonzero: net.nonzero_count(),
+                loss,
+                nonzero: trainer.net.nonzero_count(),
             });
         }
         if epoch % report_every == 0 || epoch + 1 == config.epochs {
@@ -209,11 +261,12 @@ pub(crate) fn run(
                 epoch,
                 epochs: config.epochs,
                 phase,
-                loss: epoch_loss,
+                loss,
             });
         }
     }
-    let fit_mse = mse(&predict(&net, fit, &mut ws), &fit.y);
+    let Trainer { net, mut ws, .. } = trainer;
+    let fit_mse = mse(&predict(&net, data.fit, &mut ws), &data.fit.y);
     let holdout_mse = (!data.holdout.is_empty())
         .then(|| mse(&predict(&net, data.holdout, &mut ws), &data.holdout.y));
     RunResult {

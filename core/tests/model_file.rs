@@ -1,0 +1,252 @@
+//! The model file: lossless round trip, atomic writes, and one clear error per kind of bad file.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::Path;
+
+use eqln_core::data::BuiltinTask;
+use eqln_core::model::Model;
+use eqln_core::network::{Architecture, Network};
+use eqln_core::train::{train, Preset, TrainConfig};
+use eqln_core::units::UnitCounts;
+use eqln_core::Error;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn small_model() -> Model {
+    static MODEL: std::sync::OnceLock<Model> = std::sync::OnceLock::new();
+    MODEL
+        .get_or_init(|| {
+            let mut config = TrainConfig::for_task(Preset::Default, BuiltinTask::Phi1);
+            config.epochs = 8;
+            config.restarts = 2;
+            train(&BuiltinTask::Phi1.task(), &config, &[], &|_| {})
+                .unwrap()
+                .model
+        })
+        .clone()
+}
+
+/// A finite f64 drawn from (almost) every exponent, including subnormals.
+fn wild_f64(rng: &mut ChaCha8Rng) -> f64 {
+    loop {
+        let v = f64::from_bits(rng.random::<u64>());
+        if v.is_finite() {
+            return v;
+        }
+    }
+}
+
+#[test]
+fn round_trip_is_bit_exact() {
+    let mut model = small_model();
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let arch = Architecture {
+        inputs: 2,
+        hidden: vec![
+            UnitCounts {
+                id: 1,
+                mul: 2,
+                sech: 1,
+                ..UnitCounts::default()
+            },
+            UnitCounts::uniform(1),
+        ],
+        outputs: 3,
+    };
+    let mut net = Network::zeros(arch);
+    for p in net.params_mut() {
+        *p = wild_f64(&mut rng);
+    }
+    net.params_mut()[0] = -0.0;
+    net.params_mut()[1] = f64::MIN_POSITIVE / 3.0;
+    model.networks[0].network = net;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("m.json");
+    model.save(&path).unwrap();
+    let back = Model::load(&path).unwrap();
+    let a: Vec<u64> = model.networks[0]
+        .network
+        .params()
+        .iter()
+        .map(|p| p.to_bits())
+        .collect();
+    let b: Vec<u64> = back.networks[0]
+        .network
+        .params()
+        .iter()
+        .map(|p| p.to_bits())
+        .collect();
+    assert_eq!(a, b);
+    assert_eq!(back, model);
+    // Saving again gives the same bytes.
+    assert_eq!(back.to_json(), model.to_json());
+    // Nothing but the model is left in the folder (the temporary file was renamed).
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn trained_model_predicts_the_same_after_reload() {
+    let model = small_model();
+    let back = Model::from_json(&model.to_json(), Path::new("mem.json")).unwrap();
+    for &(g, t) in &[(0.1, 0.0), (0.3, 0.5), (0.4, 1.0)] {
+        assert_eq!(model.evaluate(&[g], t), back.evaluate(&[g], t));
+    }
+}
+
+fn edit(f: impl FnOnce(&mut serde_json::Value)) -> String {
+    let mut v: serde_json::Value = serde_json::from_str(&small_model().to_json()).unwrap();
+    f(&mut v);
+    serde_json::to_string_pretty(&v).unwrap()
+}
+
+#[test]
+fn malformed_models_each_get_their_own_error() {
+    let good = small_model().to_json();
+    let cut = good.len() / 2;
+    let cases: Vec<(&str, String, &str, &str)> = vec![
+        ("truncated", good[..cut].to_string(), "syntax", "EOF"),
+        ("not json", "hello".into(), "syntax", "expected"),
+        (
+            "NaN literal",
+            good.replacen("\"bias\": [", "\"bias\": [NaN, ", 1),
+            "syntax",
+            "",
+        ),
+        (
+            "overflowing number",
+            good.replacen("\"bias\": [", "\"bias\": [1e999, ", 1),
+            "syntax",
+            "out of range",
+        ),
+        (
+            "wrong version",
+            edit(|v| v["version"] = 2.into()),
+            "version",
+            "version 2 is not supported",
+        ),
+        (
+            "wrong format",
+            edit(|v| v["format"] = "onnx".into()),
+            "format",
+            "expected \"eqln-model\"",
+        ),
+        (
+            "unknown unit",
+            edit(|v| v["networks"][0]["hidden"][0]["units"]["tanh"] = 1.into()),
+            "syntax",
+            "at networks[0].hidden[0].units.tanh: unknown field `tanh`, expected one of `id`",
+        ),
+        (
+            "unit counts do not match rows",
+            edit(|v| v["networks"][0]["hidden"][1]["units"]["mul"] = 2.into()),
+            "networks[0].hidden[1].weights",
+            "7 rows, expected 9",
+        ),
+        (
+            "short weight row",
+            edit(|v| {
+                v["networks"][0]["hidden"][0]["weights"][3]
+                    .as_array_mut()
+                    .unwrap()
+                    .pop();
+            }),
+            "networks[0].hidden[0].weights[3]",
+            "1 columns, expected 2",
+        ),
+        (
+            "bias length",
+            edit(|v| {
+                v["networks"][0]["output"]["bias"]
+                    .as_array_mut()
+                    .unwrap()
+                    .push(0.0.into());
+            }),
+            "networks[0].output.bias",
+            "4 entries, expected 3",
+        ),
+        (
+            "output produced twice",
+            edit(|v| v["networks"][0]["outputs"][1] = 0.into()),
+            "networks[0].outputs[1]",
+            "already produced",
+        ),
+        (
+            "training box outside feature box",
+            edit(|v| v["domain"]["training_box"][0][1] = 0.5.into()),
+            "domain.training_box[0]",
+            "not inside the feature box",
+        ),
+        (
+            "feature box per parameter",
+            edit(|v| v["domain"]["feature_box"] = serde_json::json!([])),
+            "domain.feature_box",
+            "0 intervals for 1 parameters",
+        ),
+        (
+            "workspace dimension",
+            edit(|v| v["workspace"]["min"] = serde_json::json!([0.0])),
+            "workspace.min",
+            "1 bounds for 3 outputs",
+        ),
+        (
+            "string as weight",
+            edit(|v| v["networks"][0]["output"]["weights"][0][0] = "x".into()),
+            "syntax",
+            "networks[0].output.weights[0][0]",
+        ),
+        (
+            "empty layer",
+            edit(|v| {
+                v["networks"][0]["hidden"][0]["units"] = serde_json::json!({});
+                v["networks"][0]["hidden"][0]["weights"] = serde_json::json!([]);
+                v["networks"][0]["hidden"][0]["bias"] = serde_json::json!([]);
+            }),
+            "networks[0].hidden[0].units",
+            "no units",
+        ),
+        (
+            "trailing garbage",
+            format!("{good} {{}}"),
+            "syntax",
+            "trailing",
+        ),
+    ];
+    for (name, text, place, reason) in cases {
+        let err = match Model::from_json(&text, Path::new("bad.json")) {
+            Ok(_) => panic!("{name}: accepted"),
+            Err(e) => e,
+        };
+        let msg = err.to_string();
+        assert!(
+            msg.starts_with("bad.json:"),
+            "{name}: error does not name the file: {msg}"
+        );
+        match &err {
+            Error::ModelSyntax { line, column, .. } => {
+                assert_eq!(place, "syntax", "{name}: unexpected syntax error {msg}");
+                assert!(*line >= 1 && *column >= 1, "{name}: {msg}");
+            }
+            Error::InvalidModel { place: p, .. } => assert_eq!(p, place, "{name}: {msg}"),
+            other => panic!("{name}: unexpected error {other:?}"),
+        }
+        assert!(
+            msg.contains(reason),
+            "{name}: `{msg}` does not say `{reason}`"
+        );
+    }
+}
+
+#[test]
+fn missing_file_names_the_path() {
+    let err = Model::load(Path::new("/nonexistent/model.json")).unwrap_err();
+    assert!(err.to_string().contains("/nonexistent/model.json"), "{err}");
+}
+
+#[test]
+fn failed_save_leaves_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("missing-dir").join("m.json");
+    assert!(small_model().save(&target).is_err());
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}

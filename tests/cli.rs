@@ -1,0 +1,258 @@
+//! The real binary: train → model file → eval, CSV training, and what bad input gets.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn eqln(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_eqln"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the eqln binary runs")
+}
+
+fn ok(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "eqln failed: {}\n{}",
+        String::from_utf8_lossy(&out.stderr),
+        String::from_utf8_lossy(&out.stdout)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn err(out: &Output) -> String {
+    assert!(!out.status.success(), "eqln succeeded unexpectedly");
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(text.starts_with("eqln: error: "), "{text}");
+    assert!(!text.contains("panicked"), "{text}");
+    text
+}
+
+#[test]
+fn train_then_eval_json_agrees_with_the_training_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let stdout = ok(&eqln(
+        &[
+            "train",
+            "--task",
+            "phi4",
+            "--epochs",
+            "60",
+            "--restarts",
+            "2",
+            "-o",
+            "m.json",
+            "-q",
+        ],
+        d,
+    ));
+    assert!(stdout.contains("extrapolation MSE"), "{stdout}");
+    let model: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("m.json")).unwrap()).unwrap();
+    assert_eq!(model["format"], "eqln-model");
+    assert_eq!(model["training"]["preset"], "default");
+    assert_eq!(model["training"]["config"]["epochs"], 60);
+    let json = ok(&eqln(&["eval", "m.json", "--task", "phi4", "--json"], d));
+    let eval: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(eval["demos"].as_array().unwrap().len(), 10);
+    assert_eq!(eval["training_demos"], 5);
+    assert_eq!(eval["extrapolation_demos"], 5);
+    for key in ["training_mse", "extrapolation_mse"] {
+        let a = eval[key].as_f64().unwrap();
+        let b = model["training"]["metrics"][key].as_f64().unwrap();
+        assert!(
+            (a - b).abs() <= 1e-12 * b.abs(),
+            "{key}: eval {a} vs record {b}"
+        );
+    }
+    let table = ok(&eqln(&["eval", "m.json", "--task", "phi4"], d));
+    assert_eq!(
+        table
+            .lines()
+            .filter(|l| l.contains("extrapolation ") && !l.contains("MSE:"))
+            .count(),
+        5
+    );
+}
+
+#[test]
+fn train_on_csv_written_by_dataset() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let hint = ok(&eqln(&["dataset", "--task", "phi1", "-o", "phi1.csv"], d));
+    assert!(hint.contains("--train-box g1=0.155"), "{hint}");
+    ok(&eqln(
+        &[
+            "train",
+            "--csv",
+            "phi1.csv",
+            "--demo-column",
+            "demo",
+            "--params",
+            "g1",
+            "--time",
+            "s",
+            "--outputs",
+            "x,y,z",
+            "--train-box",
+            "g1=0.155:0.33",
+            "--feature-box",
+            "g1=0.085:0.4",
+            "--workspace",
+            "x=-0.9:0.9,y=-0.9:0.9,z=-0.1:1.2",
+            "--layers",
+            "1",
+            "--units",
+            "1",
+            "--epochs",
+            "20",
+            "--restarts",
+            "1",
+            "-o",
+            "csv.json",
+            "-q",
+        ],
+        d,
+    ));
+    // The CSV-trained model evaluates on the built-in task with the same split.
+    let json = ok(&eqln(&["eval", "csv.json", "--task", "phi1", "--json"], d));
+    let eval: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(eval["training_demos"], 6);
+    // And on the CSV itself.
+    let json = ok(&eqln(
+        &[
+            "eval",
+            "csv.json",
+            "--csv",
+            "phi1.csv",
+            "--demo-column",
+            "demo",
+            "--json",
+        ],
+        d,
+    ));
+    let eval: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(eval["extrapolation_demos"], 4);
+}
+
+#[test]
+fn bad_inputs_name_the_file_and_leave_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("bad.json"),
+        "{\"format\": \"eqln-model\", \"version\": 1, ",
+    )
+    .unwrap();
+    let e = err(&eqln(&["eval", "bad.json", "--task", "toy"], d));
+    assert!(e.contains("bad.json:1:"), "{e}");
+
+    std::fs::write(d.join("bad.csv"), "g,t,x\n0,0,1\n0,0.5,oops\n").unwrap();
+    let e = err(&eqln(
+        &[
+            "train",
+            "--csv",
+            "bad.csv",
+            "--params",
+            "g",
+            "--time",
+            "t",
+            "--outputs",
+            "x",
+            "-o",
+            "out.json",
+        ],
+        d,
+    ));
+    assert!(e.contains("bad.csv:line 3, column `x`"), "{e}");
+    assert!(!d.join("out.json").exists());
+
+    let e = err(&eqln(&["train", "--task", "phi9", "-o", "out.json"], d));
+    assert!(e.contains("unknown task `phi9`"), "{e}");
+
+    let e = err(&eqln(
+        &["train", "--task", "toy", "--epochs", "0", "-o", "out.json"],
+        d,
+    ));
+    assert!(e.contains("epochs"), "{e}");
+
+    // Divergence: an absurd learning rate; no model is written.
+    let e = err(&eqln(
+        &[
+            "train",
+            "--task",
+            "phi1",
+            "--epochs",
+            "20",
+            "--restarts",
+            "1",
+            "--lr",
+            "1e150",
+            "-o",
+            "out.json",
+        ],
+        d,
+    ));
+    assert!(e.contains("diverged at epoch"), "{e}");
+    assert!(!d.join("out.json").exists());
+
+    let e = err(&eqln(&["eval", "missing.json", "--task", "toy"], d));
+    assert!(e.contains("missing.json"), "{e}");
+
+    // A model from one task refuses another task's demonstrations.
+    ok(&eqln(
+        &[
+            "train",
+            "--task",
+            "toy",
+            "--epochs",
+            "4",
+            "--restarts",
+            "1",
+            "-o",
+            "toy.json",
+            "-q",
+        ],
+        d,
+    ));
+    let e = err(&eqln(&["eval", "toy.json", "--task", "phi1"], d));
+    assert!(e.contains("parameters"), "{e}");
+
+    std::fs::write(d.join("cfg.json"), "{\"epohcs\": 3}").unwrap();
+    let e = err(&eqln(
+        &[
+            "train", "--task", "toy", "--config", "cfg.json", "-o", "out.json",
+        ],
+        d,
+    ));
+    assert!(
+        e.contains("cfg.json") && e.contains("unknown field `epohcs`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn demo_runs_with_a_short_schedule() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ok(&eqln(
+        &[
+            "demo",
+            "--epochs",
+            "40",
+            "--restarts",
+            "2",
+            "--out",
+            "demo",
+            "-q",
+        ],
+        dir.path(),
+    ));
+    assert!(
+        out.contains("training MSE") && out.contains("extrapolation MSE"),
+        "{out}"
+    );
+    assert!(dir.path().join("demo/model.json").exists());
+}
