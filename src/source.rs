@@ -186,3 +186,43 @@ pub fn task_for_model(model: &Model, data: &DataArgs) -> Result<Task> {
     .with_context(|| format!("{}", path.display()))?;
     Ok(task)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::parse_ranges;
+
+    fn names() -> Vec<String> {
+        vec!["g1".into(), "g2".into()]
+    }
+
+    #[test]
+    fn ranges_parse_negative_bounds_and_leave_unnamed_empty() {
+        let r = parse_ranges("--box", "g2=-0.54:-0.36", &names()).unwrap();
+        assert_eq!(r, vec![None, Some([-0.54, -0.36])]);
+        let r = parse_ranges("--box", " g1 = 0.1 : 0.2 , g2=0:1", &names()).unwrap();
+        assert_eq!(r, vec![Some([0.1, 0.2]), Some([0.0, 1.0])]);
+    }
+
+    #[test]
+    fn bad_ranges_say_what_is_wrong() {
+        let cases = [
+            ("g3=0:1", "`g3` is not one of g1, g2"),
+            ("g1=0", "expected LO:HI"),
+            ("g1", "expected NAME=LO:HI"),
+            ("g1=a:1", "`a` is not a number"),
+            ("g1=1:0", "1 is above 0"),
+            ("g1=0:inf", "not finite"),
+            ("g1=0:1,g1=0:2", "given twice"),
+        ];
+        for (text, expect) in cases {
+            let err = parse_ranges("--box", text, &names())
+                .unwrap_err()
+                .to_string();
+            assert!(
+                err.contains(expect),
+                "{text}: `{err}` does not say `{expect}`"
+            );
+            assert!(err.starts_with("--box"), "{text}: {err}");
+        }
+    }
+}

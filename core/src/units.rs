@@ -74,7 +74,7 @@ pub fn sech(z: f64) -> f64 {
 ///
 /// Used by training, which needs both; the product unit has two inputs and is handled by the
 /// layer code directly.
-#[inline]
+#[inline(always)]
 pub fn value_and_derivative(kind: UnitKind, z: f64) -> (f64, f64) {
     match kind {
         UnitKind::Id | UnitKind::Mul => (z, 1.0),

@@ -62,6 +62,20 @@ fn same_seed_same_model_different_seed_different_model() {
 }
 
 #[test]
+fn result_does_not_depend_on_the_number_of_threads() {
+    let task = BuiltinTask::Phi1.task();
+    let config = short(BuiltinTask::Phi1, 30, 4);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| train(&task, &config, &[], &|_| {}).unwrap().model.to_json())
+    };
+    assert_eq!(run(1), run(2));
+}
+
+#[test]
 fn diverging_run_is_an_error_naming_the_epoch() {
     let task = BuiltinTask::Phi1.task();
     let mut config = short(BuiltinTask::Phi1, 30, 2);

@@ -26,10 +26,10 @@ fn csv_network(layers: Option<usize>, units: Option<usize>) -> NetworkPreset {
 
 pub fn run(args: TrainArgs) -> Result<ExitCode> {
     let preset = Preset::from_name(&args.preset)?;
-    let (task, net) = match (&args.data.task, &args.data.csv) {
+    let (task, base) = match (&args.data.task, &args.data.csv) {
         (Some(name), _) => {
             let (kind, task) = builtin(name)?;
-            (task, kind.network_preset())
+            (task, TrainConfig::for_task(preset, kind))
         }
         (None, Some(path)) => {
             let time = args
@@ -51,7 +51,8 @@ pub fn run(args: TrainArgs) -> Result<ExitCode> {
                 feature_box: args.feature_box.as_deref(),
                 workspace: args.workspace.as_deref(),
             };
-            (csv_task(&spec)?, csv_network(args.layers, args.units))
+            let net = csv_network(args.layers, args.units);
+            (csv_task(&spec)?, TrainConfig::preset(preset, &net))
         }
         (None, None) => bail!("give the demonstrations with --task NAME or --csv FILE"),
     };
@@ -59,7 +60,7 @@ pub fn run(args: TrainArgs) -> Result<ExitCode> {
         None => Vec::new(),
         Some(text) => parse_groups(text, &task.outputs)?,
     };
-    let config = apply_overrides(TrainConfig::preset(preset, &net), &args.overrides)?;
+    let config = apply_overrides(base, &args.overrides)?;
     let (mut report, seconds) = train_with_bar(&task, &config, &groups, args.quiet)?;
     if let Some(training) = report.model.training.as_object_mut() {
         training.insert("preset".into(), preset.name().into());

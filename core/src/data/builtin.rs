@@ -113,11 +113,12 @@ impl BuiltinTask {
     }
 
     /// Network and schedule from the paper's Table 2. The toy task's epochs are not given in the
-    /// paper (§3.5 gives only the layer and batch size); we use 10 000, which our experiments
-    /// show is enough for it (docs/training.md).
+    /// paper (§3.5 gives only the layer and batch size); we use the 20 000 that §4 calls enough
+    /// for its other tasks (at 10 000 the best-fitting starts extrapolate worse:
+    /// docs/training.md).
     pub fn network_preset(self) -> NetworkPreset {
         let (layers, k, batch_size, epochs) = match self {
-            BuiltinTask::Toy => (1, 1, 150, 10_000),
+            BuiltinTask::Toy => (1, 1, 150, 20_000),
             BuiltinTask::Phi1 | BuiltinTask::Phi2 | BuiltinTask::Phi3 => (3, 1, 150, 20_000),
             BuiltinTask::Phi4 => (1, 2, 50, 5_000),
         };
@@ -136,6 +137,16 @@ impl BuiltinTask {
         match self {
             BuiltinTask::Toy => 16,
             _ => crate::train::DEFAULT_RESTARTS,
+        }
+    }
+
+    /// L1 weight of the `default` preset for this task (ours): [`crate::train::DEFAULT_L1`]
+    /// except for the toy task, whose one-layer network selects more reliably with 10× less
+    /// (docs/training.md, "L1 weight").
+    pub fn default_l1(self) -> f64 {
+        match self {
+            BuiltinTask::Toy => crate::train::DEFAULT_L1 / 10.0,
+            _ => crate::train::DEFAULT_L1,
         }
     }
 

@@ -6,7 +6,7 @@
 //! transcendental call. Nothing here allocates once the workspace is sized.
 
 use super::{dot, Network};
-use crate::units::{sigmoid, UnitBlock, UnitCounts, UnitKind};
+use crate::units::{value_and_derivative, UnitBlock, UnitCounts, UnitKind};
 
 /// Buffers for a batched forward/backward pass of one network, sized for a batch capacity.
 #[derive(Clone, Debug)]
@@ -24,6 +24,8 @@ pub struct BatchWorkspace {
     grad_out: Vec<f64>,
     /// Gradient with respect to the current layer's pre-activations.
     grad_pre: Vec<f64>,
+    /// Per hidden layer: its non-empty unit blocks, computed once.
+    blocks: Vec<Vec<UnitBlock>>,
 }
 
 impl BatchWorkspace {
@@ -58,6 +60,7 @@ impl BatchWorkspace {
             result: vec![0.0; capacity * network.arch.outputs],
             grad_out: vec![0.0; capacity * widest_out],
             grad_pre: vec![0.0; capacity * widest_pre],
+            blocks: hidden.iter().map(nonempty_blocks).collect(),
         }
     }
 
@@ -77,7 +80,7 @@ impl Network {
         for (l, counts) in self.arch.hidden.iter().enumerate() {
             let shape = self.shapes[l];
             let (rows, cols, outs) = (shape.rows, shape.cols, counts.outputs());
-            let blocks = nonempty_blocks(counts);
+            let blocks = &ws.blocks[l];
             let w = &self.params[shape.weight_range()];
             let b = &self.params[shape.bias_range()];
             let (before, rest) = ws.out.split_at_mut(l);
@@ -91,17 +94,12 @@ impl Network {
                 for ((zi, row), bi) in z.iter_mut().zip(w.chunks_exact(cols)).zip(b) {
                     *zi = bi + dot(row, xin);
                 }
-                let y = &mut out[s * outs..(s + 1) * outs];
-                let d = &mut deriv[s * outs..(s + 1) * outs];
-                for block in &blocks {
-                    let (o, c, p) = (block.output, block.count, block.pre);
-                    activate(
-                        block.kind,
-                        &z[p..p + c * block.width()],
-                        &mut y[o..o + c],
-                        &mut d[o..o + c],
-                    );
-                }
+            }
+            // One unit type at a time over the whole batch: the type is matched once per
+            // block, not once per unit and sample (1x layers have one unit per block).
+            let strides = Strides { n, rows, outs };
+            for block in blocks {
+                activate(block, strides, pre, out, deriv);
             }
         }
         let last = self.shapes[self.arch.hidden.len()];
@@ -140,7 +138,6 @@ impl Network {
             } else {
                 let counts = &self.arch.hidden[l];
                 let outs = counts.outputs();
-                let blocks = nonempty_blocks(counts);
                 let gy = &ws.grad_out[..n * outs];
                 let z = &ws.pre[l];
                 let d = &ws.deriv[l];
@@ -150,23 +147,30 @@ impl Network {
                     let ds = &d[s * outs..(s + 1) * outs];
                     let zs = &z[s * rows..(s + 1) * rows];
                     let gps = &mut gp[s * rows..(s + 1) * rows];
-                    for block in &blocks {
-                        let (o, c, p) = (block.output, block.count, block.pre);
-                        if block.kind == UnitKind::Mul {
-                            for i in 0..c {
-                                let g = gys[o + i];
-                                gps[p + 2 * i] = g * zs[p + 2 * i + 1];
-                                gps[p + 2 * i + 1] = g * zs[p + 2 * i];
-                            }
-                        } else {
-                            for ((gp, &gy), &dv) in gps[p..p + c]
-                                .iter_mut()
-                                .zip(&gys[o..o + c])
-                                .zip(&ds[o..o + c])
-                            {
-                                *gp = gy * dv;
-                            }
-                        }
+                    // Single-input units before the products share their index in z and y;
+                    // after the products (sech) z runs ahead of y by the product count.
+                    let single = counts.id + counts.sin + counts.cos + counts.sigmoid;
+                    let (m, e) = (counts.mul, counts.sech);
+                    for ((gp, &gy), &dv) in gps[..single]
+                        .iter_mut()
+                        .zip(&gys[..single])
+                        .zip(&ds[..single])
+                    {
+                        *gp = gy * dv;
+                    }
+                    for i in 0..m {
+                        let g = gys[single + i];
+                        let p = single + 2 * i;
+                        gps[p] = g * zs[p + 1];
+                        gps[p + 1] = g * zs[p];
+                    }
+                    let (zo, yo) = (single + 2 * m, single + m);
+                    for ((gp, &gy), &dv) in gps[zo..zo + e]
+                        .iter_mut()
+                        .zip(&gys[yo..yo + e])
+                        .zip(&ds[yo..yo + e])
+                    {
+                        *gp = gy * dv;
                     }
                 }
                 &ws.grad_pre[..n * rows]
@@ -181,21 +185,29 @@ impl Network {
             for s in 0..n {
                 let gzs = &gz[s * rows..(s + 1) * rows];
                 let xs = &input[s * cols..(s + 1) * cols];
-                for r in 0..rows {
-                    let g = gzs[r];
-                    if g == 0.0 {
-                        continue;
-                    }
-                    gb[r] += g;
-                    let gw_row = &mut gw[r * cols..(r + 1) * cols];
-                    for (gwi, xi) in gw_row.iter_mut().zip(xs) {
-                        *gwi += g * xi;
-                    }
-                    if need_input_grad {
-                        let w_row = &w[r * cols..(r + 1) * cols];
-                        let gxs = &mut gx[s * cols..(s + 1) * cols];
-                        for (gxi, wi) in gxs.iter_mut().zip(w_row) {
+                for (gbi, &g) in gb.iter_mut().zip(gzs) {
+                    *gbi += g;
+                }
+                let rows_iter = gzs.iter().zip(gw.chunks_exact_mut(cols));
+                if need_input_grad {
+                    let gxs = &mut gx[s * cols..(s + 1) * cols];
+                    for ((&g, gw_row), w_row) in rows_iter.zip(w.chunks_exact(cols)) {
+                        if g == 0.0 {
+                            continue;
+                        }
+                        for ((gwi, gxi), (&xi, &wi)) in gw_row
+                            .iter_mut()
+                            .zip(gxs.iter_mut())
+                            .zip(xs.iter().zip(w_row))
+                        {
+                            *gwi += g * xi;
                             *gxi += g * wi;
+                        }
+                    }
+                } else {
+                    for (&g, gw_row) in rows_iter {
+                        for (gwi, &xi) in gw_row.iter_mut().zip(xs) {
+                            *gwi += g * xi;
                         }
                     }
                 }
@@ -209,46 +221,58 @@ fn nonempty_blocks(counts: &UnitCounts) -> Vec<UnitBlock> {
     counts.blocks().filter(|b| b.count > 0).collect()
 }
 
-/// Applies one block's unit type to its pre-activations `z`, writing values to `y` and, for
-/// single-input units, derivatives to `d`. The unit type is matched once per block so that
-/// each inner loop is a single function.
-#[inline]
-fn activate(kind: UnitKind, z: &[f64], y: &mut [f64], d: &mut [f64]) {
-    match kind {
-        UnitKind::Id => {
-            y.copy_from_slice(z);
-            d.fill(1.0);
+/// Row lengths of a layer's batch buffers.
+#[derive(Clone, Copy)]
+struct Strides {
+    n: usize,
+    rows: usize,
+    outs: usize,
+}
+
+/// Applies `f` (value and derivative) to one block's pre-activations for every sample.
+#[inline(always)]
+fn map_block(
+    b: &UnitBlock,
+    st: Strides,
+    pre: &[f64],
+    y: &mut [f64],
+    d: &mut [f64],
+    f: impl Fn(f64) -> (f64, f64),
+) {
+    let (o, c, p) = (b.output, b.count, b.pre);
+    for s in 0..st.n {
+        let zs = &pre[s * st.rows + p..s * st.rows + p + c];
+        let ys = &mut y[s * st.outs + o..s * st.outs + o + c];
+        let ds = &mut d[s * st.outs + o..s * st.outs + o + c];
+        for ((y, d), &z) in ys.iter_mut().zip(ds).zip(zs) {
+            (*y, *d) = f(z);
         }
-        UnitKind::Sin => {
-            for ((y, d), &z) in y.iter_mut().zip(d).zip(z) {
-                (*y, *d) = z.sin_cos();
-            }
-        }
-        UnitKind::Cos => {
-            for ((y, d), &z) in y.iter_mut().zip(d).zip(z) {
-                let (s, c) = z.sin_cos();
-                (*y, *d) = (c, -s);
-            }
-        }
-        UnitKind::Sigmoid => {
-            for ((y, d), &z) in y.iter_mut().zip(d).zip(z) {
-                let s = sigmoid(z);
-                (*y, *d) = (s, s * (1.0 - s));
-            }
-        }
+    }
+}
+
+/// Applies one block's unit type to its pre-activations for every sample, writing values to
+/// `y` and, for single-input units, derivatives to `d`.
+fn activate(b: &UnitBlock, st: Strides, pre: &[f64], y: &mut [f64], d: &mut [f64]) {
+    // Each arm passes a constant kind, so the match inside value_and_derivative folds away.
+    match b.kind {
+        UnitKind::Id => map_block(b, st, pre, y, d, |z| value_and_derivative(UnitKind::Id, z)),
+        UnitKind::Sin => map_block(b, st, pre, y, d, |z| value_and_derivative(UnitKind::Sin, z)),
+        UnitKind::Cos => map_block(b, st, pre, y, d, |z| value_and_derivative(UnitKind::Cos, z)),
+        UnitKind::Sigmoid => map_block(b, st, pre, y, d, |z| {
+            value_and_derivative(UnitKind::Sigmoid, z)
+        }),
         UnitKind::Mul => {
-            for (y, pair) in y.iter_mut().zip(z.chunks_exact(2)) {
-                *y = pair[0] * pair[1];
+            let (o, c, p) = (b.output, b.count, b.pre);
+            for s in 0..st.n {
+                let zs = &pre[s * st.rows + p..s * st.rows + p + 2 * c];
+                let ys = &mut y[s * st.outs + o..s * st.outs + o + c];
+                for (y, pair) in ys.iter_mut().zip(zs.chunks_exact(2)) {
+                    *y = pair[0] * pair[1];
+                }
             }
         }
-        UnitKind::Sech => {
-            for ((y, d), &z) in y.iter_mut().zip(d).zip(z) {
-                let e = (-z.abs()).exp();
-                let den = 1.0 + e * e;
-                let sech = 2.0 * e / den;
-                let tanh = (1.0 - e * e) / den;
-                (*y, *d) = (sech, -sech * tanh.copysign(z));
-            }
-        }
+        UnitKind::Sech => map_block(b, st, pre, y, d, |z| {
+            value_and_derivative(UnitKind::Sech, z)
+        }),
     }
 }

@@ -165,6 +165,7 @@ impl TrainConfig {
         let mut config = TrainConfig::preset(preset, &task.network_preset());
         if preset == Preset::Default {
             config.restarts = task.default_restarts();
+            config.l1 = task.default_l1();
         }
         config
     }

@@ -12,7 +12,7 @@ pub use config::{
     DEFAULT_INIT, DEFAULT_L1, DEFAULT_RESTARTS, PAPER_L1, PAPER_LEARNING_RATE, PAPER_PENALTY,
     PAPER_PENALTY_EVERY, PAPER_PHASE_ENDS, PAPER_PRUNE_THRESHOLD,
 };
-pub use run::{Outcome, TrainData, Trainer};
+pub use run::{EpochLoss, Outcome, TrainData, Trainer};
 
 use rayon::prelude::*;
 use serde_json::json;
@@ -48,8 +48,10 @@ pub struct HistoryPoint {
     pub epoch: usize,
     /// Phase of the epoch.
     pub phase: u8,
-    /// Mean loss over the epoch.
+    /// Mean loss over the epoch (everything minimised).
     pub loss: f64,
+    /// Mean data term over the epoch.
+    pub data_loss: f64,
     /// Parameters not exactly zero at the end of the epoch.
     pub nonzero: usize,
 }
@@ -246,6 +248,13 @@ fn training_record(
         .map(|(summaries, &best)| {
             json!({
                 "selected_restart": best,
+                "history": summaries[best].history.iter().map(|h| json!({
+                    "epoch": h.epoch,
+                    "phase": h.phase,
+                    "loss": finite_or_null(h.loss),
+                    "data_loss": finite_or_null(h.data_loss),
+                    "nonzero_parameters": h.nonzero,
+                })).collect::<Vec<_>>(),
                 "restarts": summaries.iter().map(|s| json!({
                     "restart": s.restart,
                     "outcome": match s.outcome {

@@ -89,6 +89,15 @@ pub(crate) fn predict(net: &Network, samples: &Samples, ws: &mut BatchWorkspace)
     out
 }
 
+/// The losses of one epoch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EpochLoss {
+    /// Everything that was minimised: data term, plus L1 and penalty where they were on.
+    pub total: f64,
+    /// The data term alone (eq. 3's first term).
+    pub data: f64,
+}
+
 /// One start in progress: the network, optimizer state, pruning mask and buffers.
 ///
 /// [`run`] drives it through every epoch; benchmarks drive single epochs.
@@ -157,8 +166,8 @@ impl<'a> Trainer<'a> {
     }
 
     /// Runs the next epoch (its phase, learning rate and penalty follow from its index) and
-    /// returns its loss: the sample-weighted mean of the mini-batch losses.
-    pub fn epoch(&mut self) -> f64 {
+    /// returns its losses: sample-weighted means over the mini-batches.
+    pub fn epoch(&mut self) -> EpochLoss {
         let config = self.config;
         let data = self.data;
         let epoch = self.epoch;
@@ -175,6 +184,7 @@ impl<'a> Trainer<'a> {
             self.order.swap(i, j);
         }
         let mut epoch_loss = 0.0;
+        let mut epoch_data = 0.0;
         for chunk in self.order.chunks(self.batch) {
             let m = chunk.len();
             for (slot, &s) in chunk.iter().enumerate() {
@@ -184,7 +194,8 @@ impl<'a> Trainer<'a> {
             self.grad.fill(0.0);
             let (bx, gout) = (&self.bx[..m * k], &mut self.grad_out[..m * d]);
             let pred = self.net.forward_batch(bx, m, &mut self.ws);
-            let mut loss = data_term(pred, &self.by[..m * d], m, gout);
+            let data_loss = data_term(pred, &self.by[..m * d], m, gout);
+            let mut loss = data_loss;
             self.net
                 .backward_batch(bx, m, &mut self.ws, gout, &mut self.grad);
             if penalty_on {
@@ -222,8 +233,12 @@ impl<'a> Trainer<'a> {
                 }
             }
             epoch_loss += loss * m as f64 / n as f64;
+            epoch_data += data_loss * m as f64 / n as f64;
         }
-        epoch_loss
+        EpochLoss {
+            total: epoch_loss,
+            data: epoch_data,
+        }
     }
 }
 
@@ -240,7 +255,10 @@ pub(crate) fn run(
     let report_every = (config.epochs / 200).max(1);
     let mut outcome = Outcome::Completed;
     for epoch in 0..config.epochs {
-        let loss = trainer.epoch();
+        let EpochLoss {
+            total: loss,
+            data: data_loss,
+        } = trainer.epoch();
         if !loss.is_finite() {
             outcome = Outcome::Diverged { epoch, loss };
             break;
@@ -251,6 +269,7 @@ pub(crate) fn run(
                 epoch,
                 phase,
                 loss,
+                data_loss,
                 nonzero: trainer.net.nonzero_count(),
             });
         }
