@@ -22,11 +22,9 @@ impl TrainingBar {
             ProgressDrawTarget::stderr()
         };
         let bar = ProgressBar::with_draw_target(Some((starts * epochs) as u64), target);
-        let style = ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:30}] {percent:>3}% {msg} (eta {eta})",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> ");
+        let style = ProgressStyle::with_template("{elapsed_precise} [{bar:16}] {msg} eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> ");
         bar.set_style(style);
         TrainingBar {
             bar,
@@ -42,9 +40,9 @@ impl TrainingBar {
             let before = done.swap(p.epoch + 1, Ordering::Relaxed);
             self.bar.inc((p.epoch + 1).saturating_sub(before) as u64);
         }
+        // Short enough for an 80-column terminal, or every redraw wraps onto a new line.
         self.bar.set_message(format!(
-            "start {} phase {} epoch {}/{} loss {:.3e}",
-            p.restart,
+            "phase {} epoch {}/{} loss {:.2e}",
             p.phase,
             p.epoch + 1,
             p.epochs,

@@ -4,7 +4,8 @@
 mod file;
 mod validate;
 
-pub use file::{FORMAT_NAME, FORMAT_VERSION};
+pub use file::{FORMAT_NAME, FORMAT_VERSION, MAX_FILE_BYTES};
+pub use validate::{MAX_LAYERS, MAX_LAYER_WIDTH};
 
 use crate::domain::{Domain, Workspace};
 use crate::network::{Network, Scratch};
@@ -68,6 +69,9 @@ impl Model {
     }
 
     /// Evaluates every output at `(gamma, t)` into `out`, allocating nothing.
+    ///
+    /// `gamma` must have one entry per parameter and `out` one per output (checked by slice
+    /// bounds: a mismatch is a programming error and panics).
     pub fn evaluate_with(
         &self,
         gamma: &[f64],

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::data::{BuiltinTask, NetworkPreset};
 use crate::error::{Error, Result};
+use crate::model::{MAX_LAYERS, MAX_LAYER_WIDTH};
 use crate::units::UnitCounts;
 
 /// The paper's learning rate for Adam, §3.3.
@@ -33,6 +34,9 @@ pub const DEFAULT_INIT: InitConfig = InitConfig {
     weight_gain: 0.5,
     bias_std: 0.0,
 };
+
+/// Most starts one training run accepts (each keeps its network until selection).
+pub const MAX_RESTARTS: usize = 4096;
 
 /// Named presets selectable on the command line.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -179,6 +183,31 @@ impl TrainConfig {
             return bad(
                 "hidden",
                 "every hidden layer needs at least one unit".into(),
+            );
+        }
+        if self.hidden.len() > MAX_LAYERS {
+            let n = self.hidden.len();
+            return bad(
+                "hidden",
+                format!("{n} layers exceed the limit of {MAX_LAYERS}"),
+            );
+        }
+        if let Some(h) = self
+            .hidden
+            .iter()
+            .find(|h| h.pre_activations() > MAX_LAYER_WIDTH)
+        {
+            let w = h.pre_activations();
+            return bad(
+                "hidden",
+                format!("{w} pre-activations exceed the limit of {MAX_LAYER_WIDTH}"),
+            );
+        }
+        if self.restarts > MAX_RESTARTS {
+            let r = self.restarts;
+            return bad(
+                "restarts",
+                format!("{r} exceeds the limit of {MAX_RESTARTS}"),
             );
         }
         if self.epochs == 0 {
@@ -328,6 +357,20 @@ mod tests {
                 "phase_ends",
                 TrainConfig {
                     phase_ends: [0.8, 0.5],
+                    ..good.clone()
+                },
+            ),
+            (
+                "restarts",
+                TrainConfig {
+                    restarts: MAX_RESTARTS + 1,
+                    ..good.clone()
+                },
+            ),
+            (
+                "hidden",
+                TrainConfig {
+                    hidden: vec![crate::units::UnitCounts::uniform(1000)],
                     ..good.clone()
                 },
             ),
