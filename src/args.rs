@@ -23,6 +23,27 @@ pub enum Command {
     Demo(DemoArgs),
     /// Write a built-in task's demonstrations to CSV.
     Dataset(DatasetArgs),
+    /// Print a model's equations (text, LaTeX or SymPy), with rounding cost and bounds.
+    Show(ShowArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ShowArgs {
+    /// The model file.
+    pub model: PathBuf,
+    /// Output format: text, latex or sympy.
+    #[arg(long, default_value = "text")]
+    pub format: String,
+    /// Round every constant to this many significant digits (and report what it costs).
+    #[arg(long)]
+    pub digits: Option<usize>,
+    /// Print a guaranteed enclosure of every output over the box.
+    #[arg(long)]
+    pub bounds: bool,
+    /// Box for --bounds and the rounding check, e.g. `g1=0.1:0.2,s=0:1` (default: the model's
+    /// feature box and time range; inputs not named keep their default).
+    #[arg(long = "box")]
+    pub region: Option<String>,
 }
 
 /// Where demonstrations come from.

@@ -1,6 +1,9 @@
-//! `eqln-codegen`: printers from eqln models to Rust, C, text, LaTeX and SymPy.
+//! `eqln-codegen`: printers from eqln models.
 //!
-//! Not yet implemented: this crate is a placeholder in the workspace layout of SPEC §1 and is
-//! filled by the code generation issue. It exports nothing.
+//! Now: the equations for people — plain text, LaTeX and SymPy — printed from the expanded
+//! canonical form that `eqln-core` computes ([`equations`]). The Rust and C backends come with
+//! the code generation work.
 
 #![deny(missing_docs)]
+
+pub mod equations;

@@ -90,3 +90,26 @@ pub fn bounding_box<'a>(points: impl IntoIterator<Item = &'a [f64]>) -> Option<V
     }
     bb
 }
+
+/// A grid of `per_dim` evenly spaced points per dimension over `b` (boundaries included).
+pub fn grid_points(b: &[Interval], per_dim: usize) -> Vec<Vec<f64>> {
+    let per_dim = per_dim.max(2);
+    let mut points = vec![Vec::new()];
+    for &[lo, hi] in b {
+        points = points
+            .into_iter()
+            .flat_map(|p| {
+                (0..per_dim).map(move |i| {
+                    let mut q = p.clone();
+                    q.push(if i + 1 == per_dim {
+                        hi
+                    } else {
+                        lo + (hi - lo) * i as f64 / (per_dim - 1) as f64
+                    });
+                    q
+                })
+            })
+            .collect();
+    }
+    points
+}

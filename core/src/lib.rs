@@ -22,6 +22,7 @@ pub mod data;
 pub mod domain;
 mod error;
 pub mod evaluate;
+pub mod expr;
 pub mod model;
 pub mod network;
 pub mod train;

@@ -8,7 +8,16 @@ use eqln_core::data::BuiltinTask;
 use eqln_core::evaluate::evaluate;
 use eqln_core::train::{Preset, TrainConfig};
 
+use eqln_codegen::equations::{print, Format, Names};
+use eqln_core::expr::model_dag;
+use eqln_core::expr::poly::expand;
+
 use super::train::print_means;
+
+/// The toy function of the paper's §3.5 (eq. 7), printed like the learned one.
+const GROUND_TRUTH: &str = "f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t \
+                            − 0.5·cos(1.2·t − 0.15·γ − 1.8) − 0.2·sin(−1.4·γ − 0.8) \
+                            + 1.3·σ(1.4·t + 0.5·γ)";
 use super::{apply_overrides, train_with_bar};
 use crate::args::DemoArgs;
 
@@ -42,6 +51,23 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
     );
     print_means(&eval);
     println!("non-zero parameters: {}", report.model.nonzero_count());
-    println!("model written to {}", model_path.display());
+    let dag = model_dag(&report.model);
+    let names = Names {
+        inputs: vec!["g".into(), "t".into()],
+        outputs: vec!["f".into()],
+    };
+    match expand(&dag) {
+        Ok(e) => {
+            let learned = print(&e.rounded(3), &names, Format::Text);
+            println!("\nlearned (3 significant digits): {}", learned.trim_end());
+        }
+        Err(_) => println!("\nlearned equation: too large to expand (try more epochs)"),
+    }
+    println!("ground truth (§3.5, eq. 7):      {GROUND_TRUTH}");
+    println!("\nmodel written to {}", model_path.display());
+    println!(
+        "see it with: eqln show {} --digits 3 --bounds",
+        model_path.display()
+    );
     Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,256 @@
+//! Equations for people, printed from an expanded model ([`Expansion`]): plain text (Unicode, as in the paper), LaTeX
+//! (`align`-ready) and SymPy-parsable Python. One term order for all three: the polynomial part
+//! by falling degree, then the constant, then the terms with a function atom (eq. 8's order).
+
+use eqln_core::expr::poly::{Atom, Expansion, Monomial, Poly};
+use eqln_core::expr::Func;
+
+/// Output format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Unicode text: `x = 0.57 − 0.174·t + …`.
+    Text,
+    /// LaTeX for an `align` environment.
+    Latex,
+    /// A Python script that defines the outputs with SymPy.
+    Sympy,
+}
+
+impl Format {
+    /// Parses `text`, `latex` or `sympy`.
+    pub fn from_name(name: &str) -> Option<Format> {
+        match name {
+            "text" => Some(Format::Text),
+            "latex" => Some(Format::Latex),
+            "sympy" => Some(Format::Sympy),
+            _ => None,
+        }
+    }
+}
+
+/// Input and output names for printing.
+#[derive(Clone, Debug)]
+pub struct Names {
+    /// One per input: parameters, then time.
+    pub inputs: Vec<String>,
+    /// One per output.
+    pub outputs: Vec<String>,
+}
+
+/// Terms of a polynomial in print order.
+fn ordered<'a>(p: &'a Poly, atoms: &[Atom]) -> Vec<(&'a Monomial, f64)> {
+    let mut terms: Vec<(&Monomial, f64)> = p.terms.iter().map(|(m, c)| (m, *c)).collect();
+    terms.sort_by(|a, b| {
+        let (fa, da) = Poly::monomial_kind(a.0, atoms);
+        let (fb, db) = Poly::monomial_kind(b.0, atoms);
+        fa.cmp(&fb).then(db.cmp(&da)).then(a.0.cmp(b.0))
+    });
+    terms
+}
+
+/// `g` → `γ`, `g2` → `γ₂`; other names unchanged.
+fn greek(name: &str) -> String {
+    if let Some(rest) = name.strip_prefix('g') {
+        if rest.chars().all(|c| c.is_ascii_digit()) {
+            let sub: String = rest
+                .chars()
+                .map(|c| char::from_u32(0x2080 + c.to_digit(10).unwrap_or(0)).unwrap_or(c))
+                .collect();
+            return format!("γ{sub}");
+        }
+    }
+    name.to_string()
+}
+
+fn superscript(p: u32) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    p.to_string()
+        .chars()
+        .map(|c| DIGITS[c.to_digit(10).unwrap_or(0) as usize])
+        .collect()
+}
+
+/// A valid Python identifier for a name.
+fn identifier(name: &str) -> String {
+    let mut s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
+        s.insert(0, '_');
+    }
+    s
+}
+
+struct Printer<'a> {
+    atoms: &'a [Atom],
+    names: &'a Names,
+    format: Format,
+}
+
+impl Printer<'_> {
+    fn number(&self, v: f64) -> String {
+        // Shortest round-trip text: the rounded form prints as typed, the exact form exactly.
+        let s = format!("{v}");
+        match self.format {
+            Format::Latex if s.contains('e') => {
+                let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+                format!("{m} \\cdot 10^{{{e}}}")
+            }
+            _ => s,
+        }
+    }
+
+    fn atom(&self, a: usize) -> String {
+        match &self.atoms[a] {
+            Atom::Input(i) => match self.format {
+                Format::Text => greek(&self.names.inputs[*i]),
+                Format::Latex => latex_name(&self.names.inputs[*i]),
+                Format::Sympy => identifier(&self.names.inputs[*i]),
+            },
+            Atom::Apply(f, arg) => {
+                let inner = self.poly(arg);
+                match (self.format, f) {
+                    (Format::Text, _) => format!("{}({inner})", f.name()),
+                    (Format::Latex, Func::Sin) => format!("\\sin\\left({inner}\\right)"),
+                    (Format::Latex, Func::Cos) => format!("\\cos\\left({inner}\\right)"),
+                    (Format::Latex, Func::Sigmoid) => format!("\\sigma\\left({inner}\\right)"),
+                    (Format::Latex, Func::Sech) => {
+                        format!("\\operatorname{{sech}}\\left({inner}\\right)")
+                    }
+                    (Format::Sympy, Func::Sin) => format!("sin({inner})"),
+                    (Format::Sympy, Func::Cos) => format!("cos({inner})"),
+                    (Format::Sympy, Func::Sigmoid) => format!("1/(1 + exp(-({inner})))"),
+                    (Format::Sympy, Func::Sech) => format!("sech({inner})"),
+                }
+            }
+        }
+    }
+
+    fn factor(&self, a: usize, p: u32) -> String {
+        let base = self.atom(a);
+        if p == 1 {
+            return base;
+        }
+        match self.format {
+            Format::Text => format!("{base}{}", superscript(p)),
+            Format::Latex => format!("{base}^{{{p}}}"),
+            Format::Sympy => format!("{base}**{p}"),
+        }
+    }
+
+    fn monomial(&self, m: &Monomial) -> String {
+        let sep = match self.format {
+            Format::Text => "·",
+            Format::Latex => " ",
+            Format::Sympy => "*",
+        };
+        m.iter()
+            .map(|&(a, p)| self.factor(a, p))
+            .collect::<Vec<_>>()
+            .join(sep)
+    }
+
+    fn poly(&self, p: &Poly) -> String {
+        let terms = ordered(p, self.atoms);
+        if terms.is_empty() {
+            return "0".into();
+        }
+        let (minus, times) = match self.format {
+            Format::Text => ("−", "·"),
+            Format::Latex => ("-", " "),
+            Format::Sympy => ("-", "*"),
+        };
+        let mut out = String::new();
+        for (k, (m, c)) in terms.iter().enumerate() {
+            let negative = *c < 0.0;
+            let mag = c.abs();
+            let body = if m.is_empty() {
+                self.number(mag)
+            } else if mag == 1.0 {
+                self.monomial(m)
+            } else {
+                format!("{}{times}{}", self.number(mag), self.monomial(m))
+            };
+            match (k, negative) {
+                (0, false) => out.push_str(&body),
+                (0, true) => out.push_str(&format!("{minus}{body}")),
+                (_, false) => out.push_str(&format!(" + {body}")),
+                (_, true) => out.push_str(&format!(" {minus} {body}")),
+            }
+        }
+        out
+    }
+}
+
+fn latex_name(name: &str) -> String {
+    if let Some(rest) = name.strip_prefix('g') {
+        if rest.chars().all(|c| c.is_ascii_digit()) {
+            return if rest.is_empty() {
+                "\\gamma".into()
+            } else {
+                format!("\\gamma_{{{rest}}}")
+            };
+        }
+    }
+    if name.len() == 1 {
+        name.to_string()
+    } else {
+        format!("\\mathrm{{{}}}", name.replace('_', "\\_"))
+    }
+}
+
+/// Prints every output of `e` in `format`.
+pub fn print(e: &Expansion, names: &Names, format: Format) -> String {
+    let pr = Printer {
+        atoms: &e.atoms,
+        names,
+        format,
+    };
+    let mut out = String::new();
+    match format {
+        Format::Text => {
+            for (name, p) in names.outputs.iter().zip(&e.outputs) {
+                out.push_str(&format!("{name} = {}\n", pr.poly(p)));
+            }
+        }
+        Format::Latex => {
+            let args = names
+                .inputs
+                .iter()
+                .map(|n| latex_name(n))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let lines: Vec<String> = names
+                .outputs
+                .iter()
+                .zip(&e.outputs)
+                .map(|(name, p)| format!("{}({args}) &= {}", latex_name(name), pr.poly(p)))
+                .collect();
+            out.push_str(&lines.join(" \\\\\n"));
+            out.push('\n');
+        }
+        Format::Sympy => {
+            let ids: Vec<String> = names.inputs.iter().map(|n| identifier(n)).collect();
+            out.push_str("from sympy import symbols, sin, cos, exp, sech\n\n");
+            out.push_str(&format!(
+                "{} = symbols(\"{}\")\n",
+                ids.join(", ") + if ids.len() == 1 { "," } else { "" },
+                ids.join(" ")
+            ));
+            let outs: Vec<String> = names.outputs.iter().map(|n| identifier(n)).collect();
+            for (name, p) in outs.iter().zip(&e.outputs) {
+                out.push_str(&format!("{name} = {}\n", pr.poly(p)));
+            }
+            out.push_str(&format!("outputs = [{}]\n", outs.join(", ")));
+            out.push_str(&format!("inputs = [{}]\n", ids.join(", ")));
+        }
+    }
+    out
+}

@@ -1,0 +1,198 @@
+//! Symbolic expressions of a model: an arena of hash-consed nodes (egg-style), children stored
+//! before parents, so a shared sub-expression is stored once and the node order is already the
+//! order of straight-line code.
+//!
+//! Normalisation happens as nodes are inserted ([`Dag::sum`], [`Dag::product`], [`Dag::apply`]):
+//! constants fold, sums flatten and combine like terms, zero terms vanish, products merge powers
+//! and pull constants out. Building a pruned network through these constructors is therefore
+//! already simplification; [`Dag::compact`] then drops what no root uses.
+
+mod build;
+mod eval;
+mod from_network;
+pub mod interval;
+pub mod poly;
+
+pub use from_network::model_dag;
+
+use std::collections::HashMap;
+
+/// Index of a node in a [`Dag`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Id(pub u32);
+
+/// A unary function of the unit library.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Func {
+    /// `sin z`.
+    Sin,
+    /// `cos z`.
+    Cos,
+    /// `1 / (1 + e^-z)`.
+    Sigmoid,
+    /// `2 / (e^z + e^-z)`.
+    Sech,
+}
+
+impl Func {
+    /// The function's value.
+    pub fn eval(self, z: f64) -> f64 {
+        match self {
+            Func::Sin => z.sin(),
+            Func::Cos => z.cos(),
+            Func::Sigmoid => crate::units::sigmoid(z),
+            Func::Sech => crate::units::sech(z),
+        }
+    }
+
+    /// Name in text output.
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Sigmoid => "σ",
+            Func::Sech => "sech",
+        }
+    }
+}
+
+/// An f64 compared and hashed by its bits, so constants can key the hash-consing table.
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+pub struct Value(pub f64);
+
+impl Eq for Value {}
+
+impl std::hash::Hash for Value {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        // +0 and -0 are equal values and must hash alike.
+        let v = if self.0 == 0.0 { 0.0 } else { self.0 };
+        v.to_bits().hash(state);
+    }
+}
+
+/// One node of the expression DAG.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Node {
+    /// A constant.
+    Const(Value),
+    /// Input `i` of the model: parameters first, then time.
+    Input(u32),
+    /// `constant + Σ coefficient · child`, children distinct, sorted, coefficients non-zero.
+    Sum(Vec<(Id, Value)>, Value),
+    /// `Π child ^ power`, children distinct, sorted, none constant, powers non-zero.
+    Product(Vec<(Id, i32)>),
+    /// `f(child)`, the child not constant.
+    Apply(Func, Id),
+}
+
+impl Node {
+    /// The node's children.
+    pub fn children(&self) -> Vec<Id> {
+        match self {
+            Node::Const(_) | Node::Input(_) => Vec::new(),
+            Node::Sum(terms, _) => terms.iter().map(|t| t.0).collect(),
+            Node::Product(factors) => factors.iter().map(|f| f.0).collect(),
+            Node::Apply(_, c) => vec![*c],
+        }
+    }
+}
+
+/// A hash-consed expression DAG with one root per model output.
+#[derive(Clone, Debug, Default)]
+pub struct Dag {
+    nodes: Vec<Node>,
+    index: HashMap<Node, Id>,
+    /// One root per output.
+    pub roots: Vec<Id>,
+    /// Number of model inputs (parameters + time).
+    pub inputs: usize,
+}
+
+impl Dag {
+    /// An empty DAG over `inputs` inputs.
+    pub fn new(inputs: usize) -> Dag {
+        Dag {
+            inputs,
+            ..Dag::default()
+        }
+    }
+
+    /// All nodes, children before parents.
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+
+    /// The node at `id`.
+    pub fn node(&self, id: Id) -> &Node {
+        &self.nodes[id.0 as usize]
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Whether the DAG has no nodes.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// Inserts a node as it is (already normalised), returning the existing id for a duplicate.
+    fn intern(&mut self, node: Node) -> Id {
+        if let Some(&id) = self.index.get(&node) {
+            return id;
+        }
+        debug_assert!(
+            node.children()
+                .iter()
+                .all(|c| (c.0 as usize) < self.nodes.len()),
+            "children must come before parents"
+        );
+        let id = Id(self.nodes.len() as u32);
+        self.nodes.push(node.clone());
+        self.index.insert(node, id);
+        id
+    }
+
+    /// The constant value of a node, if it is a constant.
+    pub fn constant(&self, id: Id) -> Option<f64> {
+        match self.node(id) {
+            Node::Const(v) => Some(v.0),
+            _ => None,
+        }
+    }
+
+    /// Rebuilds the DAG keeping only nodes reachable from the roots, in the same order.
+    pub fn compact(&self) -> Dag {
+        let mut used = vec![false; self.nodes.len()];
+        for r in &self.roots {
+            used[r.0 as usize] = true;
+        }
+        for i in (0..self.nodes.len()).rev() {
+            if used[i] {
+                for c in self.nodes[i].children() {
+                    used[c.0 as usize] = true;
+                }
+            }
+        }
+        let mut map = vec![Id(u32::MAX); self.nodes.len()];
+        let mut out = Dag::new(self.inputs);
+        for (i, node) in self.nodes.iter().enumerate() {
+            if !used[i] {
+                continue;
+            }
+            let remap = |id: &Id| map[id.0 as usize];
+            let node = match node {
+                Node::Sum(t, c) => Node::Sum(t.iter().map(|(id, v)| (remap(id), *v)).collect(), *c),
+                Node::Product(f) => {
+                    Node::Product(f.iter().map(|(id, p)| (remap(id), *p)).collect())
+                }
+                Node::Apply(f, c) => Node::Apply(*f, remap(c)),
+                other => other.clone(),
+            };
+            map[i] = out.intern(node);
+        }
+        out.roots = self.roots.iter().map(|r| map[r.0 as usize]).collect();
+        out
+    }
+}

@@ -1,0 +1,252 @@
+//! The expanded canonical form for people (the paper's eq. 8): a polynomial in the inputs and
+//! in transcendental atoms `f(argument)`, whose arguments are themselves expanded polynomials.
+//! Products of sums are multiplied out and like terms collected.
+
+use std::collections::{BTreeMap, HashMap};
+
+use super::{Dag, Func, Id, Node};
+
+/// Most terms an expanded polynomial may have before expansion gives up.
+pub const MAX_TERMS: usize = 4096;
+
+/// A factor of a monomial.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Atom {
+    /// Model input `i` (parameters, then time).
+    Input(usize),
+    /// `f(argument)`.
+    Apply(Func, Poly),
+}
+
+/// A monomial: `(atom index, power)` pairs, sorted by atom index.
+pub type Monomial = Vec<(usize, u32)>;
+
+/// A polynomial over the atoms of an [`Expansion`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Poly {
+    /// Coefficient of every monomial (the empty monomial is the constant).
+    pub terms: BTreeMap<Monomial, f64>,
+}
+
+/// Every output of a model in expanded form, with the atoms they share.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expansion {
+    /// Atoms; inputs come first, in input order.
+    pub atoms: Vec<Atom>,
+    /// One polynomial per output.
+    pub outputs: Vec<Poly>,
+}
+
+/// The expansion would have more than [`MAX_TERMS`] terms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TooLarge;
+
+impl Poly {
+    fn constant(c: f64) -> Poly {
+        let mut p = Poly::default();
+        if c != 0.0 {
+            p.terms.insert(Vec::new(), c);
+        }
+        p
+    }
+
+    fn atom(a: usize) -> Poly {
+        let mut p = Poly::default();
+        p.terms.insert(vec![(a, 1)], 1.0);
+        p
+    }
+
+    fn add_scaled(&mut self, other: &Poly, c: f64) {
+        for (m, v) in &other.terms {
+            *self.terms.entry(m.clone()).or_insert(0.0) += c * v;
+        }
+        self.terms.retain(|_, v| *v != 0.0);
+    }
+
+    fn mul(&self, other: &Poly) -> Result<Poly, TooLarge> {
+        let mut out = Poly::default();
+        for (ma, va) in &self.terms {
+            for (mb, vb) in &other.terms {
+                *out.terms.entry(merge(ma, mb)).or_insert(0.0) += va * vb;
+                if out.terms.len() > MAX_TERMS {
+                    return Err(TooLarge);
+                }
+            }
+        }
+        out.terms.retain(|_, v| *v != 0.0);
+        Ok(out)
+    }
+
+    /// Number of additive terms.
+    pub fn len(&self) -> usize {
+        self.terms.len()
+    }
+
+    /// Whether the polynomial is zero.
+    pub fn is_empty(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// The polynomial with its coefficients rounded to `digits` significant digits.
+    pub fn rounded(&self, digits: usize) -> Poly {
+        let mut p = Poly::default();
+        for (m, v) in &self.terms {
+            let r = round_significant(*v, digits);
+            if r != 0.0 {
+                p.terms.insert(m.clone(), r);
+            }
+        }
+        p
+    }
+
+    /// Value given the value of every atom it uses.
+    pub fn evaluate_with(&self, atom_values: &[f64]) -> f64 {
+        self.terms
+            .iter()
+            .map(|(m, c)| {
+                m.iter()
+                    .fold(*c, |acc, &(a, p)| acc * atom_values[a].powi(p as i32))
+            })
+            .sum()
+    }
+
+    /// Total degree of a monomial in the model inputs, and whether it has a function atom.
+    pub fn monomial_kind(m: &Monomial, atoms: &[Atom]) -> (bool, u32) {
+        let has_func = m.iter().any(|(a, _)| matches!(atoms[*a], Atom::Apply(..)));
+        let degree = m
+            .iter()
+            .filter(|(a, _)| matches!(atoms[*a], Atom::Input(_)))
+            .map(|(_, p)| p)
+            .sum();
+        (has_func, degree)
+    }
+}
+
+/// Values of all atoms at `inputs`; an atom's argument only uses earlier atoms.
+fn atom_values(atoms: &[Atom], inputs: &[f64]) -> Vec<f64> {
+    let mut values = Vec::with_capacity(atoms.len());
+    for a in atoms {
+        let v = match a {
+            Atom::Input(i) => inputs[*i],
+            Atom::Apply(f, arg) => f.eval(arg.evaluate_with(&values)),
+        };
+        values.push(v);
+    }
+    values
+}
+
+fn merge(a: &Monomial, b: &Monomial) -> Monomial {
+    let mut out: Monomial = Vec::with_capacity(a.len() + b.len());
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() || j < b.len() {
+        match (a.get(i), b.get(j)) {
+            (Some(x), Some(y)) if x.0 == y.0 => {
+                out.push((x.0, x.1 + y.1));
+                i += 1;
+                j += 1;
+            }
+            (Some(x), Some(y)) if x.0 < y.0 => {
+                out.push(*x);
+                i += 1;
+            }
+            (Some(_), Some(y)) => {
+                out.push(*y);
+                j += 1;
+            }
+            (Some(x), None) => {
+                out.push(*x);
+                i += 1;
+            }
+            (None, Some(y)) => {
+                out.push(*y);
+                j += 1;
+            }
+            (None, None) => break,
+        }
+    }
+    out
+}
+
+/// `x` rounded to `digits` significant decimal digits.
+pub fn round_significant(x: f64, digits: usize) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    format!("{:.*e}", digits.saturating_sub(1), x)
+        .parse()
+        .unwrap_or(x)
+}
+
+/// Expands every root of `dag`.
+pub fn expand(dag: &Dag) -> Result<Expansion, TooLarge> {
+    let mut atoms: Vec<Atom> = (0..dag.inputs).map(Atom::Input).collect();
+    let mut apply_atom: HashMap<Id, usize> = HashMap::new();
+    let mut polys: Vec<Poly> = Vec::with_capacity(dag.len());
+    for (i, node) in dag.nodes().iter().enumerate() {
+        let p = match node {
+            Node::Const(c) => Poly::constant(c.0),
+            Node::Input(k) => Poly::atom(*k as usize),
+            Node::Sum(terms, k) => {
+                let mut p = Poly::constant(k.0);
+                for (id, c) in terms {
+                    p.add_scaled(&polys[id.0 as usize], c.0);
+                }
+                if p.len() > MAX_TERMS {
+                    return Err(TooLarge);
+                }
+                p
+            }
+            Node::Product(factors) => {
+                let mut p = Poly::constant(1.0);
+                for (id, power) in factors {
+                    let base = &polys[id.0 as usize];
+                    if *power < 0 {
+                        return Err(TooLarge);
+                    }
+                    for _ in 0..*power {
+                        p = p.mul(base)?;
+                    }
+                }
+                p
+            }
+            Node::Apply(f, c) => {
+                let a = atoms.len();
+                atoms.push(Atom::Apply(*f, polys[c.0 as usize].clone()));
+                apply_atom.insert(Id(i as u32), a);
+                Poly::atom(a)
+            }
+        };
+        polys.push(p);
+    }
+    let outputs = dag
+        .roots
+        .iter()
+        .map(|r| polys[r.0 as usize].clone())
+        .collect();
+    Ok(Expansion { atoms, outputs })
+}
+
+impl Expansion {
+    /// Value of every output at `inputs`.
+    pub fn evaluate(&self, inputs: &[f64]) -> Vec<f64> {
+        let values = atom_values(&self.atoms, inputs);
+        self.outputs
+            .iter()
+            .map(|p| p.evaluate_with(&values))
+            .collect()
+    }
+
+    /// Every constant rounded to `digits` significant digits.
+    pub fn rounded(&self, digits: usize) -> Expansion {
+        let atoms: Vec<Atom> = self
+            .atoms
+            .iter()
+            .map(|a| match a {
+                Atom::Input(i) => Atom::Input(*i),
+                Atom::Apply(f, arg) => Atom::Apply(*f, arg.rounded(digits)),
+            })
+            .collect();
+        let outputs = self.outputs.iter().map(|p| p.rounded(digits)).collect();
+        Expansion { atoms, outputs }
+    }
+}
