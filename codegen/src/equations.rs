@@ -96,8 +96,13 @@ struct Printer<'a> {
 
 impl Printer<'_> {
     fn number(&self, v: f64) -> String {
-        // Shortest round-trip text: the rounded form prints as typed, the exact form exactly.
-        let s = format!("{v}");
+        // Shortest round-trip text, so the rounded form prints as typed and the exact form
+        // exactly; exponent form for very small or large magnitudes.
+        let s = if v != 0.0 && !(1e-4..1e16).contains(&v.abs()) {
+            format!("{v:e}")
+        } else {
+            format!("{v}")
+        };
         match self.format {
             Format::Latex if s.contains('e') => {
                 let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
@@ -253,4 +258,71 @@ pub fn print(e: &Expansion, names: &Names, format: Format) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use eqln_core::expr::poly::expand;
+    use eqln_core::expr::{Dag, Func};
+
+    /// f = 2 − γ₁·t² + 1e-7·t + sin(γ₁ − 0.5)
+    fn example() -> (Expansion, Names) {
+        let mut d = Dag::new(2);
+        let (g, t) = (d.input(0), d.input(1));
+        let t2 = d.product(&[(t, 2)]);
+        let gt2 = d.product(&[(g, 1), (t2, 1)]);
+        let arg = d.sum(&[(g, 1.0)], -0.5);
+        let s = d.apply(Func::Sin, arg);
+        let root = d.sum(&[(gt2, -1.0), (t, 1e-7), (s, 1.0)], 2.0);
+        d.roots = vec![root];
+        let names = Names {
+            inputs: vec!["g1".into(), "t".into()],
+            outputs: vec!["f".into()],
+        };
+        (expand(&d).unwrap(), names)
+    }
+
+    #[test]
+    fn text_orders_terms_and_names_inputs() {
+        let (e, n) = example();
+        assert_eq!(
+            print(&e, &n, Format::Text),
+            "f = −γ₁·t² + 1e-7·t + 2 + sin(γ₁ − 0.5)\n"
+        );
+    }
+
+    #[test]
+    fn latex_and_sympy_forms() {
+        let (e, n) = example();
+        assert_eq!(
+            print(&e, &n, Format::Latex),
+            "f(\\gamma_{1}, t) &= -\\gamma_{1} t^{2} + 1 \\cdot 10^{-7} t + 2 + \\sin\\left(\\gamma_{1} - 0.5\\right)\n"
+        );
+        let py = print(&e, &n, Format::Sympy);
+        assert!(py.contains("g1, t = symbols(\"g1 t\")"), "{py}");
+        assert!(
+            py.contains("f = -g1*t**2 + 1e-7*t + 2 + sin(g1 - 0.5)"),
+            "{py}"
+        );
+    }
+
+    #[test]
+    fn rounding_keeps_significant_digits() {
+        use eqln_core::expr::poly::round_significant;
+        assert_eq!(round_significant(0.123456, 3), 0.123);
+        assert_eq!(round_significant(-1234.5, 2), -1200.0);
+        assert_eq!(round_significant(0.0, 3), 0.0);
+    }
+
+    #[test]
+    fn names_for_each_format() {
+        assert_eq!(greek("g"), "γ");
+        assert_eq!(greek("g12"), "γ₁₂");
+        assert_eq!(greek("gain"), "gain");
+        assert_eq!(latex_name("g3"), "\\gamma_{3}");
+        assert_eq!(latex_name("qw"), "\\mathrm{qw}");
+        assert_eq!(identifier("2nd-x"), "_2nd_x");
+        assert_eq!(superscript(12), "¹²");
+    }
 }
