@@ -150,7 +150,8 @@ fn fully_pruned_network_is_its_output_bias() {
         }
     }
     let dag = model_dag(&model);
-    assert_eq!(dag.len(), model.outputs.len().min(dag.len()));
+    // Only the output constants remain (equal biases share one node).
+    assert!(dag.len() <= model.outputs.len(), "{} nodes", dag.len());
     for (r, &b) in dag.roots.iter().zip(&net_bias(&model)) {
         assert_eq!(dag.constant(*r), Some(b));
     }
