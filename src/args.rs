@@ -25,6 +25,8 @@ pub enum Command {
     Dataset(DatasetArgs),
     /// Print a model's equations (text, LaTeX or SymPy), with rounding cost and bounds.
     Show(ShowArgs),
+    /// Export a model as one dependency-free Rust or C function (same as `eqln-export`).
+    Export(crate::export::ExportArgs),
 }
 
 #[derive(Args, Debug)]

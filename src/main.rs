@@ -4,6 +4,7 @@
 
 mod args;
 mod commands;
+mod export;
 mod progress;
 mod source;
 
@@ -32,6 +33,7 @@ fn run() -> anyhow::Result<ExitCode> {
         args::Command::Demo(a) => commands::demo::run(a),
         args::Command::Dataset(a) => commands::dataset::run(a),
         args::Command::Show(a) => commands::show::run(a),
+        args::Command::Export(a) => export::run(&a).map(|()| ExitCode::SUCCESS),
     }
 }
 

@@ -6,4 +6,7 @@
 
 #![deny(missing_docs)]
 
+pub mod c;
 pub mod equations;
+pub mod rust;
+pub mod schedule;

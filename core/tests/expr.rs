@@ -2,63 +2,11 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use eqln_core::domain::Domain;
 use eqln_core::expr::{model_dag, Node};
-use eqln_core::model::{Model, SubNetwork};
-use eqln_core::network::{Architecture, Network};
-use eqln_core::units::{UnitCounts, UnitKind};
+use eqln_core::model::random::random_model;
+use eqln_core::model::Model;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-/// A random model: 1–3 hidden layers of random unit counts, about a third of the weights
-/// pruned to exactly zero, the rest of mixed magnitude.
-fn random_model(rng: &mut ChaCha8Rng) -> Model {
-    let params = rng.random_range(0..=3usize);
-    let outputs = rng.random_range(1..=3usize);
-    let layers = rng.random_range(1..=3usize);
-    let hidden: Vec<UnitCounts> = (0..layers)
-        .map(|_| loop {
-            let mut c = UnitCounts::default();
-            for kind in UnitKind::ALL {
-                *c.get_mut(kind) = rng.random_range(0..=2usize);
-            }
-            if c.outputs() > 0 {
-                break c;
-            }
-        })
-        .collect();
-    let arch = Architecture {
-        inputs: params + 1,
-        hidden,
-        outputs,
-    };
-    let mut net = Network::zeros(arch);
-    let prune = rng.random_range(0.0..0.7);
-    for p in net.params_mut() {
-        *p = if rng.random::<f64>() < prune {
-            0.0
-        } else {
-            rng.random_range(-1.5..1.5)
-        };
-    }
-    Model {
-        params: (0..params).map(|i| format!("g{}", i + 1)).collect(),
-        time: "t".into(),
-        outputs: (0..outputs).map(|i| format!("y{i}")).collect(),
-        domain: Domain {
-            feature_box: vec![[-1.0, 1.0]; params],
-            training_box: vec![[-0.5, 0.5]; params],
-            time: [0.0, 1.0],
-        },
-        workspace: None,
-        networks: vec![SubNetwork {
-            outputs: (0..outputs).collect(),
-            network: net,
-        }],
-        training: serde_json::Value::Null,
-        meta: serde_json::Value::Null,
-    }
-}
 
 fn random_point(rng: &mut ChaCha8Rng, n: usize) -> Vec<f64> {
     // Inside and well outside the training box [-0.5, 0.5] and time range [0, 1].

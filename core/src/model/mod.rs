@@ -2,6 +2,7 @@
 //! share the inputs and whose outputs concatenate (SPEC §2).
 
 mod file;
+pub mod random;
 mod validate;
 
 pub use file::{FORMAT_NAME, FORMAT_VERSION, MAX_FILE_BYTES};
