@@ -1,11 +1,11 @@
 //! The C backend: C99 `void traj(const double gamma[N], double t, double out[D])`, as one
-//! self-contained translation unit (`static`-free, `<math.h>` only) with an optional header.
+//! self-contained translation unit (`<math.h>` only; sigmoid and sech as private `static` helpers) with an optional header.
 
 use std::fmt::Write;
 
 use eqln_core::expr::Func;
 
-use crate::rust::CodegenError;
+use crate::error::CodegenError;
 use crate::schedule::{Op, Operand, Program};
 
 /// Options of the C backend.
@@ -78,12 +78,8 @@ fn expression(op: &Op) -> Result<String, CodegenError> {
             match f {
                 Func::Sin => format!("sin({a})"),
                 Func::Cos => format!("cos({a})"),
-                Func::Sigmoid => {
-                    format!("({a} >= 0.0 ? 1.0 / (1.0 + exp(-{a})) : exp({a}) / (1.0 + exp({a})))")
-                }
-                Func::Sech => {
-                    format!("(2.0 * exp(-fabs({a})) / (1.0 + exp(-fabs({a})) * exp(-fabs({a}))))")
-                }
+                Func::Sigmoid => format!("eqln_sigmoid({a})"),
+                Func::Sech => format!("eqln_sech({a})"),
             }
         }
     })
@@ -134,6 +130,27 @@ pub fn source(program: &Program, opts: &COptions) -> Result<String, CodegenError
         let _ = writeln!(s, " * {l}");
     }
     let _ = writeln!(s, " */\n#include <math.h>\n");
+    // One exp per call, computed once; `static` keeps the helpers private to this file.
+    if program
+        .stmts
+        .iter()
+        .any(|op| matches!(op, Op::Call(Func::Sigmoid, _)))
+    {
+        let _ = writeln!(
+            s,
+            "static double eqln_sigmoid(double z) {{\n    if (z >= 0.0) {{\n        return 1.0 / (1.0 + exp(-z));\n    }}\n    {{\n        const double e = exp(z);\n        return e / (1.0 + e);\n    }}\n}}\n"
+        );
+    }
+    if program
+        .stmts
+        .iter()
+        .any(|op| matches!(op, Op::Call(Func::Sech, _)))
+    {
+        let _ = writeln!(
+            s,
+            "static double eqln_sech(double z) {{\n    const double e = exp(-fabs(z));\n    return 2.0 * e / (1.0 + e * e);\n}}\n"
+        );
+    }
     let _ = writeln!(s, "{} {{", signature(program, &opts.name));
     let _ = writeln!(s, "    (void)gamma;\n    (void)t;");
     for (k, op) in program.stmts.iter().enumerate() {

@@ -8,5 +8,8 @@
 
 pub mod c;
 pub mod equations;
+mod error;
 pub mod rust;
 pub mod schedule;
+
+pub use error::CodegenError;

@@ -5,21 +5,8 @@ use eqln_core::expr::Func;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 
+use crate::error::CodegenError;
 use crate::schedule::{Op, Operand, Program};
-
-/// Why code could not be generated.
-#[derive(Debug, thiserror::Error)]
-pub enum CodegenError {
-    /// A constant is NaN or infinite (a validated model never has one).
-    #[error("constant {0} cannot be written as a literal")]
-    NonFinite(f64),
-    /// The function name is not a valid identifier.
-    #[error("`{0}` is not a valid function name")]
-    BadName(String),
-    /// The generated tokens did not parse (a bug in the printer).
-    #[error("generated Rust does not parse: {0}")]
-    Parse(String),
-}
 
 /// Options of the Rust backend.
 #[derive(Clone, Debug)]
@@ -74,10 +61,8 @@ fn statement(op: &Op) -> Result<TokenStream, CodegenError> {
             };
             for (c, o) in terms {
                 let a = operand(o)?;
-                let mag = Literal::f64_unsuffixed(c.abs());
-                if !c.is_finite() {
-                    return Err(CodegenError::NonFinite(*c));
-                }
+                // `literal` refuses NaN/inf before proc-macro2 could panic on them.
+                let mag = literal(c.abs())?;
                 let term = if c.abs() == 1.0 {
                     quote!(#a)
                 } else {

@@ -120,7 +120,7 @@ impl Program {
         for op in &self.stmts {
             match op {
                 Op::Sum(k, terms) => {
-                    arith += terms.iter().filter(|(c, _)| *c != 1.0).count();
+                    arith += terms.iter().filter(|(c, _)| c.abs() != 1.0).count();
                     arith += terms.len() - usize::from(*k == 0.0);
                 }
                 Op::Product(fs) => {

@@ -2,9 +2,9 @@
 //! in transcendental atoms `f(argument)`, whose arguments are themselves expanded polynomials.
 //! Products of sums are multiplied out and like terms collected.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 
-use super::{Dag, Func, Id, Node};
+use super::{Dag, Func, Node};
 
 /// Most terms an expanded polynomial may have before expansion gives up.
 pub const MAX_TERMS: usize = 4096;
@@ -180,9 +180,8 @@ pub fn round_significant(x: f64, digits: usize) -> f64 {
 /// Expands every root of `dag`.
 pub fn expand(dag: &Dag) -> Result<Expansion, TooLarge> {
     let mut atoms: Vec<Atom> = (0..dag.inputs).map(Atom::Input).collect();
-    let mut apply_atom: HashMap<Id, usize> = HashMap::new();
     let mut polys: Vec<Poly> = Vec::with_capacity(dag.len());
-    for (i, node) in dag.nodes().iter().enumerate() {
+    for node in dag.nodes() {
         let p = match node {
             Node::Const(c) => Poly::constant(c.0),
             Node::Input(k) => Poly::atom(*k as usize),
@@ -212,7 +211,6 @@ pub fn expand(dag: &Dag) -> Result<Expansion, TooLarge> {
             Node::Apply(f, c) => {
                 let a = atoms.len();
                 atoms.push(Atom::Apply(*f, polys[c.0 as usize].clone()));
-                apply_atom.insert(Id(i as u32), a);
                 Poly::atom(a)
             }
         };
