@@ -1,26 +1,107 @@
-//! Generated Rust and C compiled with rustc and cc, run, and compared with the network.
+//! Generated Rust and C compiled with rustc and cc, run, and compared with the network: every
+//! built-in model and 50 random networks, f64 with std and built-in math (and f32 for the
+//! built-in models), with derivatives checked against finite differences of `traj` and the
+//! partially evaluated `Traj::eval` / `traj_eval` checked against `traj`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use eqln_codegen::schedule::schedule;
-use eqln_codegen::{c, rust};
-use eqln_core::expr::model_dag;
+use eqln_codegen::eval::{MathLib, Precision};
+use eqln_codegen::export::{export, ExportOptions, Lang};
 use eqln_core::model::random::random_model;
 use eqln_core::model::Model;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn models() -> Vec<Model> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
-    let mut out = vec![
-        Model::load(&dir.join("toy-model.json")).unwrap(),
-        Model::load(&dir.join("phi2-model.json")).unwrap(),
-    ];
-    let mut rng = ChaCha8Rng::seed_from_u64(4);
-    out.extend((0..50).map(|_| random_model(&mut rng)));
+/// The built-in tasks' models: the committed `generated/models/*.json` and the test fixtures.
+pub fn builtin_models() -> Vec<(String, Model)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(root.join("generated/models"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    paths.sort();
+    assert!(
+        paths.len() >= 5,
+        "generated/models holds the built-in tasks' models"
+    );
+    paths.push(root.join("tests/data/toy-model.json"));
+    paths.push(root.join("tests/data/phi2-model.json"));
+    for p in paths {
+        let name = p.file_stem().unwrap().to_string_lossy().into_owned();
+        out.push((name, Model::load(&p).unwrap()));
+    }
     out
 }
+
+/// One code variant under test.
+#[derive(Clone, Copy, Debug)]
+pub struct Variant {
+    pub precision: Precision,
+    pub math: MathLib,
+}
+
+impl Variant {
+    pub fn tag(&self) -> String {
+        format!(
+            "{}_{}",
+            match self.precision {
+                Precision::F64 => "f64",
+                Precision::F32 => "f32",
+            },
+            match self.math {
+                MathLib::Std => "std",
+                MathLib::Builtin => "builtin",
+            }
+        )
+    }
+
+    pub fn options(&self, lang: Lang, name: &str) -> ExportOptions {
+        let mut o = ExportOptions::new(lang);
+        o.name = name.into();
+        o.header_name = format!("{name}.h");
+        o.precision = self.precision;
+        o.math = self.math;
+        o.derivatives = true;
+        o
+    }
+
+    fn ty(&self) -> &'static str {
+        match self.precision {
+            Precision::F64 => "f64",
+            Precision::F32 => "f32",
+        }
+    }
+
+    fn cty(&self) -> &'static str {
+        match self.precision {
+            Precision::F64 => "double",
+            Precision::F32 => "float",
+        }
+    }
+}
+
+const F64_STD: Variant = Variant {
+    precision: Precision::F64,
+    math: MathLib::Std,
+};
+const F64_BUILTIN: Variant = Variant {
+    precision: Precision::F64,
+    math: MathLib::Builtin,
+};
+const F32_STD: Variant = Variant {
+    precision: Precision::F32,
+    math: MathLib::Std,
+};
+const F32_BUILTIN: Variant = Variant {
+    precision: Precision::F32,
+    math: MathLib::Builtin,
+};
+
+/// Step of the finite differences (the time ranges are of order 1).
+const H: f64 = 1e-3;
 
 /// 1 000 points per model over the feature box and time range widened by half their width on
 /// each side: the training box, the extrapolation region and beyond.
@@ -40,7 +121,7 @@ fn points(model: &Model, rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
         .collect()
 }
 
-fn run(bin: &Path, input: &str) -> String {
+pub fn run(bin: &Path, input: &str) -> String {
     use std::io::Write;
     let mut child = Command::new(bin)
         .stdin(std::process::Stdio::piped())
@@ -58,7 +139,7 @@ fn run(bin: &Path, input: &str) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
-fn compile(cmd: &mut Command) {
+pub fn compile(cmd: &mut Command) {
     let out = cmd.output().expect("compiler runs");
     assert!(
         out.status.success(),
@@ -67,42 +148,165 @@ fn compile(cmd: &mut Command) {
     );
 }
 
-/// Input lines `model n_values v...`; output lines of the model's outputs in `{:e}` text.
-fn check(lang: &str, models: &[Model], outputs: &str, pts: &[Vec<Vec<f64>>]) {
-    let mut lines = outputs.lines();
-    let mut worst = 0.0f64;
-    for (k, (m, ps)) in models.iter().zip(pts).enumerate() {
-        let n = m.params.len();
-        for p in ps {
-            let line = lines.next().expect("one line per point");
-            let got: Vec<f64> = line
-                .split_whitespace()
-                .map(|v| v.parse().unwrap())
-                .collect();
-            let want = m.evaluate(&p[..n], p[n]);
-            assert_eq!(got.len(), want.len());
-            for (a, b) in want.iter().zip(&got) {
+/// One generated unit: a model in one variant.
+struct Case {
+    model: Model,
+    label: String,
+    variant: Variant,
+    points: Vec<Vec<f64>>,
+}
+
+/// What a driver prints per point: traj, eval, then (f64 only) traj_dt, eval_dt, traj_dt2,
+/// eval_dt2 and traj at t−2h, t−h, t+h, t+2h; vectors separated by `|`.
+fn rust_arm(k: usize, c: &Case) -> String {
+    let (n, ty) = (c.model.params.len(), c.variant.ty());
+    let mut s = format!(
+        "{k} => {{ let g: [{ty}; {n}] = core::array::from_fn(|i| x[i] as {ty}); let t = x[{n}] as {ty}; \
+         let s = m{k}::Traj::new(&g); let mut out = vec![m{k}::traj(&g, t).to_vec(), s.eval(t).to_vec()];"
+    );
+    if c.variant.precision == Precision::F64 {
+        s.push_str(&format!(
+            " out.push(m{k}::traj_dt(&g, t).to_vec()); out.push(s.eval_dt(t).to_vec()); \
+             out.push(m{k}::traj_dt2(&g, t).to_vec()); out.push(s.eval_dt2(t).to_vec()); \
+             for d in [-2.0, -1.0, 1.0, 2.0] {{ out.push(m{k}::traj(&g, t + d * {H:?}).to_vec()); }}"
+        ));
+    }
+    s.push_str(&format!(
+        " out.push(vec![if m{k}::Traj::in_training_domain(&g) {{ 1.0 }} else {{ 0.0 }}]);"
+    ));
+    s.push_str(
+        " println!(\"{}\", out.iter().map(|v| v.iter().map(|y| format!(\"{y:e}\")).collect::<Vec<_>>().join(\" \")).collect::<Vec<_>>().join(\" | \")); }\n",
+    );
+    s
+}
+
+fn c_arm(k: usize, c: &Case) -> String {
+    let (n, o, ty) = (c.model.params.len(), c.model.outputs.len(), c.variant.cty());
+    let name = format!("traj_{k}");
+    let gamma = "g";
+    let mut s = format!(
+        "    case {k}: {{ {ty} g[{}]; {ty} y[{o}]; {name}_state st; int i; {ty} t = ({ty})x[{n}]; for (i = 0; i < {n}; i++) g[i] = ({ty})x[i];\n\
+         \x20       {name}({gamma}, t, y); put(y, {o}); {name}_init(&st, {gamma}); {name}_eval(&st, t, y); put(y, {o});\n",
+        n.max(1)
+    );
+    if c.variant.precision == Precision::F64 {
+        s.push_str(&format!(
+            "        {name}_dt({gamma}, t, y); put(y, {o}); {name}_eval_dt(&st, t, y); put(y, {o});\n\
+             \x20       {name}_dt2({gamma}, t, y); put(y, {o}); {name}_eval_dt2(&st, t, y); put(y, {o});\n\
+             \x20       {{ const double d[4] = {{-2.0, -1.0, 1.0, 2.0}}; for (i = 0; i < 4; i++) {{ {name}({gamma}, t + d[i] * {H:?}, y); put(y, {o}); }} }}\n"
+        ));
+    }
+    s.push_str(&format!(
+        "        {{ {ty} in_box = {name}_in_training_domain({gamma}) ? 1 : 0; put(&in_box, 1); }}\n"
+    ));
+    s.push_str("        printf(\"\\n\"); break; }\n");
+    s
+}
+
+fn parse(line: &str) -> Vec<Vec<f64>> {
+    line.split('|')
+        .map(|v| v.split_whitespace().map(|x| x.parse().unwrap()).collect())
+        .collect()
+}
+
+/// Checks one language's output; returns the worst relative deviation per variant tag.
+fn check(lang: &str, cases: &[Case], output: &str) -> std::collections::BTreeMap<String, f64> {
+    let mut worst = std::collections::BTreeMap::new();
+    let mut lines = output.lines();
+    for c in cases {
+        let n = c.model.params.len();
+        let tol = match c.variant.precision {
+            Precision::F64 => 1e-12,
+            Precision::F32 => 1e-5,
+        };
+        let w = worst.entry(c.variant.tag()).or_insert(0.0f64);
+        for p in &c.points {
+            let v = parse(lines.next().expect("one line per point"));
+            let want = c.model.evaluate(&p[..n], p[n]);
+            let ctx = || format!("{lang} {} {} at {p:?}", c.label, c.variant.tag());
+            for (a, b) in want.iter().zip(&v[0]) {
                 let err = (a - b).abs() / a.abs().max(1.0);
-                worst = worst.max(err);
+                *w = w.max(err);
                 assert!(
-                    err <= 1e-12,
-                    "{lang} model {k} at {p:?}: network {a}, generated {b} ({err:e})"
+                    err <= tol,
+                    "{}: network {a}, generated {b} ({err:e})",
+                    ctx()
                 );
+            }
+            assert_eq!(v[0].len(), want.len(), "{}", ctx());
+            let inside = if c.model.domain.in_training_box(&p[..n]) {
+                1.0
+            } else {
+                0.0
+            };
+            assert_eq!(
+                v.last().unwrap(),
+                &vec![inside],
+                "{}: in_training_domain",
+                ctx()
+            );
+            // The partially evaluated form performs the same operations: equal bit for bit.
+            assert_eq!(v[0], v[1], "{}: eval differs from traj", ctx());
+            if c.variant.precision == Precision::F64 {
+                assert_eq!(v[2], v[3], "{}: eval_dt differs from traj_dt", ctx());
+                assert_eq!(v[4], v[5], "{}: eval_dt2 differs from traj_dt2", ctx());
+                #[allow(clippy::needless_range_loop)] // ten vectors indexed alike
+                for i in 0..want.len() {
+                    let (m2, m1, y0, p1, p2) = (v[6][i], v[7][i], v[0][i], v[8][i], v[9][i]);
+                    // Fourth-order central differences.
+                    let d1 = (m2 - 8.0 * m1 + 8.0 * p1 - p2) / (12.0 * H);
+                    let d2 = (-m2 + 16.0 * m1 - 30.0 * y0 + 16.0 * p1 - p2) / (12.0 * H * H);
+                    let scale = 1f64.max(y0.abs()).max(v[2][i].abs()).max(v[4][i].abs());
+                    assert!(
+                        (d1 - v[2][i]).abs() <= 1e-6 * scale,
+                        "{}: traj_dt {} vs finite difference {d1}",
+                        ctx(),
+                        v[2][i]
+                    );
+                    assert!(
+                        (d2 - v[4][i]).abs() <= 1e-5 * scale,
+                        "{}: traj_dt2 {} vs finite difference {d2}",
+                        ctx(),
+                        v[4][i]
+                    );
+                }
             }
         }
     }
-    eprintln!("{lang}: max relative deviation {worst:e}");
+    assert!(lines.next().is_none());
+    worst
 }
 
 #[test]
 fn generated_rust_and_c_equal_the_network() {
-    let models = models();
-    let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let pts: Vec<Vec<Vec<f64>>> = models.iter().map(|m| points(m, &mut rng)).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    let mut models: Vec<(String, Model, bool)> = builtin_models()
+        .into_iter()
+        .map(|(n, m)| (n, m, true))
+        .collect();
+    models.extend((0..50).map(|i| (format!("random-{i}"), random_model(&mut rng), false)));
+    let mut prng = ChaCha8Rng::seed_from_u64(11);
+    let mut cases = Vec::new();
+    for (label, model, builtin) in &models {
+        let pts = points(model, &mut prng);
+        let variants: &[Variant] = if *builtin {
+            &[F64_STD, F64_BUILTIN, F32_STD, F32_BUILTIN]
+        } else {
+            &[F64_STD, F64_BUILTIN]
+        };
+        for v in variants {
+            cases.push(Case {
+                model: model.clone(),
+                label: label.clone(),
+                variant: *v,
+                points: pts.clone(),
+            });
+        }
+    }
     let mut input = String::new();
-    for (k, ps) in pts.iter().enumerate() {
-        for p in ps {
-            input.push_str(&format!("{k}"));
+    for (k, c) in cases.iter().enumerate() {
+        for p in &c.points {
+            input.push_str(&k.to_string());
             for v in p {
                 input.push_str(&format!(" {v:e}"));
             }
@@ -112,56 +316,31 @@ fn generated_rust_and_c_equal_the_network() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
 
-    // Rust: one module per model, a driver that reads points and prints outputs.
-    let mut main = String::from("use std::io::BufRead;\n");
+    let mut main = String::from("#![allow(dead_code)]\nuse std::io::BufRead;\n");
     let mut arms = String::new();
-    let mut csrc = String::from("#include <stdio.h>\n#include <stdlib.h>\n");
+    let mut csrc = String::from(
+        "#include <stdio.h>\n#include <stdlib.h>\nstatic void put(const void *p, int n);\n",
+    );
     let mut carms = String::new();
-    for (k, m) in models.iter().enumerate() {
-        let program = schedule(&model_dag(m)).unwrap();
-        let name = format!("traj_{k}");
-        let ropts = rust::RustOptions {
-            name: name.clone(),
-            doc: vec![],
-        };
-        let rs = match rust::source(&program, &ropts) {
-            Ok(s) => s,
-            Err(e) => panic!(
-                "model {k}: {e}\n{}",
-                rust::tokens(&program, &ropts).unwrap()
-            ),
-        };
-        std::fs::write(d.join(format!("m{k}.rs")), rs).unwrap();
+    let mut cfiles = Vec::new();
+    for (k, c) in cases.iter().enumerate() {
+        let rs = export(&c.model, &c.variant.options(Lang::Rust, "traj")).unwrap();
+        std::fs::write(d.join(format!("m{k}.rs")), rs.main).unwrap();
         main.push_str(&format!("mod m{k} {{ include!(\"m{k}.rs\"); }}\n"));
-        let (n, o) = (m.params.len(), m.outputs.len());
-        arms.push_str(&format!(
-            "{k} => {{ let g: [f64; {n}] = core::array::from_fn(|i| v[i]); let y = m{k}::{name}(&g, v[{n}]); \
-             println!(\"{{}}\", y.iter().map(|x| format!(\"{{x:e}}\")).collect::<Vec<_>>().join(\" \")); }}\n"
-        ));
-        let copts = c::COptions {
-            name: name.clone(),
-            doc: vec![],
-        };
-        std::fs::write(
-            d.join(format!("m{k}.c")),
-            c::source(&program, &copts).unwrap(),
-        )
-        .unwrap();
-        std::fs::write(d.join(format!("m{k}.h")), c::header(&program, &copts)).unwrap();
-        csrc.push_str(&format!("#include \"m{k}.h\"\n"));
-        let gamma = if n == 0 {
-            "NULL".to_string()
-        } else {
-            "v".to_string()
-        };
-        carms.push_str(&format!(
-            "    case {k}: {{ double y[{o}]; {name}({gamma}, v[{n}], y); for (int i = 0; i < {o}; i++) printf(i ? \" %.17e\" : \"%.17e\", y[i]); printf(\"\\n\"); break; }}\n"
-        ));
+        arms.push_str(&rust_arm(k, c));
+
+        let name = format!("traj_{k}");
+        let cc = export(&c.model, &c.variant.options(Lang::C, &name)).unwrap();
+        std::fs::write(d.join(format!("{name}.c")), cc.main).unwrap();
+        std::fs::write(d.join(format!("{name}.h")), cc.header.unwrap()).unwrap();
+        csrc.push_str(&format!("#include \"{name}.h\"\n"));
+        carms.push_str(&c_arm(k, c));
+        cfiles.push(format!("{name}.c"));
     }
     main.push_str(&format!(
         "fn main() {{ for line in std::io::stdin().lock().lines() {{ let line = line.unwrap(); \
          let mut it = line.split_whitespace(); let k: usize = it.next().unwrap().parse().unwrap(); \
-         let v: Vec<f64> = it.map(|x| x.parse().unwrap()).collect(); match k {{ {arms} _ => unreachable!() }} }} }}\n"
+         let x: Vec<f64> = it.map(|x| x.parse().unwrap()).collect(); match k {{ {arms} _ => unreachable!() }} }} }}\n"
     ));
     std::fs::write(d.join("main.rs"), main).unwrap();
     compile(
@@ -178,12 +357,23 @@ fn generated_rust_and_c_equal_the_network() {
             ])
             .current_dir(d),
     );
-    let out = run(&d.join("rust_bin"), &input);
-    check("rust", &models, &out, &pts);
+    let worst = check("rust", &cases, &run(&d.join("rust_bin"), &input));
+    eprintln!("rust: max relative deviation from the network per variant: {worst:?}");
 
-    csrc.push_str(&format!(
-        "int main(void) {{\n    int k; double v[8];\n    char line[4096];\n    while (fgets(line, sizeof line, stdin)) {{\n        char *p = line; k = (int)strtol(p, &p, 10);\n        for (int i = 0; i < 8; i++) v[i] = strtod(p, &p);\n        switch (k) {{\n{carms}        default: return 1;\n        }}\n    }}\n    return 0;\n}}\n"
+    // `put` prints doubles and floats alike (the case knows which it passed).
+    let mut put = String::from(
+        "static int is_float;\nstatic void put(const void *p, int n) {\n    int i;\n    printf(\" |\");\n    for (i = 0; i < n; i++) {\n        if (is_float) printf(\" %.9e\", (double)((const float *)p)[i]);\n        else printf(\" %.17e\", ((const double *)p)[i]);\n    }\n}\n",
+    );
+    let mut flags = String::new();
+    for (k, c) in cases.iter().enumerate() {
+        if c.variant.precision == Precision::F32 {
+            flags.push_str(&format!("        case {k}: is_float = 1; break;\n"));
+        }
+    }
+    put.push_str(&format!(
+        "int main(void) {{\n    int k; double x[8];\n    char line[4096];\n    while (fgets(line, sizeof line, stdin)) {{\n        char *p = line; int i;\n        k = (int)strtol(p, &p, 10);\n        for (i = 0; i < 8; i++) x[i] = strtod(p, &p);\n        is_float = 0;\n        switch (k) {{\n{flags}        default: break;\n        }}\n        switch (k) {{\n{carms}        default: return 1;\n        }}\n    }}\n    return 0;\n}}\n"
     ));
+    csrc.push_str(&put);
     std::fs::write(d.join("main.c"), csrc).unwrap();
     let mut cc = Command::new("cc");
     cc.args([
@@ -197,11 +387,13 @@ fn generated_rust_and_c_equal_the_network() {
         "c_bin",
         "main.c",
     ]);
-    for k in 0..models.len() {
-        cc.arg(format!("m{k}.c"));
-    }
-    cc.arg("-lm").current_dir(d);
+    cc.args(&cfiles).arg("-lm").current_dir(d);
     compile(&mut cc);
-    let out = run(&d.join("c_bin"), &input);
-    check("c", &models, &out, &pts);
+    // The C driver starts every line with " |": drop the empty first vector.
+    let out: String = run(&d.join("c_bin"), &input)
+        .lines()
+        .map(|l| format!("{}\n", l.trim_start().trim_start_matches('|')))
+        .collect();
+    let worst = check("c", &cases, &out);
+    eprintln!("c: max relative deviation from the network per variant: {worst:?}");
 }

@@ -1,7 +1,10 @@
-//! End-to-end tests of the `eqln` binary, one test binary for all of them.
+//! End-to-end tests of the `eqln` binary and of generated code, one test binary for all.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod builtin_math;
 mod cli;
 mod export;
+mod generated_code;
+mod golden_generated;
 mod show;

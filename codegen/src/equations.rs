@@ -133,6 +133,8 @@ impl Printer<'_> {
                     (Format::Sympy, Func::Cos) => format!("cos({inner})"),
                     (Format::Sympy, Func::Sigmoid) => format!("1/(1 + exp(-({inner})))"),
                     (Format::Sympy, Func::Sech) => format!("sech({inner})"),
+                    (Format::Latex, Func::Tanh) => format!("\\tanh\\left({inner}\\right)"),
+                    (Format::Sympy, Func::Tanh) => format!("tanh({inner})"),
                 }
             }
         }

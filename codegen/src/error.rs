@@ -7,8 +7,14 @@ pub enum CodegenError {
     #[error("constant {0} cannot be written as a literal")]
     NonFinite(f64),
     /// The function name is not a valid identifier.
-    #[error("`{0}` is not a valid function name")]
+    #[error("`{0}` is not a valid function name (lower case letters, digits and `_`, not a Rust keyword)")]
     BadName(String),
+    /// `--clamp` was asked for a model without workspace bounds.
+    #[error("the model has no workspace bounds to clamp to")]
+    NoWorkspace,
+    /// The model cannot be written as straight-line code.
+    #[error("the model cannot be written as straight-line code: {0}")]
+    Unsupported(String),
     /// The generated tokens did not parse (a bug in the printer).
     #[error("generated Rust does not parse: {0}")]
     Parse(String),

@@ -1,14 +1,19 @@
 //! `eqln-codegen`: printers from eqln models.
 //!
-//! Now: the equations for people — plain text, LaTeX and SymPy — printed from the expanded
-//! canonical form that `eqln-core` computes ([`equations`]). The Rust and C backends come with
-//! the code generation work.
+//! * [`equations`]: the equations for people — plain text, LaTeX and SymPy — printed from the
+//!   expanded canonical form that `eqln-core` computes;
+//! * [`schedule`]: the simplified DAG lowered to straight-line code (with time derivatives and
+//!   partial evaluation on gamma), the one form every code backend prints;
+//! * [`rust`] and [`c`]: the code backends; [`eval`]: the same code run in-process;
+//! * [`export`]: a model to finished, documented source files.
 
 #![deny(missing_docs)]
 
 pub mod c;
 pub mod equations;
 mod error;
+pub mod eval;
+pub mod export;
 pub mod rust;
 pub mod schedule;
 

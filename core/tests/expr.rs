@@ -209,3 +209,60 @@ fn interval_bounds_enclose_every_built_in_task_model() {
         }
     }
 }
+
+/// `Dag::derivative` against fourth-order central differences of the DAG itself, for time and
+/// for every task parameter, on random networks.
+#[test]
+fn symbolic_derivatives_match_finite_differences() {
+    let mut rng = ChaCha8Rng::seed_from_u64(77);
+    let h = 2e-3;
+    for case in 0..200 {
+        let model = random_model(&mut rng);
+        let mut dag = model_dag(&model);
+        let roots = dag.roots.clone();
+        let inputs = dag.inputs;
+        for input in 0..inputs {
+            let d1 = dag.derivative(&roots, input);
+            let d2 = dag.derivative(&d1, input);
+            for _ in 0..5 {
+                let x = random_point(&mut rng, inputs);
+                let at = |dx: f64| {
+                    let mut y = x.clone();
+                    y[input] += dx;
+                    dag.evaluate(&y)
+                };
+                // Fourth-order central differences at steps h and h/2; their difference
+                // estimates the truncation error, which is large where higher derivatives are.
+                let fd = |h: f64, o: usize| {
+                    let (m2, m1, y0, p1, p2) = (
+                        at(-2.0 * h)[o],
+                        at(-h)[o],
+                        at(0.0)[o],
+                        at(h)[o],
+                        at(2.0 * h)[o],
+                    );
+                    (
+                        (m2 - 8.0 * m1 + 8.0 * p1 - p2) / (12.0 * h),
+                        (-m2 + 16.0 * m1 - 30.0 * y0 + 16.0 * p1 - p2) / (12.0 * h * h),
+                        y0,
+                    )
+                };
+                let all = dag.evaluate_all(&x);
+                for o in 0..roots.len() {
+                    let (a1, a2, y0) = fd(h, o);
+                    let (b1, b2, _) = fd(0.5 * h, o);
+                    let (s1, s2) = (all[d1[o].0 as usize], all[d2[o].0 as usize]);
+                    let scale = 1f64.max(y0.abs()).max(s1.abs()).max(s2.abs());
+                    assert!(
+                        (b1 - s1).abs() <= 1e-6 * scale + 2.0 * (a1 - b1).abs(),
+                        "case {case}, input {input}, output {o}: d/dx {s1} vs {b1}"
+                    );
+                    assert!(
+                        (b2 - s2).abs() <= 1e-5 * scale + 2.0 * (a2 - b2).abs(),
+                        "case {case}, input {input}, output {o}: d²/dx² {s2} vs {b2}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -18,7 +18,7 @@ struct Cli {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match export::run(&cli.args) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(_) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("eqln-export: error: {err:#}");
             ExitCode::FAILURE

@@ -20,6 +20,7 @@ const GROUND_TRUTH: &str = "f = −0.112·γ·t − 0.064·γ² − 0.024·t² +
                             + 1.3·σ(1.4·t + 0.5·γ)";
 use super::{apply_overrides, train_with_bar};
 use crate::args::DemoArgs;
+use crate::export::{ExportArgs, LangArg};
 
 pub fn run(args: DemoArgs) -> Result<ExitCode> {
     let kind = BuiltinTask::Toy;
@@ -64,7 +65,20 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
         Err(_) => println!("\nlearned equation: too large to expand (try more epochs)"),
     }
     println!("ground truth (§3.5, eq. 7):      {GROUND_TRUTH}");
-    println!("\nmodel written to {}", model_path.display());
+    let mut written = vec![model_path.clone()];
+    for (lang, file) in [(LangArg::Rust, "traj.rs"), (LangArg::C, "traj.c")] {
+        let mut export = ExportArgs::new(model_path.clone(), lang, Some(args.out.join(file)));
+        export.derivatives = true;
+        written.extend(crate::export::run(&export)?);
+    }
+    println!("\nwritten to {}:", args.out.display());
+    for path in &written {
+        let name = path
+            .file_name()
+            .map(|f| f.to_string_lossy())
+            .unwrap_or_default();
+        println!("  {name}");
+    }
     println!(
         "see it with: eqln show {} --digits 3 --bounds",
         model_path.display()

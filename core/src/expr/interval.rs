@@ -99,6 +99,7 @@ fn apply(f: Func, x: Interval) -> Interval {
         Func::Sin => sin_range(x),
         Func::Cos => cos_range(x),
         Func::Sigmoid => [crate::units::sigmoid(x[0]), crate::units::sigmoid(x[1])],
+        Func::Tanh => [x[0].tanh(), x[1].tanh()],
         Func::Sech => {
             let (a, b) = (crate::units::sech(x[0]), crate::units::sech(x[1]));
             if x[0] <= 0.0 && x[1] >= 0.0 {
@@ -110,7 +111,7 @@ fn apply(f: Func, x: Interval) -> Interval {
     };
     let [lo, hi] = widen(r);
     match f {
-        Func::Sin | Func::Cos => [lo.max(-1.0), hi.min(1.0)],
+        Func::Sin | Func::Cos | Func::Tanh => [lo.max(-1.0), hi.min(1.0)],
         Func::Sigmoid | Func::Sech => [lo.max(0.0), hi.min(1.0)],
     }
 }

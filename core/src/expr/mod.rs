@@ -8,6 +8,7 @@
 //! already simplification; [`Dag::compact`] then drops what no root uses.
 
 mod build;
+mod derivative;
 mod eval;
 mod from_network;
 pub mod interval;
@@ -32,6 +33,8 @@ pub enum Func {
     Sigmoid,
     /// `2 / (e^z + e^-z)`.
     Sech,
+    /// `(e^z - e^-z) / (e^z + e^-z)`: no unit uses it; it appears in derivatives of `sech`.
+    Tanh,
 }
 
 impl Func {
@@ -42,6 +45,7 @@ impl Func {
             Func::Cos => z.cos(),
             Func::Sigmoid => crate::units::sigmoid(z),
             Func::Sech => crate::units::sech(z),
+            Func::Tanh => z.tanh(),
         }
     }
 
@@ -52,6 +56,7 @@ impl Func {
             Func::Cos => "cos",
             Func::Sigmoid => "σ",
             Func::Sech => "sech",
+            Func::Tanh => "tanh",
         }
     }
 }
