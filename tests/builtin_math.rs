@@ -147,6 +147,7 @@ fn c_builtin_math_is_within_2_ulp_of_libm() {
 #undef eqln_from_bits
 #define eqln_from_bits eqln_from_bits_32
 #define eqln_exp eqln_exp_32
+#define eqln_exp_core eqln_exp_core_32
 #define eqln_two_sum eqln_two_sum_32
 #define eqln_reduce eqln_reduce_32
 #define eqln_sin_kernel eqln_sin_kernel_32

@@ -256,3 +256,31 @@ fn demo_runs_with_a_short_schedule() {
     );
     assert!(dir.path().join("demo/model.json").exists());
 }
+
+#[test]
+fn demo_writes_the_model_and_its_generated_code() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let stdout = ok(&eqln(
+        &[
+            "demo",
+            "--out",
+            "out",
+            "--epochs",
+            "60",
+            "--restarts",
+            "2",
+            "-q",
+        ],
+        d,
+    ));
+    assert!(stdout.contains("extrapolation MSE"), "{stdout}");
+    for f in ["model.json", "traj.rs", "traj.c", "traj.h"] {
+        assert!(d.join("out").join(f).is_file(), "{f} missing:\n{stdout}");
+    }
+    let rs = std::fs::read_to_string(d.join("out/traj.rs")).unwrap();
+    assert!(rs.contains("pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 1]"));
+    assert!(rs.contains("pub fn traj_dt2("));
+    let c = std::fs::read_to_string(d.join("out/traj.c")).unwrap();
+    assert!(c.contains("#include \"traj.h\""));
+}

@@ -212,6 +212,7 @@ fn parse(line: &str) -> Vec<Vec<f64>> {
 /// Checks one language's output; returns the worst relative deviation per variant tag.
 fn check(lang: &str, cases: &[Case], output: &str) -> std::collections::BTreeMap<String, f64> {
     let mut worst = std::collections::BTreeMap::new();
+    let (mut exact, mut total) = (0usize, 0usize);
     let mut lines = output.lines();
     for c in cases {
         let n = c.model.params.len();
@@ -220,6 +221,7 @@ fn check(lang: &str, cases: &[Case], output: &str) -> std::collections::BTreeMap
             Precision::F32 => 1e-5,
         };
         let w = worst.entry(c.variant.tag()).or_insert(0.0f64);
+        let (exact, total) = (&mut exact, &mut total);
         for p in &c.points {
             let v = parse(lines.next().expect("one line per point"));
             let want = c.model.evaluate(&p[..n], p[n]);
@@ -245,11 +247,24 @@ fn check(lang: &str, cases: &[Case], output: &str) -> std::collections::BTreeMap
                 "{}: in_training_domain",
                 ctx()
             );
-            // The partially evaluated form performs the same operations: equal bit for bit.
-            assert_eq!(v[0], v[1], "{}: eval differs from traj", ctx());
+            // The partially evaluated form: equal to rounding (bit for bit unless a hoisted
+            // part of a sum reassociates it).
+            let same = |a: &[f64], b: &[f64], what: &str| {
+                assert_eq!(a.len(), b.len());
+                for (x, y) in a.iter().zip(b) {
+                    assert!(
+                        (x - y).abs() <= tol * x.abs().max(1.0),
+                        "{}: {what} {y} vs {x}",
+                        ctx()
+                    );
+                }
+            };
+            same(&v[0], &v[1], "eval vs traj");
+            *exact += usize::from(v[0] == v[1]);
+            *total += 1;
             if c.variant.precision == Precision::F64 {
-                assert_eq!(v[2], v[3], "{}: eval_dt differs from traj_dt", ctx());
-                assert_eq!(v[4], v[5], "{}: eval_dt2 differs from traj_dt2", ctx());
+                same(&v[2], &v[3], "eval_dt vs traj_dt");
+                same(&v[4], &v[5], "eval_dt2 vs traj_dt2");
                 #[allow(clippy::needless_range_loop)] // ten vectors indexed alike
                 for i in 0..want.len() {
                     let (m2, m1, y0, p1, p2) = (v[6][i], v[7][i], v[0][i], v[8][i], v[9][i]);
@@ -274,6 +289,7 @@ fn check(lang: &str, cases: &[Case], output: &str) -> std::collections::BTreeMap
         }
     }
     assert!(lines.next().is_none());
+    eprintln!("{lang}: eval equal to traj bit for bit at {exact} of {total} points");
     worst
 }
 

@@ -5,7 +5,10 @@
 //! A [`Plan`] holds every function emitted for a model: `traj(gamma, t)` and, with
 //! derivatives, `traj_dt` and `traj_dt2`; and the same split by partial evaluation on gamma —
 //! `init(gamma)` computes every sub-expression that does not depend on time once, into a state
-//! vector, and `eval(state, t)` computes only what depends on t.
+//! vector — including the time-independent part of every mixed sum and product — and
+//! `eval(state, t)` computes only what depends on t. Hoisting a part reassociates the sum when
+//! time-independent terms do not all come first, so `eval` equals `traj` to rounding, and bit
+//! for bit whenever they do.
 
 use eqln_core::expr::{Dag, Func, Id, Node};
 
@@ -87,42 +90,76 @@ impl Plan {
             root_sets.push(dt2);
         }
         let timed = depends_on(&dag, params);
-        let no_state = vec![None; dag.len()];
+        let none = Staging::none(dag.len());
         let direct = root_sets
             .iter()
-            .map(|roots| lower(&dag, roots, &no_state, params))
+            .map(|roots| lower(&dag, roots, &none, &timed, params))
             .collect::<Result<Vec<_>, _>>()?;
 
         // State: every time-independent, non-constant node that a time-dependent node (or an
-        // output directly) reads.
-        let mut state_slot: Vec<Option<usize>> = vec![None; dag.len()];
+        // output directly) reads; and the time-independent part of every time-dependent sum
+        // (constant and terms) and product (factors), so that `eval` does not recompute a
+        // `c · gamma` inside `c · gamma + d · t`.
+        let mut staging = Staging::none(dag.len());
+        let mut slots: Vec<Slot> = Vec::new();
         let mut seen = vec![false; dag.len()];
         let mut stack: Vec<Id> = root_sets.iter().flatten().copied().collect();
+        let mut pending: Vec<Slot> = Vec::new();
         while let Some(id) = stack.pop() {
             let i = id.0 as usize;
             if std::mem::replace(&mut seen[i], true) {
                 continue;
             }
-            if matches!(dag.node(id), Node::Const(_)) {
-                continue;
-            }
-            if timed[i] {
-                stack.extend(dag.node(id).children());
-            } else {
-                state_slot[i] = Some(0);
+            match dag.node(id) {
+                Node::Const(_) => {}
+                _ if !timed[i] => pending.push(Slot::Node(id)),
+                Node::Sum(terms, _) => {
+                    if terms.iter().any(|(c, _)| !timed[c.0 as usize]) {
+                        pending.push(Slot::SumPart(id));
+                    }
+                    stack.extend(
+                        terms
+                            .iter()
+                            .filter(|(c, _)| timed[c.0 as usize])
+                            .map(|t| t.0),
+                    );
+                }
+                Node::Product(factors) => {
+                    let fixed: i32 = factors
+                        .iter()
+                        .filter(|(c, _)| !timed[c.0 as usize])
+                        .map(|f| f.1)
+                        .sum();
+                    // One fixed factor is a state read either way.
+                    if fixed >= 2 {
+                        pending.push(Slot::ProductPart(id));
+                        stack.extend(
+                            factors
+                                .iter()
+                                .filter(|(c, _)| timed[c.0 as usize])
+                                .map(|f| f.0),
+                        );
+                    } else {
+                        stack.extend(factors.iter().map(|f| f.0));
+                    }
+                }
+                node => stack.extend(node.children()),
             }
         }
-        let mut state_ids = Vec::new();
-        for (i, slot) in state_slot.iter_mut().enumerate() {
-            if slot.is_some() {
-                *slot = Some(state_ids.len());
-                state_ids.push(Id(i as u32));
+        // Slots in node order, so the output does not depend on the traversal.
+        pending.sort_by_key(|s| (s.id(), !matches!(s, Slot::Node(_))));
+        for slot in pending {
+            let i = slot.id().0 as usize;
+            match slot {
+                Slot::Node(_) => staging.node[i] = Some(slots.len()),
+                Slot::SumPart(_) | Slot::ProductPart(_) => staging.part[i] = Some(slots.len()),
             }
+            slots.push(slot);
         }
-        let init = lower(&dag, &state_ids, &no_state, params)?;
+        let init = init_function(&dag, &slots, &timed, params)?;
         let staged = root_sets
             .iter()
-            .map(|roots| lower(&dag, roots, &state_slot, params))
+            .map(|roots| lower(&dag, roots, &staging, &timed, params))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Plan {
             params,
@@ -156,22 +193,65 @@ fn depends_on(dag: &Dag, time: usize) -> Vec<bool> {
     timed
 }
 
-/// Straight-line code for `roots`, reading nodes with a state slot from the state instead of
-/// computing them.
+/// A value the partially evaluated form keeps in its state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Slot {
+    /// A time-independent node.
+    Node(Id),
+    /// Constant plus time-independent terms of a time-dependent sum.
+    SumPart(Id),
+    /// Product of the time-independent factors of a time-dependent product.
+    ProductPart(Id),
+}
+
+impl Slot {
+    fn id(&self) -> Id {
+        match self {
+            Slot::Node(id) | Slot::SumPart(id) | Slot::ProductPart(id) => *id,
+        }
+    }
+}
+
+/// Which nodes (and node parts) come from the state.
+struct Staging {
+    node: Vec<Option<usize>>,
+    part: Vec<Option<usize>>,
+}
+
+impl Staging {
+    fn none(len: usize) -> Staging {
+        Staging {
+            node: vec![None; len],
+            part: vec![None; len],
+        }
+    }
+}
+
+fn power(p: i32) -> Result<u32, Unsupported> {
+    u32::try_from(p).map_err(|_| Unsupported(format!("negative power {p}")))
+}
+
+/// Straight-line code for `roots`, reading state slots instead of computing them.
 fn lower(
     dag: &Dag,
     roots: &[Id],
-    state: &[Option<usize>],
+    staging: &Staging,
+    timed: &[bool],
     params: usize,
 ) -> Result<Function, Unsupported> {
     let mut reached = vec![false; dag.len()];
     let mut stack: Vec<Id> = roots.to_vec();
     while let Some(id) = stack.pop() {
         let i = id.0 as usize;
-        if std::mem::replace(&mut reached[i], true) || state[i].is_some() {
+        if std::mem::replace(&mut reached[i], true) || staging.node[i].is_some() {
             continue;
         }
-        stack.extend(dag.node(id).children());
+        let children = dag.node(id).children();
+        if staging.part[i].is_some() {
+            stack.extend(children.into_iter().filter(|c| timed[c.0 as usize]));
+        } else {
+            stack.extend(children);
+        }
     }
     let mut operand: Vec<Operand> = vec![Operand::Const(0.0); dag.len()];
     let mut stmts = Vec::new();
@@ -179,11 +259,12 @@ fn lower(
         if !reached[i] {
             continue;
         }
-        if let Some(k) = state[i] {
+        if let Some(k) = staging.node[i] {
             operand[i] = Operand::State(k);
             continue;
         }
         let of = |id: &Id| operand[id.0 as usize];
+        let part = staging.part[i];
         let op = match node {
             Node::Const(c) => {
                 operand[i] = Operand::Const(c.0);
@@ -198,15 +279,28 @@ fn lower(
                 };
                 continue;
             }
-            Node::Sum(terms, k) => {
-                Op::Sum(k.0, terms.iter().map(|(id, c)| (c.0, of(id))).collect())
-            }
+            Node::Sum(terms, k) => match part {
+                None => Op::Sum(k.0, terms.iter().map(|(id, c)| (c.0, of(id))).collect()),
+                Some(slot) => {
+                    let mut ts = vec![(1.0, Operand::State(slot))];
+                    ts.extend(
+                        terms
+                            .iter()
+                            .filter(|(id, _)| timed[id.0 as usize])
+                            .map(|(id, c)| (c.0, of(id))),
+                    );
+                    Op::Sum(0.0, ts)
+                }
+            },
             Node::Product(factors) => {
                 let mut fs = Vec::with_capacity(factors.len());
+                if let Some(slot) = part {
+                    fs.push((Operand::State(slot), 1));
+                }
                 for (id, p) in factors {
-                    let p = u32::try_from(*p)
-                        .map_err(|_| Unsupported(format!("negative power {p}")))?;
-                    fs.push((of(id), p));
+                    if part.is_none() || timed[id.0 as usize] {
+                        fs.push((of(id), power(*p)?));
+                    }
                 }
                 Op::Product(fs)
             }
@@ -217,6 +311,61 @@ fn lower(
     }
     let outputs = roots.iter().map(|r| operand[r.0 as usize]).collect();
     Ok(Function { stmts, outputs })
+}
+
+/// `init(gamma)`: computes every state slot.
+fn init_function(
+    dag: &Dag,
+    slots: &[Slot],
+    timed: &[bool],
+    params: usize,
+) -> Result<Function, Unsupported> {
+    // Everything the slots read, computed as ordinary time-independent code.
+    let mut needed: Vec<Id> = Vec::new();
+    for slot in slots {
+        match slot {
+            Slot::Node(id) => needed.push(*id),
+            Slot::SumPart(id) | Slot::ProductPart(id) => needed.extend(
+                dag.node(*id)
+                    .children()
+                    .into_iter()
+                    .filter(|c| !timed[c.0 as usize]),
+            ),
+        }
+    }
+    let mut f = lower(dag, &needed, &Staging::none(dag.len()), timed, params)?;
+    let value: std::collections::HashMap<Id, Operand> = needed
+        .iter()
+        .copied()
+        .zip(f.outputs.iter().copied())
+        .collect();
+    let mut outputs = Vec::with_capacity(slots.len());
+    for slot in slots {
+        let operand = match (slot, dag.node(slot.id())) {
+            (Slot::Node(id), _) => value[id],
+            (Slot::SumPart(_), Node::Sum(terms, k)) => {
+                let ts = terms
+                    .iter()
+                    .filter(|(c, _)| !timed[c.0 as usize])
+                    .map(|(c, v)| (v.0, value[c]))
+                    .collect();
+                f.stmts.push(Op::Sum(k.0, ts));
+                Operand::Local(f.stmts.len() - 1)
+            }
+            (Slot::ProductPart(_), Node::Product(factors)) => {
+                let mut fs = Vec::new();
+                for (c, p) in factors.iter().filter(|(c, _)| !timed[c.0 as usize]) {
+                    fs.push((value[c], power(*p)?));
+                }
+                f.stmts.push(Op::Product(fs));
+                Operand::Local(f.stmts.len() - 1)
+            }
+            _ => return Err(Unsupported("inconsistent state slot".into())),
+        };
+        outputs.push(operand);
+    }
+    f.outputs = outputs;
+    Ok(f)
 }
 
 impl Function {

@@ -20,10 +20,10 @@
  * - traj: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
  * - traj_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
  * - traj_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
- * - init (once per gamma): 0 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
- * - eval_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
- * - eval_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh
+ * - eval: 19 arithmetic operations, 3 calls of sin/cos/exp/tanh
+ * - eval_dt: 21 arithmetic operations, 5 calls of sin/cos/exp/tanh
+ * - eval_dt2: 39 arithmetic operations, 6 calls of sin/cos/exp/tanh
  */
 #include "phi1.h"
 
@@ -118,25 +118,33 @@ void traj_dt2(const double gamma[1], double t, double out[3]) {
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[1]) {
-    state->s[0] = gamma[0];
+    const double v0 = 1.9414722812305707 * gamma[0];
+    const double v1 = -1.463478249788215 * gamma[0];
+    const double v2 = -0.3514098328813714 - 1.1211447441844986 * gamma[0];
+    const double v3 = 0.5699882467600131 - 3.2888607414672286e-6 * gamma[0];
+    const double v4 = -0.4100359578376715 + 1.8649592939180286e-5 * gamma[0];
+    const double v5 = -0.7610733855166882 + 1.0416126831110484 * gamma[0];
+    state->s[0] = v0;
+    state->s[1] = v1;
+    state->s[2] = v2;
+    state->s[3] = v3;
+    state->s[4] = v4;
+    state->s[5] = v5;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = 1.9414722812305707 * state->s[0] + 2.5140105387256235 * t;
-    const double v1 = -1.463478249788215 * state->s[0] - 1.8950565396850796 * t;
-    const double v2 = -0.3514098328813714 - 1.1211447441844986 * state->s[0]
-                          + 2.074541873861197 * t;
+    const double v0 = state->s[0] + 2.5140105387256235 * t;
+    const double v1 = state->s[1] - 1.8950565396850796 * t;
+    const double v2 = state->s[2] + 2.074541873861197 * t;
     const double v3 = cos(v0);
     const double v4 = v1 * v2;
     const double v5 = -1.2537934547491376 * v3;
     const double v6 = 0.2083086341841684 * v3 - 1.1428532135812872 * v4;
     const double v7 = sin(v5);
     const double v8 = eqln_sech(v6);
-    const double v9 = 0.5699882467600131 - 3.2888607414672286e-6 * state->s[0]
-                          - 0.17368161936893986 * t;
-    const double v10 = -0.4100359578376715 + 1.8649592939180286e-5 * state->s[0]
-                           + 0.9848673315378363 * t;
+    const double v9 = state->s[3] - 0.17368161936893986 * t;
+    const double v10 = state->s[4] + 0.9848673315378363 * t;
     const double v11 = -0.5488149993894961 + 0.5372217541550847 * v7 + 1.0653516460667258 * v8;
     out[0] = v9;
     out[1] = v10;
@@ -145,18 +153,16 @@ void traj_eval(const traj_state *state, double t, double out[3]) {
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = 1.9414722812305707 * state->s[0] + 2.5140105387256235 * t;
-    const double v1 = -1.463478249788215 * state->s[0] - 1.8950565396850796 * t;
-    const double v2 = -0.3514098328813714 - 1.1211447441844986 * state->s[0]
-                          + 2.074541873861197 * t;
+    const double v0 = state->s[0] + 2.5140105387256235 * t;
+    const double v1 = state->s[1] - 1.8950565396850796 * t;
+    const double v2 = state->s[2] + 2.074541873861197 * t;
     const double v3 = cos(v0);
     const double v4 = v1 * v2;
     const double v5 = -1.2537934547491376 * v3;
     const double v6 = 0.2083086341841684 * v3 - 1.1428532135812872 * v4;
     const double v7 = eqln_sech(v6);
     const double v8 = sin(v0);
-    const double v9 = -0.7610733855166882 + 1.0416126831110484 * state->s[0]
-                          + 8.985967150604303 * t - 0.5236901016465401 * v8;
+    const double v9 = state->s[5] + 8.985967150604303 * t - 0.5236901016465401 * v8;
     const double v10 = cos(v5);
     const double v11 = v8 * v10;
     const double v12 = tanh(v6);
@@ -169,10 +175,9 @@ void traj_eval_dt(const traj_state *state, double t, double out[3]) {
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = 1.9414722812305707 * state->s[0] + 2.5140105387256235 * t;
-    const double v1 = -1.463478249788215 * state->s[0] - 1.8950565396850796 * t;
-    const double v2 = -0.3514098328813714 - 1.1211447441844986 * state->s[0]
-                          + 2.074541873861197 * t;
+    const double v0 = state->s[0] + 2.5140105387256235 * t;
+    const double v1 = state->s[1] - 1.8950565396850796 * t;
+    const double v2 = state->s[2] + 2.074541873861197 * t;
     const double v3 = cos(v0);
     const double v4 = v1 * v2;
     const double v5 = -1.2537934547491376 * v3;
@@ -180,8 +185,7 @@ void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
     const double v7 = sin(v5);
     const double v8 = eqln_sech(v6);
     const double v9 = sin(v0);
-    const double v10 = -0.7610733855166882 + 1.0416126831110484 * state->s[0]
-                           + 8.985967150604303 * t - 0.5236901016465401 * v9;
+    const double v10 = state->s[5] + 8.985967150604303 * t - 0.5236901016465401 * v9;
     const double v11 = cos(v5);
     const double v12 = tanh(v6);
     const double v13 = 8.985967150604303 - 1.3165624345656948 * v3;

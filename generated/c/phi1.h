@@ -20,10 +20,10 @@
  * - traj: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
  * - traj_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
  * - traj_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
- * - init (once per gamma): 0 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
- * - eval_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
- * - eval_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh
+ * - eval: 19 arithmetic operations, 3 calls of sin/cos/exp/tanh
+ * - eval_dt: 21 arithmetic operations, 5 calls of sin/cos/exp/tanh
+ * - eval_dt2: 39 arithmetic operations, 6 calls of sin/cos/exp/tanh
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -39,7 +39,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[1];
+    double s[6];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

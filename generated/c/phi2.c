@@ -22,10 +22,10 @@
  * - traj: 29 arithmetic operations, 3 calls of sin/cos/exp/tanh
  * - traj_dt: 60 arithmetic operations, 5 calls of sin/cos/exp/tanh
  * - traj_dt2: 80 arithmetic operations, 5 calls of sin/cos/exp/tanh
- * - init (once per gamma): 1 arithmetic operations, 1 calls of sin/cos/exp/tanh
- * - eval: 28 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt: 59 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - eval_dt2: 79 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 13 arithmetic operations, 1 calls of sin/cos/exp/tanh
+ * - eval: 26 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - eval_dt: 47 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - eval_dt2: 71 arithmetic operations, 4 calls of sin/cos/exp/tanh
  */
 #include "phi2.h"
 
@@ -155,15 +155,25 @@ void traj_dt2(const double gamma[2], double t, double out[3]) {
 void traj_init(traj_state *state, const double gamma[2]) {
     const double v0 = 0.8731623888508723 * gamma[0];
     const double v1 = sin(v0);
-    state->s[0] = gamma[1];
+    const double v2 = -0.7769423426932726 + 2.2091598146086158 * gamma[1];
+    const double v3 = -1.6720000191589217 + 4.78766248860911 * gamma[1];
+    const double v4 = -2.5241371023952035 + 7.227701185866654 * gamma[1];
+    const double v5 = 0.09956107506982313 - 0.28508661421975817 * gamma[1];
+    const double v6 = -0.06635565415131968 + 0.1900050673726677 * gamma[1];
+    const double v7 = 0.3761090957631619 - 1.0769637492682522 * gamma[1];
+    state->s[0] = v2;
     state->s[1] = v1;
+    state->s[2] = v3;
+    state->s[3] = v4;
+    state->s[4] = v5;
+    state->s[5] = v6;
+    state->s[6] = v7;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
     const double v0 = 0.09235901731505043 - 3.1173261579172786 * t;
-    const double v1 = -0.7769423426932726 + 2.2091598146086158 * state->s[0]
-                          - 0.18345422694393382 * t;
+    const double v1 = state->s[0] - 0.18345422694393382 * t;
     const double v2 = v0 * v1;
     const double v3 = -0.6952070191657255 * v2;
     const double v4 = 2.7832248781621525 - 1.0495202217787711 * v2;
@@ -183,8 +193,7 @@ void traj_eval(const traj_state *state, double t, double out[3]) {
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
     const double v0 = 0.09235901731505043 - 3.1173261579172786 * t;
-    const double v1 = -0.7769423426932726 + 2.2091598146086158 * state->s[0]
-                          - 0.18345422694393382 * t;
+    const double v1 = state->s[0] - 0.18345422694393382 * t;
     const double v2 = v0 * v1;
     const double v3 = -0.6952070191657255 * v2;
     const double v4 = 2.7832248781621525 - 1.0495202217787711 * v2;
@@ -192,24 +201,19 @@ void traj_eval_dt(const traj_state *state, double t, double out[3]) {
     const double v6 = eqln_sech(v4);
     const double v7 = 0.0812566952094744 + 0.04139686449228916 * v2 - 0.30872229034551785 * v5
                           - 1.1530143115257137 * v6;
-    const double v8 = -1.6720000191589217 + 4.78766248860911 * state->s[0]
-                          - 0.7951592410002812 * t;
-    const double v9 = -2.5241371023952035 + 7.227701185866654 * state->s[0]
-                          - 1.200413229379543 * t;
+    const double v8 = state->s[2] - 0.7951592410002812 * t;
+    const double v9 = state->s[3] - 1.200413229379543 * t;
     const double v10 = cos(v3);
     const double v11 = v8 * v10;
     const double v12 = tanh(v4);
     const double v13 = v6 * v9 * v12;
-    const double v14 = 0.09956107506982313 - 0.28508661421975817 * state->s[0]
-                           + 0.04734862917377027 * t - 0.30872229034551785 * v11
+    const double v14 = state->s[4] + 0.04734862917377027 * t - 0.30872229034551785 * v11
                            + 1.1530143115257137 * v13;
     const double v15 = v1 * state->s[1] * v7;
     const double v16 = v0 * state->s[1] * v7;
     const double v17 = v0 * v1 * state->s[1] * v14;
-    const double v18 = -0.06635565415131968 + 0.1900050673726677 * state->s[0]
-                           - 0.031557004178494226 * t + 0.002581175228427573 * v11;
-    const double v19 = 0.3761090957631619 - 1.0769637492682522 * state->s[0]
-                           + 0.17886759551042325 * t - 0.014630305338506863 * v11;
+    const double v18 = state->s[5] - 0.031557004178494226 * t + 0.002581175228427573 * v11;
+    const double v19 = state->s[6] + 0.17886759551042325 * t - 0.014630305338506863 * v11;
     const double v20 = 6.483207899712509 * v15 + 0.3815359167143409 * v16
                            - 2.0797335829767696 * v17;
     out[0] = v18;
@@ -220,8 +224,7 @@ void traj_eval_dt(const traj_state *state, double t, double out[3]) {
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
     const double v0 = 0.09235901731505043 - 3.1173261579172786 * t;
-    const double v1 = -0.7769423426932726 + 2.2091598146086158 * state->s[0]
-                          - 0.18345422694393382 * t;
+    const double v1 = state->s[0] - 0.18345422694393382 * t;
     const double v2 = v0 * v1;
     const double v3 = -0.6952070191657255 * v2;
     const double v4 = 2.7832248781621525 - 1.0495202217787711 * v2;
@@ -229,17 +232,14 @@ void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
     const double v6 = eqln_sech(v4);
     const double v7 = 0.0812566952094744 + 0.04139686449228916 * v2 - 0.30872229034551785 * v5
                           - 1.1530143115257137 * v6;
-    const double v8 = -1.6720000191589217 + 4.78766248860911 * state->s[0]
-                          - 0.7951592410002812 * t;
-    const double v9 = -2.5241371023952035 + 7.227701185866654 * state->s[0]
-                          - 1.200413229379543 * t;
+    const double v8 = state->s[2] - 0.7951592410002812 * t;
+    const double v9 = state->s[3] - 1.200413229379543 * t;
     const double v10 = cos(v3);
     const double v11 = v8 * v10;
     const double v12 = tanh(v4);
     const double v13 = v6 * v12;
     const double v14 = v6 * v9 * v12;
-    const double v15 = 0.09956107506982313 - 0.28508661421975817 * state->s[0]
-                           + 0.04734862917377027 * t - 0.30872229034551785 * v11
+    const double v15 = state->s[4] + 0.04734862917377027 * t - 0.30872229034551785 * v11
                            + 1.1530143115257137 * v14;
     const double v16 = v5 * v8 * v8;
     const double v17 = v6 * v9 * v9 * v12 * v12;

@@ -22,10 +22,10 @@
  * - traj: 29 arithmetic operations, 3 calls of sin/cos/exp/tanh
  * - traj_dt: 60 arithmetic operations, 5 calls of sin/cos/exp/tanh
  * - traj_dt2: 80 arithmetic operations, 5 calls of sin/cos/exp/tanh
- * - init (once per gamma): 1 arithmetic operations, 1 calls of sin/cos/exp/tanh
- * - eval: 28 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt: 59 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - eval_dt2: 79 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 13 arithmetic operations, 1 calls of sin/cos/exp/tanh
+ * - eval: 26 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - eval_dt: 47 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - eval_dt2: 71 arithmetic operations, 4 calls of sin/cos/exp/tanh
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -41,7 +41,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[2];
+    double s[7];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

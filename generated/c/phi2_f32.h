@@ -22,10 +22,10 @@
  * - traj: 29 arithmetic operations, 3 calls of sin/cos/exp/tanh
  * - traj_dt: 60 arithmetic operations, 5 calls of sin/cos/exp/tanh
  * - traj_dt2: 80 arithmetic operations, 5 calls of sin/cos/exp/tanh
- * - init (once per gamma): 1 arithmetic operations, 1 calls of sin/cos/exp/tanh
- * - eval: 28 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt: 59 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - eval_dt2: 79 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 13 arithmetic operations, 1 calls of sin/cos/exp/tanh
+ * - eval: 26 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - eval_dt: 47 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - eval_dt2: 71 arithmetic operations, 4 calls of sin/cos/exp/tanh
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -43,7 +43,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    float s[2];
+    float s[7];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */
@@ -62,15 +62,74 @@ static inline float eqln_from_bits(uint32_t b) {
     return v.f;
 }
 
-/* e^x in single precision without a math library: x = k ln 2 + r (Cody-Waite, k * ln2_hi
- * exact), then e^r = 1 + r + r^2 q(r) from the Taylor series to r^8, then scaling by 2^k.
- * Within 1 ulp of the true value; 0 below -104, infinity above 88.8. */
+/* e^x = 2^m * hi * (1 + q), for |x| <= 104. */
+static inline void eqln_exp_core(float x, int *m, float *hi, float *q) {
+    /* ln2/32 split so that k * ln2_32_hi is exact for |k| < 2^13. */
+    const float ln2_32_hi = 0.02166748f;
+    const float ln2_32_lo = -6.6310763e-06f;
+    /* 2^(j/32) as hi * (1 + tail). */
+    static inline const float exp2_32[32][2] = {
+        {1.0f, 0.0f},
+        {1.0218972f, -4.7084576e-08f},
+        {1.0442737f, 4.628547e-08f},
+        {1.0671405f, -5.5604225e-08f},
+        {1.0905077f, -1.19921575e-08f},
+        {1.1143868f, -4.8776062e-08f},
+        {1.1387886f, 4.7297824e-08f},
+        {1.1637249f, -3.4814427e-08f},
+        {1.1892071f, 3.193418e-08f},
+        {1.2152474f, -2.6886665e-08f},
+        {1.2418578f, 3.6210572e-08f},
+        {1.269051f, 1.118421e-09f},
+        {1.2968396f, -3.099072e-08f},
+        {1.3252367f, -2.638301e-08f},
+        {1.3542556f, -7.475213e-09f},
+        {1.38391f, -4.2456357e-08f},
+        {1.4142135f, 1.7114271e-08f},
+        {1.4451808f, 2.3001967e-08f},
+        {1.4768262f, -3.0476834e-08f},
+        {1.5091645f, -1.6538538e-08f},
+        {1.5422108f, 5.233334e-09f},
+        {1.5759809f, -3.5920646e-08f},
+        {1.6104903f, 6.1075918e-09f},
+        {1.6457555f, -3.1140544e-08f},
+        {1.6817929f, -1.4719605e-08f},
+        {1.7186193f, -2.8218102e-08f},
+        {1.7562522f, -5.258795e-09f},
+        {1.7947091f, -6.3603873e-09f},
+        {1.8340081f, -6.1282597e-09f},
+        {1.8741677f, -2.4880409e-08f},
+        {1.9152066f, 5.1406093e-09f},
+        {1.9571441f, -8.697267e-09f}
+    };
+    /* Adding and subtracting 1.5 * 2^23 rounds to an integer without a conversion on the
+     * critical path; |x| <= 104, so k is exact. */
+    const float kf = (x * 46.16624f + 12582912.0f) - 12582912.0f;
+    const int k = (int)kf;
+    const int j = ((k % 32) + 32) % 32;
+    const float r = (x - kf * ln2_32_hi) - kf * ln2_32_lo;
+    const float p = r + r * r * (0.5f + r * (1.0f / 6.0f));
+    *m = (k - j) / 32;
+    *hi = exp2_32[j][0];
+    *q = exp2_32[j][1] + p;
+}
+
+/* e^x in single precision without a math library: x = (32 m + j) ln2/32 + r (Cody-Waite,
+ * k * ln2_32_hi exact), e^x = 2^m * 2^(j/32) * e^r with 2^(j/32) from a table of hi * (1 + tail)
+ * pairs
+ * and e^r - 1 (|r| <= ln2/64) from its Taylor series to r^3. Within 1 ulp of the true value;
+ * 0 below -104, infinity above 88.8. */
 static inline float eqln_exp(float x) {
-    /* ln 2 split so that k * LN2_HI is exact for |k| < 2^8. */
-    const float ln2_hi = 0.69314575f;
-    const float ln2_lo = 1.4286068e-06f;
-    int k;
-    float kf, hi, lo, r, q, y;
+    int m;
+    float hi, q, y;
+    if (x > -87.0f && x < 88.0f) {
+        /* A normal result: the fast path. */
+        union { uint32_t u; float f; } scaled;
+        eqln_exp_core(x, &m, &hi, &q);
+        scaled.f = hi;
+        scaled.u += (uint32_t)(int32_t)m << 23;
+        return scaled.f + scaled.f * q;
+    }
     if (x != x) {
         return x;
     }
@@ -80,28 +139,16 @@ static inline float eqln_exp(float x) {
     if (x < -104.0f) {
         return 0.0f;
     }
-    /* |x| <= 104, so the conversion is in range. */
-    k = (int)(x * 1.442695f + (x < 0.0f ? -0.5f : 0.5f));
-    kf = (float)k;
-    hi = x - kf * ln2_hi;
-    lo = kf * ln2_lo;
-    r = hi - lo;
-    q = 1.0f / 40320.0f;
-    q = q * r + 1.0f / 5040.0f;
-    q = q * r + 1.0f / 720.0f;
-    q = q * r + 1.0f / 120.0f;
-    q = q * r + 1.0f / 24.0f;
-    q = q * r + 1.0f / 6.0f;
-    q = q * r + 0.5f;
-    y = 1.0f + (hi - (lo - r * r * q));
-    /* 2^k in two steps where 2^k alone is not a normal number. */
-    if (k > 127) {
-        return y * 2.0f * eqln_from_bits((uint32_t)(k - 1 + 127) << 23);
+    eqln_exp_core(x, &m, &hi, &q);
+    y = hi + hi * q;
+    /* 2^m in two steps where 2^m alone is not a normal number. */
+    if (m > 127) {
+        return y * 2.0f * eqln_from_bits((uint32_t)(m - 1 + 127) << 23);
     }
-    if (k < -126) {
-        return y * eqln_from_bits((uint32_t)(k + 24 + 127) << 23) * (1.0f / 16777216.0f);
+    if (m < -126) {
+        return y * eqln_from_bits((uint32_t)(m + 30 + 127) << 23) * (1.0f / 1073741824.0f);
     }
-    return y * eqln_from_bits((uint32_t)(k + 127) << 23);
+    return y * eqln_from_bits((uint32_t)(m + 127) << 23);
 }
 
 /* a + b = *s + *e exactly (Knuth's two-sum). */
@@ -120,14 +167,15 @@ static inline int eqln_reduce(float x, float *y0, float *y1) {
     const float pio2_2 = 0.0004837513f;
     const float pio2_3 = 7.5495336e-08f;
     const float pio2_4 = 2.563344e-12f;
-    /* The callers pass |x| < 1e9, so the conversion is in range. */
-    const long k = (long)(x * 0.63661975f + (x < 0.0f ? -0.5f : 0.5f));
-    const float kf = (float)k;
-    float hi = x - kf * pio2_1, e1, e2, e3, lo;
+    /* Rounding by adding and subtracting 1.5 * 2^23; the callers pass |x| < 6e6, so k is
+     * exact. */
+    const float kf = (x * 0.63661975f + 12582912.0f) - 12582912.0f;
+    const long k = (long)kf;
+    float hi = x - kf * pio2_1, e1, e2, lo;
     eqln_two_sum(hi, -(kf * pio2_2), &hi, &e1);
     eqln_two_sum(hi, -(kf * pio2_3), &hi, &e2);
-    eqln_two_sum(hi, -(kf * pio2_4), &hi, &e3);
-    lo = e1 + e2 + e3;
+    /* k * pio2_4 is below 2^-24 of the remainder's scale: it joins the low part directly. */
+    lo = (e1 + e2) - kf * pio2_4;
     *y0 = hi + lo;
     *y1 = (hi - *y0) + lo;
     return (int)(((k % 4) + 4) % 4);
@@ -136,11 +184,11 @@ static inline int eqln_reduce(float x, float *y0, float *y1) {
 /* sin(x + y) for |x| <= pi/4 and |y| <= ulp(x): Taylor series to x^11. */
 static inline float eqln_sin_kernel(float x, float y) {
     const float z = x * x;
-    float s = 1.0f / 39916800.0f;
-    s = s * z - 1.0f / 362880.0f;
-    s = s * z + 1.0f / 5040.0f;
-    s = s * z - 1.0f / 120.0f;
-    s = s * z + 1.0f / 6.0f;
+    const float z2 = z * z;
+    /* Estrin's scheme: independent pairs, then one level. */
+    const float p01 = 1.0f / 6.0f - z * (1.0f / 120.0f);
+    const float p23 = 1.0f / 5040.0f - z * (1.0f / 362880.0f);
+    const float s = p01 + z2 * (p23 + z2 * (1.0f / 39916800.0f));
     return x + (y * (1.0f - 0.5f * z) - x * z * s);
 }
 
@@ -148,18 +196,18 @@ static inline float eqln_sin_kernel(float x, float y) {
  * error of 1 - x^2/2 carried separately. */
 static inline float eqln_cos_kernel(float x, float y) {
     const float z = x * x;
-    float c = -1.0f / 479001600.0f, hz, w;
-    c = c * z + 1.0f / 3628800.0f;
-    c = c * z - 1.0f / 40320.0f;
-    c = c * z + 1.0f / 720.0f;
-    c = c * z - 1.0f / 24.0f;
+    const float z2 = z * z;
+    const float q01 = -1.0f / 24.0f + z * (1.0f / 720.0f);
+    const float q23 = -1.0f / 40320.0f + z * (1.0f / 3628800.0f);
+    const float c = q01 + z2 * (q23 - z2 * (1.0f / 479001600.0f));
+    float hz, w;
     hz = 0.5f * z;
     w = 1.0f - hz;
     return w + (((1.0f - w) - hz) - (z * z * c + x * y));
 }
 
 /* sin x in single precision without a math library: within 1 ulp for |x| < 12868; beyond,
- * the reduction loses accuracy gradually, and for |x| >= 1e9 it returns 0. NaN and
+ * the reduction loses accuracy gradually, and for |x| >= 6e6 it returns 0. NaN and
  * infinities give NaN. */
 static inline float eqln_sin(float x) {
     const float a = x < 0.0f ? -x : x;
@@ -167,8 +215,11 @@ static inline float eqln_sin(float x) {
     if (a != a || a == eqln_from_bits(0x7f800000UL)) {
         return eqln_from_bits(0x7fc00000UL);
     }
-    if (a >= 1e9f) {
+    if (a >= 6e6f) {
         return 0.0f;
+    }
+    if (a <= 0.7853982f) {
+        return eqln_sin_kernel(x, 0.0f);
     }
     switch (eqln_reduce(x, &y0, &y1)) {
     case 0: return eqln_sin_kernel(y0, y1);
@@ -179,7 +230,7 @@ static inline float eqln_sin(float x) {
 }
 
 /* cos x in single precision without a math library: within 1 ulp for |x| < 12868; beyond,
- * the reduction loses accuracy gradually, and for |x| >= 1e9 it returns 1. NaN and
+ * the reduction loses accuracy gradually, and for |x| >= 6e6 it returns 1. NaN and
  * infinities give NaN. */
 static inline float eqln_cos(float x) {
     const float a = x < 0.0f ? -x : x;
@@ -187,8 +238,11 @@ static inline float eqln_cos(float x) {
     if (a != a || a == eqln_from_bits(0x7f800000UL)) {
         return eqln_from_bits(0x7fc00000UL);
     }
-    if (a >= 1e9f) {
+    if (a >= 6e6f) {
         return 1.0f;
+    }
+    if (a <= 0.7853982f) {
+        return eqln_cos_kernel(x, 0.0f);
     }
     switch (eqln_reduce(x, &y0, &y1)) {
     case 0: return eqln_cos_kernel(y0, y1);
@@ -305,14 +359,25 @@ static inline void traj_dt2(const float gamma[2], float t, float out[3]) {
 static inline void traj_init(traj_state *state, const float gamma[2]) {
     const float v0 = 0.8731624f * gamma[0];
     const float v1 = eqln_sin(v0);
-    state->s[0] = gamma[1];
+    const float v2 = -0.7769424f + 2.2091599f * gamma[1];
+    const float v3 = -1.672f + 4.7876625f * gamma[1];
+    const float v4 = -2.524137f + 7.227701f * gamma[1];
+    const float v5 = 0.09956107f - 0.2850866f * gamma[1];
+    const float v6 = -0.06635565f + 0.19000506f * gamma[1];
+    const float v7 = 0.3761091f - 1.0769638f * gamma[1];
+    state->s[0] = v2;
     state->s[1] = v1;
+    state->s[2] = v3;
+    state->s[3] = v4;
+    state->s[4] = v5;
+    state->s[5] = v6;
+    state->s[6] = v7;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 static inline void traj_eval(const traj_state *state, float t, float out[3]) {
     const float v0 = 0.092359014f - 3.1173263f * t;
-    const float v1 = -0.7769424f + 2.2091599f * state->s[0] - 0.18345423f * t;
+    const float v1 = state->s[0] - 0.18345423f * t;
     const float v2 = v0 * v1;
     const float v3 = -0.695207f * v2;
     const float v4 = 2.7832248f - 1.0495203f * v2;
@@ -331,28 +396,25 @@ static inline void traj_eval(const traj_state *state, float t, float out[3]) {
 /* traj_dt at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) {
     const float v0 = 0.092359014f - 3.1173263f * t;
-    const float v1 = -0.7769424f + 2.2091599f * state->s[0] - 0.18345423f * t;
+    const float v1 = state->s[0] - 0.18345423f * t;
     const float v2 = v0 * v1;
     const float v3 = -0.695207f * v2;
     const float v4 = 2.7832248f - 1.0495203f * v2;
     const float v5 = eqln_sin(v3);
     const float v6 = eqln_sech(v4);
     const float v7 = 0.081256695f + 0.041396864f * v2 - 0.3087223f * v5 - 1.1530143f * v6;
-    const float v8 = -1.672f + 4.7876625f * state->s[0] - 0.7951592f * t;
-    const float v9 = -2.524137f + 7.227701f * state->s[0] - 1.2004132f * t;
+    const float v8 = state->s[2] - 0.7951592f * t;
+    const float v9 = state->s[3] - 1.2004132f * t;
     const float v10 = eqln_cos(v3);
     const float v11 = v8 * v10;
     const float v12 = eqln_tanh(v4);
     const float v13 = v6 * v9 * v12;
-    const float v14 = 0.09956107f - 0.2850866f * state->s[0] + 0.04734863f * t
-                          - 0.3087223f * v11 + 1.1530143f * v13;
+    const float v14 = state->s[4] + 0.04734863f * t - 0.3087223f * v11 + 1.1530143f * v13;
     const float v15 = v1 * state->s[1] * v7;
     const float v16 = v0 * state->s[1] * v7;
     const float v17 = v0 * v1 * state->s[1] * v14;
-    const float v18 = -0.06635565f + 0.19000506f * state->s[0] - 0.031557005f * t
-                          + 0.0025811752f * v11;
-    const float v19 = 0.3761091f - 1.0769638f * state->s[0] + 0.1788676f * t
-                          - 0.014630306f * v11;
+    const float v18 = state->s[5] - 0.031557005f * t + 0.0025811752f * v11;
+    const float v19 = state->s[6] + 0.1788676f * t - 0.014630306f * v11;
     const float v20 = 6.4832077f * v15 + 0.38153592f * v16 - 2.0797336f * v17;
     out[0] = v18;
     out[1] = v19;
@@ -362,22 +424,21 @@ static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt2(const traj_state *state, float t, float out[3]) {
     const float v0 = 0.092359014f - 3.1173263f * t;
-    const float v1 = -0.7769424f + 2.2091599f * state->s[0] - 0.18345423f * t;
+    const float v1 = state->s[0] - 0.18345423f * t;
     const float v2 = v0 * v1;
     const float v3 = -0.695207f * v2;
     const float v4 = 2.7832248f - 1.0495203f * v2;
     const float v5 = eqln_sin(v3);
     const float v6 = eqln_sech(v4);
     const float v7 = 0.081256695f + 0.041396864f * v2 - 0.3087223f * v5 - 1.1530143f * v6;
-    const float v8 = -1.672f + 4.7876625f * state->s[0] - 0.7951592f * t;
-    const float v9 = -2.524137f + 7.227701f * state->s[0] - 1.2004132f * t;
+    const float v8 = state->s[2] - 0.7951592f * t;
+    const float v9 = state->s[3] - 1.2004132f * t;
     const float v10 = eqln_cos(v3);
     const float v11 = v8 * v10;
     const float v12 = eqln_tanh(v4);
     const float v13 = v6 * v12;
     const float v14 = v6 * v9 * v12;
-    const float v15 = 0.09956107f - 0.2850866f * state->s[0] + 0.04734863f * t
-                          - 0.3087223f * v11 + 1.1530143f * v14;
+    const float v15 = state->s[4] + 0.04734863f * t - 0.3087223f * v11 + 1.1530143f * v14;
     const float v16 = v5 * v8 * v8;
     const float v17 = v6 * v9 * v9 * v12 * v12;
     const float v18 = v6 * v6 * v6 * v9 * v9;

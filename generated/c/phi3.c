@@ -24,10 +24,10 @@
  * - traj: 45 arithmetic operations, 4 calls of sin/cos/exp/tanh
  * - traj_dt: 85 arithmetic operations, 8 calls of sin/cos/exp/tanh
  * - traj_dt2: 112 arithmetic operations, 8 calls of sin/cos/exp/tanh
- * - init (once per gamma): 20 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 41 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - eval_dt: 65 arithmetic operations, 8 calls of sin/cos/exp/tanh
- * - eval_dt2: 100 arithmetic operations, 8 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 40 arithmetic operations, 0 calls of sin/cos/exp/tanh
+ * - eval: 31 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - eval_dt: 47 arithmetic operations, 8 calls of sin/cos/exp/tanh
+ * - eval_dt2: 80 arithmetic operations, 8 calls of sin/cos/exp/tanh
  */
 #include "phi3.h"
 
@@ -196,27 +196,37 @@ void traj_init(traj_state *state, const double gamma[3]) {
                           + 0.17528205268165728 * gamma[1];
     const double v4 = 0.485810979779254 + 0.008976462618897322 * gamma[0]
                           - 0.9941532548617722 * gamma[1];
-    state->s[0] = gamma[0];
-    state->s[1] = gamma[1];
-    state->s[2] = gamma[2];
-    state->s[3] = v0;
-    state->s[4] = v1;
-    state->s[5] = v2;
-    state->s[6] = v3;
-    state->s[7] = v4;
+    const double v5 = 0.7055122120924905 + 0.19184017217726357 * gamma[0]
+                          - 0.013116795810597813 * gamma[1] - 1.9349028849709522 * gamma[2];
+    const double v6 = 0.7381326251044987 - 4.045548700297653 * gamma[0]
+                          - 1.256665921900173 * gamma[2];
+    const double v7 = -3.150804296176262 - 0.05821827451684758 * gamma[0]
+                          + 6.447738887868279 * gamma[1];
+    const double v8 = -0.494947188382166 - 0.009145274849200868 * gamma[0]
+                          + 1.01284939780158 * gamma[1];
+    const double v9 = v1 * v1;
+    const double v10 = v2 * v2;
+    state->s[0] = v5;
+    state->s[1] = v0;
+    state->s[2] = v6;
+    state->s[3] = v1;
+    state->s[4] = v2;
+    state->s[5] = v7;
+    state->s[6] = v8;
+    state->s[7] = v3;
+    state->s[8] = v4;
+    state->s[9] = v9;
+    state->s[10] = v10;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = 0.7055122120924905 + 0.19184017217726357 * state->s[0]
-                          - 0.013116795810597813 * state->s[1]
-                          - 1.9349028849709522 * state->s[2] + 0.0229050177899252 * t;
+    const double v0 = state->s[0] + 0.0229050177899252 * t;
     const double v1 = 0.016522773487917815 - 2.910006405905405 * t;
     const double v2 = cos(v0);
-    const double v3 = v1 * state->s[3];
+    const double v3 = v1 * state->s[1];
     const double v4 = -0.5586673528289157 * v3;
-    const double v5 = 0.7381326251044987 - 4.045548700297653 * state->s[0]
-                          - 1.256665921900173 * state->s[2] - 0.7001656184533407 * v3;
+    const double v5 = state->s[2] - 0.7001656184533407 * v3;
     const double v6 = 4.639046028087636 * v2 + 1.130041774278044 * v3;
     const double v7 = sin(v4);
     const double v8 = cos(v5);
@@ -236,15 +246,12 @@ void traj_eval(const traj_state *state, double t, double out[3]) {
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = 0.7055122120924905 + 0.19184017217726357 * state->s[0]
-                          - 0.013116795810597813 * state->s[1]
-                          - 1.9349028849709522 * state->s[2] + 0.0229050177899252 * t;
+    const double v0 = state->s[0] + 0.0229050177899252 * t;
     const double v1 = 0.016522773487917815 - 2.910006405905405 * t;
     const double v2 = cos(v0);
-    const double v3 = v1 * state->s[3];
+    const double v3 = v1 * state->s[1];
     const double v4 = -0.5586673528289157 * v3;
-    const double v5 = 0.7381326251044987 - 4.045548700297653 * state->s[0]
-                          - 1.256665921900173 * state->s[2] - 0.7001656184533407 * v3;
+    const double v5 = state->s[2] - 0.7001656184533407 * v3;
     const double v6 = 4.639046028087636 * v2 + 1.130041774278044 * v3;
     const double v7 = sin(v4);
     const double v8 = cos(v5);
@@ -254,38 +261,33 @@ void traj_eval_dt(const traj_state *state, double t, double out[3]) {
     const double v11 = 0.562403704012713 + 0.17751372232546403 * v3 - 0.5762225178030927 * v7
                            - 0.5591473201454463 * v8 - 0.08312122056272989 * v9;
     const double v12 = sin(v0);
-    const double v13 = -3.150804296176262 - 0.05821827451684758 * state->s[0]
-                           + 6.447738887868279 * state->s[1] - 0.10625743180162914 * v12;
+    const double v13 = state->s[5] - 0.10625743180162914 * v12;
     const double v14 = cos(v4);
-    const double v15 = state->s[4] * v14;
+    const double v15 = state->s[3] * v14;
     const double v16 = sin(v5);
-    const double v17 = state->s[5] * v16;
+    const double v17 = state->s[4] * v16;
     const double v18 = tanh(v6);
     const double v19 = v9 * v13 * v18;
     const double v20 = -0.28775542708086016 * v15 + 0.06689773411263795 * v17
                            - 1.3500591835191993 * v19;
-    const double v21 = -0.494947188382166 - 0.009145274849200868 * state->s[0]
-                           + 1.01284939780158 * state->s[1] - 0.5762225178030927 * v15
-                           + 0.5591473201454463 * v17 + 0.08312122056272989 * v19;
+    const double v21 = state->s[6] - 0.5762225178030927 * v15 + 0.5591473201454463 * v17
+                           + 0.08312122056272989 * v19;
     const double v22 = v11 * v20;
     const double v23 = v10 * v21;
     const double v24 = -1.5881718610100823 * v22 - 1.5881718610100823 * v23;
-    out[0] = state->s[6];
-    out[1] = state->s[7];
+    out[0] = state->s[7];
+    out[1] = state->s[8];
     out[2] = v24;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = 0.7055122120924905 + 0.19184017217726357 * state->s[0]
-                          - 0.013116795810597813 * state->s[1]
-                          - 1.9349028849709522 * state->s[2] + 0.0229050177899252 * t;
+    const double v0 = state->s[0] + 0.0229050177899252 * t;
     const double v1 = 0.016522773487917815 - 2.910006405905405 * t;
     const double v2 = cos(v0);
-    const double v3 = v1 * state->s[3];
+    const double v3 = v1 * state->s[1];
     const double v4 = -0.5586673528289157 * v3;
-    const double v5 = 0.7381326251044987 - 4.045548700297653 * state->s[0]
-                          - 1.256665921900173 * state->s[2] - 0.7001656184533407 * v3;
+    const double v5 = state->s[2] - 0.7001656184533407 * v3;
     const double v6 = 4.639046028087636 * v2 + 1.130041774278044 * v3;
     const double v7 = sin(v4);
     const double v8 = cos(v5);
@@ -295,21 +297,19 @@ void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
     const double v11 = 0.562403704012713 + 0.17751372232546403 * v3 - 0.5762225178030927 * v7
                            - 0.5591473201454463 * v8 - 0.08312122056272989 * v9;
     const double v12 = sin(v0);
-    const double v13 = -3.150804296176262 - 0.05821827451684758 * state->s[0]
-                           + 6.447738887868279 * state->s[1] - 0.10625743180162914 * v12;
+    const double v13 = state->s[5] - 0.10625743180162914 * v12;
     const double v14 = cos(v4);
-    const double v15 = state->s[4] * v14;
+    const double v15 = state->s[3] * v14;
     const double v16 = sin(v5);
-    const double v17 = state->s[5] * v16;
+    const double v17 = state->s[4] * v16;
     const double v18 = tanh(v6);
     const double v19 = v9 * v13 * v18;
     const double v20 = -0.28775542708086016 * v15 + 0.06689773411263795 * v17
                            - 1.3500591835191993 * v19;
-    const double v21 = -0.494947188382166 - 0.009145274849200868 * state->s[0]
-                           + 1.01284939780158 * state->s[1] - 0.5762225178030927 * v15
-                           + 0.5591473201454463 * v17 + 0.08312122056272989 * v19;
-    const double v22 = v7 * state->s[4] * state->s[4];
-    const double v23 = v8 * state->s[5] * state->s[5];
+    const double v21 = state->s[6] - 0.5762225178030927 * v15 + 0.5591473201454463 * v17
+                           + 0.08312122056272989 * v19;
+    const double v22 = state->s[9] * v7;
+    const double v23 = state->s[10] * v8;
     const double v24 = v9 * v13 * v13 * v18 * v18;
     const double v25 = v2 * v9 * v18;
     const double v26 = v9 * v9 * v9 * v13 * v13;

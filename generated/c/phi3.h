@@ -24,10 +24,10 @@
  * - traj: 45 arithmetic operations, 4 calls of sin/cos/exp/tanh
  * - traj_dt: 85 arithmetic operations, 8 calls of sin/cos/exp/tanh
  * - traj_dt2: 112 arithmetic operations, 8 calls of sin/cos/exp/tanh
- * - init (once per gamma): 20 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 41 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - eval_dt: 65 arithmetic operations, 8 calls of sin/cos/exp/tanh
- * - eval_dt2: 100 arithmetic operations, 8 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 40 arithmetic operations, 0 calls of sin/cos/exp/tanh
+ * - eval: 31 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - eval_dt: 47 arithmetic operations, 8 calls of sin/cos/exp/tanh
+ * - eval_dt2: 80 arithmetic operations, 8 calls of sin/cos/exp/tanh
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -43,7 +43,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[8];
+    double s[11];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

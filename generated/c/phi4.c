@@ -20,10 +20,10 @@
  * - traj: 23 arithmetic operations, 2 calls of sin/cos/exp/tanh
  * - traj_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
  * - traj_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 21 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 9 arithmetic operations, 0 calls of sin/cos/exp/tanh
+ * - eval: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - eval_dt: 12 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - eval_dt2: 10 arithmetic operations, 2 calls of sin/cos/exp/tanh
  */
 #include "phi4.h"
 
@@ -85,19 +85,25 @@ void traj_dt2(const double gamma[1], double t, double out[3]) {
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[1]) {
     const double v0 = -0.08149475903108441 + 1.2826032159676248 * gamma[0];
-    state->s[0] = gamma[0];
-    state->s[1] = v0;
+    const double v1 = 0.31773932956537576 + 0.4761139584961117 * gamma[0];
+    const double v2 = 0.41618882714973476 * gamma[0];
+    const double v3 = -0.07937942786093691 + 1.2493111295325587 * gamma[0];
+    const double v4 = -0.048949978872362285 + 0.7703980117211192 * gamma[0];
+    state->s[0] = v1;
+    state->s[1] = v2;
+    state->s[2] = v0;
+    state->s[3] = v3;
+    state->s[4] = v4;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = 0.31773932956537576 + 0.4761139584961117 * state->s[0]
-                          + 1.947807760179067 * t;
-    const double v1 = 0.41618882714973476 * state->s[0] - 1.8831557985286347 * t;
+    const double v0 = state->s[0] + 1.947807760179067 * t;
+    const double v1 = state->s[1] - 1.8831557985286347 * t;
     const double v2 = 0.08682007426713197 - 1.2468916870428008 * t;
     const double v3 = cos(v0);
     const double v4 = cos(v1);
-    const double v5 = v2 * state->s[1];
+    const double v5 = v2 * state->s[2];
     const double v6 = 0.24771003728294194 + 0.18369606256218682 * v3 - 0.39631468080375326 * v4
                           - 0.7811771922621912 * v5;
     const double v7 = -0.48557517305963405 * v3 + 0.4490409545214702 * v4
@@ -109,15 +115,12 @@ void traj_eval(const traj_state *state, double t, double out[3]) {
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = 0.31773932956537576 + 0.4761139584961117 * state->s[0]
-                          + 1.947807760179067 * t;
-    const double v1 = 0.41618882714973476 * state->s[0] - 1.8831557985286347 * t;
+    const double v0 = state->s[0] + 1.947807760179067 * t;
+    const double v1 = state->s[1] - 1.8831557985286347 * t;
     const double v2 = sin(v0);
     const double v3 = sin(v1);
-    const double v4 = -0.07937942786093691 + 1.2493111295325587 * state->s[0]
-                          - 0.3578046161729669 * v2 - 0.7463222891976129 * v3;
-    const double v5 = -0.048949978872362285 + 0.7703980117211192 * state->s[0]
-                          + 0.9458070902358486 * v2 + 0.8456140772839396 * v3;
+    const double v4 = state->s[3] - 0.3578046161729669 * v2 - 0.7463222891976129 * v3;
+    const double v5 = state->s[4] + 0.9458070902358486 * v2 + 0.8456140772839396 * v3;
     out[0] = 0.0;
     out[1] = v4;
     out[2] = v5;
@@ -125,9 +128,8 @@ void traj_eval_dt(const traj_state *state, double t, double out[3]) {
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = 0.31773932956537576 + 0.4761139584961117 * state->s[0]
-                          + 1.947807760179067 * t;
-    const double v1 = 0.41618882714973476 * state->s[0] - 1.8831557985286347 * t;
+    const double v0 = state->s[0] + 1.947807760179067 * t;
+    const double v1 = state->s[1] - 1.8831557985286347 * t;
     const double v2 = cos(v0);
     const double v3 = cos(v1);
     const double v4 = -0.6969346080095974 * v2 + 1.4054411464736494 * v3;

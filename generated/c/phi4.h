@@ -20,10 +20,10 @@
  * - traj: 23 arithmetic operations, 2 calls of sin/cos/exp/tanh
  * - traj_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
  * - traj_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 21 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 9 arithmetic operations, 0 calls of sin/cos/exp/tanh
+ * - eval: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - eval_dt: 12 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - eval_dt2: 10 arithmetic operations, 2 calls of sin/cos/exp/tanh
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -39,7 +39,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[2];
+    double s[5];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

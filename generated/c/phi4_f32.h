@@ -20,10 +20,10 @@
  * - traj: 23 arithmetic operations, 2 calls of sin/cos/exp/tanh
  * - traj_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
  * - traj_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 21 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 9 arithmetic operations, 0 calls of sin/cos/exp/tanh
+ * - eval: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - eval_dt: 12 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - eval_dt2: 10 arithmetic operations, 2 calls of sin/cos/exp/tanh
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -41,7 +41,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    float s[2];
+    float s[5];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */
@@ -76,14 +76,15 @@ static inline int eqln_reduce(float x, float *y0, float *y1) {
     const float pio2_2 = 0.0004837513f;
     const float pio2_3 = 7.5495336e-08f;
     const float pio2_4 = 2.563344e-12f;
-    /* The callers pass |x| < 1e9, so the conversion is in range. */
-    const long k = (long)(x * 0.63661975f + (x < 0.0f ? -0.5f : 0.5f));
-    const float kf = (float)k;
-    float hi = x - kf * pio2_1, e1, e2, e3, lo;
+    /* Rounding by adding and subtracting 1.5 * 2^23; the callers pass |x| < 6e6, so k is
+     * exact. */
+    const float kf = (x * 0.63661975f + 12582912.0f) - 12582912.0f;
+    const long k = (long)kf;
+    float hi = x - kf * pio2_1, e1, e2, lo;
     eqln_two_sum(hi, -(kf * pio2_2), &hi, &e1);
     eqln_two_sum(hi, -(kf * pio2_3), &hi, &e2);
-    eqln_two_sum(hi, -(kf * pio2_4), &hi, &e3);
-    lo = e1 + e2 + e3;
+    /* k * pio2_4 is below 2^-24 of the remainder's scale: it joins the low part directly. */
+    lo = (e1 + e2) - kf * pio2_4;
     *y0 = hi + lo;
     *y1 = (hi - *y0) + lo;
     return (int)(((k % 4) + 4) % 4);
@@ -92,11 +93,11 @@ static inline int eqln_reduce(float x, float *y0, float *y1) {
 /* sin(x + y) for |x| <= pi/4 and |y| <= ulp(x): Taylor series to x^11. */
 static inline float eqln_sin_kernel(float x, float y) {
     const float z = x * x;
-    float s = 1.0f / 39916800.0f;
-    s = s * z - 1.0f / 362880.0f;
-    s = s * z + 1.0f / 5040.0f;
-    s = s * z - 1.0f / 120.0f;
-    s = s * z + 1.0f / 6.0f;
+    const float z2 = z * z;
+    /* Estrin's scheme: independent pairs, then one level. */
+    const float p01 = 1.0f / 6.0f - z * (1.0f / 120.0f);
+    const float p23 = 1.0f / 5040.0f - z * (1.0f / 362880.0f);
+    const float s = p01 + z2 * (p23 + z2 * (1.0f / 39916800.0f));
     return x + (y * (1.0f - 0.5f * z) - x * z * s);
 }
 
@@ -104,18 +105,18 @@ static inline float eqln_sin_kernel(float x, float y) {
  * error of 1 - x^2/2 carried separately. */
 static inline float eqln_cos_kernel(float x, float y) {
     const float z = x * x;
-    float c = -1.0f / 479001600.0f, hz, w;
-    c = c * z + 1.0f / 3628800.0f;
-    c = c * z - 1.0f / 40320.0f;
-    c = c * z + 1.0f / 720.0f;
-    c = c * z - 1.0f / 24.0f;
+    const float z2 = z * z;
+    const float q01 = -1.0f / 24.0f + z * (1.0f / 720.0f);
+    const float q23 = -1.0f / 40320.0f + z * (1.0f / 3628800.0f);
+    const float c = q01 + z2 * (q23 - z2 * (1.0f / 479001600.0f));
+    float hz, w;
     hz = 0.5f * z;
     w = 1.0f - hz;
     return w + (((1.0f - w) - hz) - (z * z * c + x * y));
 }
 
 /* sin x in single precision without a math library: within 1 ulp for |x| < 12868; beyond,
- * the reduction loses accuracy gradually, and for |x| >= 1e9 it returns 0. NaN and
+ * the reduction loses accuracy gradually, and for |x| >= 6e6 it returns 0. NaN and
  * infinities give NaN. */
 static inline float eqln_sin(float x) {
     const float a = x < 0.0f ? -x : x;
@@ -123,8 +124,11 @@ static inline float eqln_sin(float x) {
     if (a != a || a == eqln_from_bits(0x7f800000UL)) {
         return eqln_from_bits(0x7fc00000UL);
     }
-    if (a >= 1e9f) {
+    if (a >= 6e6f) {
         return 0.0f;
+    }
+    if (a <= 0.7853982f) {
+        return eqln_sin_kernel(x, 0.0f);
     }
     switch (eqln_reduce(x, &y0, &y1)) {
     case 0: return eqln_sin_kernel(y0, y1);
@@ -135,7 +139,7 @@ static inline float eqln_sin(float x) {
 }
 
 /* cos x in single precision without a math library: within 1 ulp for |x| < 12868; beyond,
- * the reduction loses accuracy gradually, and for |x| >= 1e9 it returns 1. NaN and
+ * the reduction loses accuracy gradually, and for |x| >= 6e6 it returns 1. NaN and
  * infinities give NaN. */
 static inline float eqln_cos(float x) {
     const float a = x < 0.0f ? -x : x;
@@ -143,8 +147,11 @@ static inline float eqln_cos(float x) {
     if (a != a || a == eqln_from_bits(0x7f800000UL)) {
         return eqln_from_bits(0x7fc00000UL);
     }
-    if (a >= 1e9f) {
+    if (a >= 6e6f) {
         return 1.0f;
+    }
+    if (a <= 0.7853982f) {
+        return eqln_cos_kernel(x, 0.0f);
     }
     switch (eqln_reduce(x, &y0, &y1)) {
     case 0: return eqln_cos_kernel(y0, y1);
@@ -198,18 +205,25 @@ static inline void traj_dt2(const float gamma[1], float t, float out[3]) {
 /* Computes the time-independent part of every output for gamma. */
 static inline void traj_init(traj_state *state, const float gamma[1]) {
     const float v0 = -0.081494756f + 1.2826033f * gamma[0];
-    state->s[0] = gamma[0];
-    state->s[1] = v0;
+    const float v1 = 0.31773934f + 0.47611395f * gamma[0];
+    const float v2 = 0.41618884f * gamma[0];
+    const float v3 = -0.079379424f + 1.2493111f * gamma[0];
+    const float v4 = -0.04894998f + 0.770398f * gamma[0];
+    state->s[0] = v1;
+    state->s[1] = v2;
+    state->s[2] = v0;
+    state->s[3] = v3;
+    state->s[4] = v4;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 static inline void traj_eval(const traj_state *state, float t, float out[3]) {
-    const float v0 = 0.31773934f + 0.47611395f * state->s[0] + 1.9478078f * t;
-    const float v1 = 0.41618884f * state->s[0] - 1.8831558f * t;
+    const float v0 = state->s[0] + 1.9478078f * t;
+    const float v1 = state->s[1] - 1.8831558f * t;
     const float v2 = 0.08682007f - 1.2468917f * t;
     const float v3 = eqln_cos(v0);
     const float v4 = eqln_cos(v1);
-    const float v5 = v2 * state->s[1];
+    const float v5 = v2 * state->s[2];
     const float v6 = 0.24771003f + 0.18369606f * v3 - 0.39631468f * v4 - 0.78117716f * v5;
     const float v7 = -0.48557517f * v3 + 0.44904095f * v4 - 0.48171934f * v5;
     out[0] = 0.0f;
@@ -219,13 +233,12 @@ static inline void traj_eval(const traj_state *state, float t, float out[3]) {
 
 /* traj_dt at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) {
-    const float v0 = 0.31773934f + 0.47611395f * state->s[0] + 1.9478078f * t;
-    const float v1 = 0.41618884f * state->s[0] - 1.8831558f * t;
+    const float v0 = state->s[0] + 1.9478078f * t;
+    const float v1 = state->s[1] - 1.8831558f * t;
     const float v2 = eqln_sin(v0);
     const float v3 = eqln_sin(v1);
-    const float v4 = -0.079379424f + 1.2493111f * state->s[0] - 0.35780463f * v2
-                         - 0.7463223f * v3;
-    const float v5 = -0.04894998f + 0.770398f * state->s[0] + 0.9458071f * v2 + 0.8456141f * v3;
+    const float v4 = state->s[3] - 0.35780463f * v2 - 0.7463223f * v3;
+    const float v5 = state->s[4] + 0.9458071f * v2 + 0.8456141f * v3;
     out[0] = 0.0f;
     out[1] = v4;
     out[2] = v5;
@@ -233,8 +246,8 @@ static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) 
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt2(const traj_state *state, float t, float out[3]) {
-    const float v0 = 0.31773934f + 0.47611395f * state->s[0] + 1.9478078f * t;
-    const float v1 = 0.41618884f * state->s[0] - 1.8831558f * t;
+    const float v0 = state->s[0] + 1.9478078f * t;
+    const float v1 = state->s[1] - 1.8831558f * t;
     const float v2 = eqln_cos(v0);
     const float v3 = eqln_cos(v1);
     const float v4 = -0.6969346f * v2 + 1.4054412f * v3;

@@ -18,10 +18,10 @@
  * - traj: 27 arithmetic operations, 4 calls of sin/cos/exp/tanh
  * - traj_dt: 23 arithmetic operations, 4 calls of sin/cos/exp/tanh
  * - traj_dt2: 30 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - init (once per gamma): 2 arithmetic operations, 1 calls of sin/cos/exp/tanh
- * - eval: 25 arithmetic operations, 3 calls of sin/cos/exp/tanh
- * - eval_dt: 23 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - eval_dt2: 30 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 11 arithmetic operations, 1 calls of sin/cos/exp/tanh
+ * - eval: 18 arithmetic operations, 3 calls of sin/cos/exp/tanh
+ * - eval_dt: 17 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - eval_dt2: 26 arithmetic operations, 4 calls of sin/cos/exp/tanh
  */
 #include "toy.h"
 
@@ -115,36 +115,38 @@ void traj_dt2(const double gamma[1], double t, double out[1]) {
 void traj_init(traj_state *state, const double gamma[1]) {
     const double v0 = 0.7557568523153101 - 1.2246535375449643 * gamma[0];
     const double v1 = cos(v0);
-    state->s[0] = gamma[0];
-    state->s[1] = v1;
+    const double v2 = -3.371538179093763 - 0.14976922514965763 * gamma[0];
+    const double v3 = -0.12947292997686868 + 0.5465060787748282 * gamma[0];
+    const double v4 = 0.34049635273067524 - 0.7049469153277844 * gamma[0];
+    const double v5 = 0.32354097061027376 * v1;
+    const double v6 = 0.08593232322358779 - 0.11208129976924902 * gamma[0];
+    state->s[0] = v2;
+    state->s[1] = v3;
+    state->s[2] = v4;
+    state->s[3] = v5;
+    state->s[4] = v6;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[1]) {
-    const double v0 = -3.371538179093763 - 0.14976922514965763 * state->s[0]
-                          + 1.1999599582100815 * t;
-    const double v1 = -0.12947292997686868 + 0.5465060787748282 * state->s[0]
-                          + 1.4424988209078609 * t;
+    const double v0 = state->s[0] + 1.1999599582100815 * t;
+    const double v1 = state->s[1] + 1.4424988209078609 * t;
     const double v2 = 0.5611905885121826 - 0.4411547031635637 * t;
-    const double v3 = 0.34049635273067524 - 0.7049469153277844 * state->s[0]
-                          - 0.1572083136702768 * t;
+    const double v3 = state->s[2] - 0.1572083136702768 * t;
     const double v4 = 0.28256194481846153 * t;
     const double v5 = sin(v0);
     const double v6 = eqln_sigmoid(v1);
     const double v7 = v2 * v3;
     const double v8 = eqln_sech(v4);
-    const double v9 = 0.5001854799709873 * v5 + 0.32354097061027376 * state->s[1]
-                          + 1.1593282957683313 * v6 - 0.36040086988622 * v7
-                          + 0.1020130293218805 * v8;
+    const double v9 = state->s[3] + 0.5001854799709873 * v5 + 1.1593282957683313 * v6
+                          - 0.36040086988622 * v7 + 0.1020130293218805 * v8;
     out[0] = v9;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[1]) {
-    const double v0 = -3.371538179093763 - 0.14976922514965763 * state->s[0]
-                          + 1.1999599582100815 * t;
-    const double v1 = -0.12947292997686868 + 0.5465060787748282 * state->s[0]
-                          + 1.4424988209078609 * t;
+    const double v0 = state->s[0] + 1.1999599582100815 * t;
+    const double v1 = state->s[1] + 1.4424988209078609 * t;
     const double v2 = 0.28256194481846153 * t;
     const double v3 = eqln_sigmoid(v1);
     const double v4 = eqln_sech(v2);
@@ -152,8 +154,7 @@ void traj_eval_dt(const traj_state *state, double t, double out[1]) {
     const double v6 = v3 * v3;
     const double v7 = tanh(v2);
     const double v8 = v4 * v7;
-    const double v9 = 0.08593232322358779 - 0.11208129976924902 * state->s[0]
-                          - 0.0499898978138048 * t + 1.6723296996909376 * v3
+    const double v9 = state->s[4] - 0.0499898978138048 * t + 1.6723296996909376 * v3
                           + 0.6002025476432754 * v5 - 1.6723296996909376 * v6
                           - 0.028824999962013296 * v8;
     out[0] = v9;
@@ -161,10 +162,8 @@ void traj_eval_dt(const traj_state *state, double t, double out[1]) {
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[1]) {
-    const double v0 = -3.371538179093763 - 0.14976922514965763 * state->s[0]
-                          + 1.1999599582100815 * t;
-    const double v1 = -0.12947292997686868 + 0.5465060787748282 * state->s[0]
-                          + 1.4424988209078609 * t;
+    const double v0 = state->s[0] + 1.1999599582100815 * t;
+    const double v1 = state->s[1] + 1.4424988209078609 * t;
     const double v2 = 0.28256194481846153 * t;
     const double v3 = sin(v0);
     const double v4 = eqln_sigmoid(v1);

@@ -18,10 +18,10 @@
  * - traj: 27 arithmetic operations, 4 calls of sin/cos/exp/tanh
  * - traj_dt: 23 arithmetic operations, 4 calls of sin/cos/exp/tanh
  * - traj_dt2: 30 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - init (once per gamma): 2 arithmetic operations, 1 calls of sin/cos/exp/tanh
- * - eval: 25 arithmetic operations, 3 calls of sin/cos/exp/tanh
- * - eval_dt: 23 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - eval_dt2: 30 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - init (once per gamma): 11 arithmetic operations, 1 calls of sin/cos/exp/tanh
+ * - eval: 18 arithmetic operations, 3 calls of sin/cos/exp/tanh
+ * - eval_dt: 17 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - eval_dt2: 26 arithmetic operations, 4 calls of sin/cos/exp/tanh
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -37,7 +37,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[2];
+    double s[5];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

@@ -19,10 +19,10 @@
 /// - traj: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
 /// - traj_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
 /// - traj_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 0 arithmetic operations, 0 calls of sin/cos/exp/tanh
-/// - eval: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
-/// - eval_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
-/// - eval_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
+/// - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh
+/// - eval: 19 arithmetic operations, 3 calls of sin/cos/exp/tanh
+/// - eval_dt: 21 arithmetic operations, 5 calls of sin/cos/exp/tanh
+/// - eval_dt2: 39 arithmetic operations, 6 calls of sin/cos/exp/tanh
 #[inline]
 #[must_use]
 pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 3] {
@@ -104,7 +104,7 @@ pub fn traj_dt2(gamma: &[f32; 1], t: f32) -> [f32; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f32; 1],
+    state: [f32; 6],
 }
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
@@ -121,27 +121,30 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f32; 1]) -> Self {
-        let state = [gamma[0]];
+        let v0: f32 = 1.9414723 * gamma[0];
+        let v1: f32 = -1.4634782 * gamma[0];
+        let v2: f32 = -0.35140982 - 1.1211448 * gamma[0];
+        let v3: f32 = 0.56998825 - 3.2888609e-6 * gamma[0];
+        let v4: f32 = -0.41003597 + 1.8649593e-5 * gamma[0];
+        let v5: f32 = -0.7610734 + 1.0416126 * gamma[0];
+        let state = [v0, v1, v2, v3, v4, v5];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = 1.9414723 * self.state[0] + 2.5140104 * t;
-        let v1: f32 = -1.4634782 * self.state[0] - 1.8950565 * t;
-        let mut v2: f32 = -0.35140982 - 1.1211448 * self.state[0];
-        v2 += 2.0745418 * t;
+        let v0: f32 = self.state[0] + 2.5140104 * t;
+        let v1: f32 = self.state[1] - 1.8950565 * t;
+        let v2: f32 = self.state[2] + 2.0745418 * t;
         let v3: f32 = eqln_cos(v0);
         let v4: f32 = v1 * v2;
         let v5: f32 = -1.2537935 * v3;
         let v6: f32 = 0.20830864 * v3 - 1.1428533 * v4;
         let v7: f32 = eqln_sin(v5);
         let v8: f32 = eqln_sech(v6);
-        let mut v9: f32 = 0.56998825 - 3.2888609e-6 * self.state[0];
-        v9 -= 0.17368162 * t;
-        let mut v10: f32 = -0.41003597 + 1.8649593e-5 * self.state[0];
-        v10 += 0.98486733 * t;
+        let v9: f32 = self.state[3] - 0.17368162 * t;
+        let v10: f32 = self.state[4] + 0.98486733 * t;
         let v11: f32 = -0.548815 + 0.5372217 * v7 + 1.0653516 * v8;
         [v9, v10, v11]
     }
@@ -149,19 +152,16 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = 1.9414723 * self.state[0] + 2.5140104 * t;
-        let v1: f32 = -1.4634782 * self.state[0] - 1.8950565 * t;
-        let mut v2: f32 = -0.35140982 - 1.1211448 * self.state[0];
-        v2 += 2.0745418 * t;
+        let v0: f32 = self.state[0] + 2.5140104 * t;
+        let v1: f32 = self.state[1] - 1.8950565 * t;
+        let v2: f32 = self.state[2] + 2.0745418 * t;
         let v3: f32 = eqln_cos(v0);
         let v4: f32 = v1 * v2;
         let v5: f32 = -1.2537935 * v3;
         let v6: f32 = 0.20830864 * v3 - 1.1428533 * v4;
         let v7: f32 = eqln_sech(v6);
         let v8: f32 = eqln_sin(v0);
-        let mut v9: f32 = -0.7610734 + 1.0416126 * self.state[0];
-        v9 += 8.985967 * t;
-        v9 -= 0.5236901 * v8;
+        let v9: f32 = self.state[5] + 8.985967 * t - 0.5236901 * v8;
         let v10: f32 = eqln_cos(v5);
         let v11: f32 = v8 * v10;
         let v12: f32 = eqln_tanh(v6);
@@ -173,10 +173,9 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = 1.9414723 * self.state[0] + 2.5140104 * t;
-        let v1: f32 = -1.4634782 * self.state[0] - 1.8950565 * t;
-        let mut v2: f32 = -0.35140982 - 1.1211448 * self.state[0];
-        v2 += 2.0745418 * t;
+        let v0: f32 = self.state[0] + 2.5140104 * t;
+        let v1: f32 = self.state[1] - 1.8950565 * t;
+        let v2: f32 = self.state[2] + 2.0745418 * t;
         let v3: f32 = eqln_cos(v0);
         let v4: f32 = v1 * v2;
         let v5: f32 = -1.2537935 * v3;
@@ -184,9 +183,7 @@ impl Traj {
         let v7: f32 = eqln_sin(v5);
         let v8: f32 = eqln_sech(v6);
         let v9: f32 = eqln_sin(v0);
-        let mut v10: f32 = -0.7610734 + 1.0416126 * self.state[0];
-        v10 += 8.985967 * t;
-        v10 -= 0.5236901 * v9;
+        let v10: f32 = self.state[5] + 8.985967 * t - 0.5236901 * v9;
         let v11: f32 = eqln_cos(v5);
         let v12: f32 = eqln_tanh(v6);
         let v13: f32 = 8.985967 - 1.3165624 * v3;
@@ -235,14 +232,66 @@ fn eqln_tanh(z: f32) -> f32 {
     r
 }
 
-/// `e^x` in single precision without a math library: `x = k ln 2 + r` (Cody–Waite,
-/// `k ln2_hi` exact), then `e^r = 1 + r + r² q(r)` from the Taylor series to `r⁸`, then
-/// scaling by `2^k`. Within 1 ulp of the true value; 0 below −104, infinity above 88.8.
+/// `e^x` in single precision without a math library: `x = (32 m + j) ln2/32 + r`
+/// (Cody–Waite, `k ln2_32_hi` exact), `e^x = 2^m · 2^(j/32) · e^r` with `2^(j/32)` from a table
+/// of `hi · (1 + tail)` pairs and `e^r − 1` (|r| ≤ ln2/64) from its Taylor series to `r³`.
+/// Within 1 ulp of the true value; 0 below −104, infinity above 88.8.
 #[inline]
 fn eqln_exp(x: f32) -> f32 {
-    // ln 2 split so that `k * LN2_HI` is exact for |k| < 2⁸.
-    const LN2_HI: f32 = 0.69314575;
-    const LN2_LO: f32 = 1.4286068e-06;
+    // ln2/32 split so that `k * LN2_32_HI` is exact for |k| < 2¹³.
+    const LN2_32_HI: f32 = 0.02166748;
+    const LN2_32_LO: f32 = -6.6310763e-06;
+    const INV_LN2_32: f32 = 46.16624;
+    /// `2^(j/32)` as `hi · (1 + tail)`.
+    const EXP2_32: [(f32, f32); 32] = [
+        (1.0, 0.0),
+        (1.0218972, -4.7084576e-08),
+        (1.0442737, 4.628547e-08),
+        (1.0671405, -5.5604225e-08),
+        (1.0905077, -1.19921575e-08),
+        (1.1143868, -4.8776062e-08),
+        (1.1387886, 4.7297824e-08),
+        (1.1637249, -3.4814427e-08),
+        (1.1892071, 3.193418e-08),
+        (1.2152474, -2.6886665e-08),
+        (1.2418578, 3.6210572e-08),
+        (1.269051, 1.118421e-09),
+        (1.2968396, -3.099072e-08),
+        (1.3252367, -2.638301e-08),
+        (1.3542556, -7.475213e-09),
+        (1.38391, -4.2456357e-08),
+        (core::f32::consts::SQRT_2, 1.7114271e-08),
+        (1.4451808, 2.3001967e-08),
+        (1.4768262, -3.0476834e-08),
+        (1.5091645, -1.6538538e-08),
+        (1.5422108, 5.233334e-09),
+        (1.5759809, -3.5920646e-08),
+        (1.6104903, 6.1075918e-09),
+        (1.6457555, -3.1140544e-08),
+        (1.6817929, -1.4719605e-08),
+        (1.7186193, -2.8218102e-08),
+        (1.7562522, -5.258795e-09),
+        (1.7947091, -6.3603873e-09),
+        (1.8340081, -6.1282597e-09),
+        (1.8741677, -2.4880409e-08),
+        (1.9152066, 5.1406093e-09),
+        (1.9571441, -8.697267e-09),
+    ];
+    // Adding and subtracting 1.5·2²³ rounds to an integer without a conversion on the
+    // critical path (NaN and large |x| are handled below, before `k` is used).
+    let kf = (x * INV_LN2_32 + 12_582_912.0) - 12_582_912.0;
+    let k = kf as i32;
+    let r = (x - kf * LN2_32_HI) - kf * LN2_32_LO;
+    let p = r + r * r * (0.5 + r * (1.0 / 6.0));
+    let (hi, tail) = EXP2_32[(k & 31) as usize];
+    let q = tail + p;
+    let m = k >> 5;
+    // e^x = 2^m · hi · (1 + q).
+    if x > -87.0 && x < 88.0 {
+        // A normal result: scale `hi` by adding m to its exponent.
+        let scaled = f32::from_bits(hi.to_bits().wrapping_add((m << 23) as u32));
+        return scaled + scaled * q;
+    }
     if x.is_nan() {
         return x;
     }
@@ -252,28 +301,14 @@ fn eqln_exp(x: f32) -> f32 {
     if x < -104.0 {
         return 0.0;
     }
-    let half = if x < 0.0 { -0.5 } else { 0.5 };
-    // |x| ≤ 104, so the conversion cannot saturate.
-    let k = (x * core::f32::consts::LOG2_E + half) as i32;
-    let kf = k as f32;
-    let hi = x - kf * LN2_HI;
-    let lo = kf * LN2_LO;
-    let r = hi - lo;
-    let mut q = 1.0 / 40_320.0;
-    q = q * r + 1.0 / 5_040.0;
-    q = q * r + 1.0 / 720.0;
-    q = q * r + 1.0 / 120.0;
-    q = q * r + 1.0 / 24.0;
-    q = q * r + 1.0 / 6.0;
-    q = q * r + 0.5;
-    let y = 1.0 + (hi - (lo - r * r * q));
-    // 2^k in two steps where 2^k alone is not a normal number.
-    if k > 127 {
-        y * 2.0 * f32::from_bits(((k - 1 + 127) as u32) << 23)
-    } else if k < -126 {
-        y * f32::from_bits(((k + 24 + 127) as u32) << 23) * (1.0 / 16_777_216.0)
+    let y = hi + hi * q;
+    // 2^m in two steps where 2^m alone is not a normal number.
+    if m > 127 {
+        y * 2.0 * f32::from_bits(((m - 1 + 127) as u32) << 23)
+    } else if m < -126 {
+        y * f32::from_bits(((m + 30 + 127) as u32) << 23) * (1.0 / 1_073_741_824.0)
     } else {
-        y * f32::from_bits(((k + 127) as u32) << 23)
+        y * f32::from_bits(((m + 127) as u32) << 23)
     }
 }
 
@@ -286,15 +321,14 @@ fn eqln_reduce(x: f32) -> (i32, f32, f32) {
     const PIO2_2: f32 = 0.0004837513;
     const PIO2_3: f32 = 7.5495336e-08;
     const PIO2_4: f32 = 2.563344e-12;
-    let half = if x < 0.0 { -0.5 } else { 0.5 };
-    // The callers pass |x| < 1e9, so the conversion cannot saturate.
-    let k = (x * core::f32::consts::FRAC_2_PI + half) as i32;
-    let kf = k as f32;
+    // Rounding by adding and subtracting 1.5·2²³; the callers pass |x| < 6e6, so `k` is exact.
+    let kf = (x * core::f32::consts::FRAC_2_PI + 12_582_912.0) - 12_582_912.0;
+    let k = kf as i32;
     let hi = x - kf * PIO2_1;
     let (hi, e1) = eqln_two_sum(hi, -(kf * PIO2_2));
     let (hi, e2) = eqln_two_sum(hi, -(kf * PIO2_3));
-    let (hi, e3) = eqln_two_sum(hi, -(kf * PIO2_4));
-    let lo = e1 + e2 + e3;
+    // k·PIO2_4 is below 2⁻²⁴ of the remainder's scale: it joins the low part directly.
+    let lo = (e1 + e2) - kf * PIO2_4;
     let y0 = hi + lo;
     let y1 = (hi - y0) + lo;
     (k & 3, y0, y1)
@@ -312,11 +346,11 @@ fn eqln_two_sum(a: f32, b: f32) -> (f32, f32) {
 #[inline]
 fn eqln_sin_kernel(x: f32, y: f32) -> f32 {
     let z = x * x;
-    let mut s = 1.0 / 39_916_800.0;
-    s = s * z - 1.0 / 362_880.0;
-    s = s * z + 1.0 / 5_040.0;
-    s = s * z - 1.0 / 120.0;
-    s = s * z + 1.0 / 6.0;
+    let z2 = z * z;
+    // Estrin's scheme: independent pairs, then one level.
+    let p01 = 1.0 / 6.0 - z * (1.0 / 120.0);
+    let p23 = 1.0 / 5_040.0 - z * (1.0 / 362_880.0);
+    let s = p01 + z2 * (p23 + z2 * (1.0 / 39_916_800.0));
     x + (y * (1.0 - 0.5 * z) - x * z * s)
 }
 
@@ -325,18 +359,17 @@ fn eqln_sin_kernel(x: f32, y: f32) -> f32 {
 #[inline]
 fn eqln_cos_kernel(x: f32, y: f32) -> f32 {
     let z = x * x;
-    let mut c = -1.0 / 479_001_600.0;
-    c = c * z + 1.0 / 3_628_800.0;
-    c = c * z - 1.0 / 40_320.0;
-    c = c * z + 1.0 / 720.0;
-    c = c * z - 1.0 / 24.0;
+    let z2 = z * z;
+    let q01 = -1.0 / 24.0 + z * (1.0 / 720.0);
+    let q23 = -1.0 / 40_320.0 + z * (1.0 / 3_628_800.0);
+    let c = q01 + z2 * (q23 - z2 * (1.0 / 479_001_600.0));
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     w + (((1.0 - w) - hz) - (z * z * c + x * y))
 }
 
 /// `sin x` in single precision without a math library: within 1 ulp for |x| < 12 868;
-/// beyond, the reduction loses accuracy gradually, and for |x| ≥ 1e9 it returns 0. NaN and
+/// beyond, the reduction loses accuracy gradually, and for |x| ≥ 6e6 (where consecutive floats are 0.5 apart) it returns 0. NaN and
 /// infinities give NaN.
 #[inline]
 fn eqln_sin(x: f32) -> f32 {
@@ -344,8 +377,11 @@ fn eqln_sin(x: f32) -> f32 {
     if a.is_nan() || a == f32::INFINITY {
         return f32::NAN;
     }
-    if a >= 1e9 {
+    if a >= 6e6 {
         return 0.0;
+    }
+    if a <= core::f32::consts::FRAC_PI_4 {
+        return eqln_sin_kernel(x, 0.0);
     }
     let (n, y0, y1) = eqln_reduce(x);
     match n {
@@ -357,7 +393,7 @@ fn eqln_sin(x: f32) -> f32 {
 }
 
 /// `cos x` in single precision without a math library: within 1 ulp for |x| < 12 868;
-/// beyond, the reduction loses accuracy gradually, and for |x| ≥ 1e9 it returns 1. NaN and
+/// beyond, the reduction loses accuracy gradually, and for |x| ≥ 6e6 it returns 1. NaN and
 /// infinities give NaN.
 #[inline]
 fn eqln_cos(x: f32) -> f32 {
@@ -365,8 +401,11 @@ fn eqln_cos(x: f32) -> f32 {
     if a.is_nan() || a == f32::INFINITY {
         return f32::NAN;
     }
-    if a >= 1e9 {
+    if a >= 6e6 {
         return 1.0;
+    }
+    if a <= core::f32::consts::FRAC_PI_4 {
+        return eqln_cos_kernel(x, 0.0);
     }
     let (n, y0, y1) = eqln_reduce(x);
     match n {

@@ -13,16 +13,16 @@
 /// z = −0.5488 + 0.5372·sin(−1.254·cos(1.941·γ₁ + 2.514·s)) + 1.065·sech(1.042·γ₁·s − 1.875·γ₁² + 4.493·s² − 0.5877·γ₁ − 0.7611·s + 0.2083·cos(1.941·γ₁ + 2.514·s))
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 7.2e-16, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 6.1e-16, measured at export over 10000 grid points of the feature range x time.
 ///
 /// Cost per call:
 /// - traj: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
 /// - traj_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
 /// - traj_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 0 arithmetic operations, 0 calls of sin/cos/exp/tanh
-/// - eval: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
-/// - eval_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
-/// - eval_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
+/// - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh
+/// - eval: 19 arithmetic operations, 3 calls of sin/cos/exp/tanh
+/// - eval_dt: 21 arithmetic operations, 5 calls of sin/cos/exp/tanh
+/// - eval_dt2: 39 arithmetic operations, 6 calls of sin/cos/exp/tanh
 #[inline]
 #[must_use]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
@@ -123,7 +123,7 @@ pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 1],
+    state: [f64; 6],
 }
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
@@ -140,20 +140,26 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 1]) -> Self {
-        let state = [gamma[0]];
+        let v0: f64 = 1.9414722812305707 * gamma[0];
+        let v1: f64 = -1.463478249788215 * gamma[0];
+        let mut v2: f64 = -0.3514098328813714;
+        v2 -= 1.1211447441844986 * gamma[0];
+        let mut v3: f64 = 0.5699882467600131;
+        v3 -= 3.2888607414672286e-6 * gamma[0];
+        let mut v4: f64 = -0.4100359578376715;
+        v4 += 1.8649592939180286e-5 * gamma[0];
+        let mut v5: f64 = -0.7610733855166882;
+        v5 += 1.0416126831110484 * gamma[0];
+        let state = [v0, v1, v2, v3, v4, v5];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 1.9414722812305707 * self.state[0];
-        v0 += 2.5140105387256235 * t;
-        let mut v1: f64 = -1.463478249788215 * self.state[0];
-        v1 -= 1.8950565396850796 * t;
-        let mut v2: f64 = -0.3514098328813714;
-        v2 -= 1.1211447441844986 * self.state[0];
-        v2 += 2.074541873861197 * t;
+        let v0: f64 = self.state[0] + 2.5140105387256235 * t;
+        let v1: f64 = self.state[1] - 1.8950565396850796 * t;
+        let v2: f64 = self.state[2] + 2.074541873861197 * t;
         let v3: f64 = eqln_cos(v0);
         let v4: f64 = v1 * v2;
         let v5: f64 = -1.2537934547491376 * v3;
@@ -161,12 +167,8 @@ impl Traj {
         v6 -= 1.1428532135812872 * v4;
         let v7: f64 = eqln_sin(v5);
         let v8: f64 = eqln_sech(v6);
-        let mut v9: f64 = 0.5699882467600131;
-        v9 -= 3.2888607414672286e-6 * self.state[0];
-        v9 -= 0.17368161936893986 * t;
-        let mut v10: f64 = -0.4100359578376715;
-        v10 += 1.8649592939180286e-5 * self.state[0];
-        v10 += 0.9848673315378363 * t;
+        let v9: f64 = self.state[3] - 0.17368161936893986 * t;
+        let v10: f64 = self.state[4] + 0.9848673315378363 * t;
         let mut v11: f64 = -0.5488149993894961 + 0.5372217541550847 * v7;
         v11 += 1.0653516460667258 * v8;
         [v9, v10, v11]
@@ -175,13 +177,9 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 1.9414722812305707 * self.state[0];
-        v0 += 2.5140105387256235 * t;
-        let mut v1: f64 = -1.463478249788215 * self.state[0];
-        v1 -= 1.8950565396850796 * t;
-        let mut v2: f64 = -0.3514098328813714;
-        v2 -= 1.1211447441844986 * self.state[0];
-        v2 += 2.074541873861197 * t;
+        let v0: f64 = self.state[0] + 2.5140105387256235 * t;
+        let v1: f64 = self.state[1] - 1.8950565396850796 * t;
+        let v2: f64 = self.state[2] + 2.074541873861197 * t;
         let v3: f64 = eqln_cos(v0);
         let v4: f64 = v1 * v2;
         let v5: f64 = -1.2537934547491376 * v3;
@@ -189,9 +187,7 @@ impl Traj {
         v6 -= 1.1428532135812872 * v4;
         let v7: f64 = eqln_sech(v6);
         let v8: f64 = eqln_sin(v0);
-        let mut v9: f64 = -0.7610733855166882;
-        v9 += 1.0416126831110484 * self.state[0];
-        v9 += 8.985967150604303 * t;
+        let mut v9: f64 = self.state[5] + 8.985967150604303 * t;
         v9 -= 0.5236901016465401 * v8;
         let v10: f64 = eqln_cos(v5);
         let v11: f64 = v8 * v10;
@@ -205,13 +201,9 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 1.9414722812305707 * self.state[0];
-        v0 += 2.5140105387256235 * t;
-        let mut v1: f64 = -1.463478249788215 * self.state[0];
-        v1 -= 1.8950565396850796 * t;
-        let mut v2: f64 = -0.3514098328813714;
-        v2 -= 1.1211447441844986 * self.state[0];
-        v2 += 2.074541873861197 * t;
+        let v0: f64 = self.state[0] + 2.5140105387256235 * t;
+        let v1: f64 = self.state[1] - 1.8950565396850796 * t;
+        let v2: f64 = self.state[2] + 2.074541873861197 * t;
         let v3: f64 = eqln_cos(v0);
         let v4: f64 = v1 * v2;
         let v5: f64 = -1.2537934547491376 * v3;
@@ -220,9 +212,7 @@ impl Traj {
         let v7: f64 = eqln_sin(v5);
         let v8: f64 = eqln_sech(v6);
         let v9: f64 = eqln_sin(v0);
-        let mut v10: f64 = -0.7610733855166882;
-        v10 += 1.0416126831110484 * self.state[0];
-        v10 += 8.985967150604303 * t;
+        let mut v10: f64 = self.state[5] + 8.985967150604303 * t;
         v10 -= 0.5236901016465401 * v9;
         let v11: f64 = eqln_cos(v5);
         let v12: f64 = eqln_tanh(v6);
@@ -273,14 +263,68 @@ fn eqln_tanh(z: f64) -> f64 {
     r
 }
 
-/// `e^x` without a math library: `x = k ln 2 + r` (Cody–Waite, `k ln2_hi` exact), then
-/// `e^r = 1 + r + r² q(r)` from the Taylor series to `r¹⁵`, then scaling by `2^k`.
-/// Within 1 ulp of the true value; 0 below −745.2, infinity above 709.8.
+/// `e^x` without a math library: `x = (32 m + j) ln2/32 + r` (Cody–Waite, `k ln2_32_hi`
+/// exact), `e^x = 2^m · 2^(j/32) · e^r` with `2^(j/32)` from a table of `hi · (1 + tail)`
+/// pairs and `e^r − 1` (|r| ≤ ln2/64) from its Taylor series to `r⁶`. Within 1 ulp of the true
+/// value; 0 below −745.2, infinity above 709.8.
 #[inline]
 fn eqln_exp(x: f64) -> f64 {
-    // ln 2 split so that `k * LN2_HI` is exact for |k| < 2¹¹.
-    const LN2_HI: f64 = 0.6931471805598903;
-    const LN2_LO: f64 = 5.497923018708371e-14;
+    // ln2/32 split so that `k * LN2_32_HI` is exact for |k| < 2¹⁶.
+    const LN2_32_HI: f64 = 0.021660849392446835;
+    const LN2_32_LO: f64 = 5.145609244655338e-14;
+    const INV_LN2_32: f64 = 46.16624130844683;
+    /// `2^(j/32)` as `hi · (1 + tail)`.
+    const EXP2_32: [(f64, f64); 32] = [
+        (1.0, 0.0),
+        (1.0218971486541166, 4.9997448722726326e-17),
+        (1.0442737824274138, 8.189317638195515e-17),
+        (1.0671404006768237, -7.402825309426177e-17),
+        (1.0905077326652577, -2.7939114859515733e-17),
+        (1.1143867425958924, 9.341710609905046e-17),
+        (1.1387886347566916, 7.826573258636076e-17),
+        (1.1637248587775775, 3.2904726646008416e-17),
+        (1.189207115002721, 3.3484623336251524e-17),
+        (1.215247359980469, -6.346552106729483e-17),
+        (1.241857812073484, 3.750854201303127e-17),
+        (1.2690509571917332, 2.1023049675215714e-18),
+        (1.2968395546510096, 1.9572585293112036e-17),
+        (1.3252366431597413, -2.1571477251208752e-17),
+        (1.3542555469368927, 5.68648095791174e-17),
+        (1.383909881963832, -4.8923067513522756e-17),
+        (core::f64::consts::SQRT_2, -6.835808657661922e-17),
+        (1.4451808069770467, -2.092304381843353e-17),
+        (1.4768261459394993, -2.3591094770850053e-17),
+        (1.5091644275934228, -6.735219232374683e-17),
+        (1.5422108254079407, 5.1548301170786783e-17),
+        (1.5759808451078865, -6.432131775424189e-18),
+        (1.6104903319492543, 1.5341410053603723e-17),
+        (1.645755478153965, -6.152602891550265e-17),
+        (1.681792830507429, 4.875160526227062e-17),
+        (1.718619298122478, -1.0772487078934056e-17),
+        (1.7562521603732995, 1.685487290628973e-17),
+        (1.7947090750031072, 1.01562190116415e-17),
+        (1.8340080864093424, 1.790126907604513e-17),
+        (1.8741676341103, -3.266924100901318e-17),
+        (1.9152065613971474, -5.545065618639427e-17),
+        (1.9571441241754002, 4.5784915277060095e-17),
+    ];
+    // Adding and subtracting 1.5·2⁵² rounds to an integer without a conversion on the
+    // critical path (NaN and large |x| are handled below, before `k` is used).
+    let kf = (x * INV_LN2_32 + 6_755_399_441_055_744.0) - 6_755_399_441_055_744.0;
+    let k = kf as i32;
+    let r = (x - kf * LN2_32_HI) - kf * LN2_32_LO;
+    let r2 = r * r;
+    let p = r + r2
+        * ((0.5 + r * (1.0 / 6.0)) + r2 * ((1.0 / 24.0 + r * (1.0 / 120.0)) + r2 * (1.0 / 720.0)));
+    let (hi, tail) = EXP2_32[(k & 31) as usize];
+    let q = tail + p;
+    let m = k >> 5;
+    // e^x = 2^m · hi · (1 + q).
+    if x > -708.0 && x < 708.0 {
+        // A normal result: scale `hi` by adding m to its exponent.
+        let scaled = f64::from_bits(hi.to_bits().wrapping_add((i64::from(m) << 52) as u64));
+        return scaled + scaled * q;
+    }
     if x.is_nan() {
         return x;
     }
@@ -290,35 +334,14 @@ fn eqln_exp(x: f64) -> f64 {
     if x < -745.2 {
         return 0.0;
     }
-    let half = if x < 0.0 { -0.5 } else { 0.5 };
-    // |x| ≤ 745.2, so the conversion cannot saturate.
-    let k = (x * core::f64::consts::LOG2_E + half) as i32;
-    let kf = f64::from(k);
-    let hi = x - kf * LN2_HI;
-    let lo = kf * LN2_LO;
-    let r = hi - lo;
-    let mut q = 1.0 / 1_307_674_368_000.0;
-    q = q * r + 1.0 / 87_178_291_200.0;
-    q = q * r + 1.0 / 6_227_020_800.0;
-    q = q * r + 1.0 / 479_001_600.0;
-    q = q * r + 1.0 / 39_916_800.0;
-    q = q * r + 1.0 / 3_628_800.0;
-    q = q * r + 1.0 / 362_880.0;
-    q = q * r + 1.0 / 40_320.0;
-    q = q * r + 1.0 / 5_040.0;
-    q = q * r + 1.0 / 720.0;
-    q = q * r + 1.0 / 120.0;
-    q = q * r + 1.0 / 24.0;
-    q = q * r + 1.0 / 6.0;
-    q = q * r + 0.5;
-    let y = 1.0 + (hi - (lo - r * r * q));
-    // 2^k in two steps where 2^k alone is not a normal number.
-    if k > 1023 {
-        y * 2.0 * f64::from_bits(((k - 1 + 1023) as u64) << 52)
-    } else if k < -1022 {
-        y * f64::from_bits(((k + 54 + 1023) as u64) << 52) * (1.0 / 18_014_398_509_481_984.0)
+    let y = hi + hi * q;
+    // 2^m in two steps where 2^m alone is not a normal number.
+    if m > 1023 {
+        y * 2.0 * f64::from_bits(((m - 1 + 1023) as u64) << 52)
+    } else if m < -1022 {
+        y * f64::from_bits(((m + 54 + 1023) as u64) << 52) * (1.0 / 18_014_398_509_481_984.0)
     } else {
-        y * f64::from_bits(((k + 1023) as u64) << 52)
+        y * f64::from_bits(((m + 1023) as u64) << 52)
     }
 }
 
@@ -330,14 +353,13 @@ fn eqln_reduce(x: f64) -> (i64, f64, f64) {
     const PIO2_1: f64 = 1.5707963267341256;
     const PIO2_2: f64 = 6.077100506303966e-11;
     const PIO2_3: f64 = 2.0222662487959506e-21;
-    let half = if x < 0.0 { -0.5 } else { 0.5 };
-    // The callers pass |x| < 1e15, so the conversion cannot saturate.
-    let k = (x * core::f64::consts::FRAC_2_PI + half) as i64;
-    let kf = k as f64;
+    // Rounding by adding and subtracting 1.5·2⁵²; the callers pass |x| < 1e15, so `k` is exact.
+    let kf = (x * core::f64::consts::FRAC_2_PI + 6_755_399_441_055_744.0) - 6_755_399_441_055_744.0;
+    let k = kf as i64;
     let hi = x - kf * PIO2_1;
-    let (hi, e1) = eqln_two_sum(hi, -(kf * PIO2_2));
-    let (hi, e2) = eqln_two_sum(hi, -(kf * PIO2_3));
-    let lo = e1 + e2;
+    let (hi, e) = eqln_two_sum(hi, -(kf * PIO2_2));
+    // k·PIO2_3 is below 2⁻⁴⁸ of the remainder's scale: it joins the low part directly.
+    let lo = e - kf * PIO2_3;
     let y0 = hi + lo;
     let y1 = (hi - y0) + lo;
     (k & 3, y0, y1)
@@ -355,14 +377,14 @@ fn eqln_two_sum(a: f64, b: f64) -> (f64, f64) {
 #[inline]
 fn eqln_sin_kernel(x: f64, y: f64) -> f64 {
     let z = x * x;
-    let mut s = -1.0 / 355_687_428_096_000.0;
-    s = s * z + 1.0 / 1_307_674_368_000.0;
-    s = s * z - 1.0 / 6_227_020_800.0;
-    s = s * z + 1.0 / 39_916_800.0;
-    s = s * z - 1.0 / 362_880.0;
-    s = s * z + 1.0 / 5_040.0;
-    s = s * z - 1.0 / 120.0;
-    s = s * z + 1.0 / 6.0;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    // Estrin's scheme: four independent pairs, then two levels.
+    let p01 = 1.0 / 6.0 - z * (1.0 / 120.0);
+    let p23 = 1.0 / 5_040.0 - z * (1.0 / 362_880.0);
+    let p45 = 1.0 / 39_916_800.0 - z * (1.0 / 6_227_020_800.0);
+    let p67 = 1.0 / 1_307_674_368_000.0 - z * (1.0 / 355_687_428_096_000.0);
+    let s = (p01 + z2 * p23) + z4 * (p45 + z2 * p67);
     x + (y * (1.0 - 0.5 * z) - x * z * s)
 }
 
@@ -371,14 +393,13 @@ fn eqln_sin_kernel(x: f64, y: f64) -> f64 {
 #[inline]
 fn eqln_cos_kernel(x: f64, y: f64) -> f64 {
     let z = x * x;
-    let mut c = 1.0 / 6_402_373_705_728_000.0;
-    c = c * z - 1.0 / 20_922_789_888_000.0;
-    c = c * z + 1.0 / 87_178_291_200.0;
-    c = c * z - 1.0 / 479_001_600.0;
-    c = c * z + 1.0 / 3_628_800.0;
-    c = c * z - 1.0 / 40_320.0;
-    c = c * z + 1.0 / 720.0;
-    c = c * z - 1.0 / 24.0;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let q01 = -1.0 / 24.0 + z * (1.0 / 720.0);
+    let q23 = -1.0 / 40_320.0 + z * (1.0 / 3_628_800.0);
+    let q45 = -1.0 / 479_001_600.0 + z * (1.0 / 87_178_291_200.0);
+    let q67 = -1.0 / 20_922_789_888_000.0 + z * (1.0 / 6_402_373_705_728_000.0);
+    let c = (q01 + z2 * q23) + z4 * (q45 + z2 * q67);
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     w + (((1.0 - w) - hz) - (z * z * c + x * y))
@@ -395,6 +416,9 @@ fn eqln_sin(x: f64) -> f64 {
     }
     if a >= 1e15 {
         return 0.0;
+    }
+    if a <= core::f64::consts::FRAC_PI_4 {
+        return eqln_sin_kernel(x, 0.0);
     }
     let (n, y0, y1) = eqln_reduce(x);
     match n {
@@ -415,6 +439,9 @@ fn eqln_cos(x: f64) -> f64 {
     }
     if a >= 1e15 {
         return 1.0;
+    }
+    if a <= core::f64::consts::FRAC_PI_4 {
+        return eqln_cos_kernel(x, 0.0);
     }
     let (n, y0, y1) = eqln_reduce(x);
     match n {

@@ -19,10 +19,10 @@
 /// - traj: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
 /// - traj_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
 /// - traj_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 0 arithmetic operations, 0 calls of sin/cos/exp/tanh
-/// - eval: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
-/// - eval_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
-/// - eval_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
+/// - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh
+/// - eval: 19 arithmetic operations, 3 calls of sin/cos/exp/tanh
+/// - eval_dt: 21 arithmetic operations, 5 calls of sin/cos/exp/tanh
+/// - eval_dt2: 39 arithmetic operations, 6 calls of sin/cos/exp/tanh
 #[inline]
 #[must_use]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
@@ -123,7 +123,7 @@ pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 1],
+    state: [f64; 6],
 }
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
@@ -140,20 +140,26 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 1]) -> Self {
-        let state = [gamma[0]];
+        let v0: f64 = 1.9414722812305707 * gamma[0];
+        let v1: f64 = -1.463478249788215 * gamma[0];
+        let mut v2: f64 = -0.3514098328813714;
+        v2 -= 1.1211447441844986 * gamma[0];
+        let mut v3: f64 = 0.5699882467600131;
+        v3 -= 3.2888607414672286e-6 * gamma[0];
+        let mut v4: f64 = -0.4100359578376715;
+        v4 += 1.8649592939180286e-5 * gamma[0];
+        let mut v5: f64 = -0.7610733855166882;
+        v5 += 1.0416126831110484 * gamma[0];
+        let state = [v0, v1, v2, v3, v4, v5];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 1.9414722812305707 * self.state[0];
-        v0 += 2.5140105387256235 * t;
-        let mut v1: f64 = -1.463478249788215 * self.state[0];
-        v1 -= 1.8950565396850796 * t;
-        let mut v2: f64 = -0.3514098328813714;
-        v2 -= 1.1211447441844986 * self.state[0];
-        v2 += 2.074541873861197 * t;
+        let v0: f64 = self.state[0] + 2.5140105387256235 * t;
+        let v1: f64 = self.state[1] - 1.8950565396850796 * t;
+        let v2: f64 = self.state[2] + 2.074541873861197 * t;
         let v3: f64 = v0.cos();
         let v4: f64 = v1 * v2;
         let v5: f64 = -1.2537934547491376 * v3;
@@ -161,12 +167,8 @@ impl Traj {
         v6 -= 1.1428532135812872 * v4;
         let v7: f64 = v5.sin();
         let v8: f64 = eqln_sech(v6);
-        let mut v9: f64 = 0.5699882467600131;
-        v9 -= 3.2888607414672286e-6 * self.state[0];
-        v9 -= 0.17368161936893986 * t;
-        let mut v10: f64 = -0.4100359578376715;
-        v10 += 1.8649592939180286e-5 * self.state[0];
-        v10 += 0.9848673315378363 * t;
+        let v9: f64 = self.state[3] - 0.17368161936893986 * t;
+        let v10: f64 = self.state[4] + 0.9848673315378363 * t;
         let mut v11: f64 = -0.5488149993894961 + 0.5372217541550847 * v7;
         v11 += 1.0653516460667258 * v8;
         [v9, v10, v11]
@@ -175,13 +177,9 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 1.9414722812305707 * self.state[0];
-        v0 += 2.5140105387256235 * t;
-        let mut v1: f64 = -1.463478249788215 * self.state[0];
-        v1 -= 1.8950565396850796 * t;
-        let mut v2: f64 = -0.3514098328813714;
-        v2 -= 1.1211447441844986 * self.state[0];
-        v2 += 2.074541873861197 * t;
+        let v0: f64 = self.state[0] + 2.5140105387256235 * t;
+        let v1: f64 = self.state[1] - 1.8950565396850796 * t;
+        let v2: f64 = self.state[2] + 2.074541873861197 * t;
         let v3: f64 = v0.cos();
         let v4: f64 = v1 * v2;
         let v5: f64 = -1.2537934547491376 * v3;
@@ -189,9 +187,7 @@ impl Traj {
         v6 -= 1.1428532135812872 * v4;
         let v7: f64 = eqln_sech(v6);
         let v8: f64 = v0.sin();
-        let mut v9: f64 = -0.7610733855166882;
-        v9 += 1.0416126831110484 * self.state[0];
-        v9 += 8.985967150604303 * t;
+        let mut v9: f64 = self.state[5] + 8.985967150604303 * t;
         v9 -= 0.5236901016465401 * v8;
         let v10: f64 = v5.cos();
         let v11: f64 = v8 * v10;
@@ -205,13 +201,9 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 1.9414722812305707 * self.state[0];
-        v0 += 2.5140105387256235 * t;
-        let mut v1: f64 = -1.463478249788215 * self.state[0];
-        v1 -= 1.8950565396850796 * t;
-        let mut v2: f64 = -0.3514098328813714;
-        v2 -= 1.1211447441844986 * self.state[0];
-        v2 += 2.074541873861197 * t;
+        let v0: f64 = self.state[0] + 2.5140105387256235 * t;
+        let v1: f64 = self.state[1] - 1.8950565396850796 * t;
+        let v2: f64 = self.state[2] + 2.074541873861197 * t;
         let v3: f64 = v0.cos();
         let v4: f64 = v1 * v2;
         let v5: f64 = -1.2537934547491376 * v3;
@@ -220,9 +212,7 @@ impl Traj {
         let v7: f64 = v5.sin();
         let v8: f64 = eqln_sech(v6);
         let v9: f64 = v0.sin();
-        let mut v10: f64 = -0.7610733855166882;
-        v10 += 1.0416126831110484 * self.state[0];
-        v10 += 8.985967150604303 * t;
+        let mut v10: f64 = self.state[5] + 8.985967150604303 * t;
         v10 -= 0.5236901016465401 * v9;
         let v11: f64 = v5.cos();
         let v12: f64 = v6.tanh();

@@ -21,10 +21,10 @@
 /// - traj: 29 arithmetic operations, 3 calls of sin/cos/exp/tanh
 /// - traj_dt: 60 arithmetic operations, 5 calls of sin/cos/exp/tanh
 /// - traj_dt2: 80 arithmetic operations, 5 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 1 arithmetic operations, 1 calls of sin/cos/exp/tanh
-/// - eval: 28 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - eval_dt: 59 arithmetic operations, 4 calls of sin/cos/exp/tanh
-/// - eval_dt2: 79 arithmetic operations, 4 calls of sin/cos/exp/tanh
+/// - init (once per gamma): 13 arithmetic operations, 1 calls of sin/cos/exp/tanh
+/// - eval: 26 arithmetic operations, 2 calls of sin/cos/exp/tanh
+/// - eval_dt: 47 arithmetic operations, 4 calls of sin/cos/exp/tanh
+/// - eval_dt2: 71 arithmetic operations, 4 calls of sin/cos/exp/tanh
 #[inline]
 #[must_use]
 pub fn traj(gamma: &[f64; 2], t: f64) -> [f64; 3] {
@@ -161,7 +161,7 @@ pub fn traj_dt2(gamma: &[f64; 2], t: f64) -> [f64; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 2],
+    state: [f64; 7],
 }
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
@@ -180,7 +180,19 @@ impl Traj {
     pub fn new(gamma: &[f64; 2]) -> Self {
         let v0: f64 = 0.8731623888508723 * gamma[0];
         let v1: f64 = v0.sin();
-        let state = [gamma[1], v1];
+        let mut v2: f64 = -0.7769423426932726;
+        v2 += 2.2091598146086158 * gamma[1];
+        let mut v3: f64 = -1.6720000191589217;
+        v3 += 4.78766248860911 * gamma[1];
+        let mut v4: f64 = -2.5241371023952035;
+        v4 += 7.227701185866654 * gamma[1];
+        let mut v5: f64 = 0.09956107506982313;
+        v5 -= 0.28508661421975817 * gamma[1];
+        let mut v6: f64 = -0.06635565415131968;
+        v6 += 0.1900050673726677 * gamma[1];
+        let mut v7: f64 = 0.3761090957631619;
+        v7 -= 1.0769637492682522 * gamma[1];
+        let state = [v2, v1, v3, v4, v5, v6, v7];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
@@ -188,9 +200,7 @@ impl Traj {
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
         let v0: f64 = 0.09235901731505043 - 3.1173261579172786 * t;
-        let mut v1: f64 = -0.7769423426932726;
-        v1 += 2.2091598146086158 * self.state[0];
-        v1 -= 0.18345422694393382 * t;
+        let v1: f64 = self.state[0] - 0.18345422694393382 * t;
         let v2: f64 = v0 * v1;
         let v3: f64 = -0.6952070191657255 * v2;
         let v4: f64 = 2.7832248781621525 - 1.0495202217787711 * v2;
@@ -212,9 +222,7 @@ impl Traj {
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
         let v0: f64 = 0.09235901731505043 - 3.1173261579172786 * t;
-        let mut v1: f64 = -0.7769423426932726;
-        v1 += 2.2091598146086158 * self.state[0];
-        v1 -= 0.18345422694393382 * t;
+        let v1: f64 = self.state[0] - 0.18345422694393382 * t;
         let v2: f64 = v0 * v1;
         let v3: f64 = -0.6952070191657255 * v2;
         let v4: f64 = 2.7832248781621525 - 1.0495202217787711 * v2;
@@ -223,31 +231,21 @@ impl Traj {
         let mut v7: f64 = 0.0812566952094744 + 0.04139686449228916 * v2;
         v7 -= 0.30872229034551785 * v5;
         v7 -= 1.1530143115257137 * v6;
-        let mut v8: f64 = -1.6720000191589217;
-        v8 += 4.78766248860911 * self.state[0];
-        v8 -= 0.7951592410002812 * t;
-        let mut v9: f64 = -2.5241371023952035;
-        v9 += 7.227701185866654 * self.state[0];
-        v9 -= 1.200413229379543 * t;
+        let v8: f64 = self.state[2] - 0.7951592410002812 * t;
+        let v9: f64 = self.state[3] - 1.200413229379543 * t;
         let v10: f64 = v3.cos();
         let v11: f64 = v8 * v10;
         let v12: f64 = v4.tanh();
         let v13: f64 = v6 * v9 * v12;
-        let mut v14: f64 = 0.09956107506982313;
-        v14 -= 0.28508661421975817 * self.state[0];
-        v14 += 0.04734862917377027 * t;
+        let mut v14: f64 = self.state[4] + 0.04734862917377027 * t;
         v14 -= 0.30872229034551785 * v11;
         v14 += 1.1530143115257137 * v13;
         let v15: f64 = v1 * self.state[1] * v7;
         let v16: f64 = v0 * self.state[1] * v7;
         let v17: f64 = v0 * v1 * self.state[1] * v14;
-        let mut v18: f64 = -0.06635565415131968;
-        v18 += 0.1900050673726677 * self.state[0];
-        v18 -= 0.031557004178494226 * t;
+        let mut v18: f64 = self.state[5] - 0.031557004178494226 * t;
         v18 += 0.002581175228427573 * v11;
-        let mut v19: f64 = 0.3761090957631619;
-        v19 -= 1.0769637492682522 * self.state[0];
-        v19 += 0.17886759551042325 * t;
+        let mut v19: f64 = self.state[6] + 0.17886759551042325 * t;
         v19 -= 0.014630305338506863 * v11;
         let mut v20: f64 = 6.483207899712509 * v15;
         v20 += 0.3815359167143409 * v16;
@@ -259,9 +257,7 @@ impl Traj {
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
         let v0: f64 = 0.09235901731505043 - 3.1173261579172786 * t;
-        let mut v1: f64 = -0.7769423426932726;
-        v1 += 2.2091598146086158 * self.state[0];
-        v1 -= 0.18345422694393382 * t;
+        let v1: f64 = self.state[0] - 0.18345422694393382 * t;
         let v2: f64 = v0 * v1;
         let v3: f64 = -0.6952070191657255 * v2;
         let v4: f64 = 2.7832248781621525 - 1.0495202217787711 * v2;
@@ -270,20 +266,14 @@ impl Traj {
         let mut v7: f64 = 0.0812566952094744 + 0.04139686449228916 * v2;
         v7 -= 0.30872229034551785 * v5;
         v7 -= 1.1530143115257137 * v6;
-        let mut v8: f64 = -1.6720000191589217;
-        v8 += 4.78766248860911 * self.state[0];
-        v8 -= 0.7951592410002812 * t;
-        let mut v9: f64 = -2.5241371023952035;
-        v9 += 7.227701185866654 * self.state[0];
-        v9 -= 1.200413229379543 * t;
+        let v8: f64 = self.state[2] - 0.7951592410002812 * t;
+        let v9: f64 = self.state[3] - 1.200413229379543 * t;
         let v10: f64 = v3.cos();
         let v11: f64 = v8 * v10;
         let v12: f64 = v4.tanh();
         let v13: f64 = v6 * v12;
         let v14: f64 = v6 * v9 * v12;
-        let mut v15: f64 = 0.09956107506982313;
-        v15 -= 0.28508661421975817 * self.state[0];
-        v15 += 0.04734862917377027 * t;
+        let mut v15: f64 = self.state[4] + 0.04734862917377027 * t;
         v15 -= 0.30872229034551785 * v11;
         v15 += 1.1530143115257137 * v14;
         let v16: f64 = v5 * v8 * v8;

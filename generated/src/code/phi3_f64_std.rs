@@ -23,10 +23,10 @@
 /// - traj: 45 arithmetic operations, 4 calls of sin/cos/exp/tanh
 /// - traj_dt: 85 arithmetic operations, 8 calls of sin/cos/exp/tanh
 /// - traj_dt2: 112 arithmetic operations, 8 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 20 arithmetic operations, 0 calls of sin/cos/exp/tanh
-/// - eval: 41 arithmetic operations, 4 calls of sin/cos/exp/tanh
-/// - eval_dt: 65 arithmetic operations, 8 calls of sin/cos/exp/tanh
-/// - eval_dt2: 100 arithmetic operations, 8 calls of sin/cos/exp/tanh
+/// - init (once per gamma): 40 arithmetic operations, 0 calls of sin/cos/exp/tanh
+/// - eval: 31 arithmetic operations, 4 calls of sin/cos/exp/tanh
+/// - eval_dt: 47 arithmetic operations, 8 calls of sin/cos/exp/tanh
+/// - eval_dt2: 80 arithmetic operations, 8 calls of sin/cos/exp/tanh
 #[inline]
 #[must_use]
 pub fn traj(gamma: &[f64; 3], t: f64) -> [f64; 3] {
@@ -217,7 +217,7 @@ pub fn traj_dt2(gamma: &[f64; 3], t: f64) -> [f64; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 8],
+    state: [f64; 11],
 }
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
@@ -249,34 +249,45 @@ impl Traj {
         let mut v4: f64 = 0.485810979779254;
         v4 += 0.008976462618897322 * gamma[0];
         v4 -= 0.9941532548617722 * gamma[1];
-        let mut state = [0.0; 8];
-        state[0] = gamma[0];
-        state[1] = gamma[1];
-        state[2] = gamma[2];
-        state[3] = v0;
-        state[4] = v1;
-        state[5] = v2;
-        state[6] = v3;
-        state[7] = v4;
+        let mut v5: f64 = 0.7055122120924905;
+        v5 += 0.19184017217726357 * gamma[0];
+        v5 -= 0.013116795810597813 * gamma[1];
+        v5 -= 1.9349028849709522 * gamma[2];
+        let mut v6: f64 = 0.7381326251044987;
+        v6 -= 4.045548700297653 * gamma[0];
+        v6 -= 1.256665921900173 * gamma[2];
+        let mut v7: f64 = -3.150804296176262;
+        v7 -= 0.05821827451684758 * gamma[0];
+        v7 += 6.447738887868279 * gamma[1];
+        let mut v8: f64 = -0.494947188382166;
+        v8 -= 0.009145274849200868 * gamma[0];
+        v8 += 1.01284939780158 * gamma[1];
+        let v9: f64 = v1 * v1;
+        let v10: f64 = v2 * v2;
+        let mut state = [0.0; 11];
+        state[0] = v5;
+        state[1] = v0;
+        state[2] = v6;
+        state[3] = v1;
+        state[4] = v2;
+        state[5] = v7;
+        state[6] = v8;
+        state[7] = v3;
+        state[8] = v4;
+        state[9] = v9;
+        state[10] = v10;
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 0.7055122120924905;
-        v0 += 0.19184017217726357 * self.state[0];
-        v0 -= 0.013116795810597813 * self.state[1];
-        v0 -= 1.9349028849709522 * self.state[2];
-        v0 += 0.0229050177899252 * t;
+        let v0: f64 = self.state[0] + 0.0229050177899252 * t;
         let v1: f64 = 0.016522773487917815 - 2.910006405905405 * t;
         let v2: f64 = v0.cos();
-        let v3: f64 = v1 * self.state[3];
+        let v3: f64 = v1 * self.state[1];
         let v4: f64 = -0.5586673528289157 * v3;
-        let mut v5: f64 = 0.7381326251044987;
-        v5 -= 4.045548700297653 * self.state[0];
-        v5 -= 1.256665921900173 * self.state[2];
-        v5 -= 0.7001656184533407 * v3;
+        let v5: f64 = self.state[2] - 0.7001656184533407 * v3;
         let v6: f64 = 4.639046028087636 * v2 + 1.130041774278044 * v3;
         let v7: f64 = v4.sin();
         let v8: f64 = v5.cos();
@@ -298,19 +309,12 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 0.7055122120924905;
-        v0 += 0.19184017217726357 * self.state[0];
-        v0 -= 0.013116795810597813 * self.state[1];
-        v0 -= 1.9349028849709522 * self.state[2];
-        v0 += 0.0229050177899252 * t;
+        let v0: f64 = self.state[0] + 0.0229050177899252 * t;
         let v1: f64 = 0.016522773487917815 - 2.910006405905405 * t;
         let v2: f64 = v0.cos();
-        let v3: f64 = v1 * self.state[3];
+        let v3: f64 = v1 * self.state[1];
         let v4: f64 = -0.5586673528289157 * v3;
-        let mut v5: f64 = 0.7381326251044987;
-        v5 -= 4.045548700297653 * self.state[0];
-        v5 -= 1.256665921900173 * self.state[2];
-        v5 -= 0.7001656184533407 * v3;
+        let v5: f64 = self.state[2] - 0.7001656184533407 * v3;
         let v6: f64 = 4.639046028087636 * v2 + 1.130041774278044 * v3;
         let v7: f64 = v4.sin();
         let v8: f64 = v5.cos();
@@ -323,48 +327,35 @@ impl Traj {
         v11 -= 0.5591473201454463 * v8;
         v11 -= 0.08312122056272989 * v9;
         let v12: f64 = v0.sin();
-        let mut v13: f64 = -3.150804296176262;
-        v13 -= 0.05821827451684758 * self.state[0];
-        v13 += 6.447738887868279 * self.state[1];
-        v13 -= 0.10625743180162914 * v12;
+        let v13: f64 = self.state[5] - 0.10625743180162914 * v12;
         let v14: f64 = v4.cos();
-        let v15: f64 = self.state[4] * v14;
+        let v15: f64 = self.state[3] * v14;
         let v16: f64 = v5.sin();
-        let v17: f64 = self.state[5] * v16;
+        let v17: f64 = self.state[4] * v16;
         let v18: f64 = v6.tanh();
         let v19: f64 = v9 * v13 * v18;
         let mut v20: f64 = -0.28775542708086016 * v15;
         v20 += 0.06689773411263795 * v17;
         v20 -= 1.3500591835191993 * v19;
-        let mut v21: f64 = -0.494947188382166;
-        v21 -= 0.009145274849200868 * self.state[0];
-        v21 += 1.01284939780158 * self.state[1];
-        v21 -= 0.5762225178030927 * v15;
+        let mut v21: f64 = self.state[6] - 0.5762225178030927 * v15;
         v21 += 0.5591473201454463 * v17;
         v21 += 0.08312122056272989 * v19;
         let v22: f64 = v11 * v20;
         let v23: f64 = v10 * v21;
         let mut v24: f64 = -1.5881718610100823 * v22;
         v24 -= 1.5881718610100823 * v23;
-        [self.state[6], self.state[7], v24]
+        [self.state[7], self.state[8], v24]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 0.7055122120924905;
-        v0 += 0.19184017217726357 * self.state[0];
-        v0 -= 0.013116795810597813 * self.state[1];
-        v0 -= 1.9349028849709522 * self.state[2];
-        v0 += 0.0229050177899252 * t;
+        let v0: f64 = self.state[0] + 0.0229050177899252 * t;
         let v1: f64 = 0.016522773487917815 - 2.910006405905405 * t;
         let v2: f64 = v0.cos();
-        let v3: f64 = v1 * self.state[3];
+        let v3: f64 = v1 * self.state[1];
         let v4: f64 = -0.5586673528289157 * v3;
-        let mut v5: f64 = 0.7381326251044987;
-        v5 -= 4.045548700297653 * self.state[0];
-        v5 -= 1.256665921900173 * self.state[2];
-        v5 -= 0.7001656184533407 * v3;
+        let v5: f64 = self.state[2] - 0.7001656184533407 * v3;
         let v6: f64 = 4.639046028087636 * v2 + 1.130041774278044 * v3;
         let v7: f64 = v4.sin();
         let v8: f64 = v5.cos();
@@ -377,27 +368,21 @@ impl Traj {
         v11 -= 0.5591473201454463 * v8;
         v11 -= 0.08312122056272989 * v9;
         let v12: f64 = v0.sin();
-        let mut v13: f64 = -3.150804296176262;
-        v13 -= 0.05821827451684758 * self.state[0];
-        v13 += 6.447738887868279 * self.state[1];
-        v13 -= 0.10625743180162914 * v12;
+        let v13: f64 = self.state[5] - 0.10625743180162914 * v12;
         let v14: f64 = v4.cos();
-        let v15: f64 = self.state[4] * v14;
+        let v15: f64 = self.state[3] * v14;
         let v16: f64 = v5.sin();
-        let v17: f64 = self.state[5] * v16;
+        let v17: f64 = self.state[4] * v16;
         let v18: f64 = v6.tanh();
         let v19: f64 = v9 * v13 * v18;
         let mut v20: f64 = -0.28775542708086016 * v15;
         v20 += 0.06689773411263795 * v17;
         v20 -= 1.3500591835191993 * v19;
-        let mut v21: f64 = -0.494947188382166;
-        v21 -= 0.009145274849200868 * self.state[0];
-        v21 += 1.01284939780158 * self.state[1];
-        v21 -= 0.5762225178030927 * v15;
+        let mut v21: f64 = self.state[6] - 0.5762225178030927 * v15;
         v21 += 0.5591473201454463 * v17;
         v21 += 0.08312122056272989 * v19;
-        let v22: f64 = v7 * self.state[4] * self.state[4];
-        let v23: f64 = v8 * self.state[5] * self.state[5];
+        let v22: f64 = self.state[9] * v7;
+        let v23: f64 = self.state[10] * v8;
         let v24: f64 = v9 * v13 * v13 * v18 * v18;
         let v25: f64 = v2 * v9 * v18;
         let v26: f64 = v9 * v9 * v9 * v13 * v13;

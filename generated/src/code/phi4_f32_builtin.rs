@@ -19,10 +19,10 @@
 /// - traj: 23 arithmetic operations, 2 calls of sin/cos/exp/tanh
 /// - traj_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
 /// - traj_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh
-/// - eval: 21 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - eval_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - eval_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
+/// - init (once per gamma): 9 arithmetic operations, 0 calls of sin/cos/exp/tanh
+/// - eval: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh
+/// - eval_dt: 12 arithmetic operations, 2 calls of sin/cos/exp/tanh
+/// - eval_dt2: 10 arithmetic operations, 2 calls of sin/cos/exp/tanh
 #[inline]
 #[must_use]
 pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 3] {
@@ -75,7 +75,7 @@ pub fn traj_dt2(gamma: &[f32; 1], t: f32) -> [f32; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f32; 2],
+    state: [f32; 5],
 }
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
@@ -93,20 +93,23 @@ impl Traj {
     #[must_use]
     pub fn new(gamma: &[f32; 1]) -> Self {
         let v0: f32 = -0.081494756 + 1.2826033 * gamma[0];
-        let state = [gamma[0], v0];
+        let v1: f32 = 0.31773934 + 0.47611395 * gamma[0];
+        let v2: f32 = 0.41618884 * gamma[0];
+        let v3: f32 = -0.079379424 + 1.2493111 * gamma[0];
+        let v4: f32 = -0.04894998 + 0.770398 * gamma[0];
+        let state = [v1, v2, v0, v3, v4];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f32) -> [f32; 3] {
-        let mut v0: f32 = 0.31773934 + 0.47611395 * self.state[0];
-        v0 += 1.9478078 * t;
-        let v1: f32 = 0.41618884 * self.state[0] - 1.8831558 * t;
+        let v0: f32 = self.state[0] + 1.9478078 * t;
+        let v1: f32 = self.state[1] - 1.8831558 * t;
         let v2: f32 = 0.08682007 - 1.2468917 * t;
         let v3: f32 = eqln_cos(v0);
         let v4: f32 = eqln_cos(v1);
-        let v5: f32 = v2 * self.state[1];
+        let v5: f32 = v2 * self.state[2];
         let mut v6: f32 = 0.24771003 + 0.18369606 * v3 - 0.39631468 * v4;
         v6 -= 0.78117716 * v5;
         let mut v7: f32 = -0.48557517 * v3 + 0.44904095 * v4;
@@ -117,26 +120,21 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 3] {
-        let mut v0: f32 = 0.31773934 + 0.47611395 * self.state[0];
-        v0 += 1.9478078 * t;
-        let v1: f32 = 0.41618884 * self.state[0] - 1.8831558 * t;
+        let v0: f32 = self.state[0] + 1.9478078 * t;
+        let v1: f32 = self.state[1] - 1.8831558 * t;
         let v2: f32 = eqln_sin(v0);
         let v3: f32 = eqln_sin(v1);
-        let mut v4: f32 = -0.079379424 + 1.2493111 * self.state[0];
-        v4 -= 0.35780463 * v2;
+        let mut v4: f32 = self.state[3] - 0.35780463 * v2;
         v4 -= 0.7463223 * v3;
-        let mut v5: f32 = -0.04894998 + 0.770398 * self.state[0];
-        v5 += 0.9458071 * v2;
-        v5 += 0.8456141 * v3;
+        let v5: f32 = self.state[4] + 0.9458071 * v2 + 0.8456141 * v3;
         [0.0, v4, v5]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 3] {
-        let mut v0: f32 = 0.31773934 + 0.47611395 * self.state[0];
-        v0 += 1.9478078 * t;
-        let v1: f32 = 0.41618884 * self.state[0] - 1.8831558 * t;
+        let v0: f32 = self.state[0] + 1.9478078 * t;
+        let v1: f32 = self.state[1] - 1.8831558 * t;
         let v2: f32 = eqln_cos(v0);
         let v3: f32 = eqln_cos(v1);
         let v4: f32 = -0.6969346 * v2 + 1.4054412 * v3;
@@ -169,15 +167,14 @@ fn eqln_reduce(x: f32) -> (i32, f32, f32) {
     const PIO2_2: f32 = 0.0004837513;
     const PIO2_3: f32 = 7.5495336e-08;
     const PIO2_4: f32 = 2.563344e-12;
-    let half = if x < 0.0 { -0.5 } else { 0.5 };
-    // The callers pass |x| < 1e9, so the conversion cannot saturate.
-    let k = (x * core::f32::consts::FRAC_2_PI + half) as i32;
-    let kf = k as f32;
+    // Rounding by adding and subtracting 1.5·2²³; the callers pass |x| < 6e6, so `k` is exact.
+    let kf = (x * core::f32::consts::FRAC_2_PI + 12_582_912.0) - 12_582_912.0;
+    let k = kf as i32;
     let hi = x - kf * PIO2_1;
     let (hi, e1) = eqln_two_sum(hi, -(kf * PIO2_2));
     let (hi, e2) = eqln_two_sum(hi, -(kf * PIO2_3));
-    let (hi, e3) = eqln_two_sum(hi, -(kf * PIO2_4));
-    let lo = e1 + e2 + e3;
+    // k·PIO2_4 is below 2⁻²⁴ of the remainder's scale: it joins the low part directly.
+    let lo = (e1 + e2) - kf * PIO2_4;
     let y0 = hi + lo;
     let y1 = (hi - y0) + lo;
     (k & 3, y0, y1)
@@ -195,11 +192,11 @@ fn eqln_two_sum(a: f32, b: f32) -> (f32, f32) {
 #[inline]
 fn eqln_sin_kernel(x: f32, y: f32) -> f32 {
     let z = x * x;
-    let mut s = 1.0 / 39_916_800.0;
-    s = s * z - 1.0 / 362_880.0;
-    s = s * z + 1.0 / 5_040.0;
-    s = s * z - 1.0 / 120.0;
-    s = s * z + 1.0 / 6.0;
+    let z2 = z * z;
+    // Estrin's scheme: independent pairs, then one level.
+    let p01 = 1.0 / 6.0 - z * (1.0 / 120.0);
+    let p23 = 1.0 / 5_040.0 - z * (1.0 / 362_880.0);
+    let s = p01 + z2 * (p23 + z2 * (1.0 / 39_916_800.0));
     x + (y * (1.0 - 0.5 * z) - x * z * s)
 }
 
@@ -208,18 +205,17 @@ fn eqln_sin_kernel(x: f32, y: f32) -> f32 {
 #[inline]
 fn eqln_cos_kernel(x: f32, y: f32) -> f32 {
     let z = x * x;
-    let mut c = -1.0 / 479_001_600.0;
-    c = c * z + 1.0 / 3_628_800.0;
-    c = c * z - 1.0 / 40_320.0;
-    c = c * z + 1.0 / 720.0;
-    c = c * z - 1.0 / 24.0;
+    let z2 = z * z;
+    let q01 = -1.0 / 24.0 + z * (1.0 / 720.0);
+    let q23 = -1.0 / 40_320.0 + z * (1.0 / 3_628_800.0);
+    let c = q01 + z2 * (q23 - z2 * (1.0 / 479_001_600.0));
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     w + (((1.0 - w) - hz) - (z * z * c + x * y))
 }
 
 /// `sin x` in single precision without a math library: within 1 ulp for |x| < 12 868;
-/// beyond, the reduction loses accuracy gradually, and for |x| ≥ 1e9 it returns 0. NaN and
+/// beyond, the reduction loses accuracy gradually, and for |x| ≥ 6e6 (where consecutive floats are 0.5 apart) it returns 0. NaN and
 /// infinities give NaN.
 #[inline]
 fn eqln_sin(x: f32) -> f32 {
@@ -227,8 +223,11 @@ fn eqln_sin(x: f32) -> f32 {
     if a.is_nan() || a == f32::INFINITY {
         return f32::NAN;
     }
-    if a >= 1e9 {
+    if a >= 6e6 {
         return 0.0;
+    }
+    if a <= core::f32::consts::FRAC_PI_4 {
+        return eqln_sin_kernel(x, 0.0);
     }
     let (n, y0, y1) = eqln_reduce(x);
     match n {
@@ -240,7 +239,7 @@ fn eqln_sin(x: f32) -> f32 {
 }
 
 /// `cos x` in single precision without a math library: within 1 ulp for |x| < 12 868;
-/// beyond, the reduction loses accuracy gradually, and for |x| ≥ 1e9 it returns 1. NaN and
+/// beyond, the reduction loses accuracy gradually, and for |x| ≥ 6e6 it returns 1. NaN and
 /// infinities give NaN.
 #[inline]
 fn eqln_cos(x: f32) -> f32 {
@@ -248,8 +247,11 @@ fn eqln_cos(x: f32) -> f32 {
     if a.is_nan() || a == f32::INFINITY {
         return f32::NAN;
     }
-    if a >= 1e9 {
+    if a >= 6e6 {
         return 1.0;
+    }
+    if a <= core::f32::consts::FRAC_PI_4 {
+        return eqln_cos_kernel(x, 0.0);
     }
     let (n, y0, y1) = eqln_reduce(x);
     match n {

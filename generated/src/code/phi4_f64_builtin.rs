@@ -19,10 +19,10 @@
 /// - traj: 23 arithmetic operations, 2 calls of sin/cos/exp/tanh
 /// - traj_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
 /// - traj_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh
-/// - eval: 21 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - eval_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - eval_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
+/// - init (once per gamma): 9 arithmetic operations, 0 calls of sin/cos/exp/tanh
+/// - eval: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh
+/// - eval_dt: 12 arithmetic operations, 2 calls of sin/cos/exp/tanh
+/// - eval_dt2: 10 arithmetic operations, 2 calls of sin/cos/exp/tanh
 #[inline]
 #[must_use]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
@@ -88,7 +88,7 @@ pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 2],
+    state: [f64; 5],
 }
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
@@ -107,22 +107,26 @@ impl Traj {
     pub fn new(gamma: &[f64; 1]) -> Self {
         let mut v0: f64 = -0.08149475903108441;
         v0 += 1.2826032159676248 * gamma[0];
-        let state = [gamma[0], v0];
+        let mut v1: f64 = 0.31773932956537576;
+        v1 += 0.4761139584961117 * gamma[0];
+        let v2: f64 = 0.41618882714973476 * gamma[0];
+        let mut v3: f64 = -0.07937942786093691;
+        v3 += 1.2493111295325587 * gamma[0];
+        let mut v4: f64 = -0.048949978872362285;
+        v4 += 0.7703980117211192 * gamma[0];
+        let state = [v1, v2, v0, v3, v4];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 0.31773932956537576;
-        v0 += 0.4761139584961117 * self.state[0];
-        v0 += 1.947807760179067 * t;
-        let mut v1: f64 = 0.41618882714973476 * self.state[0];
-        v1 -= 1.8831557985286347 * t;
+        let v0: f64 = self.state[0] + 1.947807760179067 * t;
+        let v1: f64 = self.state[1] - 1.8831557985286347 * t;
         let v2: f64 = 0.08682007426713197 - 1.2468916870428008 * t;
         let v3: f64 = eqln_cos(v0);
         let v4: f64 = eqln_cos(v1);
-        let v5: f64 = v2 * self.state[1];
+        let v5: f64 = v2 * self.state[2];
         let mut v6: f64 = 0.24771003728294194 + 0.18369606256218682 * v3;
         v6 -= 0.39631468080375326 * v4;
         v6 -= 0.7811771922621912 * v5;
@@ -135,20 +139,13 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 0.31773932956537576;
-        v0 += 0.4761139584961117 * self.state[0];
-        v0 += 1.947807760179067 * t;
-        let mut v1: f64 = 0.41618882714973476 * self.state[0];
-        v1 -= 1.8831557985286347 * t;
+        let v0: f64 = self.state[0] + 1.947807760179067 * t;
+        let v1: f64 = self.state[1] - 1.8831557985286347 * t;
         let v2: f64 = eqln_sin(v0);
         let v3: f64 = eqln_sin(v1);
-        let mut v4: f64 = -0.07937942786093691;
-        v4 += 1.2493111295325587 * self.state[0];
-        v4 -= 0.3578046161729669 * v2;
+        let mut v4: f64 = self.state[3] - 0.3578046161729669 * v2;
         v4 -= 0.7463222891976129 * v3;
-        let mut v5: f64 = -0.048949978872362285;
-        v5 += 0.7703980117211192 * self.state[0];
-        v5 += 0.9458070902358486 * v2;
+        let mut v5: f64 = self.state[4] + 0.9458070902358486 * v2;
         v5 += 0.8456140772839396 * v3;
         [0.0, v4, v5]
     }
@@ -156,11 +153,8 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 0.31773932956537576;
-        v0 += 0.4761139584961117 * self.state[0];
-        v0 += 1.947807760179067 * t;
-        let mut v1: f64 = 0.41618882714973476 * self.state[0];
-        v1 -= 1.8831557985286347 * t;
+        let v0: f64 = self.state[0] + 1.947807760179067 * t;
+        let v1: f64 = self.state[1] - 1.8831557985286347 * t;
         let v2: f64 = eqln_cos(v0);
         let v3: f64 = eqln_cos(v1);
         let mut v4: f64 = -0.6969346080095974 * v2;
@@ -194,14 +188,13 @@ fn eqln_reduce(x: f64) -> (i64, f64, f64) {
     const PIO2_1: f64 = 1.5707963267341256;
     const PIO2_2: f64 = 6.077100506303966e-11;
     const PIO2_3: f64 = 2.0222662487959506e-21;
-    let half = if x < 0.0 { -0.5 } else { 0.5 };
-    // The callers pass |x| < 1e15, so the conversion cannot saturate.
-    let k = (x * core::f64::consts::FRAC_2_PI + half) as i64;
-    let kf = k as f64;
+    // Rounding by adding and subtracting 1.5·2⁵²; the callers pass |x| < 1e15, so `k` is exact.
+    let kf = (x * core::f64::consts::FRAC_2_PI + 6_755_399_441_055_744.0) - 6_755_399_441_055_744.0;
+    let k = kf as i64;
     let hi = x - kf * PIO2_1;
-    let (hi, e1) = eqln_two_sum(hi, -(kf * PIO2_2));
-    let (hi, e2) = eqln_two_sum(hi, -(kf * PIO2_3));
-    let lo = e1 + e2;
+    let (hi, e) = eqln_two_sum(hi, -(kf * PIO2_2));
+    // k·PIO2_3 is below 2⁻⁴⁸ of the remainder's scale: it joins the low part directly.
+    let lo = e - kf * PIO2_3;
     let y0 = hi + lo;
     let y1 = (hi - y0) + lo;
     (k & 3, y0, y1)
@@ -219,14 +212,14 @@ fn eqln_two_sum(a: f64, b: f64) -> (f64, f64) {
 #[inline]
 fn eqln_sin_kernel(x: f64, y: f64) -> f64 {
     let z = x * x;
-    let mut s = -1.0 / 355_687_428_096_000.0;
-    s = s * z + 1.0 / 1_307_674_368_000.0;
-    s = s * z - 1.0 / 6_227_020_800.0;
-    s = s * z + 1.0 / 39_916_800.0;
-    s = s * z - 1.0 / 362_880.0;
-    s = s * z + 1.0 / 5_040.0;
-    s = s * z - 1.0 / 120.0;
-    s = s * z + 1.0 / 6.0;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    // Estrin's scheme: four independent pairs, then two levels.
+    let p01 = 1.0 / 6.0 - z * (1.0 / 120.0);
+    let p23 = 1.0 / 5_040.0 - z * (1.0 / 362_880.0);
+    let p45 = 1.0 / 39_916_800.0 - z * (1.0 / 6_227_020_800.0);
+    let p67 = 1.0 / 1_307_674_368_000.0 - z * (1.0 / 355_687_428_096_000.0);
+    let s = (p01 + z2 * p23) + z4 * (p45 + z2 * p67);
     x + (y * (1.0 - 0.5 * z) - x * z * s)
 }
 
@@ -235,14 +228,13 @@ fn eqln_sin_kernel(x: f64, y: f64) -> f64 {
 #[inline]
 fn eqln_cos_kernel(x: f64, y: f64) -> f64 {
     let z = x * x;
-    let mut c = 1.0 / 6_402_373_705_728_000.0;
-    c = c * z - 1.0 / 20_922_789_888_000.0;
-    c = c * z + 1.0 / 87_178_291_200.0;
-    c = c * z - 1.0 / 479_001_600.0;
-    c = c * z + 1.0 / 3_628_800.0;
-    c = c * z - 1.0 / 40_320.0;
-    c = c * z + 1.0 / 720.0;
-    c = c * z - 1.0 / 24.0;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let q01 = -1.0 / 24.0 + z * (1.0 / 720.0);
+    let q23 = -1.0 / 40_320.0 + z * (1.0 / 3_628_800.0);
+    let q45 = -1.0 / 479_001_600.0 + z * (1.0 / 87_178_291_200.0);
+    let q67 = -1.0 / 20_922_789_888_000.0 + z * (1.0 / 6_402_373_705_728_000.0);
+    let c = (q01 + z2 * q23) + z4 * (q45 + z2 * q67);
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     w + (((1.0 - w) - hz) - (z * z * c + x * y))
@@ -259,6 +251,9 @@ fn eqln_sin(x: f64) -> f64 {
     }
     if a >= 1e15 {
         return 0.0;
+    }
+    if a <= core::f64::consts::FRAC_PI_4 {
+        return eqln_sin_kernel(x, 0.0);
     }
     let (n, y0, y1) = eqln_reduce(x);
     match n {
@@ -279,6 +274,9 @@ fn eqln_cos(x: f64) -> f64 {
     }
     if a >= 1e15 {
         return 1.0;
+    }
+    if a <= core::f64::consts::FRAC_PI_4 {
+        return eqln_cos_kernel(x, 0.0);
     }
     let (n, y0, y1) = eqln_reduce(x);
     match n {

@@ -19,10 +19,10 @@
 /// - traj: 23 arithmetic operations, 2 calls of sin/cos/exp/tanh
 /// - traj_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
 /// - traj_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh
-/// - eval: 21 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - eval_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - eval_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
+/// - init (once per gamma): 9 arithmetic operations, 0 calls of sin/cos/exp/tanh
+/// - eval: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh
+/// - eval_dt: 12 arithmetic operations, 2 calls of sin/cos/exp/tanh
+/// - eval_dt2: 10 arithmetic operations, 2 calls of sin/cos/exp/tanh
 #[inline]
 #[must_use]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
@@ -88,7 +88,7 @@ pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 2],
+    state: [f64; 5],
 }
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
@@ -107,22 +107,26 @@ impl Traj {
     pub fn new(gamma: &[f64; 1]) -> Self {
         let mut v0: f64 = -0.08149475903108441;
         v0 += 1.2826032159676248 * gamma[0];
-        let state = [gamma[0], v0];
+        let mut v1: f64 = 0.31773932956537576;
+        v1 += 0.4761139584961117 * gamma[0];
+        let v2: f64 = 0.41618882714973476 * gamma[0];
+        let mut v3: f64 = -0.07937942786093691;
+        v3 += 1.2493111295325587 * gamma[0];
+        let mut v4: f64 = -0.048949978872362285;
+        v4 += 0.7703980117211192 * gamma[0];
+        let state = [v1, v2, v0, v3, v4];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 0.31773932956537576;
-        v0 += 0.4761139584961117 * self.state[0];
-        v0 += 1.947807760179067 * t;
-        let mut v1: f64 = 0.41618882714973476 * self.state[0];
-        v1 -= 1.8831557985286347 * t;
+        let v0: f64 = self.state[0] + 1.947807760179067 * t;
+        let v1: f64 = self.state[1] - 1.8831557985286347 * t;
         let v2: f64 = 0.08682007426713197 - 1.2468916870428008 * t;
         let v3: f64 = v0.cos();
         let v4: f64 = v1.cos();
-        let v5: f64 = v2 * self.state[1];
+        let v5: f64 = v2 * self.state[2];
         let mut v6: f64 = 0.24771003728294194 + 0.18369606256218682 * v3;
         v6 -= 0.39631468080375326 * v4;
         v6 -= 0.7811771922621912 * v5;
@@ -135,20 +139,13 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 0.31773932956537576;
-        v0 += 0.4761139584961117 * self.state[0];
-        v0 += 1.947807760179067 * t;
-        let mut v1: f64 = 0.41618882714973476 * self.state[0];
-        v1 -= 1.8831557985286347 * t;
+        let v0: f64 = self.state[0] + 1.947807760179067 * t;
+        let v1: f64 = self.state[1] - 1.8831557985286347 * t;
         let v2: f64 = v0.sin();
         let v3: f64 = v1.sin();
-        let mut v4: f64 = -0.07937942786093691;
-        v4 += 1.2493111295325587 * self.state[0];
-        v4 -= 0.3578046161729669 * v2;
+        let mut v4: f64 = self.state[3] - 0.3578046161729669 * v2;
         v4 -= 0.7463222891976129 * v3;
-        let mut v5: f64 = -0.048949978872362285;
-        v5 += 0.7703980117211192 * self.state[0];
-        v5 += 0.9458070902358486 * v2;
+        let mut v5: f64 = self.state[4] + 0.9458070902358486 * v2;
         v5 += 0.8456140772839396 * v3;
         [0.0, v4, v5]
     }
@@ -156,11 +153,8 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let mut v0: f64 = 0.31773932956537576;
-        v0 += 0.4761139584961117 * self.state[0];
-        v0 += 1.947807760179067 * t;
-        let mut v1: f64 = 0.41618882714973476 * self.state[0];
-        v1 -= 1.8831557985286347 * t;
+        let v0: f64 = self.state[0] + 1.947807760179067 * t;
+        let v1: f64 = self.state[1] - 1.8831557985286347 * t;
         let v2: f64 = v0.cos();
         let v3: f64 = v1.cos();
         let mut v4: f64 = -0.6969346080095974 * v2;

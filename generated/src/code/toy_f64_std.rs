@@ -17,10 +17,10 @@
 /// - traj: 27 arithmetic operations, 4 calls of sin/cos/exp/tanh
 /// - traj_dt: 23 arithmetic operations, 4 calls of sin/cos/exp/tanh
 /// - traj_dt2: 30 arithmetic operations, 4 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 2 arithmetic operations, 1 calls of sin/cos/exp/tanh
-/// - eval: 25 arithmetic operations, 3 calls of sin/cos/exp/tanh
-/// - eval_dt: 23 arithmetic operations, 4 calls of sin/cos/exp/tanh
-/// - eval_dt2: 30 arithmetic operations, 4 calls of sin/cos/exp/tanh
+/// - init (once per gamma): 11 arithmetic operations, 1 calls of sin/cos/exp/tanh
+/// - eval: 18 arithmetic operations, 3 calls of sin/cos/exp/tanh
+/// - eval_dt: 17 arithmetic operations, 4 calls of sin/cos/exp/tanh
+/// - eval_dt2: 26 arithmetic operations, 4 calls of sin/cos/exp/tanh
 #[inline]
 #[must_use]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 1] {
@@ -109,7 +109,7 @@ pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 1] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 2],
+    state: [f64; 5],
 }
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
@@ -129,30 +129,32 @@ impl Traj {
         let mut v0: f64 = 0.7557568523153101;
         v0 -= 1.2246535375449643 * gamma[0];
         let v1: f64 = v0.cos();
-        let state = [gamma[0], v1];
+        let mut v2: f64 = -3.371538179093763;
+        v2 -= 0.14976922514965763 * gamma[0];
+        let mut v3: f64 = -0.12947292997686868;
+        v3 += 0.5465060787748282 * gamma[0];
+        let mut v4: f64 = 0.34049635273067524;
+        v4 -= 0.7049469153277844 * gamma[0];
+        let v5: f64 = 0.32354097061027376 * v1;
+        let mut v6: f64 = 0.08593232322358779;
+        v6 -= 0.11208129976924902 * gamma[0];
+        let state = [v2, v3, v4, v5, v6];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 1] {
-        let mut v0: f64 = -3.371538179093763;
-        v0 -= 0.14976922514965763 * self.state[0];
-        v0 += 1.1999599582100815 * t;
-        let mut v1: f64 = -0.12947292997686868;
-        v1 += 0.5465060787748282 * self.state[0];
-        v1 += 1.4424988209078609 * t;
+        let v0: f64 = self.state[0] + 1.1999599582100815 * t;
+        let v1: f64 = self.state[1] + 1.4424988209078609 * t;
         let v2: f64 = 0.5611905885121826 - 0.4411547031635637 * t;
-        let mut v3: f64 = 0.34049635273067524;
-        v3 -= 0.7049469153277844 * self.state[0];
-        v3 -= 0.1572083136702768 * t;
+        let v3: f64 = self.state[2] - 0.1572083136702768 * t;
         let v4: f64 = 0.28256194481846153 * t;
         let v5: f64 = v0.sin();
         let v6: f64 = eqln_sigmoid(v1);
         let v7: f64 = v2 * v3;
         let v8: f64 = eqln_sech(v4);
-        let mut v9: f64 = 0.5001854799709873 * v5;
-        v9 += 0.32354097061027376 * self.state[1];
+        let mut v9: f64 = self.state[3] + 0.5001854799709873 * v5;
         v9 += 1.1593282957683313 * v6;
         v9 -= 0.36040086988622 * v7;
         v9 += 0.1020130293218805 * v8;
@@ -162,12 +164,8 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 1] {
-        let mut v0: f64 = -3.371538179093763;
-        v0 -= 0.14976922514965763 * self.state[0];
-        v0 += 1.1999599582100815 * t;
-        let mut v1: f64 = -0.12947292997686868;
-        v1 += 0.5465060787748282 * self.state[0];
-        v1 += 1.4424988209078609 * t;
+        let v0: f64 = self.state[0] + 1.1999599582100815 * t;
+        let v1: f64 = self.state[1] + 1.4424988209078609 * t;
         let v2: f64 = 0.28256194481846153 * t;
         let v3: f64 = eqln_sigmoid(v1);
         let v4: f64 = eqln_sech(v2);
@@ -175,9 +173,7 @@ impl Traj {
         let v6: f64 = v3 * v3;
         let v7: f64 = v2.tanh();
         let v8: f64 = v4 * v7;
-        let mut v9: f64 = 0.08593232322358779;
-        v9 -= 0.11208129976924902 * self.state[0];
-        v9 -= 0.0499898978138048 * t;
+        let mut v9: f64 = self.state[4] - 0.0499898978138048 * t;
         v9 += 1.6723296996909376 * v3;
         v9 += 0.6002025476432754 * v5;
         v9 -= 1.6723296996909376 * v6;
@@ -188,12 +184,8 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 1] {
-        let mut v0: f64 = -3.371538179093763;
-        v0 -= 0.14976922514965763 * self.state[0];
-        v0 += 1.1999599582100815 * t;
-        let mut v1: f64 = -0.12947292997686868;
-        v1 += 0.5465060787748282 * self.state[0];
-        v1 += 1.4424988209078609 * t;
+        let v0: f64 = self.state[0] + 1.1999599582100815 * t;
+        let v1: f64 = self.state[1] + 1.4424988209078609 * t;
         let v2: f64 = 0.28256194481846153 * t;
         let v3: f64 = v0.sin();
         let v4: f64 = eqln_sigmoid(v1);
