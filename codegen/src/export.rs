@@ -190,8 +190,8 @@ fn doc_lines(model: &Model, plan: &Plan, opts: &ExportOptions) -> Vec<String> {
     lines
 }
 
-/// Generates the code for `model`.
-pub fn export(model: &Model, opts: &ExportOptions) -> Result<Exported, CodegenError> {
+/// The plan and backend options for `model`.
+fn prepare(model: &Model, opts: &ExportOptions) -> Result<(Plan, CodeOptions), CodegenError> {
     rust::check_name(&opts.name)?;
     if opts.clamp && model.workspace.is_none() {
         return Err(CodegenError::NoWorkspace);
@@ -220,6 +220,22 @@ pub fn export(model: &Model, opts: &ExportOptions) -> Result<Exported, CodegenEr
         doc: doc_lines(model, &plan, opts),
         domains,
     };
+    Ok((plan, code))
+}
+
+/// The Rust items for `model` as tokens: what `eqln_macros::traj!` expands to, and exactly
+/// what [`export`] formats for `Lang::Rust`.
+pub fn rust_tokens(
+    model: &Model,
+    opts: &ExportOptions,
+) -> Result<proc_macro2::TokenStream, CodegenError> {
+    let (plan, code) = prepare(model, opts)?;
+    rust::tokens(&plan, &code)
+}
+
+/// Generates the code for `model`.
+pub fn export(model: &Model, opts: &ExportOptions) -> Result<Exported, CodegenError> {
+    let (plan, code) = prepare(model, opts)?;
     Ok(match opts.lang {
         Lang::Rust => Exported {
             main: rust::source(&plan, &code)?,

@@ -516,7 +516,16 @@ fn items(plan: &Plan, opts: &CodeOptions) -> Result<Parts, CodegenError> {
             (!reads(f, |o| matches!(o, Operand::Param(_)))).then(|| quote!(let _ = gamma;));
         let unused_t = (!reads(f, |o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
         let doc: Vec<String> = if order == 0 {
-            opts.doc.iter().map(|l| format!(" {l}")).collect()
+            opts.doc
+                .iter()
+                .map(|l| {
+                    if l.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" {l}")
+                    }
+                })
+                .collect()
         } else {
             vec![format!(
                 " {} [`{}`] (exact, by symbolic differentiation).",

@@ -1,6 +1,154 @@
 //! `eqln-macros`: compile-time inclusion of eqln models.
 //!
-//! Not yet implemented: this crate is a placeholder in the workspace layout of SPEC §1 and is
-//! filled by the compile-time inclusion issue. It exports no macro yet.
+//! ```ignore
+//! mod phi1 {
+//!     eqln_macros::traj!("models/phi1.json", precision = f32, math = builtin, derivatives);
+//! }
+//! let motion = phi1::Traj::new(&[0.24]);
+//! let [x, y, z] = motion.eval(0.5);
+//! ```
+//!
+//! The macro reads the model at compile time and expands to exactly the tokens `eqln-export
+//! --lang rust` prints (the one Rust backend of `eqln-codegen`): `traj`, its derivatives with
+//! `derivatives`, `Traj`, the domains and private helpers. Options:
+//!
+//! | option | meaning |
+//! |---|---|
+//! | `name = ident` | function name (default `traj`; the struct is its UpperCamelCase) |
+//! | `precision = f64` / `f32` | arithmetic precision |
+//! | `math = std` / `builtin` | `std` math or built-in sin/cos/exp (for `no_std`) |
+//! | `derivatives` | also `traj_dt` and `traj_dt2` |
+//! | `clamp` | saturate outputs to the model's workspace bounds |
+//!
+//! The path is relative to the calling crate's `CARGO_MANIFEST_DIR`; the expansion
+//! `include_bytes!`s the file, so the crate rebuilds when the model changes. Every problem is a
+//! compile error at the path or at the offending option.
 
 #![deny(missing_docs)]
+
+use std::path::PathBuf;
+
+use eqln_codegen::eval::{MathLib, Precision};
+use eqln_codegen::export::{rust_tokens, ExportOptions, Lang};
+use eqln_core::model::Model;
+use proc_macro2::{Span, TokenStream};
+use quote::quote;
+use syn::parse::{Parse, ParseStream};
+use syn::{Ident, LitStr, Token};
+
+/// Where relative model paths start; tests of this crate point it at their own folder (the
+/// crates `trybuild` builds live elsewhere).
+const MANIFEST_DIR_OVERRIDE: &str = "EQLN_MACROS_MANIFEST_DIR";
+
+struct Input {
+    path: LitStr,
+    options: ExportOptions,
+}
+
+impl Parse for Input {
+    fn parse(input: ParseStream<'_>) -> syn::Result<Input> {
+        let path: LitStr = input.parse()?;
+        let mut options = ExportOptions::new(Lang::Rust);
+        let mut seen: Vec<String> = Vec::new();
+        while !input.is_empty() {
+            input.parse::<Token![,]>()?;
+            if input.is_empty() {
+                break;
+            }
+            let key: Ident = input.parse()?;
+            let name = key.to_string();
+            if seen.contains(&name) {
+                return Err(syn::Error::new(
+                    key.span(),
+                    format!("option `{name}` is given twice"),
+                ));
+            }
+            seen.push(name.clone());
+            let value = |input: ParseStream<'_>| -> syn::Result<Ident> {
+                input.parse::<Token![=]>()?;
+                input.parse()
+            };
+            match name.as_str() {
+                "name" => options.name = value(input)?.to_string(),
+                "precision" => {
+                    let v = value(input)?;
+                    options.precision = match v.to_string().as_str() {
+                        "f64" => Precision::F64,
+                        "f32" => Precision::F32,
+                        other => {
+                            return Err(syn::Error::new(
+                                v.span(),
+                                format!("precision `{other}`: expected f64 or f32"),
+                            ))
+                        }
+                    };
+                }
+                "math" => {
+                    let v = value(input)?;
+                    options.math = match v.to_string().as_str() {
+                        "std" => MathLib::Std,
+                        "builtin" => MathLib::Builtin,
+                        other => {
+                            return Err(syn::Error::new(
+                                v.span(),
+                                format!("math `{other}`: expected std or builtin"),
+                            ))
+                        }
+                    };
+                }
+                "derivatives" => options.derivatives = true,
+                "clamp" => options.clamp = true,
+                other => {
+                    return Err(syn::Error::new(
+                        key.span(),
+                        format!(
+                            "unknown option `{other}`: expected name, precision, math, derivatives or clamp"
+                        ),
+                    ))
+                }
+            }
+        }
+        Ok(Input { path, options })
+    }
+}
+
+fn expand(input: Input) -> syn::Result<TokenStream> {
+    let Input { path, mut options } = input;
+    let relative = path.value();
+    let error = |message: String| syn::Error::new(path.span(), message);
+    let base = std::env::var_os(MANIFEST_DIR_OVERRIDE)
+        .or_else(|| std::env::var_os("CARGO_MANIFEST_DIR"))
+        .map(PathBuf::from)
+        .ok_or_else(|| error("CARGO_MANIFEST_DIR is not set: build with cargo".into()))?;
+    let full = base.join(&relative);
+    let text = match std::fs::read_to_string(&full) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(error(format!(
+                "model file `{relative}` not found (paths are relative to the crate's folder, CARGO_MANIFEST_DIR)"
+            )))
+        }
+        Err(e) => return Err(error(format!("cannot read model file `{relative}`: {e}"))),
+    };
+    let model = Model::from_json(&text, relative.as_ref()).map_err(|e| error(e.to_string()))?;
+    options.model_name = full
+        .file_name()
+        .map_or_else(|| relative.clone(), |f| f.to_string_lossy().into_owned());
+    let code = rust_tokens(&model, &options).map_err(|e| error(format!("`{relative}`: {e}")))?;
+    let tracked = full.to_string_lossy().into_owned();
+    let tracked = LitStr::new(&tracked, Span::call_site());
+    Ok(quote! {
+        // Rebuild when the model changes.
+        const _: &[u8] = include_bytes!(#tracked);
+        #code
+    })
+}
+
+/// Expands to the generated code of an eqln model file: see the crate documentation.
+#[proc_macro]
+pub fn traj(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
+    match syn::parse::<Input>(input).and_then(expand) {
+        Ok(tokens) => tokens.into(),
+        Err(e) => e.to_compile_error().into(),
+    }
+}

@@ -1,0 +1,3 @@
+eqln_macros::traj!("tests/ui/data/bad-syntax.json");
+
+fn main() {}

@@ -1,0 +1,3 @@
+eqln_macros::traj!("tests/ui/data/incomplete-model.json");
+
+fn main() {}

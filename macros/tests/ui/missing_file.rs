@@ -1,0 +1,3 @@
+eqln_macros::traj!("tests/ui/data/no-such-model.json");
+
+fn main() {}
