@@ -5,6 +5,7 @@
 mod builtin_math;
 mod cli;
 mod export;
+mod firmware;
 mod generated_code;
 mod golden_generated;
 mod show;

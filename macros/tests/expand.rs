@@ -123,8 +123,15 @@ fn macro_tokens_are_the_exported_rust() {
     let from_tokens: syn::File = syn::parse2(rust_tokens(&m, &o).unwrap()).unwrap();
     let from_text: syn::File = syn::parse_file(&export(&m, &o).unwrap().main).unwrap();
     // Printed back, so that `///` and `#[doc = r"…"]` compare equal.
-    let (a, b) = (prettyplease::unparse(&from_tokens), prettyplease::unparse(&from_text));
-    let at = a.bytes().zip(b.bytes()).position(|(x, y)| x != y).unwrap_or(a.len().min(b.len()));
+    let (a, b) = (
+        prettyplease::unparse(&from_tokens),
+        prettyplease::unparse(&from_text),
+    );
+    let at = a
+        .bytes()
+        .zip(b.bytes())
+        .position(|(x, y)| x != y)
+        .unwrap_or(a.len().min(b.len()));
     assert!(
         a == b,
         "macro tokens and exported text differ at byte {at}: …{}… vs …{}…",

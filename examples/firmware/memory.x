@@ -1,0 +1,6 @@
+/* QEMU mps2-an386 (Cortex-M4F): SSRAM1 as flash, SSRAM2/3 as RAM. */
+MEMORY
+{
+  FLASH : ORIGIN = 0x00000000, LENGTH = 4M
+  RAM   : ORIGIN = 0x20000000, LENGTH = 4M
+}
