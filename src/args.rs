@@ -102,6 +102,10 @@ pub struct TrainArgs {
     /// Where to write the model.
     #[arg(short = 'o', long)]
     pub output: PathBuf,
+    /// Keep the best model so far in this file while training (written atomically each time a
+    /// finished start improves on it), so that an interrupted run leaves a usable model.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
     /// Do not show a progress bar.
     #[arg(short, long)]
     pub quiet: bool,

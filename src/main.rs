@@ -12,7 +12,16 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
+/// Exit status after Ctrl-C (128 + SIGINT), as shells report it.
+const INTERRUPTED: i32 = 130;
+
 fn main() -> ExitCode {
+    // Every output is written to a temporary file and renamed into place, so stopping at any
+    // moment leaves the old file or the complete new one; Ctrl-C stops at once.
+    let _ = ctrlc::set_handler(|| {
+        eprintln!("\neqln: interrupted");
+        std::process::exit(INTERRUPTED);
+    });
     match run() {
         Ok(code) => code,
         Err(err) => {

@@ -10,42 +10,10 @@ use eqln_core::model::Model;
 
 use crate::args::DataArgs;
 
-/// Parses `name=lo:hi,name=lo:hi` against a list of known names; unnamed entries stay `None`.
+/// Parses `name=lo:hi,name=lo:hi` against a list of known names (see
+/// [`eqln_core::domain::parse_ranges`]).
 pub fn parse_ranges(flag: &str, text: &str, names: &[String]) -> Result<Vec<Option<Interval>>> {
-    let mut out = vec![None; names.len()];
-    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let (name, range) = item
-            .split_once('=')
-            .ok_or_else(|| anyhow!("{flag} `{item}`: expected NAME=LO:HI"))?;
-        let i = names.iter().position(|n| n == name.trim()).ok_or_else(|| {
-            anyhow!(
-                "{flag} `{item}`: `{}` is not one of {}",
-                name.trim(),
-                names.join(", ")
-            )
-        })?;
-        let (lo, hi) = range
-            .split_once(':')
-            .ok_or_else(|| anyhow!("{flag} `{item}`: expected LO:HI after `=`"))?;
-        let num = |s: &str| -> Result<f64> {
-            let v: f64 = s
-                .trim()
-                .parse()
-                .map_err(|_| anyhow!("{flag} `{item}`: `{}` is not a number", s.trim()))?;
-            if !v.is_finite() {
-                bail!("{flag} `{item}`: `{}` is not finite", s.trim());
-            }
-            Ok(v)
-        };
-        let (lo, hi) = (num(lo)?, num(hi)?);
-        if lo > hi {
-            bail!("{flag} `{item}`: {lo} is above {hi}");
-        }
-        if out[i].replace([lo, hi]).is_some() {
-            bail!("{flag}: `{}` is given twice", name.trim());
-        }
-    }
-    Ok(out)
+    Ok(eqln_core::domain::parse_ranges(flag, text, names)?)
 }
 
 /// A built-in task by name.

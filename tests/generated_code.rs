@@ -10,7 +10,7 @@ use eqln_codegen::eval::{MathLib, Precision};
 use eqln_codegen::export::{export, ExportOptions, Lang};
 use eqln_core::model::Model;
 
-use crate::export::{builtin_models, Variant};
+use crate::export::{builtin_models, compile, Variant};
 
 const VARIANTS: [Variant; 4] = [
     Variant {
@@ -289,4 +289,123 @@ fn export_cli_errors_name_the_problem_and_write_nothing() {
     let out = eqln_export(&[toy, "--lang", "go"], d);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("rust"));
+}
+
+/// With `--clamp`, hostile inputs (NaN, ±∞, ±1e300 in gamma or t) give finite outputs inside
+/// the workspace bounds and finite derivatives, in Rust and C, for every precision and math.
+#[test]
+fn clamped_code_is_finite_and_inside_the_workspace_for_hostile_inputs() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model = Model::load(&root.join("generated/models/phi2.json")).unwrap();
+    let ws = model.workspace.clone().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let hostile = [
+        "f64::NAN",
+        "f64::INFINITY",
+        "f64::NEG_INFINITY",
+        "1e300",
+        "-1e300",
+        "0.2",
+    ];
+    let chostile = ["NAN", "INFINITY", "-INFINITY", "1e300", "-1e300", "0.2"];
+    let mut rs = String::from("#![allow(dead_code)]\n");
+    let mut c = String::from("#include <math.h>\n#include <stdio.h>\n");
+    let mut body = String::new();
+    let mut cbody = String::new();
+    let mut cfiles = Vec::new();
+    for (j, v) in VARIANTS.iter().enumerate() {
+        let mut o = v.options(Lang::Rust, "traj");
+        o.clamp = true;
+        std::fs::write(d.join(format!("m{j}.rs")), export(&model, &o).unwrap().main).unwrap();
+        rs.push_str(&format!("mod m{j} {{ include!(\"m{j}.rs\"); }}\n"));
+        let ty = if v.precision == Precision::F64 {
+            "f64"
+        } else {
+            "f32"
+        };
+        body.push_str(&format!(
+            "for a in H {{ for b in H {{ for t in H {{ let g = [a as {ty}, b as {ty}]; let t = t as {ty}; \
+             let s = m{j}::Traj::new(&g); \
+             for y in [m{j}::traj(&g, t), s.eval(t)] {{ println!(\"P {{}}\", y.iter().map(|v| format!(\"{{v:e}}\")).collect::<Vec<_>>().join(\" \")); }} \
+             for y in [m{j}::traj_dt(&g, t), m{j}::traj_dt2(&g, t), s.eval_dt(t), s.eval_dt2(t)] {{ println!(\"D {{}}\", y.iter().map(|v| format!(\"{{v:e}}\")).collect::<Vec<_>>().join(\" \")); }} }} }} }}\n"
+        ));
+        let name = format!("traj_{j}");
+        let mut co = v.options(Lang::C, &name);
+        co.clamp = true;
+        let out = export(&model, &co).unwrap();
+        std::fs::write(d.join(format!("{name}.c")), out.main).unwrap();
+        std::fs::write(d.join(format!("{name}.h")), out.header.unwrap()).unwrap();
+        c.push_str(&format!("#include \"{name}.h\"\n"));
+        cfiles.push(format!("{name}.c"));
+        let cty = if v.precision == Precision::F64 {
+            "double"
+        } else {
+            "float"
+        };
+        cbody.push_str(&format!(
+            "    for (i = 0; i < 6; i++) for (j = 0; j < 6; j++) for (k = 0; k < 6; k++) {{\n\
+             \x20       {cty} g[2], y[3], t = ({cty})h[k]; {name}_state s; int n;\n\
+             \x20       g[0] = ({cty})h[i]; g[1] = ({cty})h[j]; {name}_init(&s, g);\n\
+             \x20       {name}(g, t, y); printf(\"P\"); for (n = 0; n < 3; n++) printf(\" %.17e\", (double)y[n]); printf(\"\\n\");\n\
+             \x20       {name}_eval(&s, t, y); printf(\"P\"); for (n = 0; n < 3; n++) printf(\" %.17e\", (double)y[n]); printf(\"\\n\");\n\
+             \x20       {name}_dt(g, t, y); printf(\"D\"); for (n = 0; n < 3; n++) printf(\" %.17e\", (double)y[n]); printf(\"\\n\");\n\
+             \x20       {name}_eval_dt2(&s, t, y); printf(\"D\"); for (n = 0; n < 3; n++) printf(\" %.17e\", (double)y[n]); printf(\"\\n\");\n\
+             \x20   }}\n"
+        ));
+    }
+    rs.push_str(&format!(
+        "const H: [f64; 6] = [{}];\nfn main() {{\n{body}}}\n",
+        hostile.join(", ")
+    ));
+    std::fs::write(d.join("main.rs"), rs).unwrap();
+    compile(
+        Command::new("rustc")
+            .args(["-O", "--edition", "2021", "main.rs", "-o", "rust_bin"])
+            .current_dir(d),
+    );
+    c.push_str(&format!(
+        "int main(void) {{\n    const double h[6] = {{{}}};\n    int i, j, k;\n{cbody}    return 0;\n}}\n",
+        chostile.join(", ")
+    ));
+    std::fs::write(d.join("main.c"), c).unwrap();
+    let mut cc = Command::new("cc");
+    cc.args([
+        "-O2",
+        "-std=c99",
+        "-Wall",
+        "-Wextra",
+        "-Wpedantic",
+        "-Werror",
+        "-o",
+        "c_bin",
+        "main.c",
+    ]);
+    cc.args(&cfiles).arg("-lm").current_dir(d);
+    compile(&mut cc);
+    // Per variant and point: Rust prints 2 value lines and 4 derivative lines, C 2 and 2.
+    for (bin, per_point) in [("rust_bin", 6), ("c_bin", 4)] {
+        let out = crate::export::run(&d.join(bin), "");
+        let mut lines = 0;
+        for line in out.lines() {
+            let mut it = line.split_whitespace();
+            let kind = it.next().unwrap();
+            let v: Vec<f64> = it.map(|x| x.parse().unwrap()).collect();
+            for (i, y) in v.iter().enumerate() {
+                assert!(y.is_finite(), "{bin}: {line}");
+                if kind == "P" {
+                    // f32 bounds are the f64 ones rounded to f32.
+                    let slack = 1e-6 * (ws.max[i] - ws.min[i]);
+                    assert!(
+                        *y >= ws.min[i] - slack && *y <= ws.max[i] + slack,
+                        "{bin}: output {i} = {y} outside [{}, {}]",
+                        ws.min[i],
+                        ws.max[i]
+                    );
+                }
+            }
+            lines += 1;
+        }
+        assert_eq!(lines, VARIANTS.len() * 6 * 6 * 6 * per_point, "{bin}");
+    }
 }

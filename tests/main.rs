@@ -8,4 +8,5 @@ mod export;
 mod firmware;
 mod generated_code;
 mod golden_generated;
+mod reliability;
 mod show;

@@ -14,6 +14,7 @@ pub mod equations;
 mod error;
 pub mod eval;
 pub mod export;
+pub mod macro_input;
 pub mod rust;
 pub mod schedule;
 

@@ -84,6 +84,16 @@ pub enum Error {
         /// The non-finite loss value.
         loss: f64,
     },
+    /// A `name=lo:hi,...` list is malformed.
+    #[error("{flag} `{item}`: {reason}")]
+    InvalidRange {
+        /// The option (`--box`, `--workspace`, ...).
+        flag: String,
+        /// The offending entry.
+        item: String,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A name given on the command line or in a file is not known.
     #[error("unknown {what} `{name}`; known: {known}")]
     Unknown {

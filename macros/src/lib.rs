@@ -28,92 +28,19 @@
 
 use std::path::PathBuf;
 
-use eqln_codegen::eval::{MathLib, Precision};
-use eqln_codegen::export::{rust_tokens, ExportOptions, Lang};
+use eqln_codegen::export::rust_tokens;
+use eqln_codegen::macro_input::MacroInput;
 use eqln_core::model::Model;
 use proc_macro2::{Span, TokenStream};
 use quote::quote;
-use syn::parse::{Parse, ParseStream};
-use syn::{Ident, LitStr, Token};
+use syn::LitStr;
 
 /// Where relative model paths start; tests of this crate point it at their own folder (the
 /// crates `trybuild` builds live elsewhere).
 const MANIFEST_DIR_OVERRIDE: &str = "EQLN_MACROS_MANIFEST_DIR";
 
-struct Input {
-    path: LitStr,
-    options: ExportOptions,
-}
-
-impl Parse for Input {
-    fn parse(input: ParseStream<'_>) -> syn::Result<Input> {
-        let path: LitStr = input.parse()?;
-        let mut options = ExportOptions::new(Lang::Rust);
-        let mut seen: Vec<String> = Vec::new();
-        while !input.is_empty() {
-            input.parse::<Token![,]>()?;
-            if input.is_empty() {
-                break;
-            }
-            let key: Ident = input.parse()?;
-            let name = key.to_string();
-            if seen.contains(&name) {
-                return Err(syn::Error::new(
-                    key.span(),
-                    format!("option `{name}` is given twice"),
-                ));
-            }
-            seen.push(name.clone());
-            let value = |input: ParseStream<'_>| -> syn::Result<Ident> {
-                input.parse::<Token![=]>()?;
-                input.parse()
-            };
-            match name.as_str() {
-                "name" => options.name = value(input)?.to_string(),
-                "precision" => {
-                    let v = value(input)?;
-                    options.precision = match v.to_string().as_str() {
-                        "f64" => Precision::F64,
-                        "f32" => Precision::F32,
-                        other => {
-                            return Err(syn::Error::new(
-                                v.span(),
-                                format!("precision `{other}`: expected f64 or f32"),
-                            ))
-                        }
-                    };
-                }
-                "math" => {
-                    let v = value(input)?;
-                    options.math = match v.to_string().as_str() {
-                        "std" => MathLib::Std,
-                        "builtin" => MathLib::Builtin,
-                        other => {
-                            return Err(syn::Error::new(
-                                v.span(),
-                                format!("math `{other}`: expected std or builtin"),
-                            ))
-                        }
-                    };
-                }
-                "derivatives" => options.derivatives = true,
-                "clamp" => options.clamp = true,
-                other => {
-                    return Err(syn::Error::new(
-                        key.span(),
-                        format!(
-                            "unknown option `{other}`: expected name, precision, math, derivatives or clamp"
-                        ),
-                    ))
-                }
-            }
-        }
-        Ok(Input { path, options })
-    }
-}
-
-fn expand(input: Input) -> syn::Result<TokenStream> {
-    let Input { path, mut options } = input;
+fn expand(input: MacroInput) -> syn::Result<TokenStream> {
+    let MacroInput { path, mut options } = input;
     let relative = path.value();
     let error = |message: String| syn::Error::new(path.span(), message);
     let base = std::env::var_os(MANIFEST_DIR_OVERRIDE)
@@ -147,7 +74,7 @@ fn expand(input: Input) -> syn::Result<TokenStream> {
 /// Expands to the generated code of an eqln model file: see the crate documentation.
 #[proc_macro]
 pub fn traj(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
-    match syn::parse::<Input>(input).and_then(expand) {
+    match syn::parse::<MacroInput>(input).and_then(expand) {
         Ok(tokens) => tokens.into(),
         Err(e) => e.to_compile_error().into(),
     }

@@ -37,7 +37,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
         config.epochs,
         config.restarts
     );
-    let (mut report, seconds) = train_with_bar(&task, &config, &[], args.quiet)?;
+    let (mut report, seconds) = train_with_bar(&task, &config, &[], args.quiet, None)?;
     if let Some(training) = report.model.training.as_object_mut() {
         training.insert("preset".into(), Preset::Default.name().into());
     }

@@ -6,11 +6,14 @@ pub mod eval;
 pub mod show;
 pub mod train;
 
+use std::path::Path;
+use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use eqln_core::data::Task;
-use eqln_core::train::{train, TrainConfig, TrainReport};
+use eqln_core::model::Model;
+use eqln_core::train::{train_with_checkpoint, TrainConfig, TrainReport};
 
 use crate::args::ConfigOverrides;
 use crate::progress::TrainingBar;
@@ -83,11 +86,28 @@ pub fn train_with_bar(
     config: &TrainConfig,
     groups: &[Vec<usize>],
     quiet: bool,
+    checkpoint: Option<&Path>,
 ) -> Result<(TrainReport, f64)> {
     let networks = groups.len().max(1);
     let bar = TrainingBar::new(networks, config.restarts, config.epochs, quiet);
     let start = Instant::now();
-    let report = train(task, config, groups, &|p| bar.update(p));
+    // A failed checkpoint write does not stop training; the first failure is reported.
+    let failure: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+    let save = |model: &Model| {
+        if let Some(path) = checkpoint {
+            if let Err(e) = model.save(path) {
+                if let Ok(mut f) = failure.lock() {
+                    f.get_or_insert_with(|| {
+                        anyhow::Error::new(e).context("writing the checkpoint")
+                    });
+                }
+            }
+        }
+    };
+    let report = train_with_checkpoint(task, config, groups, &|p| bar.update(p), &save);
     bar.finish();
+    if let Some(e) = failure.into_inner().ok().flatten() {
+        eprintln!("eqln: warning: {e:#}");
+    }
     Ok((report?, start.elapsed().as_secs_f64()))
 }

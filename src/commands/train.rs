@@ -61,7 +61,13 @@ pub fn run(args: TrainArgs) -> Result<ExitCode> {
         Some(text) => parse_groups(text, &task.outputs)?,
     };
     let config = apply_overrides(base, &args.overrides)?;
-    let (mut report, seconds) = train_with_bar(&task, &config, &groups, args.quiet)?;
+    let (mut report, seconds) = train_with_bar(
+        &task,
+        &config,
+        &groups,
+        args.quiet,
+        args.checkpoint.as_deref(),
+    )?;
     if let Some(training) = report.model.training.as_object_mut() {
         training.insert("preset".into(), preset.name().into());
     }

@@ -31,6 +31,20 @@ pub struct CsvColumns {
 /// demonstration must share their task parameters and have strictly increasing time; every
 /// demonstration needs at least two time steps.
 pub fn read_demonstrations(path: &Path, columns: &CsvColumns) -> Result<Vec<Demonstration>> {
+    let file = std::fs::File::open(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        action: "reading",
+        source,
+    })?;
+    read_demonstrations_from(file, path, columns)
+}
+
+/// [`read_demonstrations`] from any reader; `path` names the origin in errors.
+pub fn read_demonstrations_from<R: std::io::Read>(
+    input: R,
+    path: &Path,
+    columns: &CsvColumns,
+) -> Result<Vec<Demonstration>> {
     let err = |line: Option<u64>, column: Option<&str>, reason: String| Error::InvalidCsv {
         path: path.to_path_buf(),
         line,
@@ -39,15 +53,7 @@ pub fn read_demonstrations(path: &Path, columns: &CsvColumns) -> Result<Vec<Demo
     };
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| match e.into_kind() {
-            csv::ErrorKind::Io(source) => Error::Io {
-                path: path.to_path_buf(),
-                action: "reading",
-                source,
-            },
-            other => err(None, None, format!("{other:?}")),
-        })?;
+        .from_reader(input);
     let header = reader
         .headers()
         .map_err(|e| err(Some(1), None, csv_reason(&e)))?

@@ -121,6 +121,20 @@ pub fn train(
     groups: &[Vec<usize>],
     progress: &(dyn Fn(&Progress) + Sync),
 ) -> Result<TrainReport> {
+    train_with_checkpoint(task, config, groups, progress, &|_| {})
+}
+
+/// [`train`], calling `checkpoint` with the best model so far whenever a finished start
+/// improves it (by the same selection rule as the final choice). A checkpoint model needs a
+/// network for every output, so with several networks checkpoints begin during the last one.
+/// Its `training` record only says that it is a checkpoint.
+pub fn train_with_checkpoint(
+    task: &Task,
+    config: &TrainConfig,
+    groups: &[Vec<usize>],
+    progress: &(dyn Fn(&Progress) + Sync),
+    checkpoint: &(dyn Fn(&Model) + Sync),
+) -> Result<TrainReport> {
     let config = config.clone().check()?;
     let d = task.outputs.len();
     let all: Vec<Vec<usize>> = vec![(0..d).collect()];
@@ -148,9 +162,51 @@ pub fn train(
             workspace: workspace.as_ref(),
             network: g,
         };
+        let last_group = g + 1 == groups.len();
+        // Finished starts of this network so far, and the earlier networks' choices.
+        let finished: std::sync::Mutex<(Vec<RestartSummary>, Option<usize>)> =
+            std::sync::Mutex::new((Vec::new(), None));
+        let earlier = &networks;
         let results: Vec<_> = (0..config.restarts)
             .into_par_iter()
-            .map(|r| run(&data, &config, r, progress))
+            .map(|r| {
+                let res = run(&data, &config, r, progress);
+                if last_group {
+                    let mut guard = match finished.lock() {
+                        Ok(g) => g,
+                        Err(poisoned) => poisoned.into_inner(),
+                    };
+                    let (done, best) = &mut *guard;
+                    done.push(RestartSummary {
+                        restart: r,
+                        outcome: res.outcome,
+                        fit_mse: res.fit_mse,
+                        holdout_mse: res.holdout_mse,
+                        nonzero: res.network.nonzero_count(),
+                        history: Vec::new(),
+                    });
+                    let now = select(done);
+                    if now == Some(r) && now != *best {
+                        *best = now;
+                        let mut nets: Vec<SubNetwork> = earlier.clone();
+                        nets.push(SubNetwork {
+                            outputs: columns.clone(),
+                            network: res.network.clone(),
+                        });
+                        checkpoint(&Model {
+                            params: task.params.clone(),
+                            time: task.time.clone(),
+                            outputs: task.outputs.clone(),
+                            domain: task.domain.clone(),
+                            workspace: task.workspace.clone(),
+                            networks: nets,
+                            training: json!({ "checkpoint": true, "finished_starts": done.len() }),
+                            meta: json!({ "tool": "eqln", "version": env!("CARGO_PKG_VERSION") }),
+                        });
+                    }
+                }
+                res
+            })
             .collect();
         let summaries: Vec<RestartSummary> = results
             .iter()

@@ -16,6 +16,8 @@
 /// ```
 ///
 /// Max |traj - network| / max(1, |network|) = 8.5e-16, measured at export over 9261 grid points of the feature range x time.
+/// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
+/// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
 /// - traj: 29 arithmetic operations, 3 calls of sin/cos/exp/tanh

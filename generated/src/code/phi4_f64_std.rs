@@ -14,6 +14,8 @@
 /// ```
 ///
 /// Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
+/// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
+/// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
 /// - traj: 23 arithmetic operations, 2 calls of sin/cos/exp/tanh

@@ -1,0 +1,229 @@
+//! Kill-safety and determinism of the command line: an output file is always the old one or a
+//! complete new one, whenever the process dies; the same seed gives the same model file byte
+//! for byte, whatever the number of threads.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use eqln_core::model::Model;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn eqln(dir: &Path) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_eqln"));
+    c.current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+    c
+}
+
+fn train_args(seed: &str, epochs: &str, out: &str) -> Vec<String> {
+    [
+        "train",
+        "--task",
+        "phi4",
+        "--epochs",
+        epochs,
+        "--restarts",
+        "3",
+        "--seed",
+        seed,
+        "-q",
+        "-o",
+        out,
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect()
+}
+
+#[test]
+fn same_seed_gives_the_same_model_file_for_any_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (threads, out) in [("1", "a.json"), ("2", "b.json"), ("2", "c.json")] {
+        let status = eqln(d)
+            .args(train_args("7", "80", out))
+            .env("RAYON_NUM_THREADS", threads)
+            .status()
+            .unwrap();
+        assert!(status.success());
+    }
+    let a = std::fs::read(d.join("a.json")).unwrap();
+    assert_eq!(
+        a,
+        std::fs::read(d.join("b.json")).unwrap(),
+        "1 vs 2 threads"
+    );
+    assert_eq!(
+        a,
+        std::fs::read(d.join("c.json")).unwrap(),
+        "two runs with 2 threads"
+    );
+    // And a different seed gives a different model.
+    let status = eqln(d)
+        .args(train_args("8", "80", "d.json"))
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert_ne!(a, std::fs::read(d.join("d.json")).unwrap());
+}
+
+/// Kills the command at `delays` after its start; after each kill `out` must be the old file
+/// or a complete new one that `valid` accepts.
+fn kill_repeatedly(
+    dir: &Path,
+    cmd: &dyn Fn() -> Command,
+    out: &str,
+    delays: &[u64],
+    valid: &dyn Fn(&[u8]) -> bool,
+) -> (usize, usize) {
+    let old = std::fs::read(dir.join(out)).unwrap();
+    let (mut kept, mut replaced) = (0, 0);
+    for &ms in delays {
+        let mut child = cmd().spawn().unwrap();
+        std::thread::sleep(Duration::from_millis(ms));
+        // SIGKILL: no destructor, no handler runs.
+        let _ = child.kill();
+        let _ = child.wait();
+        let now = std::fs::read(dir.join(out)).unwrap();
+        if now == old {
+            kept += 1;
+        } else {
+            assert!(
+                valid(&now),
+                "after a kill at {ms} ms, {out} is neither the old file nor a complete new one"
+            );
+            replaced += 1;
+            std::fs::write(dir.join(out), &old).unwrap();
+        }
+    }
+    (kept, replaced)
+}
+
+#[test]
+fn killing_train_or_export_never_leaves_a_partial_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let status = eqln(d)
+        .args(train_args("1", "40", "m.json"))
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+
+    // Training long enough that kills land before, during and (rarely) after the write.
+    let delays: Vec<u64> = (0..20).map(|_| rng.random_range(0..600)).collect();
+    let valid_model = |bytes: &[u8]| {
+        std::str::from_utf8(bytes)
+            .ok()
+            .and_then(|t| Model::from_json(t, Path::new("m.json")).ok())
+            .is_some()
+    };
+    let train = || {
+        let mut c = eqln(d);
+        c.args(train_args("2", "400", "m.json"));
+        c
+    };
+    let (kept, replaced) = kill_repeatedly(d, &train, "m.json", &delays, &valid_model);
+    eprintln!("train: {kept} kills left the old model, {replaced} a complete new one");
+
+    // Export: milliseconds, so the kills are spread over a few of them.
+    std::fs::write(d.join("traj.rs"), "// an older export\n").unwrap();
+    let delays: Vec<u64> = (0..20).map(|_| rng.random_range(0..40)).collect();
+    let export = || {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_eqln-export"));
+        c.args(["m.json", "--lang", "rust", "--derivatives", "-o", "traj.rs"])
+            .current_dir(d)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null());
+        c
+    };
+    let reference = {
+        let out = Command::new(env!("CARGO_BIN_EXE_eqln-export"))
+            .args(["m.json", "--lang", "rust", "--derivatives"])
+            .current_dir(d)
+            .output()
+            .unwrap();
+        out.stdout
+    };
+    let complete = |bytes: &[u8]| bytes == reference.as_slice();
+    let (kept, replaced) = kill_repeatedly(d, &export, "traj.rs", &delays, &complete);
+    eprintln!("export: {kept} kills left the old file, {replaced} the complete new one");
+}
+
+#[test]
+fn ctrl_c_during_training_exits_130_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mut child = eqln(d)
+        .args(train_args("3", "100000", "m.json"))
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(700));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    let left: Vec<_> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(left.is_empty(), "files left behind: {left:?}");
+}
+
+#[test]
+fn checkpoint_keeps_a_usable_model_through_an_interrupted_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // Starts of a few hundred milliseconds each; interrupted well before all have finished.
+    let args = [
+        "train",
+        "--task",
+        "phi4",
+        "--epochs",
+        "300",
+        "--restarts",
+        "200",
+        "--seed",
+        "4",
+        "-q",
+        "-o",
+        "m.json",
+        "--checkpoint",
+        "best.json",
+    ];
+    let mut child = eqln(d).args(args).spawn().unwrap();
+    let start = std::time::Instant::now();
+    while !d.join("best.json").exists() {
+        if start.elapsed() > Duration::from_secs(60) {
+            let _ = child.kill();
+            panic!("no checkpoint within 60 s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(100));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert_eq!(child.wait().unwrap().code(), Some(130));
+    assert!(
+        !d.join("m.json").exists(),
+        "the final model was not written"
+    );
+    let best = Model::load(&d.join("best.json")).unwrap();
+    assert_eq!(best.training["checkpoint"], true);
+    let y = best.evaluate(&[0.3], 0.5);
+    assert!(y.iter().all(|v| v.is_finite()));
+    // A finished run with a checkpoint leaves both files.
+    let mut args = train_args("5", "40", "done.json");
+    args.extend(["--checkpoint".to_string(), "cp.json".to_string()]);
+    assert!(eqln(d).args(&args).status().unwrap().success());
+    assert!(d.join("done.json").exists() && d.join("cp.json").exists());
+}
