@@ -23,6 +23,8 @@ pub enum Command {
     Demo(DemoArgs),
     /// Write a built-in task's demonstrations to CSV.
     Dataset(DatasetArgs),
+    /// Compare TP-EQLN with EQLN without γ, the activation ablation and GMR on the built-in tasks.
+    Reproduce(ReproduceArgs),
     /// Print a model's equations (text, LaTeX or SymPy), with rounding cost and bounds.
     Show(ShowArgs),
     /// Export a model as one dependency-free Rust or C function (same as `eqln-export`).
@@ -157,6 +159,25 @@ pub struct DemoArgs {
     #[command(flatten)]
     pub overrides: ConfigOverrides,
     /// Do not show a progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ReproduceArgs {
+    /// Built-in task (toy, phi1, phi2, phi3, phi4) or `all`.
+    #[arg(long, default_value = "all")]
+    pub task: String,
+    /// A short schedule (300 epochs, 2 starts): a smoke test, not the paper's numbers.
+    #[arg(long)]
+    pub quick: bool,
+    /// Folder for the report and the models.
+    #[arg(long, default_value = "eqln-reproduce")]
+    pub out: PathBuf,
+    /// Seed of every method (default: each preset's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Do not show progress bars.
     #[arg(short, long)]
     pub quiet: bool,
 }

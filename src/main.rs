@@ -41,6 +41,7 @@ fn run() -> anyhow::Result<ExitCode> {
         args::Command::Eval(a) => commands::eval::run(a),
         args::Command::Demo(a) => commands::demo::run(a),
         args::Command::Dataset(a) => commands::dataset::run(a),
+        args::Command::Reproduce(a) => commands::reproduce::run(a),
         args::Command::Show(a) => commands::show::run(a),
         args::Command::Export(a) => export::run(&a).map(|_| ExitCode::SUCCESS),
     }

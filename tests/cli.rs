@@ -284,3 +284,43 @@ fn demo_writes_the_model_and_its_generated_code() {
     let c = std::fs::read_to_string(d.join("out/traj.c")).unwrap();
     assert!(c.contains("#include \"traj.h\""));
 }
+
+#[test]
+fn reproduce_quick_writes_a_report_with_every_method() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let stdout = ok(&eqln(
+        &["reproduce", "--task", "toy", "--quick", "--out", "r", "-q"],
+        d,
+    ));
+    let report = std::fs::read_to_string(d.join("r/report.md")).unwrap();
+    assert_eq!(
+        stdout.trim_end().lines().last().unwrap_or(""),
+        format!(
+            "report written to {}",
+            Path::new("r").join("report.md").display()
+        )
+    );
+    for method in [
+        "TP-EQLN (default preset)",
+        "TP-EQLN (paper preset)",
+        "EQLN without γ",
+        "TP-EQLN without cos",
+        "TP-EQLN without σ",
+        "TP-EQLN without product",
+        "TP-EQLN without sech",
+        "GMR (5 components)",
+    ] {
+        assert!(
+            report.contains(&format!("| {method} |")),
+            "{method} missing:\n{report}"
+        );
+    }
+    assert!(report.contains("Ground truth"), "{report}");
+    assert!(d.join("r/toy-tp-eqln.json").is_file());
+    let err = err(&eqln(
+        &["reproduce", "--task", "phi9", "--quick", "--out", "r2"],
+        d,
+    ));
+    assert!(err.contains("phi9"), "{err}");
+}

@@ -120,3 +120,18 @@ fn bad_csv_files_name_line_and_column() {
         .to_string();
     assert!(err.contains("/no/such.csv"), "{err}");
 }
+
+/// More rows than `MAX_ROWS` are refused with the line, instead of filling memory.
+#[test]
+fn row_limit_refuses_absurd_csv_files() {
+    use std::fmt::Write;
+    let mut text = String::with_capacity(14 * (eqln_core::data::csv_file::MAX_ROWS + 2));
+    text.push_str("g,t,x\n");
+    for i in 0..=eqln_core::data::csv_file::MAX_ROWS {
+        let _ = writeln!(text, "0,{i},0");
+    }
+    let cols = columns(&["g"], "t", &["x"], None);
+    let err = read(&text, &cols).unwrap_err().to_string();
+    assert!(err.contains("more than 5000000 data rows"), "{err}");
+    assert!(err.contains("line 5000002"), "{err}");
+}

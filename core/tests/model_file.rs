@@ -250,3 +250,42 @@ fn failed_save_leaves_no_file() {
     assert!(small_model().save(&target).is_err());
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
+
+/// Absurd model files are refused with the place and the limit, before any large allocation.
+#[test]
+fn size_limits_refuse_absurd_model_files() {
+    let toy = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/toy-model.json");
+    let text = std::fs::read_to_string(&toy).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    json["networks"][0]["hidden"][0]["units"]["id"] = serde_json::json!(5000);
+    let err = Model::from_json(&json.to_string(), std::path::Path::new("wide.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("wide.json")
+            && err.contains("hidden[0].units")
+            && err.contains("limit of 4096"),
+        "{err}"
+    );
+
+    let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let layer = json["networks"][0]["hidden"][0].clone();
+    json["networks"][0]["hidden"] = serde_json::Value::Array(vec![layer; 65]);
+    let err = Model::from_json(&json.to_string(), std::path::Path::new("deep.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("65 layers exceed the limit of 64"), "{err}");
+
+    // A file over 64 MiB is refused from its size alone (a sparse file: nothing is written).
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("big.json");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(eqln_core::model::MAX_FILE_BYTES + 1)
+        .unwrap();
+    let err = Model::load(&big).unwrap_err().to_string();
+    assert!(
+        err.contains("big.json") && err.contains("over the limit"),
+        "{err}"
+    );
+}

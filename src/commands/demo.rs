@@ -15,7 +15,7 @@ use eqln_core::expr::poly::expand;
 use super::train::print_means;
 
 /// The toy function of the paper's §3.5 (eq. 7), printed like the learned one.
-const GROUND_TRUTH: &str = "f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t \
+pub const GROUND_TRUTH: &str = "f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t \
                             − 0.5·cos(1.2·t − 0.15·γ − 1.8) − 0.2·sin(−1.4·γ − 0.8) \
                             + 1.3·σ(1.4·t + 0.5·γ)";
 use super::{apply_overrides, train_with_bar};

@@ -3,6 +3,7 @@
 pub mod dataset;
 pub mod demo;
 pub mod eval;
+pub mod reproduce;
 pub mod show;
 pub mod train;
 

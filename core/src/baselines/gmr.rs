@@ -1,0 +1,260 @@
+//! Gaussian Mixture Regression: a Gaussian mixture fitted by EM on the joint samples
+//! `[gamma, t, outputs]`, conditioned on `[gamma, t]` to predict the outputs (the regression
+//! the paper's TP-GMM baseline performs; it used 30 components).
+
+// Index loops address several parallel row-major arrays at once; iterators would hide that.
+#![allow(clippy::needless_range_loop)]
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Added to every covariance diagonal, relative to the data's variance in that dimension, so
+/// that no component collapses onto a few samples.
+const REGULARISATION: f64 = 1e-6;
+
+/// A fitted mixture, ready to predict.
+#[derive(Clone, Debug)]
+pub struct Gmr {
+    inputs: usize,
+    weights: Vec<f64>,
+    means: Vec<Vec<f64>>,
+    /// Per component: Cholesky factor of the input block `Σ_xx` (row-major, lower).
+    chol_xx: Vec<Vec<f64>>,
+    /// Per component: `Σ_yx Σ_xx⁻¹` (outputs × inputs, row-major).
+    gain: Vec<Vec<f64>>,
+    /// Per component: `log(π_k) − ½ log det Σ_xx`.
+    log_norm: Vec<f64>,
+}
+
+/// Lower Cholesky factor of the `n × n` row-major matrix `a`, or `None` if it is not positive
+/// definite.
+fn cholesky(a: &[f64], n: usize) -> Option<Vec<f64>> {
+    let mut l = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..=i {
+            let mut s = a[i * n + j];
+            for k in 0..j {
+                s -= l[i * n + k] * l[j * n + k];
+            }
+            if i == j {
+                if s <= 0.0 || !s.is_finite() {
+                    return None;
+                }
+                l[i * n + i] = s.sqrt();
+            } else {
+                l[i * n + j] = s / l[j * n + j];
+            }
+        }
+    }
+    Some(l)
+}
+
+/// Solves `L z = b` (forward substitution).
+fn forward(l: &[f64], n: usize, b: &[f64]) -> Vec<f64> {
+    let mut z = vec![0.0; n];
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[i * n + k] * z[k];
+        }
+        z[i] = s / l[i * n + i];
+    }
+    z
+}
+
+/// Solves `Lᵀ x = z` (back substitution).
+fn backward(l: &[f64], n: usize, z: &[f64]) -> Vec<f64> {
+    let mut x = vec![0.0; n];
+    for i in (0..n).rev() {
+        let mut s = z[i];
+        for k in i + 1..n {
+            s -= l[k * n + i] * x[k];
+        }
+        x[i] = s / l[i * n + i];
+    }
+    x
+}
+
+fn log_det(l: &[f64], n: usize) -> f64 {
+    (0..n).map(|i| 2.0 * l[i * n + i].ln()).sum()
+}
+
+impl Gmr {
+    /// Fits `components` Gaussians to the rows `inputs[i] ++ outputs[i]` with `iterations`
+    /// EM steps from means at distinct random samples (seeded, so deterministic).
+    pub fn fit(
+        inputs: &[Vec<f64>],
+        outputs: &[Vec<f64>],
+        components: usize,
+        iterations: usize,
+        seed: u64,
+    ) -> Gmr {
+        let n = inputs.len();
+        let dx = inputs.first().map_or(0, Vec::len);
+        let d = dx + outputs.first().map_or(0, Vec::len);
+        let rows: Vec<Vec<f64>> = inputs
+            .iter()
+            .zip(outputs)
+            .map(|(x, y)| x.iter().chain(y).copied().collect())
+            .collect();
+        let k = components.clamp(1, n.max(1));
+        // Data variance per dimension, for the regularisation and the initial covariances.
+        let mean: Vec<f64> = (0..d)
+            .map(|j| rows.iter().map(|r| r[j]).sum::<f64>() / n.max(1) as f64)
+            .collect();
+        let var: Vec<f64> = (0..d)
+            .map(|j| {
+                (rows.iter().map(|r| (r[j] - mean[j]).powi(2)).sum::<f64>() / n.max(1) as f64)
+                    .max(1e-12)
+            })
+            .collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut means: Vec<Vec<f64>> = Vec::with_capacity(k);
+        let mut picked = Vec::new();
+        while means.len() < k {
+            let i = rng.random_range(0..n);
+            if !picked.contains(&i) || picked.len() >= n {
+                picked.push(i);
+                means.push(rows[i].clone());
+            }
+        }
+        let init_scale = 1.0 / (k as f64).powf(2.0 / d.max(1) as f64);
+        let mut covs: Vec<Vec<f64>> = (0..k)
+            .map(|_| {
+                let mut c = vec![0.0; d * d];
+                for j in 0..d {
+                    c[j * d + j] = var[j] * init_scale;
+                }
+                c
+            })
+            .collect();
+        let mut weights = vec![1.0 / k as f64; k];
+        let mut resp = vec![0.0; n * k];
+        for _ in 0..iterations {
+            // E step: responsibilities in log space.
+            let factors: Vec<Option<(Vec<f64>, f64)>> = covs
+                .iter()
+                .map(|c| {
+                    cholesky(c, d).map(|l| {
+                        let ld = log_det(&l, d);
+                        (l, ld)
+                    })
+                })
+                .collect();
+            for (i, r) in rows.iter().enumerate() {
+                let mut best = f64::NEG_INFINITY;
+                for c in 0..k {
+                    let lp = match &factors[c] {
+                        Some((l, ld)) => {
+                            let diff: Vec<f64> =
+                                r.iter().zip(&means[c]).map(|(a, b)| a - b).collect();
+                            let z = forward(l, d, &diff);
+                            weights[c].ln() - 0.5 * ld - 0.5 * z.iter().map(|v| v * v).sum::<f64>()
+                        }
+                        None => f64::NEG_INFINITY,
+                    };
+                    resp[i * k + c] = lp;
+                    best = best.max(lp);
+                }
+                let mut total = 0.0;
+                for c in 0..k {
+                    let w = (resp[i * k + c] - best).exp();
+                    resp[i * k + c] = w;
+                    total += w;
+                }
+                for c in 0..k {
+                    resp[i * k + c] /= total.max(f64::MIN_POSITIVE);
+                }
+            }
+            // M step.
+            for c in 0..k {
+                let nk: f64 = (0..n).map(|i| resp[i * k + c]).sum::<f64>().max(1e-12);
+                weights[c] = nk / n as f64;
+                let mu: Vec<f64> = (0..d)
+                    .map(|j| (0..n).map(|i| resp[i * k + c] * rows[i][j]).sum::<f64>() / nk)
+                    .collect();
+                let mut cov = vec![0.0; d * d];
+                for (i, r) in rows.iter().enumerate() {
+                    let w = resp[i * k + c];
+                    for a in 0..d {
+                        for b in 0..=a {
+                            cov[a * d + b] += w * (r[a] - mu[a]) * (r[b] - mu[b]);
+                        }
+                    }
+                }
+                for a in 0..d {
+                    for b in 0..=a {
+                        let v = cov[a * d + b] / nk;
+                        cov[a * d + b] = v;
+                        cov[b * d + a] = v;
+                    }
+                    cov[a * d + a] += REGULARISATION * var[a];
+                }
+                means[c] = mu;
+                covs[c] = cov;
+            }
+        }
+        // Conditioning pieces.
+        let mut chol_xx = Vec::with_capacity(k);
+        let mut gain = Vec::with_capacity(k);
+        let mut log_norm = Vec::with_capacity(k);
+        let dy = d - dx;
+        for c in 0..k {
+            let sxx: Vec<f64> = (0..dx * dx)
+                .map(|i| covs[c][(i / dx) * d + i % dx])
+                .collect();
+            let l = cholesky(&sxx, dx).unwrap_or_else(|| {
+                let mut id = vec![0.0; dx * dx];
+                for j in 0..dx {
+                    id[j * dx + j] = var[j].sqrt();
+                }
+                id
+            });
+            // gain row o = Σ_yx[o] Σ_xx⁻¹ = solve(Σ_xx, Σ_xy[:, o])ᵀ
+            let mut g = vec![0.0; dy * dx];
+            for o in 0..dy {
+                let col: Vec<f64> = (0..dx).map(|a| covs[c][(dx + o) * d + a]).collect();
+                let x = backward(&l, dx, &forward(&l, dx, &col));
+                g[o * dx..(o + 1) * dx].copy_from_slice(&x);
+            }
+            log_norm.push(weights[c].max(1e-300).ln() - 0.5 * log_det(&l, dx));
+            chol_xx.push(l);
+            gain.push(g);
+        }
+        Gmr {
+            inputs: dx,
+            weights,
+            means,
+            chol_xx,
+            gain,
+            log_norm,
+        }
+    }
+
+    /// `E[outputs | inputs = x]`.
+    pub fn predict(&self, x: &[f64]) -> Vec<f64> {
+        let dx = self.inputs;
+        let k = self.weights.len();
+        let dy = self.means.first().map_or(0, |m| m.len() - dx);
+        let mut logs = Vec::with_capacity(k);
+        for c in 0..k {
+            let diff: Vec<f64> = x.iter().zip(&self.means[c]).map(|(a, b)| a - b).collect();
+            let z = forward(&self.chol_xx[c], dx, &diff);
+            logs.push(self.log_norm[c] - 0.5 * z.iter().map(|v| v * v).sum::<f64>());
+        }
+        let best = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let h: Vec<f64> = logs.iter().map(|l| (l - best).exp()).collect();
+        let total: f64 = h.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+        let mut y = vec![0.0; dy];
+        for c in 0..k {
+            let diff: Vec<f64> = x.iter().zip(&self.means[c]).map(|(a, b)| a - b).collect();
+            for (o, yo) in y.iter_mut().enumerate() {
+                let g = &self.gain[c][o * dx..(o + 1) * dx];
+                let cond =
+                    self.means[c][dx + o] + g.iter().zip(&diff).map(|(a, b)| a * b).sum::<f64>();
+                *yo += h[c] / total * cond;
+            }
+        }
+        y
+    }
+}
