@@ -11,7 +11,7 @@ use std::path::Path;
 use std::sync::Mutex;
 use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use eqln_core::data::Task;
 use eqln_core::model::Model;
 use eqln_core::train::{train_with_checkpoint, TrainConfig, TrainReport};
@@ -27,17 +27,7 @@ pub fn apply_overrides(config: TrainConfig, o: &ConfigOverrides) -> Result<Train
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("reading {}", path.display()))?;
-            let patch: serde_json::Value = serde_json::from_str(&text)
-                .with_context(|| format!("{}: not valid JSON", path.display()))?;
-            if !patch.is_object() {
-                bail!(
-                    "{}: expected a JSON object of configuration keys",
-                    path.display()
-                );
-            }
-            let mut base = serde_json::to_value(&config)?;
-            merge(&mut base, patch);
-            serde_json::from_value(base).with_context(|| {
+            config.with_json_patch(&text).with_context(|| {
                 format!("{}: not a valid training configuration", path.display())
             })?
         }
@@ -62,23 +52,6 @@ pub fn apply_overrides(config: TrainConfig, o: &ConfigOverrides) -> Result<Train
         config.l1 = v;
     }
     Ok(config)
-}
-
-/// Recursively overwrites `base` with the keys of `patch`.
-fn merge(base: &mut serde_json::Value, patch: serde_json::Value) {
-    match (base, patch) {
-        (serde_json::Value::Object(b), serde_json::Value::Object(p)) => {
-            for (k, v) in p {
-                match b.get_mut(&k) {
-                    Some(slot) if slot.is_object() && v.is_object() => merge(slot, v),
-                    _ => {
-                        b.insert(k, v);
-                    }
-                }
-            }
-        }
-        (b, p) => *b = p,
-    }
 }
 
 /// Trains with a progress bar and returns the report and the wall time in seconds.

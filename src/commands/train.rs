@@ -6,7 +6,7 @@ use anyhow::{anyhow, bail, Context, Result};
 use eqln_core::data::csv_file::CsvColumns;
 use eqln_core::data::{NetworkPreset, Split};
 use eqln_core::evaluate::evaluate;
-use eqln_core::train::{Preset, TrainConfig};
+use eqln_core::train::{parse_groups, Preset, TrainConfig};
 use eqln_core::units::UnitCounts;
 
 use super::{apply_overrides, train_with_bar};
@@ -58,7 +58,7 @@ pub fn run(args: TrainArgs) -> Result<ExitCode> {
     };
     let groups = match &args.networks {
         None => Vec::new(),
-        Some(text) => parse_groups(text, &task.outputs)?,
+        Some(text) => parse_groups(text, &task.outputs).context("--networks")?,
     };
     let config = apply_overrides(base, &args.overrides)?;
     let (mut report, seconds) = train_with_bar(
@@ -98,25 +98,4 @@ pub fn print_means(eval: &eqln_core::evaluate::Evaluation) {
             None => println!("{:>13} MSE: (no demonstrations)", split.name()),
         }
     }
-}
-
-/// Parses `x,y,z;qw,qx` into output-index groups.
-fn parse_groups(text: &str, outputs: &[String]) -> Result<Vec<Vec<usize>>> {
-    text.split(';')
-        .map(|group| {
-            group
-                .split(',')
-                .map(str::trim)
-                .filter(|s| !s.is_empty())
-                .map(|name| {
-                    outputs.iter().position(|o| o == name).ok_or_else(|| {
-                        anyhow!(
-                            "--networks: `{name}` is not an output (outputs: {})",
-                            outputs.join(", ")
-                        )
-                    })
-                })
-                .collect()
-        })
-        .collect()
 }

@@ -120,6 +120,24 @@ pub struct TrainConfig {
 }
 
 impl TrainConfig {
+    /// This configuration with the keys of a JSON object (`--config FILE`) merged over it, key by
+    /// key (nested objects recursively); unknown keys and wrong types are refused.
+    pub fn with_json_patch(self, text: &str) -> Result<TrainConfig> {
+        let bad = |reason: String| Error::InvalidConfig {
+            field: "config",
+            reason,
+        };
+        let patch: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| bad(format!("not valid JSON: {e}")))?;
+        if !patch.is_object() {
+            return Err(bad("expected a JSON object of configuration keys".into()));
+        }
+        let mut base = serde_json::to_value(&self).map_err(|e| bad(e.to_string()))?;
+        merge(&mut base, patch);
+        serde_path_to_error::deserialize(base)
+            .map_err(|e| bad(format!("at {}: {}", e.path(), e.inner())))
+    }
+
     /// The paper's numbers verbatim for a network and schedule (§3.3–3.4): constant learning
     /// rate, L1 4e-3, one start, no hold-out.
     pub fn paper(net: &NetworkPreset) -> TrainConfig {
@@ -300,6 +318,49 @@ impl TrainConfig {
         let f = (epoch - start) as f64 / (self.epochs - 1 - start) as f64;
         self.learning_rate * self.final_lr_fraction.powf(f)
     }
+}
+
+/// Recursively overwrites `base` with the keys of `patch`.
+fn merge(base: &mut serde_json::Value, patch: serde_json::Value) {
+    match (base, patch) {
+        (serde_json::Value::Object(b), serde_json::Value::Object(p)) => {
+            for (k, v) in p {
+                match b.get_mut(&k) {
+                    Some(slot) if slot.is_object() && v.is_object() => merge(slot, v),
+                    _ => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (b, p) => *b = p,
+    }
+}
+
+/// Parses `--networks x,y,z;qw,qx`: per network, the indices of its outputs among `outputs`
+/// (whether every output is produced exactly once is checked when training starts).
+pub fn parse_groups(text: &str, outputs: &[String]) -> Result<Vec<Vec<usize>>> {
+    text.split(';')
+        .map(|group| {
+            group
+                .split(',')
+                .map(str::trim)
+                .filter(|s| !s.is_empty())
+                .map(|name| {
+                    outputs
+                        .iter()
+                        .position(|o| o == name)
+                        .ok_or_else(|| Error::InvalidConfig {
+                            field: "networks",
+                            reason: format!(
+                                "`{name}` is not an output (outputs: {})",
+                                outputs.join(", ")
+                            ),
+                        })
+                })
+                .collect()
+        })
+        .collect()
 }
 
 #[cfg(test)]
