@@ -156,15 +156,6 @@ impl Printer<'_> {
     }
 }
 
-fn reads(f: &Function, want: fn(&Operand) -> bool) -> bool {
-    f.outputs.iter().any(want)
-        || f.stmts.iter().any(|op| match op {
-            Op::Sum(_, terms) => terms.iter().any(|(_, o)| want(o)),
-            Op::Product(fs) => fs.iter().any(|(o, _)| want(o)),
-            Op::Call(_, o) => want(o),
-        })
-}
-
 fn helpers(p: &Printer<'_>, needs: &Needs, storage: &str) -> Result<String, CodegenError> {
     let (ty, one, two, half, zero) = (p.ty, p.lit(1.0)?, p.lit(2.0)?, p.lit(0.5)?, p.lit(0.0)?);
     let exp = p.math("exp");
@@ -312,10 +303,10 @@ pub fn generate(
             );
         }
         let _ = writeln!(defs, "{storage}{} {{", protos[order]);
-        if !reads(f, |o| matches!(o, Operand::Param(_))) {
+        if !f.reads(|o| matches!(o, Operand::Param(_))) {
             let _ = writeln!(defs, "    (void)gamma;");
         }
-        if !reads(f, |o| matches!(o, Operand::Time)) {
+        if !f.reads(|o| matches!(o, Operand::Time)) {
             let _ = writeln!(defs, "    (void)t;");
         }
         p.body(&mut defs, f, &store_for(order))?;
@@ -326,7 +317,7 @@ pub fn generate(
         "/* Computes the time-independent part of every output for gamma. */"
     );
     let _ = writeln!(defs, "{storage}{init_proto} {{");
-    if !reads(&plan.init, |o| matches!(o, Operand::Param(_))) {
+    if !plan.init.reads(|o| matches!(o, Operand::Param(_))) {
         let _ = writeln!(defs, "    (void)gamma;");
     }
     if k == 0 {
@@ -343,10 +334,10 @@ pub fn generate(
             suffixes[order]
         );
         let _ = writeln!(defs, "{storage}{} {{", eval_protos[order]);
-        if !reads(f, |o| matches!(o, Operand::State(_))) {
+        if !f.reads(|o| matches!(o, Operand::State(_))) {
             let _ = writeln!(defs, "    (void)state;");
         }
-        if !reads(f, |o| matches!(o, Operand::Time)) {
+        if !f.reads(|o| matches!(o, Operand::Time)) {
             let _ = writeln!(defs, "    (void)t;");
         }
         p.body(&mut defs, f, &store_for(order))?;

@@ -323,15 +323,6 @@ fn local(k: usize) -> Ident {
     Ident::new(&format!("v{k}"), Span::call_site())
 }
 
-fn reads(f: &Function, want: fn(&Operand) -> bool) -> bool {
-    f.outputs.iter().any(want)
-        || f.stmts.iter().any(|op| match op {
-            Op::Sum(_, terms) => terms.iter().any(|(_, o)| want(o)),
-            Op::Product(fs) => fs.iter().any(|(o, _)| want(o)),
-            Op::Call(_, o) => want(o),
-        })
-}
-
 /// The private helpers and built-in math the functions call, as source text in emission
 /// order (shared by both backends: `lang` selects the text).
 pub(crate) fn needed(plan: &Plan, math: MathLib) -> Needs {
@@ -513,8 +504,8 @@ fn items(plan: &Plan, opts: &CodeOptions) -> Result<Parts, CodegenError> {
         );
         let body = p.body(f, &wrap_for(order), opts.clamp)?;
         let unused_gamma =
-            (!reads(f, |o| matches!(o, Operand::Param(_)))).then(|| quote!(let _ = gamma;));
-        let unused_t = (!reads(f, |o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
+            (!f.reads(|o| matches!(o, Operand::Param(_)))).then(|| quote!(let _ = gamma;));
+        let unused_t = (!f.reads(|o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
         let doc: Vec<String> = if order == 0 {
             opts.doc
                 .iter()
@@ -557,8 +548,8 @@ fn items(plan: &Plan, opts: &CodeOptions) -> Result<Parts, CodegenError> {
             width += 2 + pc.width;
             outs.push(pc.tokens);
         }
-        let unused = (!reads(&plan.init, |o| matches!(o, Operand::Param(_))))
-            .then(|| quote!(let _ = gamma;));
+        let unused =
+            (!plan.init.reads(|o| matches!(o, Operand::Param(_)))).then(|| quote!(let _ = gamma;));
         if width <= ARRAY {
             quote!(#unused #(#lines)* let state = [#(#outs),*]; Self { state })
         } else {
@@ -585,7 +576,7 @@ fn items(plan: &Plan, opts: &CodeOptions) -> Result<Parts, CodegenError> {
     for (order, f) in plan.staged.iter().enumerate() {
         let m = Ident::new(eval_names[order], Span::call_site());
         let body = p.body(f, &wrap_for(order), opts.clamp)?;
-        let unused_t = (!reads(f, |o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
+        let unused_t = (!f.reads(|o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
         let doc = &eval_docs[order];
         methods.push(quote! {
             #[doc = #doc]

@@ -387,6 +387,16 @@ impl Function {
         cost
     }
 
+    /// Whether any statement or output reads an operand that `want` accepts.
+    pub fn reads(&self, want: fn(&Operand) -> bool) -> bool {
+        self.outputs.iter().any(want)
+            || self.stmts.iter().any(|op| match op {
+                Op::Sum(_, terms) => terms.iter().any(|(_, o)| want(o)),
+                Op::Product(fs) => fs.iter().any(|(o, _)| want(o)),
+                Op::Call(_, o) => want(o),
+            })
+    }
+
     /// Which functions the statements call.
     pub fn calls(&self) -> impl Iterator<Item = Func> + '_ {
         self.stmts.iter().filter_map(|op| match op {
