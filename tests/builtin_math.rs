@@ -3,13 +3,11 @@
 //! (|x| up to 1e4), within 2 ulp. The Rust functions are compiled from the very text the
 //! backend emits; the C ones are compiled with cc from theirs and checked the same way.
 
-use std::process::Command;
-
 use eqln_codegen::eval::builtin;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::export::{compile, run};
+use crate::export::{compile, run, strict_cc};
 
 const POINTS: usize = 1_000_000;
 
@@ -190,19 +188,7 @@ int main(void) {
 }
 "#;
     std::fs::write(d.join("main.c"), driver).unwrap();
-    compile(
-        Command::new("cc")
-            .args([
-                "-O2",
-                "-std=c99",
-                "-Wall",
-                "-Wextra",
-                "-Wpedantic",
-                "-Werror",
-            ])
-            .args(["-Wno-unused-function", "-o", "math_bin", "main.c", "-lm"])
-            .current_dir(d),
-    );
+    compile(strict_cc(d).args(["-Wno-unused-function", "-o", "math_bin", "main.c", "-lm"]));
     let wides = [1e4, 1e4, 746.0, 1e4, 1e4, 104.0];
     let mut input = String::new();
     for (f, wide) in wides.into_iter().enumerate() {

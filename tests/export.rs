@@ -139,6 +139,21 @@ pub fn run(bin: &Path, input: &str) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
+/// `cc` with the flags generated C must pass: C99, every warning an error, optimised.
+pub fn strict_cc(dir: &Path) -> Command {
+    let mut cc = Command::new("cc");
+    cc.args([
+        "-O2",
+        "-std=c99",
+        "-Wall",
+        "-Wextra",
+        "-Wpedantic",
+        "-Werror",
+    ])
+    .current_dir(dir);
+    cc
+}
+
 pub fn compile(cmd: &mut Command) {
     let out = cmd.output().expect("compiler runs");
     assert!(
@@ -391,20 +406,12 @@ fn generated_rust_and_c_equal_the_network() {
     ));
     csrc.push_str(&put);
     std::fs::write(d.join("main.c"), csrc).unwrap();
-    let mut cc = Command::new("cc");
-    cc.args([
-        "-O2",
-        "-std=c99",
-        "-Wall",
-        "-Wextra",
-        "-Wpedantic",
-        "-Werror",
-        "-o",
-        "c_bin",
-        "main.c",
-    ]);
-    cc.args(&cfiles).arg("-lm").current_dir(d);
-    compile(&mut cc);
+    compile(
+        strict_cc(d)
+            .args(["-o", "c_bin", "main.c"])
+            .args(&cfiles)
+            .arg("-lm"),
+    );
     // The C driver starts every line with " |": drop the empty first vector.
     let out: String = run(&d.join("c_bin"), &input)
         .lines()

@@ -10,7 +10,7 @@ use eqln_codegen::eval::{MathLib, Precision};
 use eqln_codegen::export::{export, ExportOptions, Lang};
 use eqln_core::model::Model;
 
-use crate::export::{builtin_models, compile, Variant};
+use crate::export::{builtin_models, compile, strict_cc, Variant};
 
 const VARIANTS: [Variant; 4] = [
     Variant {
@@ -369,20 +369,12 @@ fn clamped_code_is_finite_and_inside_the_workspace_for_hostile_inputs() {
         chostile.join(", ")
     ));
     std::fs::write(d.join("main.c"), c).unwrap();
-    let mut cc = Command::new("cc");
-    cc.args([
-        "-O2",
-        "-std=c99",
-        "-Wall",
-        "-Wextra",
-        "-Wpedantic",
-        "-Werror",
-        "-o",
-        "c_bin",
-        "main.c",
-    ]);
-    cc.args(&cfiles).arg("-lm").current_dir(d);
-    compile(&mut cc);
+    compile(
+        strict_cc(d)
+            .args(["-o", "c_bin", "main.c"])
+            .args(&cfiles)
+            .arg("-lm"),
+    );
     // Per variant and point: Rust prints 2 value lines and 4 derivative lines, C 2 and 2.
     for (bin, per_point) in [("rust_bin", 6), ("c_bin", 4)] {
         let out = crate::export::run(&d.join(bin), "");

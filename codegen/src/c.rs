@@ -294,6 +294,25 @@ pub fn generate(
         "First time derivative of ",
         "Second time derivative of ",
     ];
+    // One definition: the prototype, `(void)` for inputs it does not read (`first` is the
+    // gamma or state argument), the statements.
+    let function = |defs: &mut String,
+                    proto: &str,
+                    f: &Function,
+                    first: &str,
+                    store: &dyn Fn(usize, String) -> Result<String, CodegenError>|
+     -> Result<(), CodegenError> {
+        let _ = writeln!(defs, "{storage}{proto} {{");
+        if !f.reads(|o| matches!(o, Operand::Param(_) | Operand::State(_))) {
+            let _ = writeln!(defs, "    (void){first};");
+        }
+        if !f.reads(|o| matches!(o, Operand::Time)) {
+            let _ = writeln!(defs, "    (void)t;");
+        }
+        p.body(defs, f, store)?;
+        let _ = writeln!(defs, "}}\n");
+        Ok(())
+    };
     for (order, f) in plan.direct.iter().enumerate() {
         if order > 0 {
             let _ = writeln!(
@@ -302,15 +321,7 @@ pub fn generate(
                 what[order]
             );
         }
-        let _ = writeln!(defs, "{storage}{} {{", protos[order]);
-        if !f.reads(|o| matches!(o, Operand::Param(_))) {
-            let _ = writeln!(defs, "    (void)gamma;");
-        }
-        if !f.reads(|o| matches!(o, Operand::Time)) {
-            let _ = writeln!(defs, "    (void)t;");
-        }
-        p.body(&mut defs, f, &store_for(order))?;
-        let _ = writeln!(defs, "}}\n");
+        function(&mut defs, &protos[order], f, "gamma", &store_for(order))?;
     }
     let _ = writeln!(
         defs,
@@ -333,15 +344,13 @@ pub fn generate(
             "/* {name}{} at time t for the gamma given to {name}_init. */",
             suffixes[order]
         );
-        let _ = writeln!(defs, "{storage}{} {{", eval_protos[order]);
-        if !f.reads(|o| matches!(o, Operand::State(_))) {
-            let _ = writeln!(defs, "    (void)state;");
-        }
-        if !f.reads(|o| matches!(o, Operand::Time)) {
-            let _ = writeln!(defs, "    (void)t;");
-        }
-        p.body(&mut defs, f, &store_for(order))?;
-        let _ = writeln!(defs, "}}\n");
+        function(
+            &mut defs,
+            &eval_protos[order],
+            f,
+            "state",
+            &store_for(order),
+        )?;
     }
     let _ = writeln!(
         defs,
