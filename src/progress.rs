@@ -3,7 +3,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use eqln_core::train::Progress;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// A progress bar fed by the trainer's callback from several threads.
 pub struct TrainingBar {
@@ -13,8 +13,15 @@ pub struct TrainingBar {
 }
 
 impl TrainingBar {
-    /// A bar for `networks × restarts` starts of `epochs` each.
-    pub fn new(networks: usize, restarts: usize, epochs: usize, quiet: bool) -> TrainingBar {
+    /// A bar for `networks × restarts` starts of `epochs` each, drawn on stderr or, with
+    /// `within`, below the bars of a [`MultiProgress`].
+    pub fn new(
+        networks: usize,
+        restarts: usize,
+        epochs: usize,
+        quiet: bool,
+        within: Option<&MultiProgress>,
+    ) -> TrainingBar {
         let starts = networks * restarts;
         let target = if quiet {
             ProgressDrawTarget::hidden()
@@ -22,6 +29,10 @@ impl TrainingBar {
             ProgressDrawTarget::stderr()
         };
         let bar = ProgressBar::with_draw_target(Some((starts * epochs) as u64), target);
+        let bar = match within {
+            Some(multi) if !quiet => multi.add(bar),
+            _ => bar,
+        };
         let style = ProgressStyle::with_template("{elapsed_precise} [{bar:16}] {msg} eta {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> ");

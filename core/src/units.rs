@@ -1,7 +1,8 @@
-//! The six unit types of TP-EQLN (paper §3.2, eq. 2) and how a hidden layer is described by them.
+//! The six unit types of TP-EQLN (paper §3.2, eq. 2), plus tanh for the MLP baseline, and how a
+//! hidden layer is described by them.
 //!
 //! A layer is given by a count per unit type, in the canonical order identity, sin, cos, sigmoid,
-//! product, sech. Every unit consumes one pre-activation except the product unit, which consumes
+//! product, sech, tanh. Every unit consumes one pre-activation except the product unit, which consumes
 //! two, so a layer with `n` outputs has `n + mul` pre-activations.
 
 use serde::{Deserialize, Serialize};
@@ -21,17 +22,21 @@ pub enum UnitKind {
     Mul,
     /// `f5(z) = 2 / (e^z + e^-z)`.
     Sech,
+    /// `tanh z`: not one of the paper's units; it makes a plain MLP (the reproduction's
+    /// baseline) trainable by the same trainer.
+    Tanh,
 }
 
 impl UnitKind {
     /// All unit kinds in the canonical order of a layer.
-    pub const ALL: [UnitKind; 6] = [
+    pub const ALL: [UnitKind; 7] = [
         UnitKind::Id,
         UnitKind::Sin,
         UnitKind::Cos,
         UnitKind::Sigmoid,
         UnitKind::Mul,
         UnitKind::Sech,
+        UnitKind::Tanh,
     ];
 
     /// The name used in model files and on the command line.
@@ -43,10 +48,12 @@ impl UnitKind {
             UnitKind::Sigmoid => "sigmoid",
             UnitKind::Mul => "mul",
             UnitKind::Sech => "sech",
+            UnitKind::Tanh => "tanh",
         }
     }
 
-    /// Parses a unit name as written in model files (`id`, `sin`, `cos`, `sigmoid`, `mul`, `sech`).
+    /// Parses a unit name as written in model files (`id`, `sin`, `cos`, `sigmoid`, `mul`, `sech`,
+    /// `tanh`).
     pub fn from_name(name: &str) -> Option<UnitKind> {
         UnitKind::ALL.into_iter().find(|k| k.name() == name)
     }
@@ -98,6 +105,10 @@ pub fn value_and_derivative(kind: UnitKind, z: f64) -> (f64, f64) {
             let tanh = (1.0 - e * e) / d;
             (sech, -sech * tanh.copysign(z))
         }
+        UnitKind::Tanh => {
+            let t = z.tanh();
+            (t, 1.0 - t * t)
+        }
     }
 }
 
@@ -110,6 +121,7 @@ pub fn value(kind: UnitKind, z: f64) -> f64 {
         UnitKind::Cos => z.cos(),
         UnitKind::Sigmoid => sigmoid(z),
         UnitKind::Sech => sech(z),
+        UnitKind::Tanh => z.tanh(),
     }
 }
 
@@ -137,6 +149,9 @@ pub struct UnitCounts {
     /// Hyperbolic secant units.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub sech: usize,
+    /// Hyperbolic tangent units (not the paper's; the MLP baseline's).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub tanh: usize,
 }
 
 fn is_zero(n: &usize) -> bool {
@@ -153,6 +168,7 @@ impl UnitCounts {
             sigmoid: k,
             mul: k,
             sech: k,
+            tanh: 0,
         }
     }
 
@@ -165,6 +181,7 @@ impl UnitCounts {
             UnitKind::Sigmoid => self.sigmoid,
             UnitKind::Mul => self.mul,
             UnitKind::Sech => self.sech,
+            UnitKind::Tanh => self.tanh,
         }
     }
 
@@ -177,6 +194,7 @@ impl UnitCounts {
             UnitKind::Sigmoid => &mut self.sigmoid,
             UnitKind::Mul => &mut self.mul,
             UnitKind::Sech => &mut self.sech,
+            UnitKind::Tanh => &mut self.tanh,
         }
     }
 
@@ -282,6 +300,7 @@ mod tests {
             UnitKind::Cos,
             UnitKind::Sigmoid,
             UnitKind::Sech,
+            UnitKind::Tanh,
         ] {
             for &z in &[-30.0, -3.1, -0.7, -1e-3, 0.0, 0.2, 1.9, 12.0] {
                 let (v, d) = value_and_derivative(kind, z);
@@ -314,21 +333,23 @@ mod tests {
             sigmoid: 1,
             mul: 2,
             sech: 1,
+            tanh: 1,
         };
-        assert_eq!(c.outputs(), 7);
-        assert_eq!(c.pre_activations(), 9);
+        assert_eq!(c.outputs(), 8);
+        assert_eq!(c.pre_activations(), 10);
         let blocks: Vec<_> = c.blocks().collect();
         assert_eq!(blocks[4].kind, UnitKind::Mul);
         assert_eq!((blocks[4].output, blocks[4].pre), (4, 4));
         assert_eq!((blocks[5].output, blocks[5].pre), (6, 8));
         assert_eq!(c.unit_of_output(5), Some((UnitKind::Mul, 1)));
-        let z = [1.0, 2.0, 0.5, 0.0, 3.0, 4.0, -2.0, 5.0, 0.0];
-        let mut y = [0.0; 7];
+        let z = [1.0, 2.0, 0.5, 0.0, 3.0, 4.0, -2.0, 5.0, 0.0, 0.5];
+        let mut y = [0.0; 8];
         apply_layer(&c, &z, &mut y);
         assert_eq!(y[0..2], [1.0, 2.0]);
         assert_eq!(y[2], 0.5f64.sin());
         assert_eq!(y[3], 0.5);
         assert_eq!(y[4..6], [12.0, -10.0]);
         assert_eq!(y[6], 1.0);
+        assert_eq!(y[7], 0.5f64.tanh());
     }
 }

@@ -116,6 +116,7 @@ fn architectures() -> Vec<Vec<UnitCounts>> {
         sigmoid: 1,
         mul: 2,
         sech: 1,
+        tanh: 2,
     };
     let sparse = UnitCounts {
         id: 0,
@@ -124,12 +125,18 @@ fn architectures() -> Vec<Vec<UnitCounts>> {
         sigmoid: 0,
         mul: 1,
         sech: 2,
+        tanh: 0,
+    };
+    let mlp = UnitCounts {
+        tanh: 3,
+        ..UnitCounts::default()
     };
     vec![
         vec![UnitCounts::uniform(1)],
         vec![mixed],
         vec![mixed, UnitCounts::uniform(1)],
         vec![UnitCounts::uniform(1), sparse, mixed],
+        vec![mlp, mlp],
     ]
 }
 

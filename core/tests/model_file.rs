@@ -48,6 +48,7 @@ fn round_trip_is_bit_exact() {
                 id: 1,
                 mul: 2,
                 sech: 1,
+                tanh: 1,
                 ..UnitCounts::default()
             },
             UnitCounts::uniform(1),
@@ -133,9 +134,9 @@ fn malformed_models_each_get_their_own_error() {
         ),
         (
             "unknown unit",
-            edit(|v| v["networks"][0]["hidden"][0]["units"]["tanh"] = 1.into()),
+            edit(|v| v["networks"][0]["hidden"][0]["units"]["relu"] = 1.into()),
             "syntax",
-            "at networks[0].hidden[0].units.tanh: unknown field `tanh`, expected one of `id`",
+            "at networks[0].hidden[0].units.relu: unknown field `relu`, expected one of `id`",
         ),
         (
             "unit counts do not match rows",

@@ -15,6 +15,7 @@ use anyhow::{Context, Result};
 use eqln_core::data::Task;
 use eqln_core::model::Model;
 use eqln_core::train::{train_with_checkpoint, TrainConfig, TrainReport};
+use indicatif::MultiProgress;
 
 use crate::args::ConfigOverrides;
 use crate::progress::TrainingBar;
@@ -62,8 +63,30 @@ pub fn train_with_bar(
     quiet: bool,
     checkpoint: Option<&Path>,
 ) -> Result<(TrainReport, f64)> {
+    train_bar(None, task, config, groups, quiet, checkpoint)
+}
+
+/// Trains one network over every output with its bar below the bars of `bars`, and returns
+/// the report and the wall time in seconds.
+pub fn train_in(
+    bars: &MultiProgress,
+    task: &Task,
+    config: &TrainConfig,
+    quiet: bool,
+) -> Result<(TrainReport, f64)> {
+    train_bar(Some(bars), task, config, &[], quiet, None)
+}
+
+fn train_bar(
+    within: Option<&MultiProgress>,
+    task: &Task,
+    config: &TrainConfig,
+    groups: &[Vec<usize>],
+    quiet: bool,
+    checkpoint: Option<&Path>,
+) -> Result<(TrainReport, f64)> {
     let networks = groups.len().max(1);
-    let bar = TrainingBar::new(networks, config.restarts, config.epochs, quiet);
+    let bar = TrainingBar::new(networks, config.restarts, config.epochs, quiet, within);
     let start = Instant::now();
     // A failed checkpoint write does not stop training; the first failure is reported.
     let failure: Mutex<Option<anyhow::Error>> = Mutex::new(None);

@@ -8,6 +8,8 @@
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::linalg::{backward, cholesky, forward, log_det};
+
 /// Added to every covariance diagonal, relative to the data's variance in that dimension, so
 /// that no component collapses onto a few samples.
 const REGULARISATION: f64 = 1e-6;
@@ -24,59 +26,6 @@ pub struct Gmr {
     gain: Vec<Vec<f64>>,
     /// Per component: `log(π_k) − ½ log det Σ_xx`.
     log_norm: Vec<f64>,
-}
-
-/// Lower Cholesky factor of the `n × n` row-major matrix `a`, or `None` if it is not positive
-/// definite.
-fn cholesky(a: &[f64], n: usize) -> Option<Vec<f64>> {
-    let mut l = vec![0.0; n * n];
-    for i in 0..n {
-        for j in 0..=i {
-            let mut s = a[i * n + j];
-            for k in 0..j {
-                s -= l[i * n + k] * l[j * n + k];
-            }
-            if i == j {
-                if s <= 0.0 || !s.is_finite() {
-                    return None;
-                }
-                l[i * n + i] = s.sqrt();
-            } else {
-                l[i * n + j] = s / l[j * n + j];
-            }
-        }
-    }
-    Some(l)
-}
-
-/// Solves `L z = b` (forward substitution).
-fn forward(l: &[f64], n: usize, b: &[f64]) -> Vec<f64> {
-    let mut z = vec![0.0; n];
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i * n + k] * z[k];
-        }
-        z[i] = s / l[i * n + i];
-    }
-    z
-}
-
-/// Solves `Lᵀ x = z` (back substitution).
-fn backward(l: &[f64], n: usize, z: &[f64]) -> Vec<f64> {
-    let mut x = vec![0.0; n];
-    for i in (0..n).rev() {
-        let mut s = z[i];
-        for k in i + 1..n {
-            s -= l[k * n + i] * x[k];
-        }
-        x[i] = s / l[i * n + i];
-    }
-    x
-}
-
-fn log_det(l: &[f64], n: usize) -> f64 {
-    (0..n).map(|i| 2.0 * l[i * n + i].ln()).sum()
 }
 
 impl Gmr {

@@ -1,4 +1,8 @@
-//! Baseline regressors the paper compares TP-EQLN with, on the same splits: so far Gaussian
-//! Mixture Regression ([`gmr`]).
+//! Baseline regressors the paper compares TP-EQLN with, on the same splits: Gaussian Mixture
+//! Regression ([`gmr`]), Gaussian-process regression ([`gp`]) and a plain tanh MLP trained by
+//! eqln's own trainer ([`mlp`]).
 
 pub mod gmr;
+pub mod gp;
+mod linalg;
+pub mod mlp;

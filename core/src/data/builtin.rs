@@ -215,6 +215,64 @@ impl BuiltinTask {
         }
     }
 
+    /// Demonstrations further out than the paper's split (ours, not the paper's): on every axis
+    /// the levels `lo − m·w`, `lo − m·w/2`, the middle, `hi + m·w/2` and `hi + m·w`, where
+    /// `[lo, hi]` is the task's feature box, `w` its width and `m` = `margin`; every point of
+    /// that grid with at least one coordinate outside the box, each with 200 evenly spaced
+    /// time samples of the ground truth. The built-in equations stay physical out to
+    /// `margin = 0.25` (positive bump heights, path lengths and lid radii).
+    pub fn beyond(self, margin: f64) -> Vec<Demonstration> {
+        let axes = self.axes();
+        let levels: Vec<Vec<f64>> = axes
+            .iter()
+            .map(|a| {
+                let w = a.hi - a.lo;
+                vec![
+                    a.lo - margin * w,
+                    a.lo - 0.5 * margin * w,
+                    0.5 * (a.lo + a.hi),
+                    a.hi + 0.5 * margin * w,
+                    a.hi + margin * w,
+                ]
+            })
+            .collect();
+        let mut points = vec![Vec::new()];
+        for l in &levels {
+            points = points
+                .into_iter()
+                .flat_map(|p: Vec<f64>| {
+                    l.iter().map(move |&v| {
+                        let mut q = p.clone();
+                        q.push(v);
+                        q
+                    })
+                })
+                .collect();
+        }
+        let [t0, t1] = match self {
+            BuiltinTask::Toy => [0.0, 10.0],
+            _ => [0.0, 1.0],
+        };
+        points
+            .into_iter()
+            .filter(|g| g.iter().zip(&axes).any(|(v, a)| *v < a.lo || *v > a.hi))
+            .map(|gamma| {
+                let time: Vec<f64> = (0..SAMPLES)
+                    .map(|i| linspace_point(t0, t1, SAMPLES, i))
+                    .collect();
+                let values = time
+                    .iter()
+                    .flat_map(|&s| self.evaluate(&gamma, s))
+                    .collect();
+                Demonstration {
+                    gamma,
+                    time,
+                    values,
+                }
+            })
+            .collect()
+    }
+
     fn demonstration(self, gamma: Vec<f64>, rng: &mut ChaCha8Rng) -> Demonstration {
         let mut time: Vec<f64> = match self {
             // §3.5: t ~ U(0, 10), 200 samples per gamma; sorted so the CSV reads as a trajectory.
@@ -296,6 +354,25 @@ fn grid(axes: &[Axis]) -> Vec<Vec<f64>> {
 mod tests {
     use super::*;
     use crate::data::Split;
+
+    #[test]
+    fn beyond_lies_outside_the_feature_box() {
+        for kind in BuiltinTask::ALL {
+            let task = kind.task();
+            let far = kind.beyond(0.25);
+            let p = task.params.len();
+            assert_eq!(far.len(), 5usize.pow(p as u32) - 1, "{}", kind.name());
+            for d in &far {
+                assert!(d
+                    .gamma
+                    .iter()
+                    .zip(&task.domain.feature_box)
+                    .any(|(g, b)| *g < b[0] || *g > b[1]));
+                assert!(d.values.iter().all(|v| v.is_finite()));
+                assert_eq!(d.values.len(), d.time.len() * task.outputs.len());
+            }
+        }
+    }
 
     #[test]
     fn counts_match_table_1() {

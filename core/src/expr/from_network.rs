@@ -53,6 +53,7 @@ pub fn network_into(dag: &mut Dag, net: &Network, inputs: &[Id]) -> Vec<Id> {
                     UnitKind::Cos => dag.apply(Func::Cos, z[p]),
                     UnitKind::Sigmoid => dag.apply(Func::Sigmoid, z[p]),
                     UnitKind::Sech => dag.apply(Func::Sech, z[p]),
+                    UnitKind::Tanh => dag.apply(Func::Tanh, z[p]),
                     UnitKind::Mul => dag.product(&[(z[p], 1), (z[p + 1], 1)]),
                 };
                 next.push(id);

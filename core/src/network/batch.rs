@@ -148,9 +148,9 @@ impl Network {
                     let zs = &z[s * rows..(s + 1) * rows];
                     let gps = &mut gp[s * rows..(s + 1) * rows];
                     // Single-input units before the products share their index in z and y;
-                    // after the products (sech) z runs ahead of y by the product count.
+                    // after the products (sech, tanh) z runs ahead of y by the product count.
                     let single = counts.id + counts.sin + counts.cos + counts.sigmoid;
-                    let (m, e) = (counts.mul, counts.sech);
+                    let (m, e) = (counts.mul, counts.sech + counts.tanh);
                     for ((gp, &gy), &dv) in gps[..single]
                         .iter_mut()
                         .zip(&gys[..single])
@@ -273,6 +273,9 @@ fn activate(b: &UnitBlock, st: Strides, pre: &[f64], y: &mut [f64], d: &mut [f64
         }
         UnitKind::Sech => map_block(b, st, pre, y, d, |z| {
             value_and_derivative(UnitKind::Sech, z)
+        }),
+        UnitKind::Tanh => map_block(b, st, pre, y, d, |z| {
+            value_and_derivative(UnitKind::Tanh, z)
         }),
     }
 }

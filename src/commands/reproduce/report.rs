@@ -1,0 +1,231 @@
+//! The Markdown report of `eqln reproduce` and the per-demonstration score files.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use eqln_codegen::equations::{print, Format, Names};
+use eqln_core::data::{BuiltinTask, Task};
+use eqln_core::expr::model_dag;
+use eqln_core::expr::poly::expand;
+use eqln_core::model::Model;
+use eqln_core::train::Preset;
+
+use super::methods::Method;
+use super::score::{distance_outside, Case, Region, Scored, BEYOND_MARGIN};
+
+/// Everything the report needs of one task.
+pub struct TaskResult {
+    /// The task.
+    pub kind: BuiltinTask,
+    /// The demonstrations scored.
+    pub cases: Vec<Case>,
+    /// Every method's scores, in [`Method::all`] order.
+    pub scored: Vec<Scored>,
+    /// File names of the trajectory and MSE figures (PNG).
+    pub figures: [String; 2],
+    /// The TP-EQLN (default preset) model.
+    pub default_model: Option<Model>,
+}
+
+fn region_name(r: Region) -> &'static str {
+    match r {
+        Region::Training => "training",
+        Region::Extrapolation => "extrapolation",
+        Region::Beyond => "beyond",
+    }
+}
+
+fn sci(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+fn equation(model: &Model) -> Option<String> {
+    let names = Names {
+        inputs: vec!["g".into(), "t".into()],
+        outputs: vec!["f".into()],
+    };
+    expand(&model_dag(model)).ok().map(|e| {
+        print(&e.rounded(3), &names, Format::Text)
+            .trim_end()
+            .to_string()
+    })
+}
+
+fn table(out: &mut String, r: &TaskResult) {
+    let phi1 = r.kind == BuiltinTask::Phi1;
+    let _ = write!(
+        out,
+        "| method | training MSE | extrapolation MSE | beyond MSE |"
+    );
+    if phi1 {
+        let _ = write!(
+            out,
+            " highest-point error, training | extrapolation | beyond |"
+        );
+    }
+    let _ = writeln!(out, " fit s |");
+    let columns = if phi1 { 8 } else { 5 };
+    let _ = writeln!(out, "|{}", "---|".repeat(columns));
+    for s in &r.scored {
+        let mse = Region::ALL.map(|g| sci(s.mean_mse(&r.cases, g)));
+        let _ = write!(
+            out,
+            "| {} | {} | {} | {} |",
+            s.label, mse[0], mse[1], mse[2]
+        );
+        if phi1 {
+            let h = Region::ALL.map(|g| sci(s.mean(&s.highest_point, &r.cases, g)));
+            let _ = write!(out, " {} | {} | {} |", h[0], h[1], h[2]);
+        }
+        let _ = writeln!(out, " {:.1} |", s.seconds);
+    }
+}
+
+/// Whether TP-EQLN (default) has the lower mean MSE than each rival, in the paper's
+/// extrapolation split and beyond it; written out plainly either way.
+fn verdict(out: &mut String, r: &TaskResult) -> (usize, usize) {
+    let Some(ours) = r
+        .scored
+        .iter()
+        .find(|s| s.method == Method::TpEqln(Preset::Default))
+    else {
+        return (0, 0);
+    };
+    let mut beaten = 0;
+    let mut total = 0;
+    let _ = writeln!(
+        out,
+        "| TP-EQLN (default) against | extrapolation MSE: theirs / ours | lower? | beyond MSE: theirs / ours | lower? |\n|---|---|---|---|---|"
+    );
+    for s in r.scored.iter().filter(|s| s.method.is_rival()) {
+        let mut cells = Vec::new();
+        for g in [Region::Extrapolation, Region::Beyond] {
+            let (a, b) = (s.mean_mse(&r.cases, g), ours.mean_mse(&r.cases, g));
+            let won = b < a;
+            total += 1;
+            beaten += usize::from(won);
+            cells.push(format!(
+                "{} / {} ({:.1}×) | {} |",
+                sci(a),
+                sci(b),
+                a / b,
+                if won { "yes" } else { "**no**" }
+            ));
+        }
+        let _ = writeln!(out, "| {} | {} {}", s.label, cells[0], cells[1]);
+    }
+    (beaten, total)
+}
+
+/// The whole report.
+pub fn render(results: &[TaskResult], quick: bool, wall_seconds: f64) -> String {
+    let mut out = String::from("# eqln reproduce\n\n");
+    let _ = writeln!(
+        out,
+        "Schedule: {}.\n\nEvery method is fitted on the task's training demonstrations only and \
+         scored on three sets: *training*, the paper's *extrapolation* demonstrations (inside \
+         the paper's γ range, outside the training box), and *beyond*: demonstrations up to \
+         {:.0} % of the range's width further out on every axis (`BuiltinTask::beyond`). MSE \
+         is over time steps and outputs, averaged over a set's demonstrations. `fit s` is the \
+         fit's wall time.\n",
+        if quick {
+            "`--quick` (300 epochs, 2 starts; GMR with 5 components and 20 EM steps; the GP \
+             fitted on 150 samples in 30 steps): a smoke test, not the paper's numbers"
+        } else {
+            "each task's full schedule (paper Table 2 epochs and batches; the presets of \
+             docs/training.md; MLP 2×16 tanh on the default preset's schedule with at most 4 \
+             starts; GP hyper-parameters by 120 Adam steps on 500 samples, conditioned on 2 000; \
+             GMR 30 components, 100 EM steps)"
+        },
+        BEYOND_MARGIN * 100.0
+    );
+    let mut summary = String::from(
+        "## Summary: does TP-EQLN (default) have the lowest MSE?\n\n| task | extrapolation: ours | best rival | beyond: ours | best rival | rivals beaten |\n|---|---|---|---|---|---|\n",
+    );
+    let mut body = String::new();
+    for r in results {
+        let _ = writeln!(body, "## {}\n", r.kind.name());
+        table(&mut body, r);
+        body.push('\n');
+        let (beaten, total) = verdict(&mut body, r);
+        if let (BuiltinTask::Toy, Some(model)) = (r.kind, &r.default_model) {
+            if let Some(eq) = equation(model) {
+                let _ = writeln!(
+                    body,
+                    "\nLearned (TP-EQLN, default preset, 3 significant digits): `{eq}`\n\n\
+                     Ground truth (§3.5, eq. 7): `{}`",
+                    super::super::demo::GROUND_TRUTH
+                );
+            }
+        }
+        let _ = writeln!(
+            body,
+            "\n![{0} trajectories]({1})\n\n![{0} MSE per γ]({2})\n",
+            r.kind.name(),
+            r.figures[0],
+            r.figures[1]
+        );
+        let ours = r
+            .scored
+            .iter()
+            .find(|s| s.method == Method::TpEqln(Preset::Default));
+        let best = |g: Region| {
+            r.scored
+                .iter()
+                .filter(|s| s.method.is_rival())
+                .map(|s| (s.mean_mse(&r.cases, g), s.label.as_str()))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .map_or("—".to_string(), |(v, l)| format!("{} ({l})", sci(v)))
+        };
+        if let Some(ours) = ours {
+            let _ = writeln!(
+                summary,
+                "| {} | {} | {} | {} | {} | {beaten} of {total} |",
+                r.kind.name(),
+                sci(ours.mean_mse(&r.cases, Region::Extrapolation)),
+                best(Region::Extrapolation),
+                sci(ours.mean_mse(&r.cases, Region::Beyond)),
+                best(Region::Beyond),
+            );
+        }
+    }
+    out.push_str(&summary);
+    let _ = writeln!(
+        out,
+        "\n\"Rivals beaten\" counts (rival, set) pairs, sets extrapolation and beyond, rivals \
+         EQLN without γ, MLP, GP and GMR.\n"
+    );
+    out.push_str(&body);
+    let _ = writeln!(out, "Wall time: {wall_seconds:.0} s.");
+    out
+}
+
+/// Writes `<task>-scores.csv`: one row per scored demonstration (its set, γ and distance
+/// outside the training box), one MSE column per method.
+pub fn write_scores_csv(dir: &Path, task: &Task, cases: &[Case], scored: &[Scored]) -> Result<()> {
+    let path = dir.join(format!("{}-scores.csv", task.name));
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["set".to_string()];
+    header.extend(task.params.iter().cloned());
+    header.push("distance_outside_training_box".into());
+    header.extend(scored.iter().map(|s| format!("mse {}", s.label)));
+    let csv_error = |e: csv::Error| anyhow::anyhow!("formatting {}: {e}", path.display());
+    w.write_record(&header).map_err(csv_error)?;
+    for (i, c) in cases.iter().enumerate() {
+        let mut row = vec![region_name(c.region).to_string()];
+        row.extend(c.demo.gamma.iter().map(|g| g.to_string()));
+        row.push(distance_outside(&c.demo.gamma, task).to_string());
+        row.extend(scored.iter().map(|s| s.mse[i].to_string()));
+        w.write_record(&row).map_err(csv_error)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| anyhow::anyhow!("formatting {}: {e}", path.display()))?;
+    eqln_core::atomic_file::write_atomically(&path, |out| out.write_all(&bytes))
+        .with_context(|| format!("writing {}", path.display()))
+}
