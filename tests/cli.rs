@@ -286,11 +286,11 @@ fn demo_writes_the_model_and_its_generated_code() {
 }
 
 #[test]
-fn reproduce_quick_writes_a_report_with_every_method() {
+fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let stdout = ok(&eqln(
-        &["reproduce", "--task", "toy", "--quick", "--out", "r", "-q"],
+        &["reproduce", "--task", "phi1", "--quick", "--out", "r", "-q"],
         d,
     ));
     let report = std::fs::read_to_string(d.join("r/report.md")).unwrap();
@@ -301,7 +301,7 @@ fn reproduce_quick_writes_a_report_with_every_method() {
             Path::new("r").join("report.md").display()
         )
     );
-    for method in [
+    let methods = [
         "TP-EQLN (default preset)",
         "TP-EQLN (paper preset)",
         "EQLN without γ",
@@ -309,15 +309,71 @@ fn reproduce_quick_writes_a_report_with_every_method() {
         "TP-EQLN without σ",
         "TP-EQLN without product",
         "TP-EQLN without sech",
+        "MLP (2×16 tanh)",
+        "GP (RBF, ARD)",
         "GMR (5 components)",
-    ] {
+    ];
+    // Every method has a row of finite scores: 3 MSEs, 3 highest-point errors (Φ1), seconds.
+    for method in methods {
+        let row = report
+            .lines()
+            .find(|l| l.starts_with(&format!("| {method} |")))
+            .unwrap_or_else(|| panic!("{method} missing:\n{report}"));
+        let cells: Vec<&str> = row.trim_matches('|').split('|').map(str::trim).collect();
+        assert_eq!(cells.len(), 8, "{row}");
+        for c in &cells[1..] {
+            let v: f64 = c.parse().unwrap_or_else(|_| panic!("`{c}` in {row}"));
+            assert!(v.is_finite() && v >= 0.0, "{row}");
+        }
+    }
+    for rival in ["EQLN without γ", "MLP", "GP", "GMR"] {
         assert!(
-            report.contains(&format!("| {method} |")),
-            "{method} missing:\n{report}"
+            report.lines().any(|l| l.starts_with(&format!("| {rival}"))
+                && (l.contains("| yes |") || l.contains("| **no** |"))),
+            "no verdict for {rival}:\n{report}"
         );
     }
-    assert!(report.contains("Ground truth"), "{report}");
-    assert!(d.join("r/toy-tp-eqln.json").is_file());
+    for figure in ["phi1-trajectories", "phi1-mse"] {
+        assert!(report.contains(&format!("({figure}.png)")), "{report}");
+        let png = std::fs::read(d.join(format!("r/{figure}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{figure}.png is not a PNG");
+        assert!(png.len() > 20_000, "{figure}.png is nearly empty");
+        let svg = std::fs::read_to_string(d.join(format!("r/{figure}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        for method in methods
+            .iter()
+            .filter(|m| !m.contains("without") || m.contains('γ'))
+        {
+            assert!(
+                svg.contains(method),
+                "{figure}.svg has no legend entry {method}"
+            );
+        }
+    }
+    // The score file: a header and one row per scored demonstration (10 own + 4 beyond).
+    let csv = std::fs::read_to_string(d.join("r/phi1-scores.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 10 + 4, "{csv}");
+    assert!(csv
+        .lines()
+        .next()
+        .unwrap_or("")
+        .contains("mse GP (RBF, ARD)"));
+    assert!(d.join("r/phi1-tp-eqln.json").is_file());
+    // No temporary file is left behind.
+    for entry in std::fs::read_dir(d.join("r")).unwrap() {
+        let name = entry.unwrap().file_name();
+        assert!(
+            !name.to_string_lossy().starts_with('.'),
+            "{name:?} left behind"
+        );
+    }
+    // The toy task prints its learned equation beside the ground truth.
+    ok(&eqln(
+        &["reproduce", "--task", "toy", "--quick", "--out", "t", "-q"],
+        d,
+    ));
+    let toy = std::fs::read_to_string(d.join("t/report.md")).unwrap();
+    assert!(toy.contains("Ground truth"), "{toy}");
     let err = err(&eqln(
         &["reproduce", "--task", "phi9", "--quick", "--out", "r2"],
         d,

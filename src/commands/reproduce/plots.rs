@@ -151,13 +151,13 @@ pub fn chosen_cases(task: &Task, cases: &[Case]) -> Vec<usize> {
     };
     let far_extrapolation = furthest(Region::Extrapolation);
     let extrapolation = of(Region::Extrapolation)
-        .find(|(_, c)| distance_outside(&c.demo.gamma, task) >= far_extrapolation)
+        .find(|(_, c)| distance_outside(&c.demo.gamma, task) >= far_extrapolation - TIE)
         .map(|(i, _)| i);
     chosen.extend(extrapolation);
     let far_beyond = furthest(Region::Beyond);
     let reference = extrapolation.map(|i| cases[i].demo.gamma.clone());
     let beyond = of(Region::Beyond)
-        .filter(|(_, c)| distance_outside(&c.demo.gamma, task) >= far_beyond)
+        .filter(|(_, c)| distance_outside(&c.demo.gamma, task) >= far_beyond - TIE)
         .max_by(|a, b| match &reference {
             Some(r) => apart(&a.1.demo.gamma, r).total_cmp(&apart(&b.1.demo.gamma, r)),
             None => std::cmp::Ordering::Equal,
@@ -166,6 +166,10 @@ pub fn chosen_cases(task: &Task, cases: &[Case]) -> Vec<usize> {
     chosen.extend(beyond);
     chosen
 }
+
+/// Distances closer than this count as equal (the grids put points symmetrically, up to
+/// rounding).
+const TIE: f64 = 1e-9;
 
 /// Demonstration against predictions: one row per chosen case, one column per output.
 struct Trajectories<'a> {
@@ -178,7 +182,11 @@ struct Trajectories<'a> {
 impl Figure for Trajectories<'_> {
     fn size(&self) -> (u32, u32) {
         let cols = self.task.outputs.len().max(1) as u32;
-        (380 * cols + 20, 290 * self.chosen.len().max(1) as u32 + 50)
+        // One output still gets a panel wide enough for the title.
+        (
+            (380 * cols).max(720) + 20,
+            290 * self.chosen.len().max(1) as u32 + 50,
+        )
     }
 
     fn draw<DB: DrawingBackend>(
