@@ -278,8 +278,26 @@ fn check(lang: &str, cases: &[Case], output: &str) -> std::collections::BTreeMap
             *exact += usize::from(v[0] == v[1]);
             *total += 1;
             if c.variant.precision == Precision::F64 {
-                same(&v[2], &v[3], "eval_dt vs traj_dt");
-                same(&v[4], &v[5], "eval_dt2 vs traj_dt2");
+                // A derivative is a sum of products whose terms can cancel: hoisting
+                // reassociates those sums, so the two forms agree to rounding relative to the
+                // point's largest value, output or derivative, not to the derivative itself.
+                let scale = v[0]
+                    .iter()
+                    .chain(&v[2])
+                    .chain(&v[4])
+                    .fold(1f64, |m, x| m.max(x.abs()));
+                let close = |a: &[f64], b: &[f64], what: &str| {
+                    assert_eq!(a.len(), b.len());
+                    for (x, y) in a.iter().zip(b) {
+                        assert!(
+                            (x - y).abs() <= tol * scale,
+                            "{}: {what} {y} vs {x} (scale {scale})",
+                            ctx()
+                        );
+                    }
+                };
+                close(&v[2], &v[3], "eval_dt vs traj_dt");
+                close(&v[4], &v[5], "eval_dt2 vs traj_dt2");
                 #[allow(clippy::needless_range_loop)] // ten vectors indexed alike
                 for i in 0..want.len() {
                     let (m2, m1, y0, p1, p2) = (v[6][i], v[7][i], v[0][i], v[8][i], v[9][i]);
