@@ -262,24 +262,36 @@ pub struct UnitBlock {
     pub pre: usize,
 }
 
-/// Applies a layer's units to its pre-activations `z`, writing one value per unit to `y`.
+/// Applies a layer's units to its pre-activations `z`, writing one value per unit to `y`;
+/// `blocks` are the layer's non-empty [`UnitCounts::blocks`], one loop per block with its
+/// function known (the single-query forward of [`crate::network::Network`]).
 ///
-/// `z` has `counts.pre_activations()` entries and `y` has `counts.outputs()`.
+/// `z` has the layer's pre-activations and `y` one entry per unit.
 #[inline]
-pub fn apply_layer(counts: &UnitCounts, z: &[f64], y: &mut [f64]) {
-    for block in counts.blocks() {
-        let outs = &mut y[block.output..block.output + block.count];
-        if block.kind == UnitKind::Mul {
-            let pre = &z[block.pre..block.pre + 2 * block.count];
-            for (o, pair) in outs.iter_mut().zip(pre.chunks_exact(2)) {
-                *o = pair[0] * pair[1];
+pub fn apply_blocks(blocks: &[UnitBlock], z: &[f64], y: &mut [f64]) {
+    for b in blocks {
+        let outs = &mut y[b.output..b.output + b.count];
+        let pre = &z[b.pre..b.pre + b.width() * b.count];
+        match b.kind {
+            UnitKind::Mul => {
+                for (o, pair) in outs.iter_mut().zip(pre.chunks_exact(2)) {
+                    *o = pair[0] * pair[1];
+                }
             }
-        } else {
-            let pre = &z[block.pre..block.pre + block.count];
-            for (o, &zi) in outs.iter_mut().zip(pre) {
-                *o = value(block.kind, zi);
-            }
+            UnitKind::Id => outs.copy_from_slice(pre),
+            UnitKind::Sin => map_into(outs, pre, f64::sin),
+            UnitKind::Cos => map_into(outs, pre, f64::cos),
+            UnitKind::Sigmoid => map_into(outs, pre, sigmoid),
+            UnitKind::Sech => map_into(outs, pre, sech),
+            UnitKind::Tanh => map_into(outs, pre, f64::tanh),
         }
+    }
+}
+
+#[inline(always)]
+fn map_into(outs: &mut [f64], pre: &[f64], f: impl Fn(f64) -> f64) {
+    for (o, &zi) in outs.iter_mut().zip(pre) {
+        *o = f(zi);
     }
 }
 
@@ -344,7 +356,8 @@ mod tests {
         assert_eq!(c.unit_of_output(5), Some((UnitKind::Mul, 1)));
         let z = [1.0, 2.0, 0.5, 0.0, 3.0, 4.0, -2.0, 5.0, 0.0, 0.5];
         let mut y = [0.0; 8];
-        apply_layer(&c, &z, &mut y);
+        let blocks: Vec<UnitBlock> = c.blocks().filter(|b| b.count > 0).collect();
+        apply_blocks(&blocks, &z, &mut y);
         assert_eq!(y[0..2], [1.0, 2.0]);
         assert_eq!(y[2], 0.5f64.sin());
         assert_eq!(y[3], 0.5);

@@ -8,7 +8,7 @@ mod batch;
 
 pub use batch::BatchWorkspace;
 
-use crate::units::{apply_layer, UnitCounts};
+use crate::units::{apply_blocks, UnitBlock, UnitCounts};
 
 /// The shape of a network: input count, hidden layers by unit counts, output count.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -91,7 +91,17 @@ impl Architecture {
 pub struct Network {
     arch: Architecture,
     shapes: Vec<LayerShape>,
+    /// Per hidden layer, its unit blocks that have units: the single-query forward walks
+    /// these instead of every unit type.
+    blocks: Vec<Vec<UnitBlock>>,
     params: Vec<f64>,
+}
+
+fn nonempty_blocks(arch: &Architecture) -> Vec<Vec<UnitBlock>> {
+    arch.hidden
+        .iter()
+        .map(|c| c.blocks().filter(|b| b.count > 0).collect())
+        .collect()
 }
 
 /// Reusable buffers for [`Network::forward_with`], so that a query allocates nothing.
@@ -118,6 +128,7 @@ impl Network {
         let shapes = arch.layer_shapes();
         let params = vec![0.0; arch.parameter_count()];
         Network {
+            blocks: nonempty_blocks(&arch),
             arch,
             shapes,
             params,
@@ -130,6 +141,7 @@ impl Network {
     pub fn from_params(arch: Architecture, params: Vec<f64>) -> Option<Network> {
         (params.len() == arch.parameter_count()).then(|| Network {
             shapes: arch.layer_shapes(),
+            blocks: nonempty_blocks(&arch),
             arch,
             params,
         })
@@ -187,9 +199,10 @@ impl Network {
     pub fn forward_with(&self, input: &[f64], scratch: &mut Scratch, out: &mut [f64]) {
         let Scratch { a: y, b: z } = scratch;
         y[..input.len()].copy_from_slice(input);
-        for (counts, shape) in self.arch.hidden.iter().zip(&self.shapes) {
+        for ((counts, shape), blocks) in self.arch.hidden.iter().zip(&self.shapes).zip(&self.blocks)
+        {
             self.affine(shape, &y[..shape.cols], &mut z[..shape.rows]);
-            apply_layer(counts, &z[..shape.rows], &mut y[..counts.outputs()]);
+            apply_blocks(blocks, &z[..shape.rows], &mut y[..counts.outputs()]);
         }
         if let Some(shape) = self.shapes.last() {
             self.affine(shape, &y[..shape.cols], out);
