@@ -150,6 +150,15 @@ impl BuiltinTask {
         }
     }
 
+    /// The range of the network's time input: the toy task's t ∈ [0, 10] (§3.5), the path
+    /// parameter s ∈ [0, 1] of Φ1–Φ4.
+    fn time_range(self) -> [f64; 2] {
+        match self {
+            BuiltinTask::Toy => [0.0, 10.0],
+            _ => [0.0, 1.0],
+        }
+    }
+
     fn axes(self) -> Vec<Axis> {
         let axis = |lo, hi, n, first, last| Axis {
             lo,
@@ -185,10 +194,7 @@ impl BuiltinTask {
                 .iter()
                 .map(|a| [a.point(a.first), a.point(a.last)])
                 .collect(),
-            time: match self {
-                BuiltinTask::Toy => [0.0, 10.0],
-                _ => [0.0, 1.0],
-            },
+            time: self.time_range(),
         };
         let mut rng = ChaCha8Rng::seed_from_u64(TOY_DATA_SEED);
         let demos = grid(&axes)
@@ -236,39 +242,15 @@ impl BuiltinTask {
                 ]
             })
             .collect();
-        let mut points = vec![Vec::new()];
-        for l in &levels {
-            points = points
-                .into_iter()
-                .flat_map(|p: Vec<f64>| {
-                    l.iter().map(move |&v| {
-                        let mut q = p.clone();
-                        q.push(v);
-                        q
-                    })
-                })
-                .collect();
-        }
-        let [t0, t1] = match self {
-            BuiltinTask::Toy => [0.0, 10.0],
-            _ => [0.0, 1.0],
-        };
-        points
+        let [t0, t1] = self.time_range();
+        grid_of(&levels)
             .into_iter()
             .filter(|g| g.iter().zip(&axes).any(|(v, a)| *v < a.lo || *v > a.hi))
             .map(|gamma| {
-                let time: Vec<f64> = (0..SAMPLES)
+                let time = (0..SAMPLES)
                     .map(|i| linspace_point(t0, t1, SAMPLES, i))
                     .collect();
-                let values = time
-                    .iter()
-                    .flat_map(|&s| self.evaluate(&gamma, s))
-                    .collect();
-                Demonstration {
-                    gamma,
-                    time,
-                    values,
-                }
+                self.demonstration_at(gamma, time)
             })
             .collect()
     }
@@ -282,6 +264,11 @@ impl BuiltinTask {
                 .collect(),
         };
         time.sort_by(f64::total_cmp);
+        self.demonstration_at(gamma, time)
+    }
+
+    /// The ground truth at `gamma` sampled at `time`.
+    fn demonstration_at(self, gamma: Vec<f64>, time: Vec<f64>) -> Demonstration {
         let values = time
             .iter()
             .flat_map(|&s| self.evaluate(&gamma, s))
@@ -334,14 +321,23 @@ fn path(t: f64, g1: f64, mu: f64, sigma: f64) -> Vec<f64> {
 
 /// Full factorial grid, first parameter slowest.
 fn grid(axes: &[Axis]) -> Vec<Vec<f64>> {
+    let levels: Vec<Vec<f64>> = axes
+        .iter()
+        .map(|a| (0..a.n).map(|i| a.point(i)).collect())
+        .collect();
+    grid_of(&levels)
+}
+
+/// Full factorial grid of per-axis levels, first axis slowest.
+fn grid_of(levels: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let mut points = vec![Vec::new()];
-    for axis in axes {
+    for l in levels {
         points = points
             .into_iter()
-            .flat_map(|p| {
-                (0..axis.n).map(move |i| {
+            .flat_map(|p: Vec<f64>| {
+                l.iter().map(move |&v| {
                     let mut q = p.clone();
-                    q.push(axis.point(i));
+                    q.push(v);
                     q
                 })
             })
