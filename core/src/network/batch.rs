@@ -6,7 +6,7 @@
 //! transcendental call. Nothing here allocates once the workspace is sized.
 
 use super::{dot, Network};
-use crate::units::{value_and_derivative, UnitBlock, UnitCounts, UnitKind};
+use crate::units::{value_and_derivative, UnitBlock, UnitKind};
 
 /// Buffers for a batched forward/backward pass of one network, sized for a batch capacity.
 #[derive(Clone, Debug)]
@@ -24,8 +24,6 @@ pub struct BatchWorkspace {
     grad_out: Vec<f64>,
     /// Gradient with respect to the current layer's pre-activations.
     grad_pre: Vec<f64>,
-    /// Per hidden layer: its non-empty unit blocks, computed once.
-    blocks: Vec<Vec<UnitBlock>>,
 }
 
 impl BatchWorkspace {
@@ -60,7 +58,6 @@ impl BatchWorkspace {
             result: vec![0.0; capacity * network.arch.outputs],
             grad_out: vec![0.0; capacity * widest_out],
             grad_pre: vec![0.0; capacity * widest_pre],
-            blocks: hidden.iter().map(nonempty_blocks).collect(),
         }
     }
 
@@ -80,7 +77,7 @@ impl Network {
         for (l, counts) in self.arch.hidden.iter().enumerate() {
             let shape = self.shapes[l];
             let (rows, cols, outs) = (shape.rows, shape.cols, counts.outputs());
-            let blocks = &ws.blocks[l];
+            let blocks = &self.blocks[l];
             let w = &self.params[shape.weight_range()];
             let b = &self.params[shape.bias_range()];
             let (before, rest) = ws.out.split_at_mut(l);
@@ -214,11 +211,6 @@ impl Network {
             }
         }
     }
-}
-
-/// The blocks of a layer that have units, gathered once per layer and batch.
-fn nonempty_blocks(counts: &UnitCounts) -> Vec<UnitBlock> {
-    counts.blocks().filter(|b| b.count > 0).collect()
 }
 
 /// Row lengths of a layer's batch buffers.

@@ -43,6 +43,26 @@ fn colour(method: Method) -> RGBColor {
 
 const SHADE: RGBColor = RGBColor(255, 214, 214);
 
+/// The legend's sample of a line series drawn in `style`.
+fn legend_line(style: ShapeStyle) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style)
+}
+
+/// The series legend, framed on a translucent white background.
+fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    size: u32,
+    position: SeriesLabelPosition,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    chart
+        .configure_series_labels()
+        .label_font((FAMILY, size))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(position)
+        .draw()
+}
+
 /// A figure drawable on any plotters backend.
 trait Figure {
     fn size(&self) -> (u32, u32);
@@ -248,9 +268,7 @@ impl Figure for Trajectories<'_> {
                         BLACK.stroke_width(3),
                     ))?
                     .label("demonstration")
-                    .legend(|(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(3))
-                    });
+                    .legend(legend_line(BLACK.stroke_width(3)));
                 for s in &self.scored {
                     let c = colour(s.method);
                     let v = s.predictions[ci]
@@ -262,18 +280,10 @@ impl Figure for Trajectories<'_> {
                     chart
                         .draw_series(LineSeries::new(series(v), c.stroke_width(2)))?
                         .label(s.label.as_str())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
-                        });
+                        .legend(legend_line(c.stroke_width(2)));
                 }
                 if row == 0 && o == 0 {
-                    chart
-                        .configure_series_labels()
-                        .label_font((FAMILY, 10))
-                        .background_style(WHITE.mix(0.85))
-                        .border_style(BLACK)
-                        .position(SeriesLabelPosition::UpperLeft)
-                        .draw()?;
+                    draw_legend(&mut chart, 10, SeriesLabelPosition::UpperLeft)?;
                 }
             }
         }
@@ -403,19 +413,10 @@ impl Figure for MsePerGamma<'_> {
             chart
                 .draw_series(LineSeries::new(curve.clone(), c.stroke_width(2)))?
                 .label(s.label.as_str())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
-                });
+                .legend(legend_line(c.stroke_width(2)));
             chart.draw_series(curve.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
         }
-        chart
-            .configure_series_labels()
-            .label_font((FAMILY, 12))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::LowerRight)
-            .draw()?;
-        Ok(())
+        draw_legend(&mut chart, 12, SeriesLabelPosition::LowerRight)
     }
 }
 
