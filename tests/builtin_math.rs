@@ -141,15 +141,21 @@ fn c_builtin_math_is_within_2_ulp_of_libm() {
 #include <stdlib.h>
 #include <string.h>
 #define eqln_from_bits eqln_from_bits_64
+#define eqln_to_bits eqln_to_bits_64
 #include "f64.c"
 #undef eqln_from_bits
+#undef eqln_to_bits
 #define eqln_from_bits eqln_from_bits_32
+#define eqln_to_bits eqln_to_bits_32
 #define eqln_exp eqln_exp_32
-#define eqln_exp_core eqln_exp_core_32
+#define eqln_exp_far eqln_exp_far_32
 #define eqln_two_sum eqln_two_sum_32
 #define eqln_reduce eqln_reduce_32
+#define eqln_sin_poly eqln_sin_poly_32
+#define eqln_cos_poly eqln_cos_poly_32
 #define eqln_sin_kernel eqln_sin_kernel_32
 #define eqln_cos_kernel eqln_cos_kernel_32
+#define eqln_trig_far eqln_trig_far_32
 #define eqln_sin eqln_sin_32
 #define eqln_cos eqln_cos_32
 #include "f32.c"

@@ -415,14 +415,25 @@ fn helpers(p: &Printer<'_>, needs: &Needs) -> TokenStream {
             }
         });
     }
+    let (sign, abs) = match p.opts.precision {
+        Precision::F64 => (
+            quote!(0x8000_0000_0000_0000_u64),
+            quote!(0x7fff_ffff_ffff_ffff_u64),
+        ),
+        Precision::F32 => (quote!(0x8000_0000_u32), quote!(0x7fff_ffff_u32)),
+    };
     if needs.sech {
-        // `z.max(-z)` is |z| (`abs` is not in `core` on every toolchain this code supports).
-        let a = call_exp(quote!(-z.max(-z)), false);
+        // -|z|: with std, `abs`; without, by setting the sign bit (`abs` is not in `core` on
+        // every toolchain this code supports).
+        let e = match p.opts.math {
+            MathLib::Std => quote!((-z.abs()).exp()),
+            MathLib::Builtin => quote!(eqln_exp(#ty::from_bits(z.to_bits() | #sign))),
+        };
         out.extend(quote! {
             /// `2 / (e^z + e^-z)`, evaluated so that `e^…` never overflows.
-            #[inline]
+            #[inline(always)]
             fn eqln_sech(z: #ty) -> #ty {
-                let e = #a;
+                let e = #e;
                 2.0 * e / (1.0 + e * e)
             }
         });
@@ -430,9 +441,9 @@ fn helpers(p: &Printer<'_>, needs: &Needs) -> TokenStream {
     if needs.tanh && p.opts.math == MathLib::Builtin {
         out.extend(quote! {
             /// `tanh z` from one `e^(-2|z|)`.
-            #[inline]
+            #[inline(always)]
             fn eqln_tanh(z: #ty) -> #ty {
-                let e = eqln_exp(-(2.0 * z.max(-z)));
+                let e = eqln_exp(-(2.0 * #ty::from_bits(z.to_bits() & #abs)));
                 let r = (1.0 - e) / (1.0 + e);
                 if z < 0.0 {
                     return -r;

@@ -62,6 +62,12 @@ static inline float eqln_from_bits(uint32_t b) {
     return v.f;
 }
 
+static inline uint32_t eqln_to_bits(float f) {
+    union { uint32_t u; float f; } v;
+    v.f = f;
+    return v.u;
+}
+
 /* a + b = *s + *e exactly (Knuth's two-sum). */
 static inline void eqln_two_sum(float a, float b, float *s, float *e) {
     const float sum = a + b;
@@ -78,10 +84,10 @@ static inline int eqln_reduce(float x, float *y0, float *y1) {
     const float pio2_2 = 0.0004837513f;
     const float pio2_3 = 7.5495336e-08f;
     const float pio2_4 = 2.563344e-12f;
-    /* Rounding by adding and subtracting 1.5 * 2^23; the callers pass |x| < 6e6, so k is
-     * exact. */
-    const float kf = (x * 0.63661975f + 12582912.0f) - 12582912.0f;
-    const long k = (long)kf;
+    /* Adding 1.5 * 2^23 rounds to an integer whose low bits are k; the callers pass
+     * |x| < 6e6, so k is exact. */
+    const float t = x * 0.63661975f + 12582912.0f;
+    const float kf = t - 12582912.0f;
     float hi = x - kf * pio2_1, e1, e2, lo;
     eqln_two_sum(hi, -(kf * pio2_2), &hi, &e1);
     eqln_two_sum(hi, -(kf * pio2_3), &hi, &e2);
@@ -89,78 +95,86 @@ static inline int eqln_reduce(float x, float *y0, float *y1) {
     lo = (e1 + e2) - kf * pio2_4;
     *y0 = hi + lo;
     *y1 = (hi - *y0) + lo;
-    return (int)(((k % 4) + 4) % 4);
+    return (int)(eqln_to_bits(t) & 3);
 }
 
-/* sin(x + y) for |x| <= pi/4 and |y| <= ulp(x): Taylor series to x^11. */
+/* s(z) with sin x = x - x z s(z) for z = x^2 <= (pi/4)^2: a minimax polynomial (relative
+ * error 2^-25 with these rounded coefficients, under 2^-28 of sin x). */
+static inline float eqln_sin_poly(float z) {
+    return (0.16666667f - 0.008333476f * z) + (z * z) * (0.00019902168f - 3.3937167e-6f * z);
+}
+
+/* c(z) with cos x = 1 - z/2 + z^2 c(z) for z = x^2 <= (pi/4)^2: a minimax polynomial
+ * (relative error 2^-24, under 2^-29 of cos x). */
+static inline float eqln_cos_poly(float z) {
+    return (0.041666664f - 0.0013888215f * z) + (z * z) * 2.4529807e-5f;
+}
+
+/* sin(x + y) for |x| <= pi/4 and |y| <= ulp(x). */
 static inline float eqln_sin_kernel(float x, float y) {
     const float z = x * x;
-    const float z2 = z * z;
-    /* Estrin's scheme: independent pairs, then one level. */
-    const float p01 = 1.0f / 6.0f - z * (1.0f / 120.0f);
-    const float p23 = 1.0f / 5040.0f - z * (1.0f / 362880.0f);
-    const float s = p01 + z2 * (p23 + z2 * (1.0f / 39916800.0f));
-    return x + (y * (1.0f - 0.5f * z) - x * z * s);
+    return x + (y * (1.0f - 0.5f * z) - x * z * eqln_sin_poly(z));
 }
 
-/* cos(x + y) for |x| <= pi/4 and |y| <= ulp(x): Taylor series to x^12, with the rounding
- * error of 1 - x^2/2 carried separately. */
+/* cos(x + y) for |x| <= pi/4 and |y| <= ulp(x), with the rounding error of 1 - x^2/2
+ * carried separately. */
 static inline float eqln_cos_kernel(float x, float y) {
     const float z = x * x;
-    const float z2 = z * z;
-    const float q01 = -1.0f / 24.0f + z * (1.0f / 720.0f);
-    const float q23 = -1.0f / 40320.0f + z * (1.0f / 3628800.0f);
-    const float c = q01 + z2 * (q23 - z2 * (1.0f / 479001600.0f));
-    float hz, w;
-    hz = 0.5f * z;
-    w = 1.0f - hz;
-    return w + (((1.0f - w) - hz) - (z * z * c + x * y));
+    const float hz = 0.5f * z;
+    const float w = 1.0f - hz;
+    return w + (((1.0f - w) - hz) + (z * z * eqln_cos_poly(z) - x * y));
+}
+
+/* sin x, or cos x if want_cos is set, for |x| >= 6e6 (where consecutive floats are 0.5
+ * apart: 0, or 1 for cos), infinities and NaN. */
+static inline float eqln_trig_far(float x, int want_cos) {
+    if (x != x || x == eqln_from_bits(0x7f800000UL) || x == eqln_from_bits(0xff800000UL)) {
+        return eqln_from_bits(0x7fc00000UL);
+    }
+    return want_cos ? 1.0f : 0.0f;
 }
 
 /* sin x in single precision without a math library: within 1 ulp for |x| < 12868; beyond,
  * the reduction loses accuracy gradually, and for |x| >= 6e6 it returns 0. NaN and
  * infinities give NaN. */
 static inline float eqln_sin(float x) {
-    const float a = x < 0.0f ? -x : x;
+    const float a = eqln_from_bits(eqln_to_bits(x) & 0x7fffffffUL);
     float y0, y1;
-    if (a != a || a == eqln_from_bits(0x7f800000UL)) {
-        return eqln_from_bits(0x7fc00000UL);
-    }
-    if (a >= 6e6f) {
-        return 0.0f;
-    }
     if (a <= 0.7853982f) {
-        return eqln_sin_kernel(x, 0.0f);
+        const float z = x * x;
+        return x - x * z * eqln_sin_poly(z);
     }
-    switch (eqln_reduce(x, &y0, &y1)) {
-    case 0: return eqln_sin_kernel(y0, y1);
-    case 1: return eqln_cos_kernel(y0, y1);
-    case 2: return -eqln_sin_kernel(y0, y1);
-    default: return -eqln_cos_kernel(y0, y1);
+    if (a < 6e6f) {
+        switch (eqln_reduce(x, &y0, &y1)) {
+        case 0: return eqln_sin_kernel(y0, y1);
+        case 1: return eqln_cos_kernel(y0, y1);
+        case 2: return -eqln_sin_kernel(y0, y1);
+        default: return -eqln_cos_kernel(y0, y1);
+        }
     }
+    /* Large, infinite or NaN. */
+    return eqln_trig_far(x, 0);
 }
 
 /* cos x in single precision without a math library: within 1 ulp for |x| < 12868; beyond,
  * the reduction loses accuracy gradually, and for |x| >= 6e6 it returns 1. NaN and
  * infinities give NaN. */
 static inline float eqln_cos(float x) {
-    const float a = x < 0.0f ? -x : x;
+    const float a = eqln_from_bits(eqln_to_bits(x) & 0x7fffffffUL);
     float y0, y1;
-    if (a != a || a == eqln_from_bits(0x7f800000UL)) {
-        return eqln_from_bits(0x7fc00000UL);
-    }
-    if (a >= 6e6f) {
-        return 1.0f;
-    }
     if (a <= 0.7853982f) {
         return eqln_cos_kernel(x, 0.0f);
     }
-    switch (eqln_reduce(x, &y0, &y1)) {
-    case 0: return eqln_cos_kernel(y0, y1);
-    case 1: return -eqln_sin_kernel(y0, y1);
-    case 2: return -eqln_cos_kernel(y0, y1);
-    default: return eqln_sin_kernel(y0, y1);
+    if (a < 6e6f) {
+        switch (eqln_reduce(x, &y0, &y1)) {
+        case 0: return eqln_cos_kernel(y0, y1);
+        case 1: return -eqln_sin_kernel(y0, y1);
+        case 2: return -eqln_cos_kernel(y0, y1);
+        default: return eqln_sin_kernel(y0, y1);
+        }
     }
+    /* Large, infinite or NaN. */
+    return eqln_trig_far(x, 1);
 }
 
 static inline void traj(const float gamma[1], float t, float out[3]) {

@@ -249,8 +249,8 @@ impl Traj {
 }
 
 /// `2 / (e^z + e^-z)`, evaluated so that `e^…` never overflows.
-#[inline]
+#[inline(always)]
 fn eqln_sech(z: f64) -> f64 {
-    let e = (-z.max(-z)).exp();
+    let e = (-z.abs()).exp();
     2.0 * e / (1.0 + e * e)
 }

@@ -428,15 +428,15 @@ impl Traj {
 }
 
 /// `2 / (e^z + e^-z)`, evaluated so that `e^…` never overflows.
-#[inline]
+#[inline(always)]
 fn eqln_sech(z: f64) -> f64 {
-    let e = eqln_exp(-z.max(-z));
+    let e = eqln_exp(f64::from_bits(z.to_bits() | 0x8000_0000_0000_0000_u64));
     2.0 * e / (1.0 + e * e)
 }
 /// `tanh z` from one `e^(-2|z|)`.
-#[inline]
+#[inline(always)]
 fn eqln_tanh(z: f64) -> f64 {
-    let e = eqln_exp(-(2.0 * z.max(-z)));
+    let e = eqln_exp(-(2.0 * f64::from_bits(z.to_bits() & 0x7fff_ffff_ffff_ffff_u64)));
     let r = (1.0 - e) / (1.0 + e);
     if z < 0.0 {
         return -r;
@@ -448,7 +448,7 @@ fn eqln_tanh(z: f64) -> f64 {
 /// exact), `e^x = 2^m · 2^(j/32) · e^r` with `2^(j/32)` from a table of `hi · (1 + tail)`
 /// pairs and `e^r − 1` (|r| ≤ ln2/64) from its Taylor series to `r⁶`. Within 1 ulp of the true
 /// value; 0 below −745.2, infinity above 709.8.
-#[inline]
+#[inline(always)]
 fn eqln_exp(x: f64) -> f64 {
     // ln2/32 split so that `k * LN2_32_HI` is exact for |k| < 2¹⁶.
     const LN2_32_HI: f64 = 0.021660849392446835;
@@ -489,23 +489,30 @@ fn eqln_exp(x: f64) -> f64 {
         (1.9152065613971474, -5.545065618639427e-17),
         (1.9571441241754002, 4.5784915277060095e-17),
     ];
-    // Adding and subtracting 1.5·2⁵² rounds to an integer without a conversion on the
+    // Adding 1.5·2⁵² rounds to an integer whose low bits are then k: no conversion on the
     // critical path (NaN and large |x| are handled below, before `k` is used).
-    let kf = (x * INV_LN2_32 + 6_755_399_441_055_744.0) - 6_755_399_441_055_744.0;
-    let k = kf as i32;
+    let t = x * INV_LN2_32 + 6_755_399_441_055_744.0;
+    let kf = t - 6_755_399_441_055_744.0;
+    let k = t.to_bits();
     let r = (x - kf * LN2_32_HI) - kf * LN2_32_LO;
     let r2 = r * r;
-    let p = r + r2
-        * ((0.5 + r * (1.0 / 6.0)) + r2 * ((1.0 / 24.0 + r * (1.0 / 120.0)) + r2 * (1.0 / 720.0)));
+    // e^r − 1 = r + r² a, with `a` by Estrin's scheme.
+    let a = ((0.5 + r * (1.0 / 6.0)) + r2 * (1.0 / 24.0 + r * (1.0 / 120.0)))
+        + (r2 * r2) * (1.0 / 720.0);
     let (hi, tail) = EXP2_32[(k & 31) as usize];
-    let q = tail + p;
-    let m = k >> 5;
-    // e^x = 2^m · hi · (1 + q).
-    if x > -708.0 && x < 708.0 {
-        // A normal result: scale `hi` by adding m to its exponent.
-        let scaled = f64::from_bits(hi.to_bits().wrapping_add((i64::from(m) << 52) as u64));
-        return scaled + scaled * q;
+    if f64::from_bits(x.to_bits() & 0x7fff_ffff_ffff_ffff) < 708.0 {
+        // A normal result: 2^m · hi by adding m = k >> 5 to the exponent of `hi` (the shifts
+        // drop the bits of 1.5·2⁵²), then times 1 + tail + r + r² a, the small terms first.
+        let scaled = f64::from_bits(hi.to_bits().wrapping_add((k >> 5) << 52));
+        return scaled + (scaled * (tail + r) + (scaled * r2) * a);
     }
+    eqln_exp_far(x, (k as i32) >> 5, hi, tail + (r + r2 * a))
+}
+
+/// `e^x = 2^m · hi · (1 + q)` for |x| ≥ 708 or NaN: infinity, zero, NaN, or a result that
+/// `2^m` alone cannot scale.
+#[cold]
+fn eqln_exp_far(x: f64, m: i32, hi: f64, q: f64) -> f64 {
     if x.is_nan() {
         return x;
     }
@@ -526,83 +533,109 @@ fn eqln_exp(x: f64) -> f64 {
     }
 }
 
-/// `x − k π/2 = y0 + y1` with `k` the nearest integer to `x · 2/π`, and `k mod 4`.
-/// π/2 is split in three (`PIO2_1`, `PIO2_2` of 33 bits, so that their products with `k` are
-/// exact for |x| < 1.6e6) and the partial remainders are summed without rounding error.
-#[inline]
-fn eqln_reduce(x: f64) -> (i64, f64, f64) {
+/// All bits but the sign: `f64::from_bits(x.to_bits() & EQLN_ABS)` is |x| (`abs` is not in
+/// `core` on every toolchain this code supports).
+const EQLN_ABS: u64 = 0x7fff_ffff_ffff_ffff;
+
+/// `x − k π/2 = y0 + y1` for π/4 < |x| < 1.6e6, with `k` the nearest integer to `x · 2/π`;
+/// returns `k mod 4`. `PIO2_1` holds the first 33 bits of π/2, so `k · PIO2_1` and the first
+/// difference are exact, and `PIO2_1T` the next 53: the remainder is within 2⁻⁶⁶ of the true
+/// one, a fraction of an ulp as long as it is at least 2⁻¹⁰; closer to a multiple of π/2,
+/// [`eqln_reduce_exact`] takes over.
+#[inline(always)]
+fn eqln_reduce(x: f64) -> (u64, f64, f64) {
+    const PIO2_1: f64 = 1.5707963267341256;
+    const PIO2_1T: f64 = 6.077100506506192e-11;
+    // Adding 1.5·2⁵² rounds to an integer whose low bits are k.
+    let t = x * core::f64::consts::FRAC_2_PI + 6_755_399_441_055_744.0;
+    let kf = t - 6_755_399_441_055_744.0;
+    let hi = x - kf * PIO2_1;
+    let w = kf * PIO2_1T;
+    let y0 = hi - w;
+    if f64::from_bits(y0.to_bits() & EQLN_ABS) < 1.0 / 1024.0 {
+        return eqln_reduce_exact(x);
+    }
+    (t.to_bits() & 3, y0, (hi - y0) - w)
+}
+
+/// [`eqln_reduce`] for any |x| < 1e15: π/2 split in three (`PIO2_1`, `PIO2_2` of 33 bits, so
+/// that their products with `k` are exact for |x| < 1.6e6) and the partial remainders summed
+/// without rounding error.
+#[cold]
+fn eqln_reduce_exact(x: f64) -> (u64, f64, f64) {
     const PIO2_1: f64 = 1.5707963267341256;
     const PIO2_2: f64 = 6.077100506303966e-11;
     const PIO2_3: f64 = 2.0222662487959506e-21;
-    // Rounding by adding and subtracting 1.5·2⁵²; the callers pass |x| < 1e15, so `k` is exact.
-    let kf = (x * core::f64::consts::FRAC_2_PI + 6_755_399_441_055_744.0) - 6_755_399_441_055_744.0;
-    let k = kf as i64;
+    // The callers pass |x| < 1e15, so `k` is exact.
+    let t = x * core::f64::consts::FRAC_2_PI + 6_755_399_441_055_744.0;
+    let kf = t - 6_755_399_441_055_744.0;
     let hi = x - kf * PIO2_1;
     let (hi, e) = eqln_two_sum(hi, -(kf * PIO2_2));
     // k·PIO2_3 is below 2⁻⁴⁸ of the remainder's scale: it joins the low part directly.
     let lo = e - kf * PIO2_3;
     let y0 = hi + lo;
     let y1 = (hi - y0) + lo;
-    (k & 3, y0, y1)
+    (t.to_bits() & 3, y0, y1)
 }
 
 /// `a + b = s + e` exactly (Knuth's two-sum).
-#[inline]
+#[inline(always)]
 fn eqln_two_sum(a: f64, b: f64) -> (f64, f64) {
     let s = a + b;
     let bb = s - a;
     (s, (a - (s - bb)) + (b - bb))
 }
 
-/// `sin(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x): Taylor series to `x¹⁷`.
-#[inline]
+/// `s(z)` with `sin x = x − x z s(z)` for z = x² ≤ (π/4)²: a minimax polynomial (relative
+/// error 2⁻⁵²·⁷ with these rounded coefficients, under 2⁻⁵⁵·⁹ of sin x), by Estrin's scheme.
+#[inline(always)]
+fn eqln_sin_poly(z: f64) -> f64 {
+    let z2 = z * z;
+    (0.16666666666666666 - 0.008333333333331309 * z)
+        + z2 * (0.000198412698370808 - 2.7557316220222e-6 * z)
+        + (z2 * z2) * (2.5051150678189028e-8 - 1.5919227377216745e-10 * z)
+}
+
+/// `c(z)` with `cos x = 1 − z/2 + z² c(z)` for z = x² ≤ (π/4)²: a minimax polynomial
+/// (relative error 2⁻⁵⁴, under 2⁻⁵⁹ of cos x).
+#[inline(always)]
+fn eqln_cos_poly(z: f64) -> f64 {
+    let z2 = z * z;
+    (0.041666666666666664 - 0.0013888888888886446 * z)
+        + z2 * (2.48015872974017e-5 - 2.755731660012534e-7 * z)
+        + (z2 * z2) * (2.0876013183001614e-9 - 1.1373502549743052e-11 * z)
+}
+
+/// `sin(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x).
+#[inline(always)]
 fn eqln_sin_kernel(x: f64, y: f64) -> f64 {
     let z = x * x;
-    let z2 = z * z;
-    let z4 = z2 * z2;
-    // Estrin's scheme: four independent pairs, then two levels.
-    let p01 = 1.0 / 6.0 - z * (1.0 / 120.0);
-    let p23 = 1.0 / 5_040.0 - z * (1.0 / 362_880.0);
-    let p45 = 1.0 / 39_916_800.0 - z * (1.0 / 6_227_020_800.0);
-    let p67 = 1.0 / 1_307_674_368_000.0 - z * (1.0 / 355_687_428_096_000.0);
-    let s = (p01 + z2 * p23) + z4 * (p45 + z2 * p67);
-    x + (y * (1.0 - 0.5 * z) - x * z * s)
+    x + (y * (1.0 - 0.5 * z) - x * z * eqln_sin_poly(z))
 }
 
-/// `cos(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x): Taylor series to `x¹⁸`, with the rounding
-/// error of `1 − x²/2` carried separately.
-#[inline]
+/// `cos(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x), with the rounding error of `1 − x²/2`
+/// carried separately.
+#[inline(always)]
 fn eqln_cos_kernel(x: f64, y: f64) -> f64 {
     let z = x * x;
-    let z2 = z * z;
-    let z4 = z2 * z2;
-    let q01 = -1.0 / 24.0 + z * (1.0 / 720.0);
-    let q23 = -1.0 / 40_320.0 + z * (1.0 / 3_628_800.0);
-    let q45 = -1.0 / 479_001_600.0 + z * (1.0 / 87_178_291_200.0);
-    let q67 = -1.0 / 20_922_789_888_000.0 + z * (1.0 / 6_402_373_705_728_000.0);
-    let c = (q01 + z2 * q23) + z4 * (q45 + z2 * q67);
     let hz = 0.5 * z;
     let w = 1.0 - hz;
-    w + (((1.0 - w) - hz) - (z * z * c + x * y))
+    w + (((1.0 - w) - hz) + (z * z * eqln_cos_poly(z) - x * y))
 }
 
-/// `sin x` without a math library: within 1 ulp for |x| < 1.6e6; beyond, the reduction
-/// loses accuracy gradually, and for |x| ≥ 1e15 (where consecutive doubles are further apart
-/// than 0.1) it returns 0. NaN and infinities give NaN.
-#[inline]
-fn eqln_sin(x: f64) -> f64 {
-    let a = if x < 0.0 { -x } else { x };
+/// `sin x`, or `cos x` if `want_cos` is set, for |x| ≥ 1.6e6, infinities and NaN.
+#[cold]
+fn eqln_trig_far(x: f64, want_cos: bool) -> f64 {
+    let a = f64::from_bits(x.to_bits() & EQLN_ABS);
     if a.is_nan() || a == f64::INFINITY {
         return f64::NAN;
     }
     if a >= 1e15 {
-        return 0.0;
+        return if want_cos { 1.0 } else { 0.0 };
     }
-    if a <= core::f64::consts::FRAC_PI_4 {
-        return eqln_sin_kernel(x, 0.0);
-    }
-    let (n, y0, y1) = eqln_reduce(x);
-    match n {
+    let (n, y0, y1) = eqln_reduce_exact(x);
+    // cos x = sin(x + π/2): one quadrant on.
+    match (n + u64::from(want_cos)) & 3 {
         0 => eqln_sin_kernel(y0, y1),
         1 => eqln_cos_kernel(y0, y1),
         2 => -eqln_sin_kernel(y0, y1),
@@ -610,25 +643,46 @@ fn eqln_sin(x: f64) -> f64 {
     }
 }
 
+/// `sin x` without a math library: within 1 ulp for |x| < 1.6e6; beyond, the reduction
+/// loses accuracy gradually, and for |x| ≥ 1e15 (where consecutive doubles are further apart
+/// than 0.1) it returns 0. NaN and infinities give NaN.
+#[inline(always)]
+fn eqln_sin(x: f64) -> f64 {
+    let a = f64::from_bits(x.to_bits() & EQLN_ABS);
+    if a <= core::f64::consts::FRAC_PI_4 {
+        let z = x * x;
+        return x - x * z * eqln_sin_poly(z);
+    }
+    if a < 1.6e6 {
+        let (n, y0, y1) = eqln_reduce(x);
+        return match n {
+            0 => eqln_sin_kernel(y0, y1),
+            1 => eqln_cos_kernel(y0, y1),
+            2 => -eqln_sin_kernel(y0, y1),
+            _ => -eqln_cos_kernel(y0, y1),
+        };
+    }
+    // Large, infinite or NaN.
+    eqln_trig_far(x, false)
+}
+
 /// `cos x` without a math library: within 1 ulp for |x| < 1.6e6; beyond, the reduction
 /// loses accuracy gradually, and for |x| ≥ 1e15 it returns 1. NaN and infinities give NaN.
-#[inline]
+#[inline(always)]
 fn eqln_cos(x: f64) -> f64 {
-    let a = if x < 0.0 { -x } else { x };
-    if a.is_nan() || a == f64::INFINITY {
-        return f64::NAN;
-    }
-    if a >= 1e15 {
-        return 1.0;
-    }
+    let a = f64::from_bits(x.to_bits() & EQLN_ABS);
     if a <= core::f64::consts::FRAC_PI_4 {
         return eqln_cos_kernel(x, 0.0);
     }
-    let (n, y0, y1) = eqln_reduce(x);
-    match n {
-        0 => eqln_cos_kernel(y0, y1),
-        1 => -eqln_sin_kernel(y0, y1),
-        2 => -eqln_cos_kernel(y0, y1),
-        _ => eqln_sin_kernel(y0, y1),
+    if a < 1.6e6 {
+        let (n, y0, y1) = eqln_reduce(x);
+        return match n {
+            0 => eqln_cos_kernel(y0, y1),
+            1 => -eqln_sin_kernel(y0, y1),
+            2 => -eqln_cos_kernel(y0, y1),
+            _ => eqln_sin_kernel(y0, y1),
+        };
     }
+    // Large, infinite or NaN.
+    eqln_trig_far(x, true)
 }

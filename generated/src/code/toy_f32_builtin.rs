@@ -213,15 +213,15 @@ fn eqln_sigmoid(z: f32) -> f32 {
     }
 }
 /// `2 / (e^z + e^-z)`, evaluated so that `e^…` never overflows.
-#[inline]
+#[inline(always)]
 fn eqln_sech(z: f32) -> f32 {
-    let e = eqln_exp(-z.max(-z));
+    let e = eqln_exp(f32::from_bits(z.to_bits() | 0x8000_0000_u32));
     2.0 * e / (1.0 + e * e)
 }
 /// `tanh z` from one `e^(-2|z|)`.
-#[inline]
+#[inline(always)]
 fn eqln_tanh(z: f32) -> f32 {
-    let e = eqln_exp(-(2.0 * z.max(-z)));
+    let e = eqln_exp(-(2.0 * f32::from_bits(z.to_bits() & 0x7fff_ffff_u32)));
     let r = (1.0 - e) / (1.0 + e);
     if z < 0.0 {
         return -r;
@@ -233,7 +233,7 @@ fn eqln_tanh(z: f32) -> f32 {
 /// (Cody–Waite, `k ln2_32_hi` exact), `e^x = 2^m · 2^(j/32) · e^r` with `2^(j/32)` from a table
 /// of `hi · (1 + tail)` pairs and `e^r − 1` (|r| ≤ ln2/64) from its Taylor series to `r³`.
 /// Within 1 ulp of the true value; 0 below −104, infinity above 88.8.
-#[inline]
+#[inline(always)]
 fn eqln_exp(x: f32) -> f32 {
     // ln2/32 split so that `k * LN2_32_HI` is exact for |k| < 2¹³.
     const LN2_32_HI: f32 = 0.02166748;
@@ -274,21 +274,34 @@ fn eqln_exp(x: f32) -> f32 {
         (1.9152066, 5.1406093e-09),
         (1.9571441, -8.697267e-09),
     ];
-    // Adding and subtracting 1.5·2²³ rounds to an integer without a conversion on the
+    // Adding 1.5·2²³ rounds to an integer whose low bits are then k: no conversion on the
     // critical path (NaN and large |x| are handled below, before `k` is used).
-    let kf = (x * INV_LN2_32 + 12_582_912.0) - 12_582_912.0;
-    let k = kf as i32;
+    let t = x * INV_LN2_32 + 12_582_912.0;
+    let kf = t - 12_582_912.0;
+    let k = t.to_bits();
     let r = (x - kf * LN2_32_HI) - kf * LN2_32_LO;
-    let p = r + r * r * (0.5 + r * (1.0 / 6.0));
+    let r2 = r * r;
+    // e^r − 1 = r + r² a.
+    let a = 0.5 + r * (1.0 / 6.0);
     let (hi, tail) = EXP2_32[(k & 31) as usize];
-    let q = tail + p;
-    let m = k >> 5;
-    // e^x = 2^m · hi · (1 + q).
-    if x > -87.0 && x < 88.0 {
-        // A normal result: scale `hi` by adding m to its exponent.
-        let scaled = f32::from_bits(hi.to_bits().wrapping_add((m << 23) as u32));
+    // In single precision, summing the small terms separately (as the f64 version does, for
+    // a shorter critical path) costs accuracy: 0.84 instead of 0.72 ulp at worst.
+    let q = tail + (r + r2 * a);
+    if f32::from_bits(x.to_bits() & 0x7fff_ffff) < 87.0 {
+        // A normal result: 2^m · hi by adding m = k >> 5 to the exponent of `hi` (the shifts
+        // drop the bits of 1.5·2²³), then times 1 + q.
+        let scaled = f32::from_bits(hi.to_bits().wrapping_add((k >> 5) << 23));
         return scaled + scaled * q;
     }
+    // The low 23 bits of `t` are 2²² + k.
+    let m = (((k & 0x7f_ffff) as i32) - (1 << 22)) >> 5;
+    eqln_exp_far(x, m, hi, q)
+}
+
+/// `e^x = 2^m · hi · (1 + q)` for |x| ≥ 87 or NaN: infinity, zero, NaN, or a result that
+/// `2^m` alone cannot scale.
+#[cold]
+fn eqln_exp_far(x: f32, m: i32, hi: f32, q: f32) -> f32 {
     if x.is_nan() {
         return x;
     }
@@ -312,15 +325,16 @@ fn eqln_exp(x: f32) -> f32 {
 /// `x − k π/2 = y0 + y1` with `k` the nearest integer to `x · 2/π`, and `k mod 4`.
 /// π/2 is split in four (`PIO2_1` to `PIO2_3` of 11 bits, so that their products with `k`
 /// are exact for |x| < 12 868) and the partial remainders are summed without rounding error.
-#[inline]
-fn eqln_reduce(x: f32) -> (i32, f32, f32) {
+#[inline(always)]
+fn eqln_reduce(x: f32) -> (u32, f32, f32) {
     const PIO2_1: f32 = 1.5703125;
     const PIO2_2: f32 = 0.0004837513;
     const PIO2_3: f32 = 7.5495336e-08;
     const PIO2_4: f32 = 2.563344e-12;
-    // Rounding by adding and subtracting 1.5·2²³; the callers pass |x| < 6e6, so `k` is exact.
-    let kf = (x * core::f32::consts::FRAC_2_PI + 12_582_912.0) - 12_582_912.0;
-    let k = kf as i32;
+    // Adding 1.5·2²³ rounds to an integer whose low bits are k; the callers pass |x| < 6e6,
+    // so `k` is exact.
+    let t = x * core::f32::consts::FRAC_2_PI + 12_582_912.0;
+    let kf = t - 12_582_912.0;
     let hi = x - kf * PIO2_1;
     let (hi, e1) = eqln_two_sum(hi, -(kf * PIO2_2));
     let (hi, e2) = eqln_two_sum(hi, -(kf * PIO2_3));
@@ -328,87 +342,103 @@ fn eqln_reduce(x: f32) -> (i32, f32, f32) {
     let lo = (e1 + e2) - kf * PIO2_4;
     let y0 = hi + lo;
     let y1 = (hi - y0) + lo;
-    (k & 3, y0, y1)
+    (t.to_bits() & 3, y0, y1)
 }
 
 /// `a + b = s + e` exactly (Knuth's two-sum).
-#[inline]
+#[inline(always)]
 fn eqln_two_sum(a: f32, b: f32) -> (f32, f32) {
     let s = a + b;
     let bb = s - a;
     (s, (a - (s - bb)) + (b - bb))
 }
 
-/// `sin(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x): Taylor series to `x¹¹`.
-#[inline]
-fn eqln_sin_kernel(x: f32, y: f32) -> f32 {
-    let z = x * x;
-    let z2 = z * z;
-    // Estrin's scheme: independent pairs, then one level.
-    let p01 = 1.0 / 6.0 - z * (1.0 / 120.0);
-    let p23 = 1.0 / 5_040.0 - z * (1.0 / 362_880.0);
-    let s = p01 + z2 * (p23 + z2 * (1.0 / 39_916_800.0));
-    x + (y * (1.0 - 0.5 * z) - x * z * s)
+/// `s(z)` with `sin x = x − x z s(z)` for z = x² ≤ (π/4)²: a minimax polynomial (relative
+/// error 2⁻²⁵ with these rounded coefficients, under 2⁻²⁸ of sin x).
+#[inline(always)]
+fn eqln_sin_poly(z: f32) -> f32 {
+    (0.16666667 - 0.008333476 * z) + (z * z) * (0.00019902168 - 3.3937167e-6 * z)
 }
 
-/// `cos(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x): Taylor series to `x¹²`, with the rounding
-/// error of `1 − x²/2` carried separately.
-#[inline]
+/// `c(z)` with `cos x = 1 − z/2 + z² c(z)` for z = x² ≤ (π/4)²: a minimax polynomial
+/// (relative error 2⁻²⁴, under 2⁻²⁹ of cos x).
+#[inline(always)]
+fn eqln_cos_poly(z: f32) -> f32 {
+    (0.041666664 - 0.0013888215 * z) + (z * z) * 2.4529807e-5
+}
+
+/// `sin(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x).
+#[inline(always)]
+fn eqln_sin_kernel(x: f32, y: f32) -> f32 {
+    let z = x * x;
+    x + (y * (1.0 - 0.5 * z) - x * z * eqln_sin_poly(z))
+}
+
+/// `cos(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x), with the rounding error of `1 − x²/2`
+/// carried separately.
+#[inline(always)]
 fn eqln_cos_kernel(x: f32, y: f32) -> f32 {
     let z = x * x;
-    let z2 = z * z;
-    let q01 = -1.0 / 24.0 + z * (1.0 / 720.0);
-    let q23 = -1.0 / 40_320.0 + z * (1.0 / 3_628_800.0);
-    let c = q01 + z2 * (q23 - z2 * (1.0 / 479_001_600.0));
     let hz = 0.5 * z;
     let w = 1.0 - hz;
-    w + (((1.0 - w) - hz) - (z * z * c + x * y))
+    w + (((1.0 - w) - hz) + (z * z * eqln_cos_poly(z) - x * y))
+}
+
+/// `sin x`, or `cos x` if `want_cos` is set, for |x| ≥ 6e6 (where consecutive floats are 0.5
+/// apart: 0, or 1 for cos), infinities and NaN.
+#[cold]
+fn eqln_trig_far(x: f32, want_cos: bool) -> f32 {
+    if x.is_nan() || x == f32::INFINITY || x == f32::NEG_INFINITY {
+        return f32::NAN;
+    }
+    if want_cos {
+        1.0
+    } else {
+        0.0
+    }
 }
 
 /// `sin x` in single precision without a math library: within 1 ulp for |x| < 12 868;
-/// beyond, the reduction loses accuracy gradually, and for |x| ≥ 6e6 (where consecutive floats are 0.5 apart) it returns 0. NaN and
-/// infinities give NaN.
-#[inline]
+/// beyond, the reduction loses accuracy gradually, and for |x| ≥ 6e6 (where consecutive floats
+/// are 0.5 apart) it returns 0. NaN and infinities give NaN.
+#[inline(always)]
 fn eqln_sin(x: f32) -> f32 {
-    let a = if x < 0.0 { -x } else { x };
-    if a.is_nan() || a == f32::INFINITY {
-        return f32::NAN;
-    }
-    if a >= 6e6 {
-        return 0.0;
-    }
+    let a = f32::from_bits(x.to_bits() & 0x7fff_ffff);
     if a <= core::f32::consts::FRAC_PI_4 {
-        return eqln_sin_kernel(x, 0.0);
+        let z = x * x;
+        return x - x * z * eqln_sin_poly(z);
     }
-    let (n, y0, y1) = eqln_reduce(x);
-    match n {
-        0 => eqln_sin_kernel(y0, y1),
-        1 => eqln_cos_kernel(y0, y1),
-        2 => -eqln_sin_kernel(y0, y1),
-        _ => -eqln_cos_kernel(y0, y1),
+    if a < 6e6 {
+        let (n, y0, y1) = eqln_reduce(x);
+        return match n {
+            0 => eqln_sin_kernel(y0, y1),
+            1 => eqln_cos_kernel(y0, y1),
+            2 => -eqln_sin_kernel(y0, y1),
+            _ => -eqln_cos_kernel(y0, y1),
+        };
     }
+    // Large, infinite or NaN.
+    eqln_trig_far(x, false)
 }
 
 /// `cos x` in single precision without a math library: within 1 ulp for |x| < 12 868;
 /// beyond, the reduction loses accuracy gradually, and for |x| ≥ 6e6 it returns 1. NaN and
 /// infinities give NaN.
-#[inline]
+#[inline(always)]
 fn eqln_cos(x: f32) -> f32 {
-    let a = if x < 0.0 { -x } else { x };
-    if a.is_nan() || a == f32::INFINITY {
-        return f32::NAN;
-    }
-    if a >= 6e6 {
-        return 1.0;
-    }
+    let a = f32::from_bits(x.to_bits() & 0x7fff_ffff);
     if a <= core::f32::consts::FRAC_PI_4 {
         return eqln_cos_kernel(x, 0.0);
     }
-    let (n, y0, y1) = eqln_reduce(x);
-    match n {
-        0 => eqln_cos_kernel(y0, y1),
-        1 => -eqln_sin_kernel(y0, y1),
-        2 => -eqln_cos_kernel(y0, y1),
-        _ => eqln_sin_kernel(y0, y1),
+    if a < 6e6 {
+        let (n, y0, y1) = eqln_reduce(x);
+        return match n {
+            0 => eqln_cos_kernel(y0, y1),
+            1 => -eqln_sin_kernel(y0, y1),
+            2 => -eqln_cos_kernel(y0, y1),
+            _ => eqln_sin_kernel(y0, y1),
+        };
     }
+    // Large, infinite or NaN.
+    eqln_trig_far(x, true)
 }
