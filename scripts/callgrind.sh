@@ -15,7 +15,7 @@ instructions() {
 }
 printf '%-6s %-24s %s\n' task variant instructions/call
 for task in phi1 phi3; do
-    for variant in ${VARIANTS:-network_forward rust_f64_std rust_f64_builtin rust_f32_builtin traj_eval_f64_std traj_eval_f32_builtin}; do
+    for variant in ${VARIANTS:-network_forward rust_f64_std rust_f64_builtin rust_f32_builtin traj_eval_f64_std traj_eval_f64_builtin traj_eval_f32_builtin}; do
         one=$(instructions "$task" "$variant" 1)
         many=$(instructions "$task" "$variant" 100001)
         printf '%-6s %-24s %s\n' "$task" "$variant" "$(( (many - one) / 100000 ))"

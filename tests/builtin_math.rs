@@ -122,6 +122,65 @@ fn builtin_math_special_values() {
     assert!(ulps32(builtin::exp_f32(-100.0), (-100f32).exp()) <= 1);
 }
 
+/// Next to a multiple of π/2 the result is tiny and the two-part reduction would lose
+/// accuracy: the exact three-part one must take over. Multiples up to the end of the accurate
+/// range (|x| < 1.6e6), and their neighbours a few ulp away.
+#[test]
+fn builtin_trig_is_accurate_next_to_multiples_of_half_pi() {
+    let mut worst = (0, 0.0);
+    let mut ks: Vec<f64> = (1..=2000).map(f64::from).collect();
+    ks.extend((0..2000).map(|i| 1e6 - f64::from(i) * 97.0));
+    for k in ks {
+        let centre = k * std::f64::consts::FRAC_PI_2;
+        for step in -3i64..=3 {
+            let x = f64::from_bits((centre.to_bits() as i64 + step) as u64);
+            for (ours, std) in [
+                (
+                    builtin::sin_f64 as fn(f64) -> f64,
+                    f64::sin as fn(f64) -> f64,
+                ),
+                (builtin::cos_f64, f64::cos),
+            ] {
+                for x in [x, -x] {
+                    let d = ulps64(ours(x), std(x));
+                    if d > worst.0 {
+                        worst = (d, x);
+                    }
+                }
+            }
+        }
+    }
+    eprintln!(
+        "f64 sin/cos next to multiples of π/2: max {} ulp (at {:e})",
+        worst.0, worst.1
+    );
+    assert!(worst.0 <= 2, "{} ulp at {:e}", worst.0, worst.1);
+    let mut worst32 = (0, 0.0f32);
+    for k in 1..=4000 {
+        let centre = k as f32 * std::f32::consts::FRAC_PI_2;
+        for step in -3i32..=3 {
+            let x = f32::from_bits((centre.to_bits() as i32 + step) as u32);
+            for (ours, std) in [
+                (
+                    builtin::sin_f32 as fn(f32) -> f32,
+                    f32::sin as fn(f32) -> f32,
+                ),
+                (builtin::cos_f32, f32::cos),
+            ] {
+                let d = ulps32(ours(x), std(x));
+                if d > worst32.0 {
+                    worst32 = (d, x);
+                }
+            }
+        }
+    }
+    eprintln!(
+        "f32 sin/cos next to multiples of π/2: max {} ulp (at {:e})",
+        worst32.0, worst32.1
+    );
+    assert!(worst32.0 <= 2, "{} ulp at {:e}", worst32.0, worst32.1);
+}
+
 /// The C text, compiled with cc: a driver reads the same arguments and prints the worst ulp
 /// distance from `<math.h>` for each function, and the bit patterns of a sample so that the
 /// Rust and C built-ins can be compared with each other.
@@ -156,6 +215,7 @@ fn c_builtin_math_is_within_2_ulp_of_libm() {
 #define eqln_sin_kernel eqln_sin_kernel_32
 #define eqln_cos_kernel eqln_cos_kernel_32
 #define eqln_trig_far eqln_trig_far_32
+#define eqln_quadrant eqln_quadrant_32
 #define eqln_sin eqln_sin_32
 #define eqln_cos eqln_cos_32
 #include "f32.c"

@@ -431,7 +431,7 @@ fn helpers(p: &Printer<'_>, needs: &Needs) -> TokenStream {
         };
         out.extend(quote! {
             /// `2 / (e^z + e^-z)`, evaluated so that `e^…` never overflows.
-            #[inline(always)]
+            #[inline]
             fn eqln_sech(z: #ty) -> #ty {
                 let e = #e;
                 2.0 * e / (1.0 + e * e)
@@ -441,7 +441,7 @@ fn helpers(p: &Printer<'_>, needs: &Needs) -> TokenStream {
     if needs.tanh && p.opts.math == MathLib::Builtin {
         out.extend(quote! {
             /// `tanh z` from one `e^(-2|z|)`.
-            #[inline(always)]
+            #[inline]
             fn eqln_tanh(z: #ty) -> #ty {
                 let e = eqln_exp(-(2.0 * #ty::from_bits(z.to_bits() & #abs)));
                 let r = (1.0 - e) / (1.0 + e);

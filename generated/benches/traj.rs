@@ -61,6 +61,10 @@ macro_rules! bench_task {
         group.bench_function("traj_eval_f64_std", |b| {
             b.iter(|| black_box(&s).eval(black_box(t)))
         });
+        let sb = code::f64_builtin::Traj::new(&g);
+        group.bench_function("traj_eval_f64_builtin", |b| {
+            b.iter(|| black_box(&sb).eval(black_box(t)))
+        });
         let s32 = code::f32_builtin::Traj::new(&g32);
         group.bench_function("traj_eval_f32_builtin", |b| {
             b.iter(|| black_box(&s32).eval(black_box(t as f32)))

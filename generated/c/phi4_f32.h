@@ -125,6 +125,12 @@ static inline float eqln_cos_kernel(float x, float y) {
     return w + (((1.0f - w) - hz) + (z * z * eqln_cos_poly(z) - x * y));
 }
 
+/* sin(y0 + y1 + n pi/2): one kernel, then the sign. */
+static inline float eqln_quadrant(int n, float y0, float y1) {
+    const float v = (n & 1) == 0 ? eqln_sin_kernel(y0, y1) : eqln_cos_kernel(y0, y1);
+    return (n & 2) == 0 ? v : -v;
+}
+
 /* sin x, or cos x if want_cos is set, for |x| >= 6e6 (where consecutive floats are 0.5
  * apart: 0, or 1 for cos), infinities and NaN. */
 static inline float eqln_trig_far(float x, int want_cos) {
@@ -145,12 +151,9 @@ static inline float eqln_sin(float x) {
         return x - x * z * eqln_sin_poly(z);
     }
     if (a < 6e6f) {
-        switch (eqln_reduce(x, &y0, &y1)) {
-        case 0: return eqln_sin_kernel(y0, y1);
-        case 1: return eqln_cos_kernel(y0, y1);
-        case 2: return -eqln_sin_kernel(y0, y1);
-        default: return -eqln_cos_kernel(y0, y1);
-        }
+        /* y0 and y1 are set before they are read. */
+        const int n = eqln_reduce(x, &y0, &y1);
+        return eqln_quadrant(n, y0, y1);
     }
     /* Large, infinite or NaN. */
     return eqln_trig_far(x, 0);
@@ -166,12 +169,9 @@ static inline float eqln_cos(float x) {
         return eqln_cos_kernel(x, 0.0f);
     }
     if (a < 6e6f) {
-        switch (eqln_reduce(x, &y0, &y1)) {
-        case 0: return eqln_cos_kernel(y0, y1);
-        case 1: return -eqln_sin_kernel(y0, y1);
-        case 2: return -eqln_cos_kernel(y0, y1);
-        default: return eqln_sin_kernel(y0, y1);
-        }
+        /* cos x = sin(x + pi/2): one quadrant on; y0 and y1 are set before they are read. */
+        const int n = eqln_reduce(x, &y0, &y1);
+        return eqln_quadrant(n + 1, y0, y1);
     }
     /* Large, infinite or NaN. */
     return eqln_trig_far(x, 1);

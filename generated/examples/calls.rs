@@ -16,12 +16,6 @@ use eqln_generated::{phi1, phi3};
 
 macro_rules! run {
     ($task:ident, $variant:expr, $n:expr, $g:expr) => {{
-        let g: [f64; $g] = [0.25; $g];
-        let g32: [f32; $g] = [0.25; $g];
-        let mut sink = 0.0f64;
-        let mut t = 0.37;
-        let s = $task::f64_std::Traj::new(&g);
-        let s32 = $task::f32_builtin::Traj::new(&g32);
         let path = concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/models/",
@@ -29,6 +23,15 @@ macro_rules! run {
             ".json"
         );
         let model = eqln_core::model::Model::load(std::path::Path::new(path)).ok()?;
+        // The middle of the training box, as in the criterion benchmark.
+        let b = &model.domain.training_box;
+        let g: [f64; $g] = core::array::from_fn(|i| 0.5 * (b[i][0] + b[i][1]));
+        let g32: [f32; $g] = g.map(|v| v as f32);
+        let mut sink = 0.0f64;
+        let mut t = 0.37;
+        let s = $task::f64_std::Traj::new(&g);
+        let sb = $task::f64_builtin::Traj::new(&g);
+        let s32 = $task::f32_builtin::Traj::new(&g32);
         let mut scratch = model.scratch();
         let mut out = vec![0.0; model.outputs.len()];
         for _ in 0..$n {
@@ -49,6 +52,7 @@ macro_rules! run {
                     black_box(&out)[0]
                 }
                 "traj_eval_f64_std" => black_box(black_box(&s).eval(black_box(t)))[0],
+                "traj_eval_f64_builtin" => black_box(black_box(&sb).eval(black_box(t)))[0],
                 "traj_eval_f32_builtin" => {
                     f64::from(black_box(black_box(&s32).eval(black_box(t as f32)))[0])
                 }

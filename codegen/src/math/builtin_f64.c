@@ -189,6 +189,12 @@ static double eqln_cos_kernel(double x, double y) {
     return w + (((1.0 - w) - hz) + (z * z * eqln_cos_poly(z) - x * y));
 }
 
+/* sin(y0 + y1 + n pi/2): one kernel, then the sign. */
+static double eqln_quadrant(int n, double y0, double y1) {
+    const double v = (n & 1) == 0 ? eqln_sin_kernel(y0, y1) : eqln_cos_kernel(y0, y1);
+    return (n & 2) == 0 ? v : -v;
+}
+
 /* sin x, or cos x if want_cos is set, for |x| >= 1.6e6, infinities and NaN. */
 static double eqln_trig_far(double x, int want_cos) {
     const double a = eqln_from_bits(eqln_to_bits(x) & 0x7fffffffffffffffULL);
@@ -199,13 +205,9 @@ static double eqln_trig_far(double x, int want_cos) {
     if (a >= 1e15) {
         return want_cos ? 1.0 : 0.0;
     }
-    /* cos x = sin(x + pi/2): one quadrant on. */
-    switch ((eqln_reduce_exact(x, &y0, &y1) + want_cos) & 3) {
-    case 0: return eqln_sin_kernel(y0, y1);
-    case 1: return eqln_cos_kernel(y0, y1);
-    case 2: return -eqln_sin_kernel(y0, y1);
-    default: return -eqln_cos_kernel(y0, y1);
-    }
+    /* cos x = sin(x + pi/2): one quadrant on; y0 and y1 are set before they are read. */
+    const int n = eqln_reduce_exact(x, &y0, &y1);
+    return eqln_quadrant(n + want_cos, y0, y1);
 }
 
 /* eqln:section sin */
@@ -219,12 +221,9 @@ static double eqln_sin(double x) {
         return x - x * z * eqln_sin_poly(z);
     }
     if (a < 1.6e6) {
-        switch (eqln_reduce(x, &y0, &y1)) {
-        case 0: return eqln_sin_kernel(y0, y1);
-        case 1: return eqln_cos_kernel(y0, y1);
-        case 2: return -eqln_sin_kernel(y0, y1);
-        default: return -eqln_cos_kernel(y0, y1);
-        }
+        /* y0 and y1 are set before they are read. */
+        const int n = eqln_reduce(x, &y0, &y1);
+        return eqln_quadrant(n, y0, y1);
     }
     /* Large, infinite or NaN. */
     return eqln_trig_far(x, 0);
@@ -240,12 +239,9 @@ static double eqln_cos(double x) {
         return eqln_cos_kernel(x, 0.0);
     }
     if (a < 1.6e6) {
-        switch (eqln_reduce(x, &y0, &y1)) {
-        case 0: return eqln_cos_kernel(y0, y1);
-        case 1: return -eqln_sin_kernel(y0, y1);
-        case 2: return -eqln_cos_kernel(y0, y1);
-        default: return eqln_sin_kernel(y0, y1);
-        }
+        /* cos x = sin(x + pi/2): one quadrant on; y0 and y1 are set before they are read. */
+        const int n = eqln_reduce(x, &y0, &y1);
+        return eqln_quadrant(n + 1, y0, y1);
     }
     /* Large, infinite or NaN. */
     return eqln_trig_far(x, 1);

@@ -319,13 +319,13 @@ impl Traj {
 }
 
 /// `2 / (e^z + e^-z)`, evaluated so that `e^…` never overflows.
-#[inline(always)]
+#[inline]
 fn eqln_sech(z: f64) -> f64 {
     let e = eqln_exp(f64::from_bits(z.to_bits() | 0x8000_0000_0000_0000_u64));
     2.0 * e / (1.0 + e * e)
 }
 /// `tanh z` from one `e^(-2|z|)`.
-#[inline(always)]
+#[inline]
 fn eqln_tanh(z: f64) -> f64 {
     let e = eqln_exp(-(2.0 * f64::from_bits(z.to_bits() & 0x7fff_ffff_ffff_ffff_u64)));
     let r = (1.0 - e) / (1.0 + e);
@@ -339,7 +339,7 @@ fn eqln_tanh(z: f64) -> f64 {
 /// exact), `e^x = 2^m · 2^(j/32) · e^r` with `2^(j/32)` from a table of `hi · (1 + tail)`
 /// pairs and `e^r − 1` (|r| ≤ ln2/64) from its Taylor series to `r⁶`. Within 1 ulp of the true
 /// value; 0 below −745.2, infinity above 709.8.
-#[inline(always)]
+#[inline]
 fn eqln_exp(x: f64) -> f64 {
     // ln2/32 split so that `k * LN2_32_HI` is exact for |k| < 2¹⁶.
     const LN2_32_HI: f64 = 0.021660849392446835;
@@ -433,7 +433,7 @@ const EQLN_ABS: u64 = 0x7fff_ffff_ffff_ffff;
 /// difference are exact, and `PIO2_1T` the next 53: the remainder is within 2⁻⁶⁶ of the true
 /// one, a fraction of an ulp as long as it is at least 2⁻¹⁰; closer to a multiple of π/2,
 /// [`eqln_reduce_exact`] takes over.
-#[inline(always)]
+#[inline]
 fn eqln_reduce(x: f64) -> (u64, f64, f64) {
     const PIO2_1: f64 = 1.5707963267341256;
     const PIO2_1T: f64 = 6.077100506506192e-11;
@@ -470,7 +470,7 @@ fn eqln_reduce_exact(x: f64) -> (u64, f64, f64) {
 }
 
 /// `a + b = s + e` exactly (Knuth's two-sum).
-#[inline(always)]
+#[inline]
 fn eqln_two_sum(a: f64, b: f64) -> (f64, f64) {
     let s = a + b;
     let bb = s - a;
@@ -479,7 +479,7 @@ fn eqln_two_sum(a: f64, b: f64) -> (f64, f64) {
 
 /// `s(z)` with `sin x = x − x z s(z)` for z = x² ≤ (π/4)²: a minimax polynomial (relative
 /// error 2⁻⁵²·⁷ with these rounded coefficients, under 2⁻⁵⁵·⁹ of sin x), by Estrin's scheme.
-#[inline(always)]
+#[inline]
 fn eqln_sin_poly(z: f64) -> f64 {
     let z2 = z * z;
     (0.16666666666666666 - 0.008333333333331309 * z)
@@ -489,7 +489,7 @@ fn eqln_sin_poly(z: f64) -> f64 {
 
 /// `c(z)` with `cos x = 1 − z/2 + z² c(z)` for z = x² ≤ (π/4)²: a minimax polynomial
 /// (relative error 2⁻⁵⁴, under 2⁻⁵⁹ of cos x).
-#[inline(always)]
+#[inline]
 fn eqln_cos_poly(z: f64) -> f64 {
     let z2 = z * z;
     (0.041666666666666664 - 0.0013888888888886446 * z)
@@ -498,7 +498,7 @@ fn eqln_cos_poly(z: f64) -> f64 {
 }
 
 /// `sin(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x).
-#[inline(always)]
+#[inline]
 fn eqln_sin_kernel(x: f64, y: f64) -> f64 {
     let z = x * x;
     x + (y * (1.0 - 0.5 * z) - x * z * eqln_sin_poly(z))
@@ -506,12 +506,27 @@ fn eqln_sin_kernel(x: f64, y: f64) -> f64 {
 
 /// `cos(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x), with the rounding error of `1 − x²/2`
 /// carried separately.
-#[inline(always)]
+#[inline]
 fn eqln_cos_kernel(x: f64, y: f64) -> f64 {
     let z = x * x;
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     w + (((1.0 - w) - hz) + (z * z * eqln_cos_poly(z) - x * y))
+}
+
+/// `sin(y0 + y1 + n π/2)`: one kernel, then the sign.
+#[inline]
+fn eqln_quadrant(n: u64, y0: f64, y1: f64) -> f64 {
+    let v = if n & 1 == 0 {
+        eqln_sin_kernel(y0, y1)
+    } else {
+        eqln_cos_kernel(y0, y1)
+    };
+    if n & 2 == 0 {
+        v
+    } else {
+        -v
+    }
 }
 
 /// `sin x`, or `cos x` if `want_cos` is set, for |x| ≥ 1.6e6, infinities and NaN.
@@ -526,18 +541,13 @@ fn eqln_trig_far(x: f64, want_cos: bool) -> f64 {
     }
     let (n, y0, y1) = eqln_reduce_exact(x);
     // cos x = sin(x + π/2): one quadrant on.
-    match (n + u64::from(want_cos)) & 3 {
-        0 => eqln_sin_kernel(y0, y1),
-        1 => eqln_cos_kernel(y0, y1),
-        2 => -eqln_sin_kernel(y0, y1),
-        _ => -eqln_cos_kernel(y0, y1),
-    }
+    eqln_quadrant(n + u64::from(want_cos), y0, y1)
 }
 
 /// `sin x` without a math library: within 1 ulp for |x| < 1.6e6; beyond, the reduction
 /// loses accuracy gradually, and for |x| ≥ 1e15 (where consecutive doubles are further apart
 /// than 0.1) it returns 0. NaN and infinities give NaN.
-#[inline(always)]
+#[inline]
 fn eqln_sin(x: f64) -> f64 {
     let a = f64::from_bits(x.to_bits() & EQLN_ABS);
     if a <= core::f64::consts::FRAC_PI_4 {
@@ -546,12 +556,7 @@ fn eqln_sin(x: f64) -> f64 {
     }
     if a < 1.6e6 {
         let (n, y0, y1) = eqln_reduce(x);
-        return match n {
-            0 => eqln_sin_kernel(y0, y1),
-            1 => eqln_cos_kernel(y0, y1),
-            2 => -eqln_sin_kernel(y0, y1),
-            _ => -eqln_cos_kernel(y0, y1),
-        };
+        return eqln_quadrant(n, y0, y1);
     }
     // Large, infinite or NaN.
     eqln_trig_far(x, false)
@@ -559,7 +564,7 @@ fn eqln_sin(x: f64) -> f64 {
 
 /// `cos x` without a math library: within 1 ulp for |x| < 1.6e6; beyond, the reduction
 /// loses accuracy gradually, and for |x| ≥ 1e15 it returns 1. NaN and infinities give NaN.
-#[inline(always)]
+#[inline]
 fn eqln_cos(x: f64) -> f64 {
     let a = f64::from_bits(x.to_bits() & EQLN_ABS);
     if a <= core::f64::consts::FRAC_PI_4 {
@@ -567,12 +572,8 @@ fn eqln_cos(x: f64) -> f64 {
     }
     if a < 1.6e6 {
         let (n, y0, y1) = eqln_reduce(x);
-        return match n {
-            0 => eqln_cos_kernel(y0, y1),
-            1 => -eqln_sin_kernel(y0, y1),
-            2 => -eqln_cos_kernel(y0, y1),
-            _ => eqln_sin_kernel(y0, y1),
-        };
+        // cos x = sin(x + π/2): one quadrant on.
+        return eqln_quadrant(n + 1, y0, y1);
     }
     // Large, infinite or NaN.
     eqln_trig_far(x, true)

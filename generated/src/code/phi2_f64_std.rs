@@ -319,7 +319,7 @@ impl Traj {
 }
 
 /// `2 / (e^z + e^-z)`, evaluated so that `e^…` never overflows.
-#[inline(always)]
+#[inline]
 fn eqln_sech(z: f64) -> f64 {
     let e = (-z.abs()).exp();
     2.0 * e / (1.0 + e * e)

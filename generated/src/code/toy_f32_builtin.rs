@@ -213,13 +213,13 @@ fn eqln_sigmoid(z: f32) -> f32 {
     }
 }
 /// `2 / (e^z + e^-z)`, evaluated so that `e^…` never overflows.
-#[inline(always)]
+#[inline]
 fn eqln_sech(z: f32) -> f32 {
     let e = eqln_exp(f32::from_bits(z.to_bits() | 0x8000_0000_u32));
     2.0 * e / (1.0 + e * e)
 }
 /// `tanh z` from one `e^(-2|z|)`.
-#[inline(always)]
+#[inline]
 fn eqln_tanh(z: f32) -> f32 {
     let e = eqln_exp(-(2.0 * f32::from_bits(z.to_bits() & 0x7fff_ffff_u32)));
     let r = (1.0 - e) / (1.0 + e);
@@ -233,7 +233,7 @@ fn eqln_tanh(z: f32) -> f32 {
 /// (Cody–Waite, `k ln2_32_hi` exact), `e^x = 2^m · 2^(j/32) · e^r` with `2^(j/32)` from a table
 /// of `hi · (1 + tail)` pairs and `e^r − 1` (|r| ≤ ln2/64) from its Taylor series to `r³`.
 /// Within 1 ulp of the true value; 0 below −104, infinity above 88.8.
-#[inline(always)]
+#[inline]
 fn eqln_exp(x: f32) -> f32 {
     // ln2/32 split so that `k * LN2_32_HI` is exact for |k| < 2¹³.
     const LN2_32_HI: f32 = 0.02166748;
@@ -325,7 +325,7 @@ fn eqln_exp_far(x: f32, m: i32, hi: f32, q: f32) -> f32 {
 /// `x − k π/2 = y0 + y1` with `k` the nearest integer to `x · 2/π`, and `k mod 4`.
 /// π/2 is split in four (`PIO2_1` to `PIO2_3` of 11 bits, so that their products with `k`
 /// are exact for |x| < 12 868) and the partial remainders are summed without rounding error.
-#[inline(always)]
+#[inline]
 fn eqln_reduce(x: f32) -> (u32, f32, f32) {
     const PIO2_1: f32 = 1.5703125;
     const PIO2_2: f32 = 0.0004837513;
@@ -346,7 +346,7 @@ fn eqln_reduce(x: f32) -> (u32, f32, f32) {
 }
 
 /// `a + b = s + e` exactly (Knuth's two-sum).
-#[inline(always)]
+#[inline]
 fn eqln_two_sum(a: f32, b: f32) -> (f32, f32) {
     let s = a + b;
     let bb = s - a;
@@ -355,20 +355,20 @@ fn eqln_two_sum(a: f32, b: f32) -> (f32, f32) {
 
 /// `s(z)` with `sin x = x − x z s(z)` for z = x² ≤ (π/4)²: a minimax polynomial (relative
 /// error 2⁻²⁵ with these rounded coefficients, under 2⁻²⁸ of sin x).
-#[inline(always)]
+#[inline]
 fn eqln_sin_poly(z: f32) -> f32 {
     (0.16666667 - 0.008333476 * z) + (z * z) * (0.00019902168 - 3.3937167e-6 * z)
 }
 
 /// `c(z)` with `cos x = 1 − z/2 + z² c(z)` for z = x² ≤ (π/4)²: a minimax polynomial
 /// (relative error 2⁻²⁴, under 2⁻²⁹ of cos x).
-#[inline(always)]
+#[inline]
 fn eqln_cos_poly(z: f32) -> f32 {
     (0.041666664 - 0.0013888215 * z) + (z * z) * 2.4529807e-5
 }
 
 /// `sin(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x).
-#[inline(always)]
+#[inline]
 fn eqln_sin_kernel(x: f32, y: f32) -> f32 {
     let z = x * x;
     x + (y * (1.0 - 0.5 * z) - x * z * eqln_sin_poly(z))
@@ -376,12 +376,27 @@ fn eqln_sin_kernel(x: f32, y: f32) -> f32 {
 
 /// `cos(x + y)` for |x| ≤ π/4 and |y| ≤ ulp(x), with the rounding error of `1 − x²/2`
 /// carried separately.
-#[inline(always)]
+#[inline]
 fn eqln_cos_kernel(x: f32, y: f32) -> f32 {
     let z = x * x;
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     w + (((1.0 - w) - hz) + (z * z * eqln_cos_poly(z) - x * y))
+}
+
+/// `sin(y0 + y1 + n π/2)`: one kernel, then the sign.
+#[inline]
+fn eqln_quadrant(n: u32, y0: f32, y1: f32) -> f32 {
+    let v = if n & 1 == 0 {
+        eqln_sin_kernel(y0, y1)
+    } else {
+        eqln_cos_kernel(y0, y1)
+    };
+    if n & 2 == 0 {
+        v
+    } else {
+        -v
+    }
 }
 
 /// `sin x`, or `cos x` if `want_cos` is set, for |x| ≥ 6e6 (where consecutive floats are 0.5
@@ -401,7 +416,7 @@ fn eqln_trig_far(x: f32, want_cos: bool) -> f32 {
 /// `sin x` in single precision without a math library: within 1 ulp for |x| < 12 868;
 /// beyond, the reduction loses accuracy gradually, and for |x| ≥ 6e6 (where consecutive floats
 /// are 0.5 apart) it returns 0. NaN and infinities give NaN.
-#[inline(always)]
+#[inline]
 fn eqln_sin(x: f32) -> f32 {
     let a = f32::from_bits(x.to_bits() & 0x7fff_ffff);
     if a <= core::f32::consts::FRAC_PI_4 {
@@ -410,12 +425,7 @@ fn eqln_sin(x: f32) -> f32 {
     }
     if a < 6e6 {
         let (n, y0, y1) = eqln_reduce(x);
-        return match n {
-            0 => eqln_sin_kernel(y0, y1),
-            1 => eqln_cos_kernel(y0, y1),
-            2 => -eqln_sin_kernel(y0, y1),
-            _ => -eqln_cos_kernel(y0, y1),
-        };
+        return eqln_quadrant(n, y0, y1);
     }
     // Large, infinite or NaN.
     eqln_trig_far(x, false)
@@ -424,7 +434,7 @@ fn eqln_sin(x: f32) -> f32 {
 /// `cos x` in single precision without a math library: within 1 ulp for |x| < 12 868;
 /// beyond, the reduction loses accuracy gradually, and for |x| ≥ 6e6 it returns 1. NaN and
 /// infinities give NaN.
-#[inline(always)]
+#[inline]
 fn eqln_cos(x: f32) -> f32 {
     let a = f32::from_bits(x.to_bits() & 0x7fff_ffff);
     if a <= core::f32::consts::FRAC_PI_4 {
@@ -432,12 +442,8 @@ fn eqln_cos(x: f32) -> f32 {
     }
     if a < 6e6 {
         let (n, y0, y1) = eqln_reduce(x);
-        return match n {
-            0 => eqln_cos_kernel(y0, y1),
-            1 => -eqln_sin_kernel(y0, y1),
-            2 => -eqln_cos_kernel(y0, y1),
-            _ => eqln_sin_kernel(y0, y1),
-        };
+        // cos x = sin(x + π/2): one quadrant on.
+        return eqln_quadrant(n + 1, y0, y1);
     }
     // Large, infinite or NaN.
     eqln_trig_far(x, true)
