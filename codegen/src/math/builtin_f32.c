@@ -85,7 +85,7 @@ static float eqln_exp(float x) {
         {1.9571441f, -8.697267e-09f}
     };
     /* Adding 1.5 * 2^23 rounds to an integer whose low bits are then k: no conversion on the
-     * critical path (NaN and large |x| are handled below, before k is used). */
+     * critical path (for NaN and large |x| it is meaningless, but masked to a valid index). */
     const float t = x * 46.16624f + 12582912.0f;
     const float kf = t - 12582912.0f;
     const uint32_t k = eqln_to_bits(t);

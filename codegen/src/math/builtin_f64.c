@@ -85,14 +85,15 @@ static double eqln_exp(double x) {
         {1.9571441241754002, 4.5784915277060095e-17}
     };
     /* Adding 1.5 * 2^52 rounds to an integer whose low bits are then k: no conversion on the
-     * critical path (NaN and large |x| are handled below, before k is used). */
+     * critical path (for NaN and large |x| it is meaningless, but masked to a valid index). */
     const double t = x * 46.16624130844683 + 6755399441055744.0;
     const double kf = t - 6755399441055744.0;
     const uint64_t k = eqln_to_bits(t);
     const double r = (x - kf * ln2_32_hi) - kf * ln2_32_lo;
     const double r2 = r * r;
     /* e^r - 1 = r + r^2 a, with a by Estrin's scheme. */
-    const double a = ((0.5 + r * (1.0 / 6.0)) + r2 * (1.0 / 24.0 + r * (1.0 / 120.0))) + (r2 * r2) * (1.0 / 720.0);
+    const double a = ((0.5 + r * (1.0 / 6.0)) + r2 * (1.0 / 24.0 + r * (1.0 / 120.0)))
+        + (r2 * r2) * (1.0 / 720.0);
     const double hi = exp2_32[k & 31][0];
     const double tail = exp2_32[k & 31][1];
     if (eqln_from_bits(eqln_to_bits(x) & 0x7fffffffffffffffULL) < 708.0) {

@@ -45,7 +45,7 @@ fn eqln_exp(x: f64) -> f64 {
         (1.9571441241754002, 4.5784915277060095e-17),
     ];
     // Adding 1.5·2⁵² rounds to an integer whose low bits are then k: no conversion on the
-    // critical path (NaN and large |x| are handled below, before `k` is used).
+    // critical path (for NaN and large |x| it is meaningless, but masked to a valid index).
     let t = x * INV_LN2_32 + 6_755_399_441_055_744.0;
     let kf = t - 6_755_399_441_055_744.0;
     let k = t.to_bits();

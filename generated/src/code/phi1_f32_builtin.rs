@@ -280,7 +280,7 @@ fn eqln_exp(x: f32) -> f32 {
         (1.9571441, -8.697267e-09),
     ];
     // Adding 1.5·2²³ rounds to an integer whose low bits are then k: no conversion on the
-    // critical path (NaN and large |x| are handled below, before `k` is used).
+    // critical path (for NaN and large |x| it is meaningless, but masked to a valid index).
     let t = x * INV_LN2_32 + 12_582_912.0;
     let kf = t - 12_582_912.0;
     let k = t.to_bits();
