@@ -6,7 +6,8 @@
 //! ```
 //!
 //! Each line is `precision function x y` with `x` and `y` in hexadecimal bits. Arguments:
-//! |x| ≤ 20 and ≤ 1e4 for sin and cos, the whole finite range and |x| ≤ 1 for exp.
+//! |x| ≤ 20 and ≤ 1e4 for sin and cos; for exp |x| ≤ 708 and ≤ 1 in f64, an eighth of those
+//! (|x| ≤ 88.5, the finite range, and ≤ 0.125) in f32.
 
 use eqln_codegen::eval::builtin;
 
