@@ -92,6 +92,12 @@ fn golden_generated_crate_files_match_a_fresh_export() {
 /// thumbv7em-none-eabihf`; `.ci/run` does).
 #[test]
 fn generated_crate_builds_for_thumbv7em_without_std() {
+    if !target_installed("thumbv7em-none-eabihf") {
+        crate::skip::skip(
+            "the thumbv7em-none-eabihf target (rustup target add thumbv7em-none-eabihf)",
+        );
+        return;
+    }
     let target_dir = tempfile::tempdir().unwrap();
     let out = std::process::Command::new(env!("CARGO"))
         .args([
@@ -111,4 +117,16 @@ fn generated_crate_builds_for_thumbv7em_without_std() {
         "cargo build -p eqln-generated --target thumbv7em-none-eabihf --no-default-features:\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// Whether rustup has the standard library of `target` (its folder in the sysroot).
+fn target_installed(target: &str) -> bool {
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    std::process::Command::new(rustc)
+        .args(["--print", "target-libdir", "--target", target])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .is_some_and(|dir| std::path::Path::new(&dir).is_dir())
 }

@@ -10,3 +10,5 @@ mod generated_code;
 mod golden_generated;
 mod reliability;
 mod show;
+mod skip;
+mod untrusted_names;

@@ -99,11 +99,7 @@ fn check_sympy(model_path: &Path) {
 #[test]
 fn sympy_output_evaluates_like_the_network() {
     if !sympy_available() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI must install sympy (pip install sympy)"
-        );
-        eprintln!("SKIPPED: Python's sympy is not installed (pip install sympy)");
+        crate::skip::skip("Python's sympy (pip install sympy)");
         return;
     }
     check_sympy(&data("data/toy-model.json"));

@@ -8,6 +8,7 @@ use std::fmt::Write;
 use eqln_core::expr::Func;
 
 use crate::error::CodegenError;
+use crate::escape::{c_comment, c_header_name};
 use crate::eval::{MathLib, Precision};
 use crate::rust::{builtin_sections, check_name, literal_text, needed, CodeOptions, Needs};
 use crate::schedule::{Function, Op, Operand, Plan};
@@ -201,6 +202,9 @@ pub fn generate(
     header_name: &str,
 ) -> Result<CFiles, CodegenError> {
     check_name(&opts.name)?;
+    if !header_only {
+        c_header_name(header_name)?;
+    }
     let d = &opts.domains;
     if opts.clamp && d.workspace.is_none() {
         return Err(CodegenError::NoWorkspace);
@@ -391,6 +395,8 @@ pub fn generate(
 
     let mut comment = String::from("/*\n");
     for l in &opts.doc {
+        // The doc lines hold the model's names and file name: untrusted text.
+        let l = c_comment(l);
         let _ = writeln!(comment, " *{}{l}", if l.is_empty() { "" } else { " " });
     }
     comment.push_str(" */\n");

@@ -85,8 +85,20 @@ fn identifier(name: &str) -> String {
     if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
         s.insert(0, '_');
     }
+    if PYTHON_RESERVED.contains(&s.as_str()) {
+        s.push('_');
+    }
     s
 }
+
+/// Python keywords and the names the SymPy script itself binds: a name equal to one gets a
+/// trailing `_`.
+const PYTHON_RESERVED: [&str; 43] = [
+    "False", "None", "True", "and", "as", "assert", "async", "await", "break", "class", "continue",
+    "def", "del", "elif", "else", "except", "finally", "for", "from", "global", "if", "import",
+    "in", "is", "lambda", "nonlocal", "not", "or", "pass", "raise", "return", "try", "while",
+    "with", "yield", "symbols", "sin", "cos", "exp", "sech", "tanh", "outputs", "inputs",
+];
 
 struct Printer<'a> {
     atoms: &'a [Atom],
@@ -206,11 +218,32 @@ fn latex_name(name: &str) -> String {
             };
         }
     }
-    if name.len() == 1 {
+    if name.chars().count() == 1 && name.chars().all(|c| c.is_ascii_alphabetic()) {
         name.to_string()
     } else {
-        format!("\\mathrm{{{}}}", name.replace('_', "\\_"))
+        format!("\\mathrm{{{}}}", latex_text(name))
     }
+}
+
+/// `name` with LaTeX's special characters escaped, so that a name can never be a command
+/// (`\\input`, `\\write18`) or unbalance a group; other characters outside letters and digits
+/// are dropped into `\\text{?}`.
+fn latex_text(name: &str) -> String {
+    let mut out = String::new();
+    for c in name.chars() {
+        match c {
+            '_' | '%' | '$' | '#' | '&' | '{' | '}' => {
+                out.push('\\');
+                out.push(c);
+            }
+            '\\' => out.push_str("\\textbackslash{}"),
+            '^' => out.push_str("\\textasciicircum{}"),
+            '~' => out.push_str("\\textasciitilde{}"),
+            c if c.is_alphanumeric() || c == '.' || c == '-' => out.push(c),
+            _ => out.push_str("\\text{?}"),
+        }
+    }
+    out
 }
 
 /// Prints every output of `e` in `format`.
@@ -245,7 +278,7 @@ pub fn print(e: &Expansion, names: &Names, format: Format) -> String {
         }
         Format::Sympy => {
             let ids: Vec<String> = names.inputs.iter().map(|n| identifier(n)).collect();
-            out.push_str("from sympy import symbols, sin, cos, exp, sech\n\n");
+            out.push_str("from sympy import symbols, sin, cos, exp, sech, tanh\n\n");
             out.push_str(&format!(
                 "{} = symbols(\"{}\")\n",
                 ids.join(", ") + if ids.len() == 1 { "," } else { "" },
@@ -325,6 +358,14 @@ mod tests {
         assert_eq!(latex_name("g3"), "\\gamma_{3}");
         assert_eq!(latex_name("qw"), "\\mathrm{qw}");
         assert_eq!(identifier("2nd-x"), "_2nd_x");
+        assert_eq!(identifier("lambda"), "lambda_");
+        assert_eq!(identifier("exp"), "exp_");
+        assert_eq!(latex_name("a_b"), "\\mathrm{a\\_b}");
+        assert_eq!(
+            latex_name("x}\\input{y"),
+            "\\mathrm{x\\}\\textbackslash{}input\\{y}"
+        );
+        assert_eq!(latex_name("é"), "\\mathrm{é}");
         assert_eq!(superscript(12), "¹²");
     }
 }

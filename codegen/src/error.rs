@@ -9,6 +9,11 @@ pub enum CodegenError {
     /// The function name is not a valid identifier.
     #[error("`{0}` is not a valid function name (lower case letters, digits and `_`, not a Rust keyword)")]
     BadName(String),
+    /// The C header's file name cannot stand in `#include "…"`.
+    #[error(
+        "`{0}` cannot be #included: a header name has only letters, digits, `_`, `-`, `.` and `+`"
+    )]
+    BadHeaderName(String),
     /// `--clamp` was asked for a model without workspace bounds.
     #[error("the model has no workspace bounds to clamp to")]
     NoWorkspace,

@@ -5,13 +5,15 @@
 //! * [`schedule`]: the simplified DAG lowered to straight-line code (with time derivatives and
 //!   partial evaluation on gamma), the one form every code backend prints;
 //! * [`rust`] and [`c`]: the code backends; [`eval`]: the same code run in-process;
-//! * [`export`]: a model to finished, documented source files.
+//! * [`export`]: a model to finished, documented source files;
+//! * [`escape`]: model-supplied text made inert for each context of the generated source.
 
 #![deny(missing_docs)]
 
 pub mod c;
 pub mod equations;
 mod error;
+pub mod escape;
 pub mod eval;
 pub mod export;
 pub mod macro_input;

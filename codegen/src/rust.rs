@@ -13,6 +13,7 @@ use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 
 use crate::error::CodegenError;
+use crate::escape::{rust_doc, rust_string};
 use crate::eval::{MathLib, Precision};
 use crate::schedule::{Function, Op, Operand, Plan};
 
@@ -518,13 +519,14 @@ fn items(plan: &Plan, opts: &CodeOptions) -> Result<Parts, CodegenError> {
             (!f.reads(|o| matches!(o, Operand::Param(_)))).then(|| quote!(let _ = gamma;));
         let unused_t = (!f.reads(|o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
         let doc: Vec<String> = if order == 0 {
+            // The doc lines hold the model's names and file name: untrusted text.
             opts.doc
                 .iter()
                 .map(|l| {
                     if l.is_empty() {
                         String::new()
                     } else {
-                        format!(" {l}")
+                        format!(" {}", rust_doc(l))
                     }
                 })
                 .collect()
@@ -710,7 +712,7 @@ fn constants_text(p: &Printer<'_>, plan: &Plan, strukt: &str) -> Result<String, 
         Precision::F32 => "f32",
     };
     let (n, dim) = (plan.params, plan.outputs());
-    let names = |v: &[String]| -> Vec<String> { v.iter().map(|s| format!("{s:?}")).collect() };
+    let names = |v: &[String]| -> Vec<String> { v.iter().map(|s| rust_string(s)).collect() };
     let rows = |r: &[[f64; 2]]| -> Result<Vec<String>, CodegenError> {
         r.iter()
             .map(|[lo, hi]| {

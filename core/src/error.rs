@@ -108,9 +108,9 @@ pub enum Error {
 
 fn place_of(line: Option<u64>, column: Option<&str>) -> String {
     match (line, column) {
-        (Some(l), Some(c)) => format!("line {l}, column `{c}`"),
+        (Some(l), Some(c)) => format!("line {l}, column `{}`", c.escape_debug()),
         (Some(l), None) => format!("line {l}"),
-        (None, Some(c)) => format!("column `{c}`"),
+        (None, Some(c)) => format!("column `{}`", c.escape_debug()),
         (None, None) => "header".to_string(),
     }
 }

@@ -25,6 +25,7 @@ mod error;
 pub mod evaluate;
 pub mod expr;
 pub mod model;
+pub mod names;
 pub mod network;
 pub mod train;
 pub mod units;

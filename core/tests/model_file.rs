@@ -207,6 +207,30 @@ fn malformed_models_each_get_their_own_error() {
             "no units",
         ),
         (
+            "output name closes a C comment",
+            edit(|v| v["outputs"][0] = "x */ evil(); /*".into()),
+            "outputs[0]",
+            "has ` ` (U+0020) at character 2",
+        ),
+        (
+            "time name with a line break",
+            edit(|v| v["time"] = "s\n#define".into()),
+            "time",
+            "(U+000A) at character 2",
+        ),
+        (
+            "parameter name with a bidirectional override",
+            edit(|v| v["params"][0] = "g\u{202e}1".into()),
+            "params[0]",
+            "U+202E",
+        ),
+        (
+            "output named like an input",
+            edit(|v| v["outputs"][0] = v["time"].clone()),
+            "outputs[0]",
+            "also the name of an input",
+        ),
+        (
             "trailing garbage",
             format!("{good} {{}}"),
             "syntax",

@@ -7,6 +7,7 @@ use std::path::Path;
 use super::task::{Demonstration, Task};
 use crate::atomic_file::write_atomically;
 use crate::error::{Error, Result};
+use crate::names::check_name;
 
 /// Most data rows a CSV may have; more is refused rather than exhausting memory.
 pub const MAX_ROWS: usize = 5_000_000;
@@ -72,7 +73,11 @@ pub fn read_demonstrations_from<R: std::io::Read>(
                 Some(name),
                 format!(
                     "no such column; the header has: {}",
-                    header.iter().collect::<Vec<_>>().join(", ")
+                    header
+                        .iter()
+                        .map(|h| h.escape_debug().to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
             )),
             _ => Err(err(
@@ -83,6 +88,17 @@ pub fn read_demonstrations_from<R: std::io::Read>(
         }
     };
     let mut named: Vec<&str> = columns.params.iter().map(String::as_str).collect();
+    // Column names become model names, which end up in generated code and equations.
+    for name in columns
+        .params
+        .iter()
+        .chain([&columns.time])
+        .chain(&columns.outputs)
+    {
+        if let Err(problem) = check_name(name) {
+            return Err(err(Some(1), None, format!("column name {problem}")));
+        }
+    }
     named.push(&columns.time);
     named.extend(columns.outputs.iter().map(String::as_str));
     for (i, a) in named.iter().enumerate() {
@@ -128,14 +144,18 @@ pub fn read_demonstrations_from<R: std::io::Read>(
             if text.is_empty() {
                 return Err(err(Some(line), Some(name), "missing value".into()));
             }
-            let v: f64 = text
-                .parse()
-                .map_err(|_| err(Some(line), Some(name), format!("`{text}` is not a number")))?;
+            let v: f64 = text.parse().map_err(|_| {
+                err(
+                    Some(line),
+                    Some(name),
+                    format!("`{}` is not a number", text.escape_debug()),
+                )
+            })?;
             if !v.is_finite() {
                 return Err(err(
                     Some(line),
                     Some(name),
-                    format!("`{text}` is not finite"),
+                    format!("`{}` is not finite", text.escape_debug()),
                 ));
             }
             Ok(v)

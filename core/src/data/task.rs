@@ -2,6 +2,7 @@
 
 use crate::domain::{Domain, Workspace};
 use crate::error::{Error, Result};
+use crate::names::{check_name, quoted};
 
 /// One demonstrated trajectory: a task-parameter vector and the trajectory sampled over time.
 #[derive(Clone, Debug, PartialEq)]
@@ -73,7 +74,8 @@ pub struct Task {
 
 impl Task {
     /// Builds a task, assigning each demonstration to the training split when its gamma lies in
-    /// the domain's training box, and checking that everything has consistent dimensions.
+    /// the domain's training box, and checking that every name follows [`crate::names`], that
+    /// no name is used twice and that everything has consistent dimensions.
     /// (A task may have no training demonstration: it can still be evaluated on.)
     pub fn new(
         name: impl Into<String>,
@@ -89,9 +91,23 @@ impl Task {
             task: name.clone(),
             reason,
         };
+        let time = time.into();
         let (n, d) = (params.len(), outputs.len());
         if d == 0 {
             return Err(bad("no outputs".into()));
+        }
+        let roles = params
+            .iter()
+            .map(|p| ("parameter", p))
+            .chain([("time", &time)])
+            .chain(outputs.iter().map(|o| ("output", o)));
+        let mut seen: Vec<&String> = Vec::new();
+        for (role, name) in roles {
+            check_name(name).map_err(|p| bad(format!("{role} name: {p}")))?;
+            if seen.contains(&name) {
+                return Err(bad(format!("the name {} is used twice", quoted(name))));
+            }
+            seen.push(name);
         }
         if domain.feature_box.len() != n || domain.training_box.len() != n {
             return Err(bad(format!(
@@ -134,7 +150,7 @@ impl Task {
         Ok(Task {
             name,
             params,
-            time: time.into(),
+            time,
             outputs,
             domain,
             workspace,

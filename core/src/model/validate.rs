@@ -1,8 +1,9 @@
-//! Checks that a parsed model file is consistent: names, boxes, unit counts against matrix
+//! Checks that a parsed model file is consistent: names (the rule of [`crate::names`]), boxes, unit counts against matrix
 //! shapes, output coverage, finite numbers, and size limits. Each failure is `(place, reason)`.
 
 use super::file::ModelFile;
 use crate::domain::Interval;
+use crate::names::{check_name, quoted};
 
 /// Widest hidden layer accepted (pre-activations), so absurd files fail fast.
 pub const MAX_LAYER_WIDTH: usize = 4096;
@@ -15,11 +16,22 @@ pub(super) fn model_file(f: &ModelFile) -> Result<(), Failure> {
     let fail = |place: &str, reason: String| Err((place.to_string(), reason));
     names("params", &f.params, true)?;
     names("outputs", &f.outputs, false)?;
-    if f.time.trim().is_empty() {
-        return fail("time", "empty name".into());
+    if let Err(problem) = check_name(&f.time) {
+        return fail("time", problem.to_string());
     }
     if f.params.contains(&f.time) {
-        return fail("time", format!("`{}` is also a parameter name", f.time));
+        return fail(
+            "time",
+            format!("{} is also a parameter name", quoted(&f.time)),
+        );
+    }
+    for (i, o) in f.outputs.iter().enumerate() {
+        if f.params.contains(o) || *o == f.time {
+            return fail(
+                &format!("outputs[{i}]"),
+                format!("{} is also the name of an input", quoted(o)),
+            );
+        }
     }
     let n = f.params.len();
     let d = f.outputs.len();
@@ -86,8 +98,8 @@ pub(super) fn model_file(f: &ModelFile) -> Result<(), Failure> {
                 return fail(
                     &place,
                     format!(
-                        "output {o} (`{}`) is already produced by networks[{prev}]",
-                        f.outputs[o]
+                        "output {o} ({}) is already produced by networks[{prev}]",
+                        quoted(&f.outputs[o])
                     ),
                 );
             }
@@ -137,7 +149,7 @@ pub(super) fn model_file(f: &ModelFile) -> Result<(), Failure> {
     if let Some(o) = produced.iter().position(Option::is_none) {
         return fail(
             "networks",
-            format!("no network produces output {o} (`{}`)", f.outputs[o]),
+            format!("no network produces output {o} ({})", quoted(&f.outputs[o])),
         );
     }
     Ok(())
@@ -148,11 +160,14 @@ fn names(key: &str, list: &[String], may_be_empty: bool) -> Result<(), Failure> 
         return Err((key.into(), "empty list".into()));
     }
     for (i, name) in list.iter().enumerate() {
-        if name.trim().is_empty() {
-            return Err((format!("{key}[{i}]"), "empty name".into()));
+        if let Err(problem) = check_name(name) {
+            return Err((format!("{key}[{i}]"), problem.to_string()));
         }
         if list[..i].contains(name) {
-            return Err((format!("{key}[{i}]"), format!("`{name}` appears twice")));
+            return Err((
+                format!("{key}[{i}]"),
+                format!("{} appears twice", quoted(name)),
+            ));
         }
     }
     Ok(())
