@@ -27,6 +27,8 @@ pub enum Command {
     Reproduce(ReproduceArgs),
     /// Print a model's equations (text, LaTeX or SymPy), with rounding cost and bounds.
     Show(ShowArgs),
+    /// Merge the shards of a sharded search (`eqln train --shard K/N --out DIR`) into a model.
+    Select(SelectArgs),
     /// Export a model as one dependency-free Rust or C function (same as `eqln-export`).
     Export(crate::export::ExportArgs),
 }
@@ -48,6 +50,22 @@ pub struct ShowArgs {
     /// feature box and time range; inputs not named keep their default).
     #[arg(long = "box")]
     pub region: Option<String>,
+    /// Print the Pareto front of every network (complexity against validation error) with
+    /// each candidate's equation, instead of the picked equations.
+    #[arg(long)]
+    pub pareto: bool,
+    /// Use other front candidates: `K` (the K-th simplest of every network) or `OUTPUT=K,...`.
+    #[arg(long, value_name = "K|OUTPUT=K,...")]
+    pub pick: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct SelectArgs {
+    /// Folder holding the shard files (`shard-K-of-N.json`) of one search.
+    pub dir: PathBuf,
+    /// Where to write the model.
+    #[arg(short = 'o', long)]
+    pub output: PathBuf,
 }
 
 /// Where demonstrations come from.
@@ -87,13 +105,16 @@ pub struct TrainArgs {
     /// CSV: workspace bounds per output for the penalty term, e.g. `x=-0.9:0.9,y=-0.9:0.9`.
     #[arg(long, requires = "csv")]
     pub workspace: Option<String>,
-    /// CSV: hidden layers (default 1).
+    /// CSV: hidden layers (paper preset: default 1; default preset: restricts the search to
+    /// this depth).
     #[arg(long, requires = "csv")]
     pub layers: Option<usize>,
-    /// CSV: units of each type per hidden layer, `k` in `k x {I, sin, cos, sigma, x, sech}` (default 2).
+    /// CSV: units of each type per hidden layer, `k` in `k x {I, sin, cos, sigma, x, sech}`
+    /// (paper preset: default 2; default preset: restricts the search to this width).
     #[arg(long, requires = "csv")]
     pub units: Option<usize>,
-    /// Split the outputs over several networks, e.g. `x,y,z;qw,qx,qy,qz` (default: one network).
+    /// Split the outputs over several networks, e.g. `x,y,z;qw,qx,qy,qz` (default preset: one
+    /// network per output; paper preset: one network).
     #[arg(long)]
     pub networks: Option<String>,
     /// Training preset: `default` (eqln's measured best) or `paper` (the paper's numbers).
@@ -102,11 +123,19 @@ pub struct TrainArgs {
     #[command(flatten)]
     pub overrides: ConfigOverrides,
     /// Where to write the model.
-    #[arg(short = 'o', long)]
-    pub output: PathBuf,
-    /// Keep the best model so far in this file while training (written atomically each time a
-    /// finished start improves on it), so that an interrupted run leaves a usable model.
-    #[arg(long, value_name = "FILE")]
+    #[arg(short = 'o', long, required_unless_present = "shard")]
+    pub output: Option<PathBuf>,
+    /// Run only the K-th of N shares of the default search (0-based) and write its results to
+    /// `--out DIR`; `eqln select DIR` merges the shares into the model.
+    #[arg(long, value_name = "K/N", requires = "out", conflicts_with = "output")]
+    pub shard: Option<String>,
+    /// With --shard: the folder for the shard's result file.
+    #[arg(long, value_name = "DIR", requires = "shard")]
+    pub out: Option<PathBuf>,
+    /// Keep the best model so far in this file while training (written atomically each time
+    /// it improves: a finished start of the paper preset, a finished bracket of the default
+    /// search), so that an interrupted run leaves a usable model.
+    #[arg(long, value_name = "FILE", conflicts_with = "shard")]
     pub checkpoint: Option<PathBuf>,
     /// Do not show a progress bar.
     #[arg(short, long)]
@@ -125,13 +154,13 @@ pub struct ConfigOverrides {
     /// Seed of all training randomness.
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Independent starts, trained in parallel; the best on training-domain data is kept.
+    /// Independent starts (default preset: per unit set, shape and L1 weight of the search).
     #[arg(long)]
     pub restarts: Option<usize>,
     /// Adam learning rate.
     #[arg(long)]
     pub lr: Option<f64>,
-    /// L1 weight lambda_{W,b} in phase 2.
+    /// L1 weight lambda_{W,b} in phase 2 (default preset: the only one the search tries).
     #[arg(long)]
     pub l1: Option<f64>,
     /// JSON file whose keys override the preset's configuration (same keys as the `config`
@@ -144,6 +173,9 @@ pub struct ConfigOverrides {
 pub struct EvalArgs {
     /// The model file.
     pub model: PathBuf,
+    /// Use other front candidates: `K` (the K-th simplest of every network) or `OUTPUT=K,...`.
+    #[arg(long, value_name = "K|OUTPUT=K,...")]
+    pub pick: Option<String>,
     #[command(flatten)]
     pub data: DataArgs,
     /// Print machine-readable JSON instead of a table.

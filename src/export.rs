@@ -9,7 +9,7 @@ use clap::{Args, ValueEnum};
 use eqln_codegen::eval::{MathLib, Precision};
 use eqln_codegen::export::{export, ExportOptions, Exported, Lang};
 use eqln_core::atomic_file::write_atomically;
-use eqln_core::model::Model;
+use eqln_core::model::{Model, Pick};
 
 /// Target language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -67,6 +67,10 @@ pub struct ExportArgs {
     /// C only: one header of `static inline` definitions instead of a header and a source.
     #[arg(long)]
     pub header_only: bool,
+    /// Use other Pareto-front candidates: `K` (the K-th simplest of every network) or
+    /// `OUTPUT=K,...`.
+    #[arg(long, value_name = "K|OUTPUT=K,...")]
+    pub pick: Option<String>,
 }
 
 impl ExportArgs {
@@ -84,6 +88,7 @@ impl ExportArgs {
             derivatives: false,
             clamp: false,
             header_only: false,
+            pick: None,
         }
     }
 
@@ -124,6 +129,18 @@ impl ExportArgs {
     }
 }
 
+/// Loads a model and applies `--pick` to it.
+pub fn load_model(path: &Path, pick: Option<&str>) -> Result<Model> {
+    let model = Model::load(path)?;
+    let Some(text) = pick else {
+        return Ok(model);
+    };
+    let pick = Pick::parse(text).map_err(|e| anyhow::anyhow!("--pick {e}"))?;
+    model
+        .with_pick(&pick)
+        .with_context(|| format!("{}: --pick {text}", path.display()))
+}
+
 fn write(path: &Path, text: &str) -> Result<()> {
     write_atomically(path, |w| w.write_all(text.as_bytes()))
         .with_context(|| format!("writing {}", path.display()))
@@ -134,7 +151,7 @@ pub fn run(args: &ExportArgs) -> Result<Vec<PathBuf>> {
     if args.header_only && args.lang != LangArg::C {
         anyhow::bail!("--header-only applies to --lang c only");
     }
-    let model = Model::load(&args.model)?;
+    let model = load_model(&args.model, args.pick.as_deref())?;
     let Exported { main, header } = export(&model, &args.options())
         .with_context(|| format!("exporting {}", args.model.display()))?;
     match args.output.as_ref().filter(|p| p.as_os_str() != "-") {

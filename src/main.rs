@@ -43,6 +43,7 @@ fn run() -> anyhow::Result<ExitCode> {
         args::Command::Dataset(a) => commands::dataset::run(a),
         args::Command::Reproduce(a) => commands::reproduce::run(a),
         args::Command::Show(a) => commands::show::run(a),
+        args::Command::Select(a) => commands::select::run(a),
         args::Command::Export(a) => export::run(&a).map(|_| ExitCode::SUCCESS),
     }
 }

@@ -1,6 +1,8 @@
 //! The real binary: train → model file → eval, CSV training, and what bad input gets.
 
 use std::path::Path;
+
+use crate::reliability::QUICK_SEARCH;
 use std::process::{Command, Output};
 
 fn eqln(args: &[&str], dir: &Path) -> Output {
@@ -39,10 +41,10 @@ fn train_then_eval_json_agrees_with_the_training_record() {
             "train",
             "--task",
             "phi4",
+            "--config",
+            QUICK_SEARCH,
             "--epochs",
             "60",
-            "--restarts",
-            "2",
             "-o",
             "m.json",
             "-q",
@@ -60,14 +62,23 @@ fn train_then_eval_json_agrees_with_the_training_record() {
     assert_eq!(eval["demos"].as_array().unwrap().len(), 10);
     assert_eq!(eval["training_demos"], 5);
     assert_eq!(eval["extrapolation_demos"], 5);
-    for key in ["training_mse", "extrapolation_mse"] {
-        let a = eval[key].as_f64().unwrap();
-        let b = model["training"]["metrics"][key].as_f64().unwrap();
-        assert!(
-            (a - b).abs() <= 1e-12 * b.abs(),
-            "{key}: eval {a} vs record {b}"
-        );
-    }
+    // One network per output, each with its front; the picked candidates' training MSE (over
+    // every training sample of their output) averages to what eval measures.
+    let fronts = model["training"]["search"]["networks"].as_array().unwrap();
+    assert_eq!(fronts.len(), 3);
+    let mean: f64 = fronts
+        .iter()
+        .map(|f| {
+            let picked = f["picked"].as_u64().unwrap() as usize;
+            f["front"][picked]["training_mse"].as_f64().unwrap()
+        })
+        .sum::<f64>()
+        / 3.0;
+    let a = eval["training_mse"].as_f64().unwrap();
+    assert!(
+        (a - mean).abs() <= 1e-9 * mean.max(1e-300),
+        "eval {a} vs record {mean}"
+    );
     let table = ok(&eqln(&["eval", "m.json", "--task", "phi4"], d));
     assert_eq!(
         table
@@ -103,6 +114,8 @@ fn train_on_csv_written_by_dataset() {
             "g1=0.085:0.4",
             "--workspace",
             "x=-0.9:0.9,y=-0.9:0.9,z=-0.1:1.2",
+            "--config",
+            QUICK_SEARCH,
             "--layers",
             "1",
             "--units",
@@ -185,14 +198,23 @@ fn bad_inputs_name_the_file_and_leave_no_output() {
             "train",
             "--task",
             "phi1",
+            "--config",
+            QUICK_SEARCH,
             "--epochs",
             "20",
-            "--restarts",
-            "1",
             "--lr",
             "1e150",
             "-o",
             "out.json",
+        ],
+        d,
+    ));
+    assert!(e.contains("diverged"), "{e}");
+    // The paper preset's trainer names the epoch.
+    let e = err(&eqln(
+        &[
+            "train", "--task", "phi1", "--preset", "paper", "--epochs", "20", "--lr", "1e150",
+            "-o", "out.json",
         ],
         d,
     ));
@@ -208,10 +230,10 @@ fn bad_inputs_name_the_file_and_leave_no_output() {
             "train",
             "--task",
             "toy",
+            "--config",
+            QUICK_SEARCH,
             "--epochs",
             "4",
-            "--restarts",
-            "1",
             "-o",
             "toy.json",
             "-q",

@@ -18,11 +18,16 @@ fn eqln(dir: &Path) -> Command {
     c
 }
 
+/// A small search configuration (tests use short schedules).
+pub const QUICK_SEARCH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/quick-search.json");
+
 fn train_args(seed: &str, epochs: &str, out: &str) -> Vec<String> {
     [
         "train",
         "--task",
         "phi4",
+        "--config",
+        QUICK_SEARCH,
         "--epochs",
         epochs,
         "--restarts",
@@ -180,15 +185,25 @@ fn ctrl_c_during_training_exits_130_and_writes_nothing() {
 fn checkpoint_keeps_a_usable_model_through_an_interrupted_run() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    // Starts of a few hundred milliseconds each; interrupted well before all have finished.
+    // 48 small brackets (16 families for each of the three outputs) of a few hundred
+    // milliseconds each; interrupted well before all have finished.
+    let config = d.join("many-brackets.json");
+    std::fs::write(
+        &config,
+        r#"{"space": {"unit_sets": [["id", "sin", "cos", "sigmoid", "mul", "sech"],
+            ["id", "sin", "cos", "sigmoid", "mul"], ["id", "sin", "cos", "mul", "sech"],
+            ["id", "sin", "cos", "mul"]], "shapes": [[1, 1], [1, 2], [2, 1], [3, 1]],
+            "l1": [0.00004], "starts": 1}, "epochs": 300, "polish_iterations": [20],
+            "term_attempts": 2}"#,
+    )
+    .unwrap();
+    let config = config.to_string_lossy().into_owned();
     let args = [
         "train",
         "--task",
         "phi4",
-        "--epochs",
-        "300",
-        "--restarts",
-        "200",
+        "--config",
+        &config,
         "--seed",
         "4",
         "-q",

@@ -84,6 +84,12 @@ pub enum Error {
         /// The non-finite loss value.
         loss: f64,
     },
+    /// Shards of a search do not fit together (another search, missing or repeated shards).
+    #[error("search shards do not fit together: {reason}")]
+    InvalidShards {
+        /// What is wrong.
+        reason: String,
+    },
     /// A `name=lo:hi,...` list is malformed.
     #[error("{flag} `{item}`: {reason}")]
     InvalidRange {

@@ -27,6 +27,7 @@ pub mod expr;
 pub mod model;
 pub mod names;
 pub mod network;
+pub mod search;
 pub mod train;
 pub mod units;
 

@@ -1,68 +1,85 @@
-//! `eqln demo`: the README's main job — train the toy task (§3.5) with the default preset and
-//! show how well the learned model extrapolates.
+//! `eqln demo`: the README's main job — search the toy task of the paper's §3.5 with the
+//! default preset's demo-sized space and show the learned equation beside the ground truth,
+//! and how it extrapolates.
 
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use eqln_core::data::BuiltinTask;
-use eqln_core::evaluate::evaluate;
-use eqln_core::train::{Preset, TrainConfig};
-
 use eqln_codegen::equations::{print, Format, Names};
+use eqln_core::data::{BuiltinTask, Split};
+use eqln_core::evaluate::evaluate;
 use eqln_core::expr::model_dag;
 use eqln_core::expr::poly::expand;
+use eqln_core::search::{search, shard_candidates, Observer, SearchConfig, Shard};
+use eqln_core::train::loss::mse;
 
-use super::train::print_means;
+use super::apply_search_overrides;
+use super::train::{print_means, print_picks};
+use crate::args::DemoArgs;
+use crate::export::{ExportArgs, LangArg};
+use crate::progress::SearchBars;
 
 /// The toy function of the paper's §3.5 (eq. 7), printed like the learned one.
 pub const GROUND_TRUTH: &str = "f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t \
                             − 0.5·cos(1.2·t − 0.15·γ − 1.8) − 0.2·sin(−1.4·γ − 0.8) \
                             + 1.3·σ(1.4·t + 0.5·γ)";
-use super::{apply_overrides, train_with_bar};
-use crate::args::DemoArgs;
-use crate::export::{ExportArgs, LangArg};
 
 pub fn run(args: DemoArgs) -> Result<ExitCode> {
     let kind = BuiltinTask::Toy;
     let task = kind.task();
-    let config = apply_overrides(
-        TrainConfig::for_task(Preset::Default, kind),
-        &args.overrides,
-    )?;
+    let config = apply_search_overrides(SearchConfig::demo(), &args.overrides)?;
+    let candidates = shard_candidates(&config, 1, Shard::WHOLE);
     println!(
         "eqln demo: learning the toy function of the paper's §3.5 from {} of its {} gammas \
-         ({} epochs × {} starts)",
-        task.count(eqln_core::data::Split::Training),
+         ({candidates} candidates of {} epochs, selected on the two outermost)",
+        task.count(Split::Training),
         task.demos.len(),
         config.epochs,
-        config.restarts
     );
-    let (mut report, seconds) = train_with_bar(&task, &config, &[], args.quiet, None)?;
-    if let Some(training) = report.model.training.as_object_mut() {
-        training.insert("preset".into(), Preset::Default.name().into());
-    }
+    let bars = SearchBars::new(candidates, config.epochs, args.quiet, None);
+    let observer = Observer {
+        search: &|p| bars.search(p),
+        training: &|p| bars.training(p),
+        checkpoint: None,
+    };
+    let start = std::time::Instant::now();
+    let model = search(&task, &config, &[], &observer);
+    bars.finish();
+    let model = model?;
+    let seconds = start.elapsed().as_secs_f64();
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     let model_path = args.out.join("model.json");
-    report.model.save(&model_path)?;
-    let eval = evaluate(&report.model, &task);
+    model.save(&model_path)?;
+    println!("searched in {seconds:.1} s");
+    print_picks(&model);
+    print_means(&evaluate(&model, &task));
+    let far = kind.far();
+    let (pred, truth): (Vec<f64>, Vec<f64>) = far
+        .iter()
+        .flat_map(|d| {
+            d.time
+                .iter()
+                .zip(&d.values)
+                .map(|(&t, &y)| (model.evaluate(&d.gamma, t)[0], y))
+        })
+        .unzip();
     println!(
-        "trained in {seconds:.1} s (selected start {})",
-        report.selected[0]
+        "          far MSE: {:.3e} ({} demonstrations with γ up to the range's width outside [0, 3])",
+        mse(&pred, &truth),
+        far.len()
     );
-    print_means(&eval);
-    println!("non-zero parameters: {}", report.model.nonzero_count());
-    let dag = model_dag(&report.model);
+    println!("non-zero parameters: {}", model.nonzero_count());
     let names = Names {
         inputs: vec!["g".into(), "t".into()],
         outputs: vec!["f".into()],
     };
-    match expand(&dag) {
+    match expand(&model_dag(&model)) {
         Ok(e) => {
             let learned = print(&e.rounded(3), &names, Format::Text);
             println!("\nlearned (3 significant digits): {}", learned.trim_end());
         }
-        Err(_) => println!("\nlearned equation: too large to expand (try more epochs)"),
+        Err(_) => println!("\nlearned equation: too large to expand"),
     }
     println!("ground truth (§3.5, eq. 7):      {GROUND_TRUTH}");
     let mut written = vec![model_path.clone()];
@@ -80,7 +97,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
         println!("  {name}");
     }
     println!(
-        "see it with: eqln show {} --digits 3 --bounds",
+        "see it with: eqln show {} --digits 3 --bounds (the other candidates: --pareto)",
         model_path.display()
     );
     Ok(ExitCode::SUCCESS)

@@ -6,7 +6,6 @@ use std::process::ExitCode;
 use anyhow::Result;
 use eqln_core::data::Split;
 use eqln_core::evaluate::evaluate;
-use eqln_core::model::Model;
 use serde_json::json;
 
 use super::train::print_means;
@@ -14,7 +13,7 @@ use crate::args::EvalArgs;
 use crate::source::task_for_model;
 
 pub fn run(args: EvalArgs) -> Result<ExitCode> {
-    let model = Model::load(&args.model)?;
+    let model = crate::export::load_model(&args.model, args.pick.as_deref())?;
     let task = task_for_model(&model, &args.data)?;
     let eval = evaluate(&model, &task);
     let mut out = std::io::stdout().lock();

@@ -4,6 +4,7 @@ pub mod dataset;
 pub mod demo;
 pub mod eval;
 pub mod reproduce;
+pub mod select;
 pub mod show;
 pub mod train;
 
@@ -14,6 +15,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use eqln_core::data::Task;
 use eqln_core::model::Model;
+use eqln_core::search::SearchConfig;
 use eqln_core::train::{train_with_checkpoint, TrainConfig, TrainReport};
 use indicatif::MultiProgress;
 
@@ -53,6 +55,40 @@ pub fn apply_overrides(config: TrainConfig, o: &ConfigOverrides) -> Result<Train
         config.l1 = v;
     }
     Ok(config)
+}
+
+/// Applies command-line overrides to a search configuration: first `--config FILE`, then the
+/// flags (`--restarts` sets the starts per family and L1 weight, `--l1` the only L1 weight).
+pub fn apply_search_overrides(config: SearchConfig, o: &ConfigOverrides) -> Result<SearchConfig> {
+    let mut config = match &o.config {
+        None => config,
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            config
+                .with_json_patch(&text)
+                .with_context(|| format!("{}: not a valid search configuration", path.display()))?
+        }
+    };
+    if let Some(v) = o.epochs {
+        config.epochs = v;
+    }
+    if let Some(v) = o.batch_size {
+        config.batch_size = v;
+    }
+    if let Some(v) = o.seed {
+        config.seed = v;
+    }
+    if let Some(v) = o.restarts {
+        config.space.starts = v;
+    }
+    if let Some(v) = o.lr {
+        config.learning_rate = v;
+    }
+    if let Some(v) = o.l1 {
+        config.space.l1 = vec![v];
+    }
+    Ok(config.check()?)
 }
 
 /// Trains with a progress bar and returns the report and the wall time in seconds.

@@ -1,6 +1,7 @@
 //! `eqln show`: the model's equations for people, what rounding them costs, and guaranteed
 //! bounds of every output over a box.
 
+use std::io::Write;
 use std::process::ExitCode;
 
 use anyhow::{anyhow, bail, Result};
@@ -25,7 +26,10 @@ pub fn run(args: ShowArgs) -> Result<ExitCode> {
     if args.digits == Some(0) || args.digits.is_some_and(|d| d > 17) {
         bail!("--digits must be between 1 and 17");
     }
-    let model = Model::load(&args.model)?;
+    let model = crate::export::load_model(&args.model, args.pick.as_deref())?;
+    if args.pareto {
+        return pareto(&model, &args, format);
+    }
     let dag = model_dag(&model);
     let mut names: Vec<String> = model.params.clone();
     names.push(model.time.clone());
@@ -78,6 +82,88 @@ pub fn run(args: ShowArgs) -> Result<ExitCode> {
             println!("{line}");
         } else {
             eprintln!("{line}");
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--pareto`: every network's front, one candidate per block with its scores and equation.
+fn pareto(model: &Model, args: &ShowArgs, format: Format) -> Result<ExitCode> {
+    let Some(record) = model.search_record() else {
+        bail!(
+            "{}: the model has no Pareto front (it was not trained by the default search)",
+            args.model.display()
+        );
+    };
+    let mut out = std::io::stdout().lock();
+    let inputs: Vec<String> = model.params.iter().chain([&model.time]).cloned().collect();
+    writeln!(
+        out,
+        "selection on {} ({}); rule: {}",
+        record.selection,
+        if record.edge.is_empty() {
+            "held-out time steps".to_string()
+        } else {
+            format!("{} held-out edge demonstrations", record.edge.len())
+        },
+        record.rule
+    )?;
+    for f in &record.networks {
+        let names: Vec<String> = f
+            .outputs
+            .iter()
+            .map(|&o| model.outputs[o].clone())
+            .collect();
+        writeln!(
+            out,
+            "\nnetwork for {}: {} candidates on the front of {} finalists (round-off floor {:.1e})",
+            names.join(", "),
+            f.front.len(),
+            f.finalists,
+            f.floor
+        )?;
+        for (k, e) in f.front.iter().enumerate() {
+            let edge = e
+                .edge_mse
+                .map_or_else(|| "-".to_string(), |v| format!("{v:.3e}"));
+            writeln!(
+                out,
+                "{} {k}: {} parameters, edge MSE {edge}, time-step MSE {:.3e}, training MSE {:.3e}; {}, L1 {}, start {}",
+                if k == f.picked { "*" } else { " " },
+                e.complexity,
+                e.steps_mse,
+                e.training_mse,
+                e.family,
+                e.l1,
+                e.start
+            )?;
+            let single = Model {
+                outputs: names.clone(),
+                networks: vec![eqln_core::model::SubNetwork {
+                    outputs: (0..names.len()).collect(),
+                    network: e.network_for(inputs.len()),
+                }],
+                ..model.clone()
+            };
+            match expand(&model_dag(&single)) {
+                Ok(x) => {
+                    let shown = x.rounded(args.digits.unwrap_or(3));
+                    let text = print(
+                        &shown,
+                        &Names {
+                            inputs: inputs.clone(),
+                            outputs: names.clone(),
+                        },
+                        format,
+                    );
+                    // Indented for text; LaTeX and SymPy stay as they would be pasted.
+                    let indent = if format == Format::Text { "     " } else { "" };
+                    for line in text.lines() {
+                        writeln!(out, "{indent}{line}")?;
+                    }
+                }
+                Err(_) => writeln!(out, "     (too large to expand)")?,
+            }
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -1,21 +1,30 @@
-//! `eqln train`: build the task and configuration, train, write the model atomically.
+//! `eqln train`: build the task and configuration, then either the paper preset's three-phase
+//! training or the default preset's structure search (whole, or one shard of it); write the
+//! model (or the shard's results) atomically.
 
+use std::path::Path;
 use std::process::ExitCode;
+use std::time::Instant;
 
 use anyhow::{anyhow, bail, Context, Result};
 use eqln_core::data::csv_file::CsvColumns;
-use eqln_core::data::{NetworkPreset, Split};
+use eqln_core::data::{NetworkPreset, Split, Task};
 use eqln_core::evaluate::evaluate;
+use eqln_core::model::Model;
+use eqln_core::search::{
+    network_groups, run_shard, search, shard_candidates, Observer, SearchConfig, Shard,
+};
 use eqln_core::train::{parse_groups, Preset, TrainConfig};
 use eqln_core::units::UnitCounts;
 
-use super::{apply_overrides, train_with_bar};
+use super::{apply_overrides, apply_search_overrides, train_with_bar};
 use crate::args::TrainArgs;
+use crate::progress::SearchBars;
 use crate::source::{builtin, csv_task, CsvTaskSpec};
 
-/// Network and schedule for CSV tasks when the user gives none: one hidden layer of
-/// `2 x {I, sin, cos, sigma, x, sech}`, batch 150, 20 000 epochs (the paper's Table 2 values
-/// for its smaller real-robot tasks).
+/// Network and schedule of the paper preset for CSV tasks when the user gives none: one
+/// hidden layer of `2 x {I, sin, cos, sigma, x, sech}`, batch 150, 20 000 epochs (the paper's
+/// Table 2 values for its smaller real-robot tasks).
 fn csv_network(layers: Option<usize>, units: Option<usize>) -> NetworkPreset {
     NetworkPreset {
         hidden: vec![UnitCounts::uniform(units.unwrap_or(2)); layers.unwrap_or(1)],
@@ -24,12 +33,12 @@ fn csv_network(layers: Option<usize>, units: Option<usize>) -> NetworkPreset {
     }
 }
 
-pub fn run(args: TrainArgs) -> Result<ExitCode> {
-    let preset = Preset::from_name(&args.preset)?;
-    let (task, base) = match (&args.data.task, &args.data.csv) {
+/// The task and, for the paper preset, its network and schedule.
+fn task_of(args: &TrainArgs) -> Result<(Task, NetworkPreset)> {
+    match (&args.data.task, &args.data.csv) {
         (Some(name), _) => {
             let (kind, task) = builtin(name)?;
-            (task, TrainConfig::for_task(preset, kind))
+            Ok((task, kind.network_preset()))
         }
         (None, Some(path)) => {
             let time = args
@@ -51,43 +60,213 @@ pub fn run(args: TrainArgs) -> Result<ExitCode> {
                 feature_box: args.feature_box.as_deref(),
                 workspace: args.workspace.as_deref(),
             };
-            let net = csv_network(args.layers, args.units);
-            (csv_task(&spec)?, TrainConfig::preset(preset, &net))
+            Ok((csv_task(&spec)?, csv_network(args.layers, args.units)))
         }
         (None, None) => bail!("give the demonstrations with --task NAME or --csv FILE"),
-    };
+    }
+}
+
+pub fn run(args: TrainArgs) -> Result<ExitCode> {
+    let preset = Preset::from_name(&args.preset)?;
+    let (task, net) = task_of(&args)?;
     let groups = match &args.networks {
         None => Vec::new(),
         Some(text) => parse_groups(text, &task.outputs).context("--networks")?,
     };
-    let config = apply_overrides(base, &args.overrides)?;
-    let (mut report, seconds) = train_with_bar(
-        &task,
-        &config,
-        &groups,
-        args.quiet,
-        args.checkpoint.as_deref(),
-    )?;
+    match preset {
+        Preset::Paper => {
+            if args.shard.is_some() {
+                bail!("--shard splits the default preset's search; the paper preset has none");
+            }
+            let config = apply_overrides(TrainConfig::paper(&net), &args.overrides)?;
+            train_paper(&args, &task, &config, &groups)
+        }
+        Preset::Default => {
+            let mut config = apply_search_overrides(SearchConfig::standard(), &args.overrides)?;
+            if args.layers.is_some() || args.units.is_some() {
+                config.space.shapes = vec![[args.layers.unwrap_or(1), args.units.unwrap_or(1)]];
+            }
+            match &args.shard {
+                Some(text) => {
+                    let shard = Shard::parse(text).map_err(|e| anyhow!("--shard {e}"))?;
+                    let dir = args.out.as_deref().unwrap_or(Path::new("."));
+                    train_shard(&args, &task, &config, &groups, shard, dir)
+                }
+                None => train_search(&args, &task, &config, &groups),
+            }
+        }
+    }
+}
+
+fn output(args: &TrainArgs) -> Result<&Path> {
+    args.output
+        .as_deref()
+        .ok_or_else(|| anyhow!("give the model file with -o FILE"))
+}
+
+fn train_paper(
+    args: &TrainArgs,
+    task: &Task,
+    config: &TrainConfig,
+    groups: &[Vec<usize>],
+) -> Result<ExitCode> {
+    let path = output(args)?;
+    let (mut report, seconds) =
+        train_with_bar(task, config, groups, args.quiet, args.checkpoint.as_deref())?;
     if let Some(training) = report.model.training.as_object_mut() {
-        training.insert("preset".into(), preset.name().into());
+        training.insert("preset".into(), Preset::Paper.name().into());
     }
     report
         .model
-        .save(&args.output)
-        .with_context(|| format!("writing the model to {}", args.output.display()))?;
-    let eval = evaluate(&report.model, &task);
+        .save(path)
+        .with_context(|| format!("writing the model to {}", path.display()))?;
     println!(
-        "trained `{}` ({} preset, {} epochs, {} starts) in {seconds:.1} s; selected start {:?}",
-        task.name,
-        preset.name(),
-        config.epochs,
-        config.restarts,
-        report.selected
+        "trained `{}` (paper preset, {} epochs, {} starts) in {seconds:.1} s; selected start {:?}",
+        task.name, config.epochs, config.restarts, report.selected
     );
-    print_means(&eval);
+    print_means(&evaluate(&report.model, task));
     println!("non-zero parameters: {}", report.model.nonzero_count());
-    println!("model written to {}", args.output.display());
+    println!("model written to {}", path.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// Runs the search (or one shard) with progress bars; returns the wall time too.
+fn with_bars<T>(
+    task: &Task,
+    config: &SearchConfig,
+    groups: &[Vec<usize>],
+    shard: Shard,
+    quiet: bool,
+    run: impl FnOnce(&Observer<'_>) -> Result<T>,
+    checkpoint: Option<&Path>,
+) -> Result<(T, f64)> {
+    let networks = network_groups(task, groups).len();
+    let bars = SearchBars::new(
+        shard_candidates(config, networks, shard),
+        config.epochs,
+        quiet,
+        None,
+    );
+    let failure: std::sync::Mutex<Option<anyhow::Error>> = std::sync::Mutex::new(None);
+    let save = |model: &Model| {
+        if let Some(path) = checkpoint {
+            if let Err(e) = model.save(path) {
+                if let Ok(mut f) = failure.lock() {
+                    f.get_or_insert_with(|| {
+                        anyhow::Error::new(e).context("writing the checkpoint")
+                    });
+                }
+            }
+        }
+    };
+    let observer = Observer {
+        search: &|p| bars.search(p),
+        training: &|p| bars.training(p),
+        checkpoint: checkpoint.map(|_| &save as &(dyn Fn(&Model) + Sync)),
+    };
+    let start = Instant::now();
+    let result = run(&observer);
+    bars.finish();
+    if let Some(e) = failure.into_inner().ok().flatten() {
+        eprintln!("eqln: warning: {e:#}");
+    }
+    Ok((result?, start.elapsed().as_secs_f64()))
+}
+
+fn train_search(
+    args: &TrainArgs,
+    task: &Task,
+    config: &SearchConfig,
+    groups: &[Vec<usize>],
+) -> Result<ExitCode> {
+    let path = output(args)?;
+    let (model, seconds) = with_bars(
+        task,
+        config,
+        groups,
+        Shard::WHOLE,
+        args.quiet,
+        |obs| Ok(search(task, config, groups, obs)?),
+        args.checkpoint.as_deref(),
+    )?;
+    model
+        .save(path)
+        .with_context(|| format!("writing the model to {}", path.display()))?;
+    let candidates = shard_candidates(config, network_groups(task, groups).len(), Shard::WHOLE);
+    println!(
+        "searched `{}` (default preset, {candidates} candidates of {} epochs) in {seconds:.1} s",
+        task.name, config.epochs
+    );
+    print_picks(&model);
+    print_means(&evaluate(&model, task));
+    println!("non-zero parameters: {}", model.nonzero_count());
+    println!("model written to {}", path.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn train_shard(
+    args: &TrainArgs,
+    task: &Task,
+    config: &SearchConfig,
+    groups: &[Vec<usize>],
+    shard: Shard,
+    dir: &Path,
+) -> Result<ExitCode> {
+    let (result, seconds) = with_bars(
+        task,
+        config,
+        groups,
+        shard,
+        args.quiet,
+        |obs| Ok(run_shard(task, config, groups, shard, obs)?),
+        None,
+    )?;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let path = dir.join(format!("shard-{}-of-{}.json", shard.index, shard.count));
+    let text = serde_json::to_string(&result)? + "\n";
+    eqln_core::atomic_file::write_atomically(&path, |w| w.write_all(text.as_bytes()))
+        .with_context(|| format!("writing {}", path.display()))?;
+    println!(
+        "shard {}/{} of `{}`: {} brackets in {seconds:.1} s, written to {}",
+        shard.index,
+        shard.count,
+        task.name,
+        result.brackets.len(),
+        path.display()
+    );
+    println!(
+        "merge the {} shards with: eqln select {} -o model.json",
+        shard.count,
+        dir.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// One line per network: the picked candidate and the size of its front.
+pub fn print_picks(model: &Model) {
+    let Some(record) = model.search_record() else {
+        return;
+    };
+    for f in &record.networks {
+        let names: Vec<&str> = f
+            .outputs
+            .iter()
+            .map(|&o| model.outputs[o].as_str())
+            .collect();
+        let e = &f.front[f.picked];
+        println!(
+            "{:>13}: picked {} of {} on the front ({} finalists): {} parameters, {} MSE {:.3e}, from {} (L1 {})",
+            names.join(", "),
+            f.picked,
+            f.front.len(),
+            f.finalists,
+            e.complexity,
+            record.selection,
+            e.score,
+            e.family,
+            e.l1
+        );
+    }
 }
 
 /// Prints the mean MSE of the training and extrapolation splits.

@@ -255,6 +255,26 @@ impl BuiltinTask {
             .collect()
     }
 
+    /// The `far` set (ours): [`BuiltinTask::beyond`] at 100 % of the range's width outside
+    /// the feature box, keeping the demonstrations whose ground truth stays inside the
+    /// workspace (every one for the toy task, which has no workspace). Used only to measure
+    /// extrapolation, never by training or selection.
+    pub fn far(self) -> Vec<Demonstration> {
+        let task = self.task();
+        self.beyond(1.0)
+            .into_iter()
+            .filter(|demo| match &task.workspace {
+                None => true,
+                Some(ws) => demo.values.chunks(ws.min.len()).all(|v| {
+                    v.iter()
+                        .zip(&ws.min)
+                        .zip(&ws.max)
+                        .all(|((y, lo), hi)| y >= lo && y <= hi)
+                }),
+            })
+            .collect()
+    }
+
     fn demonstration(self, gamma: Vec<f64>, rng: &mut ChaCha8Rng) -> Demonstration {
         let mut time: Vec<f64> = match self {
             // §3.5: t ~ U(0, 10), 200 samples per gamma; sorted so the CSV reads as a trajectory.

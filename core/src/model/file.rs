@@ -4,6 +4,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::front::SearchRecord;
 use super::{validate, Model, SubNetwork};
 use crate::atomic_file::write_atomically;
 use crate::domain::{Domain, Interval, Workspace};
@@ -50,25 +51,26 @@ pub(super) struct WorkspaceFile {
     pub max: Vec<f64>,
 }
 
-#[derive(Serialize, Deserialize)]
+/// One network as the model file writes it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct NetworkFile {
+pub(crate) struct NetworkFile {
     pub outputs: Vec<usize>,
     pub hidden: Vec<HiddenFile>,
     pub output: LinearFile,
 }
 
-#[derive(Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct HiddenFile {
+pub(crate) struct HiddenFile {
     pub units: UnitCounts,
     pub weights: Vec<Vec<f64>>,
     pub bias: Vec<f64>,
 }
 
-#[derive(Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct LinearFile {
+pub(crate) struct LinearFile {
     pub weights: Vec<Vec<f64>>,
     pub bias: Vec<f64>,
 }
@@ -161,7 +163,28 @@ impl Model {
             place,
             reason,
         })?;
-        Ok(from_file(file))
+        let model = from_file(file);
+        if let Some(v) = model.training.get("search") {
+            let invalid = |place: String, reason: String| Error::InvalidModel {
+                path: origin.to_path_buf(),
+                place: format!("training.search{place}"),
+                reason,
+            };
+            let record: SearchRecord =
+                serde_path_to_error::deserialize(v.clone()).map_err(|e| {
+                    let place = e.path().to_string();
+                    let place = if place == "." {
+                        String::new()
+                    } else {
+                        format!(".{place}")
+                    };
+                    invalid(place, e.into_inner().to_string())
+                })?;
+            record
+                .check(&model)
+                .map_err(|(place, reason)| invalid(format!(".{place}"), reason))?;
+        }
+        Ok(model)
     }
 
     /// The model as pretty-printed JSON text (numbers in shortest round-trip form).
@@ -186,32 +209,34 @@ fn strip_position(message: &str) -> String {
     }
 }
 
+/// The network a (validated) network record describes; `inputs` counts parameters and time.
+pub(crate) fn network_from_file(net: &NetworkFile, inputs: usize) -> Network {
+    let arch = crate::network::Architecture {
+        inputs,
+        hidden: net.hidden.iter().map(|h| h.units).collect(),
+        outputs: net.outputs.len(),
+    };
+    let mut params = Vec::with_capacity(arch.parameter_count());
+    for layer in &net.hidden {
+        params.extend(layer.weights.iter().flatten());
+        params.extend(&layer.bias);
+    }
+    params.extend(net.output.weights.iter().flatten());
+    params.extend(&net.output.bias);
+    match Network::from_params(arch, params) {
+        Some(n) => n,
+        None => unreachable!("validated model has consistent parameter counts"),
+    }
+}
+
 fn from_file(file: ModelFile) -> Model {
     let inputs = file.params.len() + 1;
     let networks = file
         .networks
-        .into_iter()
-        .map(|net| {
-            let arch = crate::network::Architecture {
-                inputs,
-                hidden: net.hidden.iter().map(|h| h.units).collect(),
-                outputs: net.outputs.len(),
-            };
-            let mut params = Vec::with_capacity(arch.parameter_count());
-            for layer in &net.hidden {
-                params.extend(layer.weights.iter().flatten());
-                params.extend(&layer.bias);
-            }
-            params.extend(net.output.weights.iter().flatten());
-            params.extend(&net.output.bias);
-            let network = match Network::from_params(arch, params) {
-                Some(n) => n,
-                None => unreachable!("validated model has consistent parameter counts"),
-            };
-            SubNetwork {
-                outputs: net.outputs,
-                network,
-            }
+        .iter()
+        .map(|net| SubNetwork {
+            outputs: net.outputs.clone(),
+            network: network_from_file(net, inputs),
         })
         .collect();
     Model {
@@ -233,40 +258,42 @@ fn from_file(file: ModelFile) -> Model {
     }
 }
 
+/// The record of one network producing the model outputs `outputs`.
+pub(crate) fn network_to_file(outputs: &[usize], net: &Network) -> NetworkFile {
+    let layer = |l: usize| {
+        let s = net.shapes()[l];
+        (
+            (0..s.rows).map(|r| net.weight_row(l, r).to_vec()).collect(),
+            net.bias(l).to_vec(),
+        )
+    };
+    let hidden = net
+        .architecture()
+        .hidden
+        .iter()
+        .enumerate()
+        .map(|(l, units)| {
+            let (weights, bias) = layer(l);
+            HiddenFile {
+                units: *units,
+                weights,
+                bias,
+            }
+        })
+        .collect();
+    let (weights, bias) = layer(net.architecture().hidden.len());
+    NetworkFile {
+        outputs: outputs.to_vec(),
+        hidden,
+        output: LinearFile { weights, bias },
+    }
+}
+
 fn to_file(model: &Model) -> ModelFile {
     let networks = model
         .networks
         .iter()
-        .map(|sub| {
-            let net = &sub.network;
-            let layer = |l: usize| {
-                let s = net.shapes()[l];
-                (
-                    (0..s.rows).map(|r| net.weight_row(l, r).to_vec()).collect(),
-                    net.bias(l).to_vec(),
-                )
-            };
-            let hidden = net
-                .architecture()
-                .hidden
-                .iter()
-                .enumerate()
-                .map(|(l, units)| {
-                    let (weights, bias) = layer(l);
-                    HiddenFile {
-                        units: *units,
-                        weights,
-                        bias,
-                    }
-                })
-                .collect();
-            let (weights, bias) = layer(net.architecture().hidden.len());
-            NetworkFile {
-                outputs: sub.outputs.clone(),
-                hidden,
-                output: LinearFile { weights, bias },
-            }
-        })
+        .map(|sub| network_to_file(&sub.outputs, &sub.network))
         .collect();
     ModelFile {
         format: FORMAT_NAME.into(),

@@ -2,10 +2,12 @@
 //! share the inputs and whose outputs concatenate (SPEC §2).
 
 mod file;
+mod front;
 pub mod random;
 mod validate;
 
 pub use file::{FORMAT_NAME, FORMAT_VERSION, MAX_FILE_BYTES};
+pub use front::{FrontEntry, NetworkFront, Pick, SearchRecord};
 pub use validate::{MAX_LAYERS, MAX_LAYER_WIDTH};
 
 use crate::domain::{Domain, Workspace};

@@ -1,7 +1,7 @@
 //! Checks that a parsed model file is consistent: names (the rule of [`crate::names`]), boxes, unit counts against matrix
 //! shapes, output coverage, finite numbers, and size limits. Each failure is `(place, reason)`.
 
-use super::file::ModelFile;
+use super::file::{ModelFile, NetworkFile};
 use crate::domain::Interval;
 use crate::names::{check_name, quoted};
 
@@ -105,46 +105,7 @@ pub(super) fn model_file(f: &ModelFile) -> Result<(), Failure> {
             }
             produced[o] = Some(k);
         }
-        if net.hidden.len() > MAX_LAYERS {
-            return fail(
-                &format!("{at}.hidden"),
-                format!(
-                    "{} layers exceed the limit of {MAX_LAYERS}",
-                    net.hidden.len()
-                ),
-            );
-        }
-        let mut cols = n + 1;
-        for (l, layer) in net.hidden.iter().enumerate() {
-            let place = format!("{at}.hidden[{l}]");
-            let rows = layer.units.pre_activations();
-            if layer.units.outputs() == 0 {
-                return fail(&format!("{place}.units"), "the layer has no units".into());
-            }
-            if rows > MAX_LAYER_WIDTH {
-                return fail(
-                    &format!("{place}.units"),
-                    format!("{rows} pre-activations exceed the limit of {MAX_LAYER_WIDTH}"),
-                );
-            }
-            matrix(
-                &place,
-                &layer.weights,
-                &layer.bias,
-                rows,
-                cols,
-                "pre-activation rows (unit counts: product units take two)",
-            )?;
-            cols = layer.units.outputs();
-        }
-        matrix(
-            &format!("{at}.output"),
-            &net.output.weights,
-            &net.output.bias,
-            net.outputs.len(),
-            cols,
-            "rows (one per network output)",
-        )?;
+        network_shapes(&at, net, n + 1)?;
     }
     if let Some(o) = produced.iter().position(Option::is_none) {
         return fail(
@@ -152,6 +113,52 @@ pub(super) fn model_file(f: &ModelFile) -> Result<(), Failure> {
             format!("no network produces output {o} ({})", quoted(&f.outputs[o])),
         );
     }
+    Ok(())
+}
+
+/// The layer shapes of one network record against its unit counts; `at` is its place.
+pub(super) fn network_shapes(at: &str, net: &NetworkFile, inputs: usize) -> Result<(), Failure> {
+    let fail = |place: &str, reason: String| Err((place.to_string(), reason));
+    if net.hidden.len() > MAX_LAYERS {
+        return fail(
+            &format!("{at}.hidden"),
+            format!(
+                "{} layers exceed the limit of {MAX_LAYERS}",
+                net.hidden.len()
+            ),
+        );
+    }
+    let mut cols = inputs;
+    for (l, layer) in net.hidden.iter().enumerate() {
+        let place = format!("{at}.hidden[{l}]");
+        let rows = layer.units.pre_activations();
+        if layer.units.outputs() == 0 {
+            return fail(&format!("{place}.units"), "the layer has no units".into());
+        }
+        if rows > MAX_LAYER_WIDTH {
+            return fail(
+                &format!("{place}.units"),
+                format!("{rows} pre-activations exceed the limit of {MAX_LAYER_WIDTH}"),
+            );
+        }
+        matrix(
+            &place,
+            &layer.weights,
+            &layer.bias,
+            rows,
+            cols,
+            "pre-activation rows (unit counts: product units take two)",
+        )?;
+        cols = layer.units.outputs();
+    }
+    matrix(
+        &format!("{at}.output"),
+        &net.output.weights,
+        &net.output.bias,
+        net.outputs.len(),
+        cols,
+        "rows (one per network output)",
+    )?;
     Ok(())
 }
 

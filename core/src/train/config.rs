@@ -133,7 +133,7 @@ impl TrainConfig {
             return Err(bad("expected a JSON object of configuration keys".into()));
         }
         let mut base = serde_json::to_value(&self).map_err(|e| bad(e.to_string()))?;
-        merge(&mut base, patch);
+        merge_json(&mut base, patch);
         serde_path_to_error::deserialize(base)
             .map_err(|e| bad(format!("at {}: {}", e.path(), e.inner())))
     }
@@ -321,12 +321,12 @@ impl TrainConfig {
 }
 
 /// Recursively overwrites `base` with the keys of `patch`.
-fn merge(base: &mut serde_json::Value, patch: serde_json::Value) {
+pub(crate) fn merge_json(base: &mut serde_json::Value, patch: serde_json::Value) {
     match (base, patch) {
         (serde_json::Value::Object(b), serde_json::Value::Object(p)) => {
             for (k, v) in p {
                 match b.get_mut(&k) {
-                    Some(slot) if slot.is_object() && v.is_object() => merge(slot, v),
+                    Some(slot) if slot.is_object() && v.is_object() => merge_json(slot, v),
                     _ => {
                         b.insert(k, v);
                     }

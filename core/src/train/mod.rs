@@ -23,6 +23,9 @@ use crate::domain::Workspace;
 use crate::error::{Error, Result};
 use crate::evaluate::evaluate;
 use crate::model::{Model, SubNetwork};
+pub(crate) use config::merge_json;
+pub(crate) use run::predict;
+pub(crate) use run::run as run_start;
 use run::run;
 
 /// A progress report, sent every 0.5 % of the epochs of every start.
@@ -263,7 +266,8 @@ pub fn train_with_checkpoint(
     })
 }
 
-fn check_groups(groups: &[Vec<usize>], d: usize) -> Result<()> {
+/// Checks that `groups` produce every one of `d` outputs exactly once.
+pub(crate) fn check_groups(groups: &[Vec<usize>], d: usize) -> Result<()> {
     let mut seen = vec![false; d];
     for g in groups {
         if g.is_empty() {

@@ -1,0 +1,263 @@
+//! The Pareto front a searched model carries (`training.search`, docs/model-format.md): per
+//! network, the candidates that are not dominated in complexity and validation error, with
+//! their networks, so that another equation than the picked one can be used (`--pick`).
+//!
+//! It lives under `training`, which version-1 readers ignore, so the format version stays 1.
+//! eqln itself validates it on load like the top-level networks.
+
+use serde::{Deserialize, Serialize};
+
+use super::file::{network_from_file, NetworkFile};
+use super::validate::network_shapes;
+use super::{Model, SubNetwork};
+use crate::error::{Error, Result};
+
+/// The `training.search` record of a model trained by the `default` search.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchRecord {
+    /// Which score selected: `"edge"` (held-out edge demonstrations) or `"time-steps"`.
+    pub selection: String,
+    /// Task parameters of the edge demonstrations that were held out (empty for time steps).
+    pub edge: Vec<Vec<f64>>,
+    /// The pick rule, in words.
+    pub rule: String,
+    /// Per network of the model, in order.
+    pub networks: Vec<NetworkFront>,
+}
+
+/// One network's front.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NetworkFront {
+    /// Model outputs the network produces.
+    pub outputs: Vec<usize>,
+    /// Finalists the search compared (the front holds the non-dominated ones).
+    pub finalists: usize,
+    /// Validation scores up to this count as equal (round-off): `1e-16` times the mean square
+    /// of the validation outputs.
+    pub floor: f64,
+    /// Position of the picked candidate in `front`.
+    pub picked: usize,
+    /// The non-dominated candidates, simplest first.
+    pub front: Vec<FrontEntry>,
+}
+
+/// One candidate on a front.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrontEntry {
+    /// Non-zero parameters.
+    pub complexity: usize,
+    /// The validation score that ranked it (the edge MSE, or the time-step MSE).
+    pub score: f64,
+    /// MSE on the held-out edge demonstrations, if there were any.
+    pub edge_mse: Option<f64>,
+    /// MSE on the held-out time steps of the inner demonstrations.
+    pub steps_mse: f64,
+    /// MSE on every training demonstration after the refit.
+    pub training_mse: f64,
+    /// The family it came from, e.g. `1×{id, sin, cos, mul}×2`.
+    pub family: String,
+    /// Its L1 weight.
+    pub l1: f64,
+    /// Its start within the family and L1 weight.
+    pub start: usize,
+    /// The network, refitted on every training demonstration.
+    pub(crate) network: NetworkFile,
+}
+
+impl FrontEntry {
+    /// The entry's network; `inputs` counts the model's parameters and time.
+    pub fn network_for(&self, inputs: usize) -> crate::network::Network {
+        network_from_file(&self.network, inputs)
+    }
+
+    /// A front entry for a network producing `outputs`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        outputs: &[usize],
+        network: &crate::network::Network,
+        score: f64,
+        edge_mse: Option<f64>,
+        steps_mse: f64,
+        training_mse: f64,
+        family: String,
+        l1: f64,
+        start: usize,
+    ) -> FrontEntry {
+        FrontEntry {
+            complexity: network.nonzero_count(),
+            score,
+            edge_mse,
+            steps_mse,
+            training_mse,
+            family,
+            l1,
+            start,
+            network: super::file::network_to_file(outputs, network),
+        }
+    }
+}
+
+/// Which front candidate to use per network (`--pick`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Pick {
+    /// Candidate `k` (simplest first) of every network.
+    All(usize),
+    /// Candidate `k` of the network that produces the named output.
+    Named(Vec<(String, usize)>),
+}
+
+impl Pick {
+    /// Parses `K` or `NAME=K,NAME=K` (names are model outputs; a network is named by any
+    /// output it produces).
+    pub fn parse(text: &str) -> std::result::Result<Pick, String> {
+        let text = text.trim();
+        if let Ok(k) = text.parse::<usize>() {
+            return Ok(Pick::All(k));
+        }
+        let mut named = Vec::new();
+        for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            let (name, k) = item
+                .split_once('=')
+                .ok_or_else(|| format!("`{}`: expected K or OUTPUT=K", item.escape_debug()))?;
+            let k = k.trim().parse::<usize>().map_err(|_| {
+                format!(
+                    "`{}`: `{}` is not a front position",
+                    item.escape_debug(),
+                    k.trim()
+                )
+            })?;
+            named.push((name.trim().to_string(), k));
+        }
+        if named.is_empty() {
+            return Err("expected K or OUTPUT=K".into());
+        }
+        Ok(Pick::Named(named))
+    }
+}
+
+fn finite(v: f64) -> bool {
+    v.is_finite() && v >= 0.0
+}
+
+impl SearchRecord {
+    /// Checks the record against the model it belongs to; failures are `(place, reason)`
+    /// relative to `training.search`.
+    pub(super) fn check(&self, model: &Model) -> std::result::Result<(), (String, String)> {
+        let inputs = model.params.len() + 1;
+        if self.networks.len() != model.networks.len() {
+            return Err((
+                "networks".into(),
+                format!(
+                    "{} fronts for {} networks",
+                    self.networks.len(),
+                    model.networks.len()
+                ),
+            ));
+        }
+        for (g, (f, sub)) in self.networks.iter().zip(&model.networks).enumerate() {
+            let at = format!("networks[{g}]");
+            if f.outputs != sub.outputs {
+                return Err((
+                    format!("{at}.outputs"),
+                    "differ from the outputs of the model's network".into(),
+                ));
+            }
+            if f.front.is_empty() || f.picked >= f.front.len() {
+                return Err((
+                    format!("{at}.picked"),
+                    format!(
+                        "{} is not a position of the {}-entry front",
+                        f.picked,
+                        f.front.len()
+                    ),
+                ));
+            }
+            for (k, e) in f.front.iter().enumerate() {
+                let place = format!("{at}.front[{k}]");
+                if e.network.outputs != f.outputs {
+                    return Err((
+                        format!("{place}.network.outputs"),
+                        "differ from the front's outputs".into(),
+                    ));
+                }
+                network_shapes(&format!("{place}.network"), &e.network, inputs)?;
+                let numbers = [e.score, e.steps_mse, e.training_mse, e.l1];
+                if !numbers.iter().all(|&v| finite(v)) || !e.edge_mse.is_none_or(finite) {
+                    return Err((place, "scores must be finite and non-negative".into()));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Model {
+    /// The search record of a model trained by the `default` search, if it has one.
+    pub fn search_record(&self) -> Option<SearchRecord> {
+        let v = self.training.get("search")?;
+        serde_json::from_value(v.clone()).ok()
+    }
+
+    /// The model with other front candidates in place of the picked ones.
+    pub fn with_pick(&self, pick: &Pick) -> Result<Model> {
+        let bad = |reason: String| Error::InvalidConfig {
+            field: "pick",
+            reason,
+        };
+        let Some(mut record) = self.search_record() else {
+            return Err(bad(
+                "the model has no Pareto front (it was not trained by the default search)".into(),
+            ));
+        };
+        let inputs = self.params.len() + 1;
+        let mut choice: Vec<Option<usize>> = vec![None; record.networks.len()];
+        match pick {
+            Pick::All(k) => choice.iter_mut().for_each(|c| *c = Some(*k)),
+            Pick::Named(list) => {
+                for (name, k) in list {
+                    let Some(o) = self.outputs.iter().position(|n| n == name) else {
+                        return Err(bad(format!(
+                            "`{}` is not an output (outputs: {})",
+                            name.escape_debug(),
+                            self.outputs.join(", ")
+                        )));
+                    };
+                    let g = record
+                        .networks
+                        .iter()
+                        .position(|f| f.outputs.contains(&o))
+                        .unwrap_or(0);
+                    choice[g] = Some(*k);
+                }
+            }
+        }
+        let mut model = self.clone();
+        for (g, k) in choice.iter().enumerate() {
+            let Some(k) = *k else { continue };
+            let f = &mut record.networks[g];
+            let Some(entry) = f.front.get(k) else {
+                let first = self.outputs[f.outputs[0]].as_str();
+                return Err(bad(format!(
+                    "the front of the network for `{first}` has {} candidates (0 to {})",
+                    f.front.len(),
+                    f.front.len() - 1
+                )));
+            };
+            model.networks[g] = SubNetwork {
+                outputs: f.outputs.clone(),
+                network: network_from_file(&entry.network, inputs),
+            };
+            f.picked = k;
+        }
+        if let Some(obj) = model.training.as_object_mut() {
+            obj.insert(
+                "search".into(),
+                serde_json::to_value(&record).unwrap_or_default(),
+            );
+        }
+        Ok(model)
+    }
+}

@@ -1,0 +1,252 @@
+//! One bracket of the search: a family's candidates (L1 weights × starts) for one network,
+//! trained, polished and narrowed down by successive halving, and its finalists pruned and
+//! refitted.
+//!
+//! Rung 0 trains every candidate with Adam (the three phases, §3.4) and polishes it with
+//! `polish_iterations[0]` Levenberg–Marquardt iterations; each later rung keeps the best
+//! `1/eta` by validation score and polishes them further, so the polishing budget goes to the
+//! candidates that earn it. The survivors of the last rung (`finalists`) have their terms
+//! pruned, are polished once more and refitted on every training demonstration.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+
+use super::data::SearchData;
+use super::polish::{nonzero_mask, polish, PolishConfig};
+use super::prune::{prune, PruneConfig};
+use super::space::Family;
+use super::SearchConfig;
+use crate::data::Samples;
+use crate::domain::Domain;
+use crate::model::FrontEntry;
+use crate::network::{BatchWorkspace, Network};
+use crate::train::loss::mse;
+use crate::train::{Outcome, Progress, TrainConfig, TrainData};
+
+/// What a bracket reports while it runs.
+pub(super) struct Tally<'a> {
+    /// Candidates whose fate is decided, over all brackets.
+    pub done: &'a AtomicUsize,
+    /// Lowest validation score so far, over all brackets.
+    pub best: &'a Mutex<f64>,
+    /// Called after every decided candidate with `(done, best)`.
+    pub report: &'a (dyn Fn(usize, f64) + Sync),
+    /// Training progress of each start.
+    pub training: &'a (dyn Fn(&Progress) + Sync),
+}
+
+impl Tally<'_> {
+    fn decided(&self, n: usize, score: f64) {
+        let done = self.done.fetch_add(n, Ordering::Relaxed) + n;
+        let best = {
+            let mut b = match self.best.lock() {
+                Ok(b) => b,
+                Err(poisoned) => poisoned.into_inner(),
+            };
+            if score < *b {
+                *b = score;
+            }
+            *b
+        };
+        (self.report)(done, best);
+    }
+}
+
+/// MSE of `net` on `samples` (0 for no samples).
+pub(super) fn mse_on(net: &Network, samples: &Samples) -> f64 {
+    if samples.is_empty() {
+        return 0.0;
+    }
+    let mut ws = BatchWorkspace::new(net, 256);
+    mse(&crate::train::predict(net, samples, &mut ws), &samples.y)
+}
+
+/// A candidate during the halving.
+struct Live {
+    index: usize,
+    l1: f64,
+    start: usize,
+    network: Network,
+    score: f64,
+}
+
+/// Where a bracket sits in the search.
+pub(super) struct BracketPlace<'a> {
+    /// Network (group) index in the model; the random streams are `(seed, restart, group)`.
+    pub group: usize,
+    /// Index of the family in the space.
+    pub family_index: usize,
+    /// The family.
+    pub family: &'a Family,
+    /// The domain, for the trainer (the penalty is off, so only its shape matters).
+    pub domain: &'a Domain,
+    /// Scores up to this count as equal (round-off).
+    pub floor: f64,
+    /// The model outputs of this network.
+    pub outputs: &'a [usize],
+}
+
+/// The trainer's configuration for one candidate of `family` with L1 weight `l1`.
+pub(super) fn train_config_for(config: &SearchConfig, family: &Family, l1: f64) -> TrainConfig {
+    TrainConfig {
+        hidden: family.hidden(),
+        epochs: config.epochs,
+        batch_size: config.batch_size,
+        learning_rate: config.learning_rate,
+        final_lr_fraction: config.final_lr_fraction,
+        l1,
+        penalty: 0.0,
+        penalty_every: 1,
+        penalty_samples: 0,
+        prune_threshold: config.prune_threshold,
+        phase_ends: config.phase_ends,
+        init: config.init.clone(),
+        seed: config.seed,
+        restarts: 1,
+        holdout_every: config.holdout_every,
+    }
+}
+
+/// The validation score of a network: edge MSE if there is an edge, else the time-step MSE.
+fn score_of(net: &Network, data: &SearchData) -> f64 {
+    let s = if data.edge.is_empty() {
+        mse_on(net, &data.steps)
+    } else {
+        mse_on(net, &data.edge)
+    };
+    if s.is_finite() {
+        s
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Runs one bracket; returns its finalists as front entries (not yet on a front).
+pub(super) fn run_bracket(
+    data: &SearchData,
+    place: &BracketPlace<'_>,
+    config: &SearchConfig,
+    tally: &Tally<'_>,
+) -> Vec<FrontEntry> {
+    let polish_for = |iterations: usize| PolishConfig {
+        max_iterations: iterations,
+        ..PolishConfig::default()
+    };
+    let per = config.space.per_bracket();
+    let train_data = TrainData {
+        fit: &data.fit,
+        holdout: &data.steps,
+        domain: place.domain,
+        workspace: None,
+        network: place.group,
+    };
+    // Rung 0: train and polish every candidate.
+    let first = config.polish_iterations.first().copied().unwrap_or(0);
+    let mut live: Vec<Live> = (0..per)
+        .into_par_iter()
+        .filter_map(|index| {
+            let (li, start) = (index / config.space.starts, index % config.space.starts);
+            let l1 = config.space.l1[li];
+            let tc = train_config_for(config, place.family, l1);
+            let restart = place.family_index * per + index;
+            let run = crate::train::run_start(&train_data, &tc, restart, tally.training);
+            if run.outcome != Outcome::Completed {
+                tally.decided(1, f64::INFINITY);
+                return None;
+            }
+            let net = run.network;
+            let polished = polish(&net, &nonzero_mask(&net), &data.fit, &polish_for(first));
+            let score = score_of(&polished.network, data);
+            Some(Live {
+                index,
+                l1,
+                start,
+                network: polished.network,
+                score,
+            })
+        })
+        .collect();
+    let order = |live: &mut Vec<Live>| {
+        live.sort_by(|a, b| {
+            a.score
+                .max(place.floor)
+                .total_cmp(&b.score.max(place.floor))
+                .then(a.network.nonzero_count().cmp(&b.network.nonzero_count()))
+                .then(a.index.cmp(&b.index))
+        })
+    };
+    // Later rungs: keep the best 1/eta, polish further.
+    for &iterations in config.polish_iterations.iter().skip(1) {
+        order(&mut live);
+        let keep = live
+            .len()
+            .div_ceil(config.eta.max(2))
+            .max(config.finalists)
+            .min(live.len());
+        for gone in live.drain(keep..) {
+            tally.decided(1, gone.score);
+        }
+        live = live
+            .into_par_iter()
+            .map(|c| {
+                let p = polish(
+                    &c.network,
+                    &nonzero_mask(&c.network),
+                    &data.fit,
+                    &polish_for(iterations),
+                );
+                let score = score_of(&p.network, data);
+                Live {
+                    network: p.network,
+                    score,
+                    ..c
+                }
+            })
+            .collect();
+    }
+    order(&mut live);
+    let keep = config.finalists.min(live.len());
+    for gone in live.drain(keep..) {
+        tally.decided(1, gone.score);
+    }
+    let last = config.polish_iterations.last().copied().unwrap_or(0);
+    let prune_config = PruneConfig {
+        tolerance: config.term_tolerance,
+        slack: config.term_slack,
+        max_attempts: config.term_attempts,
+        polish: polish_for(last.min(300)),
+    };
+    live.retain(|c| c.score.is_finite());
+    live.into_par_iter()
+        .map(|c| {
+            let score = |n: &Network| score_of(n, data);
+            let pruned = prune(&c.network, &data.fit, &score, place.floor, &prune_config);
+            let final_fit = polish(
+                &pruned.network,
+                &nonzero_mask(&pruned.network),
+                &data.fit,
+                &polish_for(last),
+            );
+            let net = final_fit.network;
+            let score = score_of(&net, data);
+            let edge_mse = (!data.edge.is_empty()).then(|| mse_on(&net, &data.edge));
+            let steps_mse = mse_on(&net, &data.steps);
+            let refit = polish(&net, &nonzero_mask(&net), &data.all, &polish_for(last));
+            let training_mse = mse_on(&refit.network, &data.all);
+            tally.decided(1, score);
+            FrontEntry::new(
+                place.outputs,
+                &refit.network,
+                score,
+                edge_mse,
+                steps_mse,
+                training_mse,
+                place.family.label(),
+                c.l1,
+                c.start,
+            )
+        })
+        .collect()
+}

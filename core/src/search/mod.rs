@@ -1,0 +1,644 @@
+//! The `default` preset's structure search (SPEC §3, docs/training.md): candidates over unit
+//! sets, depths, widths and L1 weights are trained on the inner training demonstrations,
+//! their constants polished to convergence (Levenberg–Marquardt) and their terms pruned,
+//! scored on the held-out edge demonstrations, and a Pareto front of complexity against that
+//! score is kept per network, from which one candidate is picked by a stated rule.
+//!
+//! Nothing here knows which task it runs on: every choice comes from the configuration and
+//! the demonstrations. The work is cut into brackets (a family for a network) that never look
+//! at each other, so that a shard of them can run anywhere ([`run_shard`]) and [`merge`] gives
+//! the result of the whole search bit for bit.
+
+mod bracket;
+pub mod data;
+pub mod edge;
+pub mod front;
+pub mod polish;
+pub mod prune;
+pub mod space;
+
+pub use space::{Family, SearchSpace};
+
+use std::sync::atomic::AtomicUsize;
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+
+use crate::data::{Split, Task};
+use crate::domain::{Domain, Workspace};
+use crate::error::{Error, Result};
+use crate::model::{Model, NetworkFront, SearchRecord, SubNetwork};
+use crate::train::{InitConfig, Progress, DEFAULT_INIT, PAPER_LEARNING_RATE, PAPER_PHASE_ENDS};
+use crate::train::{DEFAULT_FINAL_LR_FRACTION, DEFAULT_HOLDOUT_EVERY, PAPER_PRUNE_THRESHOLD};
+use bracket::{run_bracket, BracketPlace, Tally};
+use data::SearchData;
+
+/// Value of `"format"` in a shard file.
+pub const SHARD_FORMAT: &str = "eqln-search-shard";
+/// The shard-file version this build reads and writes.
+pub const SHARD_VERSION: u64 = 1;
+
+/// The pick rule, as the model file states it.
+pub const PICK_RULE: &str = "per network: among the front candidates whose validation score \
+    (errors below the round-off floor count as the floor) is within `pick_window` of the \
+    lowest, the simplest front candidate if it is one of them, else the one with the largest \
+    drop of ln(score) per added parameter from its predecessor on the front";
+
+/// Everything that determines a search (with the demonstrations, it determines the model).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchConfig {
+    /// The candidate space.
+    pub space: SearchSpace,
+    /// Adam epochs of every candidate (the three phases of §3.4 over them).
+    pub epochs: usize,
+    /// Mini-batch size.
+    pub batch_size: usize,
+    /// Adam learning rate.
+    pub learning_rate: f64,
+    /// Learning rate at the last epoch as a fraction of the first (phase 3 decays to it).
+    pub final_lr_fraction: f64,
+    /// End of phase 1 and of phase 2 as fractions of `epochs`.
+    pub phase_ends: [f64; 2],
+    /// Magnitude pruning threshold of phase 3.
+    pub prune_threshold: f64,
+    /// Initial weights.
+    pub init: InitConfig,
+    /// Seed of every random stream.
+    pub seed: u64,
+    /// Levenberg–Marquardt iterations per rung of the successive halving.
+    pub polish_iterations: Vec<usize>,
+    /// Each rung keeps the best `1/eta` of the candidates.
+    pub eta: usize,
+    /// Candidates per bracket that are pruned, refitted and compared across brackets.
+    pub finalists: usize,
+    /// Most samples per fitted or validation set (every k-th time step beyond it).
+    pub max_samples: usize,
+    /// Every `holdout_every`-th time step of the inner demonstrations is held out.
+    pub holdout_every: usize,
+    /// Largest contribution of a term pruning tries (fraction of the outputs' RMS).
+    pub term_tolerance: f64,
+    /// Relative growth of the validation score a pruned term may cost.
+    pub term_slack: f64,
+    /// Most terms tried per finalist.
+    pub term_attempts: usize,
+    /// Candidates within this factor of the lowest validation score compete in the pick.
+    pub pick_window: f64,
+}
+
+fn unit_set(names: &[&str]) -> Vec<String> {
+    names.iter().map(|s| s.to_string()).collect()
+}
+
+impl SearchConfig {
+    /// The `default` preset's search (docs/training.md gives the measurements behind it).
+    pub fn standard() -> SearchConfig {
+        SearchConfig {
+            space: SearchSpace {
+                unit_sets: vec![
+                    unit_set(&["id", "sin", "cos", "sigmoid", "mul", "sech"]),
+                    unit_set(&["id", "sin", "cos", "sigmoid", "mul"]),
+                    unit_set(&["id", "sin", "cos", "mul", "sech"]),
+                    unit_set(&["id", "sin", "cos", "mul"]),
+                ],
+                shapes: vec![[1, 1], [1, 2], [2, 1], [3, 1]],
+                l1: vec![0.0, 4e-6, 4e-5, 4e-4],
+                starts: 3,
+            },
+            epochs: 3000,
+            batch_size: 150,
+            learning_rate: PAPER_LEARNING_RATE,
+            final_lr_fraction: DEFAULT_FINAL_LR_FRACTION,
+            phase_ends: PAPER_PHASE_ENDS,
+            prune_threshold: PAPER_PRUNE_THRESHOLD,
+            init: DEFAULT_INIT,
+            seed: 0,
+            polish_iterations: vec![100, 400, 1500],
+            eta: 3,
+            finalists: 1,
+            max_samples: 2000,
+            holdout_every: DEFAULT_HOLDOUT_EVERY,
+            term_tolerance: 0.01,
+            term_slack: 0.02,
+            term_attempts: 24,
+            pick_window: 1.5,
+        }
+    }
+
+    /// The smaller search of `eqln demo`: one hidden layer, the paper's units with and without
+    /// sech, two L1 weights, eight starts each.
+    pub fn demo() -> SearchConfig {
+        let mut c = SearchConfig::standard();
+        c.space = SearchSpace {
+            unit_sets: vec![
+                unit_set(&["id", "sin", "cos", "sigmoid", "mul", "sech"]),
+                unit_set(&["id", "sin", "cos", "sigmoid", "mul"]),
+            ],
+            shapes: vec![[1, 1]],
+            l1: vec![0.0, 4e-6],
+            starts: 8,
+        };
+        c
+    }
+
+    /// This configuration with the keys of a JSON object merged over it (`--config FILE`).
+    pub fn with_json_patch(self, text: &str) -> Result<SearchConfig> {
+        let bad = |reason: String| Error::InvalidConfig {
+            field: "config",
+            reason,
+        };
+        let patch: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| bad(format!("not valid JSON: {e}")))?;
+        if !patch.is_object() {
+            return Err(bad("expected a JSON object of configuration keys".into()));
+        }
+        let mut base = serde_json::to_value(&self).map_err(|e| bad(e.to_string()))?;
+        crate::train::merge_json(&mut base, patch);
+        serde_path_to_error::deserialize(base)
+            .map_err(|e| bad(format!("at {}: {}", e.path(), e.inner())))
+    }
+
+    /// Checks every value.
+    pub fn check(self) -> Result<SearchConfig> {
+        let bad = |field, reason: String| Err(Error::InvalidConfig { field, reason });
+        if let Err(e) = self.space.check() {
+            return bad("space", e.0);
+        }
+        // The Adam part is checked as the trainer's configuration.
+        if let Some(family) = self.space.families().first() {
+            bracket::train_config_for(&self, family, 0.0).check()?;
+        }
+        if self.polish_iterations.is_empty() || self.polish_iterations.len() > 8 {
+            return bad("polish_iterations", "needs 1 to 8 rungs".into());
+        }
+        if self.polish_iterations.iter().any(|&n| n > 100_000) {
+            return bad("polish_iterations", "at most 100 000 per rung".into());
+        }
+        if self.eta < 2 {
+            return bad("eta", format!("{} must be at least 2", self.eta));
+        }
+        if self.finalists == 0 || self.finalists > self.space.per_bracket() {
+            return bad(
+                "finalists",
+                format!(
+                    "must be 1 to {} (candidates per bracket)",
+                    self.space.per_bracket()
+                ),
+            );
+        }
+        if self.max_samples < 10 {
+            return bad("max_samples", "must be at least 10".into());
+        }
+        for (field, v) in [
+            ("term_tolerance", self.term_tolerance),
+            ("term_slack", self.term_slack),
+        ] {
+            if v.is_nan() || v < 0.0 {
+                return bad(field, format!("{v} is not a non-negative number"));
+            }
+        }
+        if !(self.pick_window.is_finite() && self.pick_window >= 1.0) {
+            return bad(
+                "pick_window",
+                format!("{} must be at least 1", self.pick_window),
+            );
+        }
+        Ok(self)
+    }
+}
+
+/// Which share of the brackets a process runs: bracket `b` belongs to shard `b mod count`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// 0-based index of this share.
+    pub index: usize,
+    /// Number of shares.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole search in one process.
+    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
+
+    /// Parses `K/N` with `0 ≤ K < N`.
+    pub fn parse(text: &str) -> std::result::Result<Shard, String> {
+        let (k, n) = text
+            .split_once('/')
+            .ok_or_else(|| format!("`{}`: expected K/N", text.escape_debug()))?;
+        let parse = |s: &str| s.trim().parse::<usize>().ok();
+        match (parse(k), parse(n)) {
+            (Some(index), Some(count)) if count >= 1 && index < count && count <= 100_000 => {
+                Ok(Shard { index, count })
+            }
+            _ => Err(format!(
+                "`{}`: expected K/N with 0 <= K < N",
+                text.escape_debug()
+            )),
+        }
+    }
+
+    fn takes(self, bracket: usize) -> bool {
+        bracket % self.count == self.index
+    }
+}
+
+/// Progress of the whole search.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SearchProgress {
+    /// Candidates whose fate is decided.
+    pub done: usize,
+    /// Candidates of this process in all.
+    pub total: usize,
+    /// Lowest validation score so far (∞ before the first).
+    pub best: f64,
+}
+
+/// Where the search reports progress.
+pub struct Observer<'a> {
+    /// After every decided candidate.
+    pub search: &'a (dyn Fn(&SearchProgress) + Sync),
+    /// Training progress of every start (as [`crate::train::train`] reports it).
+    pub training: &'a (dyn Fn(&Progress) + Sync),
+    /// With the whole search in one process: after every finished bracket, once every network
+    /// has a finished bracket, the model the finished brackets give (its `training` record
+    /// says it is a checkpoint).
+    pub checkpoint: Option<&'a (dyn Fn(&Model) + Sync)>,
+}
+
+/// The task as the model records it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelHeader {
+    /// Task name.
+    pub task: String,
+    /// Parameter names.
+    pub params: Vec<String>,
+    /// Time name.
+    pub time: String,
+    /// Output names.
+    pub outputs: Vec<String>,
+    /// Feature box.
+    pub feature_box: Vec<[f64; 2]>,
+    /// Training box.
+    pub training_box: Vec<[f64; 2]>,
+    /// Time range.
+    pub time_range: [f64; 2],
+    /// Workspace `[min, max]`, if any.
+    pub workspace: Option<[Vec<f64>; 2]>,
+}
+
+/// One bracket's finalists.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BracketResult {
+    /// Bracket index.
+    pub bracket: usize,
+    /// Its finalists, pruned and refitted.
+    pub finalists: Vec<crate::model::FrontEntry>,
+}
+
+/// What one shard of a search produced: the unit [`merge`] combines.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShardResult {
+    /// Always [`SHARD_FORMAT`].
+    pub format: String,
+    /// Always [`SHARD_VERSION`].
+    pub version: u64,
+    /// `[index, count]`.
+    pub shard: [usize; 2],
+    /// Hash of the configuration, the network groups and the training demonstrations: shards
+    /// of different searches are refused.
+    pub fingerprint: String,
+    /// The task.
+    pub header: ModelHeader,
+    /// The configuration.
+    pub config: SearchConfig,
+    /// Model outputs per network.
+    pub groups: Vec<Vec<usize>>,
+    /// `"edge"` or `"time-steps"`.
+    pub selection: String,
+    /// Task parameters of the edge demonstrations.
+    pub edge: Vec<Vec<f64>>,
+    /// Round-off floor of the validation score, per network.
+    pub floors: Vec<f64>,
+    /// Finalists of this shard's brackets, in bracket order.
+    pub brackets: Vec<BracketResult>,
+}
+
+/// The networks of a search: `groups`, or one network per output when it is empty.
+pub fn network_groups(task: &Task, groups: &[Vec<usize>]) -> Vec<Vec<usize>> {
+    if groups.is_empty() {
+        (0..task.outputs.len()).map(|o| vec![o]).collect()
+    } else {
+        groups.to_vec()
+    }
+}
+
+/// Candidates one shard trains, over all its brackets.
+pub fn shard_candidates(config: &SearchConfig, groups: usize, shard: Shard) -> usize {
+    let families = config.space.families().len();
+    (0..groups * families).filter(|&b| shard.takes(b)).count() * config.space.per_bracket()
+}
+
+fn fnv(hash: &mut u64, bytes: &[u8]) {
+    for b in bytes {
+        *hash ^= u64::from(*b);
+        *hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+}
+
+fn fingerprint(task: &Task, config: &SearchConfig, groups: &[Vec<usize>]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    fnv(
+        &mut h,
+        serde_json::to_string(config).unwrap_or_default().as_bytes(),
+    );
+    fnv(&mut h, format!("{groups:?}").as_bytes());
+    for (_, demo) in task.demos_in(Split::Training) {
+        for v in demo.gamma.iter().chain(&demo.time).chain(&demo.values) {
+            fnv(&mut h, &v.to_bits().to_le_bytes());
+        }
+    }
+    format!("{h:016x}")
+}
+
+fn header(task: &Task) -> ModelHeader {
+    ModelHeader {
+        task: task.name.clone(),
+        params: task.params.clone(),
+        time: task.time.clone(),
+        outputs: task.outputs.clone(),
+        feature_box: task.domain.feature_box.clone(),
+        training_box: task.domain.training_box.clone(),
+        time_range: task.domain.time,
+        workspace: task
+            .workspace
+            .as_ref()
+            .map(|w| [w.min.clone(), w.max.clone()]),
+    }
+}
+
+/// Runs the brackets of `shard`.
+pub fn run_shard(
+    task: &Task,
+    config: &SearchConfig,
+    groups: &[Vec<usize>],
+    shard: Shard,
+    observer: &Observer<'_>,
+) -> Result<ShardResult> {
+    let config = config.clone().check()?;
+    let groups = network_groups(task, groups);
+    crate::train::check_groups(&groups, task.outputs.len())?;
+    if task.count(Split::Training) == 0 {
+        return Err(Error::InvalidTask {
+            task: task.name.clone(),
+            reason: "no training demonstrations".into(),
+        });
+    }
+    let split = SearchData::edge_split(task);
+    let data: Vec<SearchData> = groups
+        .iter()
+        .map(|cols| {
+            SearchData::new(
+                task,
+                split.as_ref(),
+                cols,
+                config.holdout_every,
+                config.max_samples,
+            )
+        })
+        .collect();
+    let floors: Vec<f64> = data
+        .iter()
+        .map(|d| {
+            let v = if d.edge.is_empty() { &d.steps } else { &d.edge };
+            let mean_sq = v.y.iter().map(|y| y * y).sum::<f64>() / v.y.len().max(1) as f64;
+            1e-16 * mean_sq.max(f64::MIN_POSITIVE)
+        })
+        .collect();
+    let families = config.space.families();
+    let brackets: Vec<usize> = (0..groups.len() * families.len())
+        .filter(|&b| shard.takes(b))
+        .collect();
+    let total = brackets.len() * config.space.per_bracket();
+    let done = AtomicUsize::new(0);
+    let best = Mutex::new(f64::INFINITY);
+    let report = |done: usize, best: f64| (observer.search)(&SearchProgress { done, total, best });
+    let tally = Tally {
+        done: &done,
+        best: &best,
+        report: &report,
+        training: observer.training,
+    };
+    (observer.search)(&SearchProgress {
+        done: 0,
+        total,
+        best: f64::INFINITY,
+    });
+    let edge = split
+        .as_ref()
+        .map(|s| {
+            s.edge
+                .iter()
+                .map(|&i| task.demos[i].gamma.clone())
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut result = ShardResult {
+        format: SHARD_FORMAT.into(),
+        version: SHARD_VERSION,
+        shard: [shard.index, shard.count],
+        fingerprint: fingerprint(task, &config, &groups),
+        header: header(task),
+        selection: if split.is_some() {
+            "edge"
+        } else {
+            "time-steps"
+        }
+        .into(),
+        config: config.clone(),
+        groups: groups.clone(),
+        edge,
+        floors: floors.clone(),
+        brackets: Vec::new(),
+    };
+    let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
+    let checkpoint = observer.checkpoint.filter(|_| shard == Shard::WHOLE);
+    let results: Vec<BracketResult> = brackets
+        .par_iter()
+        .map(|&b| {
+            let (g, f) = (b / families.len(), b % families.len());
+            let place = BracketPlace {
+                group: g,
+                family_index: f,
+                family: &families[f],
+                domain: &task.domain,
+                floor: floors[g],
+                outputs: &groups[g],
+            };
+            let done = BracketResult {
+                bracket: b,
+                finalists: run_bracket(&data[g], &place, &config, &tally),
+            };
+            if let Some(save) = checkpoint {
+                let mut all = match finished.lock() {
+                    Ok(f) => f,
+                    Err(poisoned) => poisoned.into_inner(),
+                };
+                all.push(done.clone());
+                let mut slots: Vec<Option<&BracketResult>> =
+                    vec![None; groups.len() * families.len()];
+                for r in all.iter() {
+                    slots[r.bracket] = Some(r);
+                }
+                if let Ok(mut model) = assemble(&result, &slots) {
+                    model.training = json!({ "checkpoint": true, "finished_brackets": all.len() });
+                    save(&model);
+                }
+            }
+            done
+        })
+        .collect();
+    result.brackets = results;
+    Ok(result)
+}
+
+/// Combines the shards of one search into its model: per network, the finalists of every
+/// bracket in bracket order, their Pareto front and the pick.
+pub fn merge(shards: &[ShardResult]) -> Result<Model> {
+    let bad = |reason: String| Error::InvalidShards { reason };
+    let Some(first) = shards.first() else {
+        return Err(bad("no shards".into()));
+    };
+    let count = first.shard[1];
+    let mut seen = vec![false; count];
+    for s in shards {
+        if s.format != SHARD_FORMAT || s.version != SHARD_VERSION {
+            return Err(bad(format!(
+                "shard {}/{} is not a version-{SHARD_VERSION} eqln search shard",
+                s.shard[0], s.shard[1]
+            )));
+        }
+        if s.fingerprint != first.fingerprint || s.shard[1] != count {
+            return Err(bad(format!(
+                "shard {}/{} belongs to another search (fingerprint {}, expected {} of {count} shards)",
+                s.shard[0], s.shard[1], s.fingerprint, first.fingerprint
+            )));
+        }
+        let k = s.shard[0];
+        if k >= count || std::mem::replace(&mut seen[k], true) {
+            return Err(bad(format!(
+                "shard {k}/{count} is given twice or out of range"
+            )));
+        }
+    }
+    if let Some(k) = seen.iter().position(|s| !s) {
+        return Err(bad(format!("shard {k}/{count} is missing")));
+    }
+    let families = first.config.space.families().len();
+    let mut by_bracket: Vec<Option<&BracketResult>> = vec![None; first.groups.len() * families];
+    for s in shards {
+        for b in &s.brackets {
+            if let Some(slot) = by_bracket.get_mut(b.bracket) {
+                *slot = Some(b);
+            }
+        }
+    }
+    if let Some(b) = by_bracket.iter().position(Option::is_none) {
+        return Err(bad(format!("bracket {b} is in no shard")));
+    }
+    assemble(first, &by_bracket)
+}
+
+/// The model of the brackets in `by_bracket` (indexed by bracket; missing ones are skipped),
+/// with the search's metadata from `meta`.
+fn assemble(meta: &ShardResult, by_bracket: &[Option<&BracketResult>]) -> Result<Model> {
+    let families = meta.config.space.families().len();
+    let h = &meta.header;
+    let inputs = h.params.len() + 1;
+    let mut fronts = Vec::new();
+    let mut networks = Vec::new();
+    for (g, outputs) in meta.groups.iter().enumerate() {
+        let finalists: Vec<&crate::model::FrontEntry> = by_bracket
+            [g * families..(g + 1) * families]
+            .iter()
+            .flatten()
+            .flat_map(|b| &b.finalists)
+            .collect();
+        let points: Vec<front::Point> = finalists
+            .iter()
+            .map(|e| front::Point {
+                complexity: e.complexity,
+                error: e.score,
+            })
+            .collect();
+        let floor = meta.floors[g];
+        let on_front = front::front(&points, floor);
+        let Some(picked) = front::pick(&points, &on_front, floor, meta.config.pick_window) else {
+            return Err(Error::InvalidTask {
+                task: h.task.clone(),
+                reason: format!(
+                    "every candidate for the network of `{}` failed: its training diverged \
+                     (the loss stopped being finite) or its validation error was not finite; \
+                     a lower learning rate may help",
+                    h.outputs[outputs[0]]
+                ),
+            });
+        };
+        let entries: Vec<crate::model::FrontEntry> =
+            on_front.iter().map(|&i| finalists[i].clone()).collect();
+        let position = on_front.iter().position(|&i| i == picked).unwrap_or(0);
+        networks.push(SubNetwork {
+            outputs: outputs.clone(),
+            network: entries[position].network_for(inputs),
+        });
+        fronts.push(NetworkFront {
+            outputs: outputs.clone(),
+            finalists: finalists.len(),
+            floor,
+            picked: position,
+            front: entries,
+        });
+    }
+    let record = SearchRecord {
+        selection: meta.selection.clone(),
+        edge: meta.edge.clone(),
+        rule: PICK_RULE.into(),
+        networks: fronts,
+    };
+    Ok(Model {
+        params: h.params.clone(),
+        time: h.time.clone(),
+        outputs: h.outputs.clone(),
+        domain: Domain {
+            feature_box: h.feature_box.clone(),
+            training_box: h.training_box.clone(),
+            time: h.time_range,
+        },
+        workspace: h.workspace.as_ref().map(|[min, max]| Workspace {
+            min: min.clone(),
+            max: max.clone(),
+        }),
+        networks,
+        training: json!({
+            "preset": "default",
+            "task": h.task,
+            "config": meta.config,
+            "search": record,
+        }),
+        meta: json!({ "tool": "eqln", "version": env!("CARGO_PKG_VERSION") }),
+    })
+}
+
+/// The whole search in this process: [`run_shard`] of every bracket, then [`merge`].
+pub fn search(
+    task: &Task,
+    config: &SearchConfig,
+    groups: &[Vec<usize>],
+    observer: &Observer<'_>,
+) -> Result<Model> {
+    merge(&[run_shard(task, config, groups, Shard::WHOLE, observer)?])
+}

@@ -1,0 +1,170 @@
+//! The candidate space of the search: unit sets, depths, widths and L1 weights, and how it is
+//! cut into brackets.
+//!
+//! A *family* is a unit set at a depth and width (every hidden layer has `width` units of each
+//! kind in the set). A *bracket* is one family for one network of the model; inside it the
+//! L1 weights × starts compete by successive halving. Brackets never look at each other, so
+//! a share of them can run anywhere and the merged result is the same as one run (the shard
+//! of bracket `b` is `b mod N`).
+
+use serde::{Deserialize, Serialize};
+
+use crate::units::{UnitCounts, UnitKind};
+
+/// The space the search covers; see docs/training.md for why each default is what it is.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchSpace {
+    /// Unit sets, each a list of unit names (`id`, `sin`, `cos`, `sigmoid`, `mul`, `sech`, …).
+    pub unit_sets: Vec<Vec<String>>,
+    /// `[depth, width]` pairs: hidden layers, and units of each kind per layer.
+    pub shapes: Vec<[usize; 2]>,
+    /// L1 weights of phase 2.
+    pub l1: Vec<f64>,
+    /// Independent starts per family and L1 weight.
+    pub starts: usize,
+}
+
+/// One unit set at one depth and width.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Family {
+    /// The unit kinds of every layer, by name, in canonical order.
+    pub units: Vec<String>,
+    /// Hidden layers.
+    pub depth: usize,
+    /// Units of each kind per layer.
+    pub width: usize,
+}
+
+impl Family {
+    /// The hidden layers of a network of this family.
+    pub fn hidden(&self) -> Vec<UnitCounts> {
+        let mut c = UnitCounts::default();
+        for name in &self.units {
+            if let Some(kind) = UnitKind::from_name(name) {
+                *c.get_mut(kind) = self.width;
+            }
+        }
+        vec![c; self.depth]
+    }
+
+    /// `{id, sin, …} × depth × width`, as in reports.
+    pub fn label(&self) -> String {
+        format!(
+            "{}×{{{}}}×{}",
+            self.width,
+            self.units.join(", "),
+            self.depth
+        )
+    }
+}
+
+/// Why a search space cannot be used.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BadSpace(pub String);
+
+impl SearchSpace {
+    /// Every family, unit set by unit set, shape by shape.
+    pub fn families(&self) -> Vec<Family> {
+        let mut out = Vec::new();
+        for set in &self.unit_sets {
+            // Canonical order, so that equal sets written differently are one family.
+            let units: Vec<String> = UnitKind::ALL
+                .iter()
+                .filter(|k| set.iter().any(|n| n == k.name()))
+                .map(|k| k.name().to_string())
+                .collect();
+            for &[depth, width] in &self.shapes {
+                out.push(Family {
+                    units: units.clone(),
+                    depth,
+                    width,
+                });
+            }
+        }
+        out
+    }
+
+    /// Candidates per bracket.
+    pub fn per_bracket(&self) -> usize {
+        self.l1.len() * self.starts
+    }
+
+    /// Checks the space: known unit names, no empty set, sensible shapes, finite L1 weights.
+    pub fn check(&self) -> Result<(), BadSpace> {
+        let bad = |s: String| Err(BadSpace(s));
+        if self.unit_sets.is_empty() || self.shapes.is_empty() || self.l1.is_empty() {
+            return bad("unit_sets, shapes and l1 each need at least one entry".into());
+        }
+        for (i, set) in self.unit_sets.iter().enumerate() {
+            if set.is_empty() {
+                return bad(format!("unit_sets[{i}] is empty"));
+            }
+            for name in set {
+                if UnitKind::from_name(name).is_none() {
+                    return bad(format!("unit_sets[{i}]: unknown unit `{name}`"));
+                }
+            }
+        }
+        for (i, &[depth, width]) in self.shapes.iter().enumerate() {
+            if !(1..=8).contains(&depth) || !(1..=8).contains(&width) {
+                return bad(format!(
+                    "shapes[{i}] = [{depth}, {width}]: depth and width must be 1 to 8"
+                ));
+            }
+        }
+        if let Some(v) = self.l1.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+            return bad(format!("l1 weight {v} is not a non-negative number"));
+        }
+        if self.starts == 0 || self.starts > 256 {
+            return bad(format!("starts = {} must be 1 to 256", self.starts));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn families_in_canonical_order() {
+        let space = SearchSpace {
+            unit_sets: vec![vec!["mul".into(), "id".into(), "sin".into()]],
+            shapes: vec![[1, 1], [2, 2]],
+            l1: vec![0.0, 4e-5],
+            starts: 3,
+        };
+        assert!(space.check().is_ok());
+        let f = space.families();
+        assert_eq!(f.len(), 2);
+        assert_eq!(f[0].units, vec!["id", "sin", "mul"]);
+        assert_eq!(f[1].hidden().len(), 2);
+        assert_eq!(f[1].hidden()[0].mul, 2);
+        assert_eq!(f[1].hidden()[0].cos, 0);
+        assert_eq!(space.per_bracket(), 6);
+        assert_eq!(f[0].label(), "1×{id, sin, mul}×1");
+    }
+
+    #[test]
+    fn bad_spaces_are_refused() {
+        let good = SearchSpace {
+            unit_sets: vec![vec!["id".into()]],
+            shapes: vec![[1, 1]],
+            l1: vec![0.0],
+            starts: 1,
+        };
+        let mut s = good.clone();
+        s.unit_sets[0][0] = "relu".into();
+        assert!(s.check().unwrap_err().0.contains("relu"));
+        let mut s = good.clone();
+        s.shapes[0] = [0, 1];
+        assert!(s.check().is_err());
+        let mut s = good.clone();
+        s.l1[0] = f64::NAN;
+        assert!(s.check().is_err());
+        let mut s = good;
+        s.starts = 0;
+        assert!(s.check().is_err());
+    }
+}
