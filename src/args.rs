@@ -209,9 +209,22 @@ pub struct ReproduceArgs {
     /// Seed of every method (default: each preset's).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Add seeded Gaussian noise to the training outputs: `auto` (2 mm for Φ1–Φ4, 0.01 for
+    /// the toy task) or a standard deviation; scores stay against the clean ground truth.
+    #[arg(long, value_name = "auto|SIGMA")]
+    pub noise: Option<String>,
     /// Do not show progress bars.
     #[arg(short, long)]
     pub quiet: bool,
+}
+
+/// A split of a built-in task's demonstrations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SplitArg {
+    /// The demonstrations inside the training box.
+    Training,
+    /// The demonstrations outside it.
+    Extrapolation,
 }
 
 #[derive(Args, Debug)]
@@ -219,6 +232,9 @@ pub struct DatasetArgs {
     /// Built-in task: toy, phi1, phi2, phi3, phi4.
     #[arg(long)]
     pub task: String,
+    /// Write only this split (default: every demonstration).
+    #[arg(long, value_enum)]
+    pub split: Option<SplitArg>,
     /// Where to write the CSV.
     #[arg(short = 'o', long)]
     pub output: PathBuf,

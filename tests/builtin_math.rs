@@ -1,6 +1,6 @@
-//! The built-in sin, cos and exp that `--math builtin` emits, against the platform's: 10⁶
-//! points per function and precision, across the arguments models use and far beyond
-//! (|x| up to 1e4), within 2 ulp. The Rust functions are compiled from the very text the
+//! The built-in sin, cos, exp and sqrt that `--math builtin` emits, against the platform's:
+//! 10⁶ points per function and precision, across the arguments models use and far beyond
+//! (|x| up to 1e4; sqrt up to 1e300), within 2 ulp. The Rust functions are compiled from the very text the
 //! backend emits; the C ones are compiled with cc from theirs and checked the same way.
 
 use eqln_codegen::eval::builtin;
@@ -66,10 +66,11 @@ type Pair32 = (&'static str, fn(f32) -> f32, fn(f32) -> f32, f64);
 
 #[test]
 fn rust_builtin_math_is_within_2_ulp_of_std() {
-    let f64s: [Pair64; 3] = [
+    let f64s: [Pair64; 4] = [
         ("sin", builtin::sin_f64, f64::sin, 1e4),
         ("cos", builtin::cos_f64, f64::cos, 1e4),
         ("exp", builtin::exp_f64, f64::exp, 746.0),
+        ("sqrt", builtin::sqrt_f64, f64::sqrt, 1e300),
     ];
     for (k, (name, ours, std, wide)) in f64s.into_iter().enumerate() {
         let mut worst = (0, 0.0);
@@ -82,10 +83,11 @@ fn rust_builtin_math_is_within_2_ulp_of_std() {
         eprintln!("f64 {name}: max {} ulp (at {:e})", worst.0, worst.1);
         assert!(worst.0 <= 2, "f64 {name}: {} ulp at {:e}", worst.0, worst.1);
     }
-    let f32s: [Pair32; 3] = [
+    let f32s: [Pair32; 4] = [
         ("sin", builtin::sin_f32, f32::sin, 1e4),
         ("cos", builtin::cos_f32, f32::cos, 1e4),
         ("exp", builtin::exp_f32, f32::exp, 104.0),
+        ("sqrt", builtin::sqrt_f32, f32::sqrt, 3e38),
     ];
     for (k, (name, ours, std, wide)) in f32s.into_iter().enumerate() {
         let mut worst = (0, 0.0);
@@ -120,6 +122,20 @@ fn builtin_math_special_values() {
     assert!(builtin::cos_f32(1e30).is_finite());
     assert_eq!(builtin::exp_f32(89.0), f32::INFINITY);
     assert!(ulps32(builtin::exp_f32(-100.0), (-100f32).exp()) <= 1);
+    // sqrt: zeros keep their sign, negatives and NaN give NaN, infinity and subnormals.
+    assert_eq!(builtin::sqrt_f64(0.0).to_bits(), 0f64.to_bits());
+    assert_eq!(builtin::sqrt_f64(-0.0).to_bits(), (-0f64).to_bits());
+    assert!(builtin::sqrt_f64(-1.0).is_nan() && builtin::sqrt_f64(f64::NAN).is_nan());
+    assert_eq!(builtin::sqrt_f64(f64::INFINITY), f64::INFINITY);
+    assert!(builtin::sqrt_f64(f64::NEG_INFINITY).is_nan());
+    for x in [5e-324, 1e-310, 2.2e-308, f64::MAX, 1.0, 4.0, 2.0] {
+        assert!(ulps64(builtin::sqrt_f64(x), x.sqrt()) <= 1, "sqrt({x:e})");
+    }
+    assert!(builtin::sqrt_f32(-1.0).is_nan());
+    assert_eq!(builtin::sqrt_f32(f32::INFINITY), f32::INFINITY);
+    for x in [1e-45f32, 1e-40, 1.2e-38, f32::MAX, 1.0, 4.0, 2.0] {
+        assert!(ulps32(builtin::sqrt_f32(x), x.sqrt()) <= 1, "sqrtf({x:e})");
+    }
 }
 
 /// Next to a multiple of π/2 the result is tiny and the two-part reduction would lose
@@ -218,48 +234,55 @@ fn c_builtin_math_is_within_2_ulp_of_libm() {
 #define eqln_quadrant eqln_quadrant_32
 #define eqln_sin eqln_sin_32
 #define eqln_cos eqln_cos_32
+#define eqln_sqrt eqln_sqrt_32
+#define eqln_sqrt_far eqln_sqrt_far_32
 #include "f32.c"
 #undef eqln_exp
 #undef eqln_sin
 #undef eqln_cos
+#undef eqln_sqrt
 static long long key64(double x) { int64_t b; memcpy(&b, &x, 8); return b < 0 ? INT64_MIN - b : b; }
 static long long key32(float x) { int32_t b; memcpy(&b, &x, 4); return b < 0 ? (long long)INT32_MIN - b : b; }
 static unsigned long long d64(double a, double b) { long long x, y; if ((a != a && b != b) || a == b) return 0; x = key64(a); y = key64(b); return x > y ? (unsigned long long)(x - y) : (unsigned long long)(y - x); }
 static unsigned long long d32(float a, float b) { long long x, y; if ((a != a && b != b) || a == b) return 0; x = key32(a); y = key32(b); return x > y ? (unsigned long long)(x - y) : (unsigned long long)(y - x); }
 int main(void) {
-    char line[256]; unsigned long long w[6] = {0, 0, 0, 0, 0, 0}; long n = 0;
+    char line[256]; unsigned long long w[8] = {0, 0, 0, 0, 0, 0, 0, 0}; long n = 0;
     while (fgets(line, sizeof line, stdin)) {
-        int f = abs(atoi(line)) % 6; double x = strtod(strchr(line, ' ') + 1, NULL); float xf = (float)x;
+        int f = abs(atoi(line)) % 8; double x = strtod(strchr(line, ' ') + 1, NULL); float xf = (float)x;
         unsigned long long e = 0;
         switch (f) {
         case 0: e = d64(eqln_sin(x), sin(x)); break;
         case 1: e = d64(eqln_cos(x), cos(x)); break;
         case 2: e = d64(eqln_exp(x), exp(x)); break;
-        case 3: e = d32(eqln_sin_32(xf), sinf(xf)); break;
-        case 4: e = d32(eqln_cos_32(xf), cosf(xf)); break;
-        case 5: e = d32(eqln_exp_32(xf), expf(xf)); break;
+        case 3: e = d64(eqln_sqrt(x), sqrt(x)); break;
+        case 4: e = d32(eqln_sin_32(xf), sinf(xf)); break;
+        case 5: e = d32(eqln_cos_32(xf), cosf(xf)); break;
+        case 6: e = d32(eqln_exp_32(xf), expf(xf)); break;
+        case 7: e = d32(eqln_sqrt_32(xf), sqrtf(xf)); break;
         }
         if (f >= 0 && e > w[f]) w[f] = e;
         if (n++ % 1000 == 0) {
             double y = 0; float yf = 0;
             switch (f) {
             case 0: y = eqln_sin(x); break; case 1: y = eqln_cos(x); break; case 2: y = eqln_exp(x); break;
-            case 3: yf = eqln_sin_32(xf); break; case 4: yf = eqln_cos_32(xf); break; case 5: yf = eqln_exp_32(xf); break;
+            case 3: y = eqln_sqrt(x); break;
+            case 4: yf = eqln_sin_32(xf); break; case 5: yf = eqln_cos_32(xf); break; case 6: yf = eqln_exp_32(xf); break;
+            case 7: yf = eqln_sqrt_32(xf); break;
             }
             printf("sample %d %.17e %.17e %.9e\n", f, x, y, (double)yf);
         }
     }
-    printf("worst %llu %llu %llu %llu %llu %llu\n", w[0], w[1], w[2], w[3], w[4], w[5]);
+    printf("worst %llu %llu %llu %llu %llu %llu %llu %llu\n", w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]);
     return 0;
 }
 "#;
     std::fs::write(d.join("main.c"), driver).unwrap();
     compile(strict_cc(d).args(["-Wno-unused-function", "-o", "math_bin", "main.c", "-lm"]));
-    let wides = [1e4, 1e4, 746.0, 1e4, 1e4, 104.0];
+    let wides = [1e4, 1e4, 746.0, 1e300, 1e4, 1e4, 104.0, 3e38];
     let mut input = String::new();
     for (f, wide) in wides.into_iter().enumerate() {
         for x in arguments(20 + f as u64, wide) {
-            let x = if f >= 3 { f64::from(x as f32) } else { x };
+            let x = if f >= 4 { f64::from(x as f32) } else { x };
             input.push_str(&format!("{f} {x:e}\n"));
         }
     }
@@ -277,11 +300,13 @@ int main(void) {
                     builtin::sin_f64(x),
                     builtin::cos_f64(x),
                     builtin::exp_f64(x),
+                    builtin::sqrt_f64(x),
                     f64::from(builtin::sin_f32(xf)),
                     f64::from(builtin::cos_f32(xf)),
                     f64::from(builtin::exp_f32(xf)),
+                    f64::from(builtin::sqrt_f32(xf)),
                 ];
-                let c = if f < 3 { y } else { f64::from(yf as f32) };
+                let c = if f < 4 { y } else { f64::from(yf as f32) };
                 assert!(
                     rust[f] == c || rust[f].is_nan() && c.is_nan(),
                     "function {f} at {x:e}: Rust built-in {} but C built-in {c}",
@@ -292,9 +317,9 @@ int main(void) {
             "worst" => {
                 let w: Vec<u64> = parts[1..].iter().map(|v| v.parse().unwrap()).collect();
                 eprintln!(
-                    "C built-in math, worst ulp: sin/cos/exp f64 {:?}, f32 {:?}",
-                    &w[..3],
-                    &w[3..]
+                    "C built-in math, worst ulp: sin/cos/exp/sqrt f64 {:?}, f32 {:?}",
+                    &w[..4],
+                    &w[4..]
                 );
                 assert!(
                     w.iter().all(|&u| u <= 2),
@@ -304,5 +329,5 @@ int main(void) {
             other => panic!("unexpected driver output {other}"),
         }
     }
-    assert_eq!(samples, 6 * POINTS / 1000);
+    assert_eq!(samples, 8 * POINTS / 1000);
 }

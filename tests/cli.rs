@@ -335,14 +335,14 @@ fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
         "GP (RBF, ARD)",
         "GMR (5 components)",
     ];
-    // Every method has a row of finite scores: 3 MSEs, 3 highest-point errors (Φ1), seconds.
+    // Every method has a row of finite scores: 4 MSEs, 4 highest-point errors (Φ1), seconds.
     for method in methods {
         let row = report
             .lines()
             .find(|l| l.starts_with(&format!("| {method} |")))
             .unwrap_or_else(|| panic!("{method} missing:\n{report}"));
         let cells: Vec<&str> = row.trim_matches('|').split('|').map(str::trim).collect();
-        assert_eq!(cells.len(), 8, "{row}");
+        assert_eq!(cells.len(), 10, "{row}");
         for c in &cells[1..] {
             let v: f64 = c.parse().unwrap_or_else(|_| panic!("`{c}` in {row}"));
             assert!(v.is_finite() && v >= 0.0, "{row}");
@@ -355,13 +355,23 @@ fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
             "no verdict for {rival}:\n{report}"
         );
     }
-    for figure in ["phi1-trajectories", "phi1-mse"] {
+    for figure in ["phi1-trajectories", "phi1-mse", "phi1-pareto"] {
         assert!(report.contains(&format!("({figure}.png)")), "{report}");
         let png = std::fs::read(d.join(format!("r/{figure}.png"))).unwrap();
         assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{figure}.png is not a PNG");
         assert!(png.len() > 20_000, "{figure}.png is nearly empty");
         let svg = std::fs::read_to_string(d.join(format!("r/{figure}.svg"))).unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        if figure.ends_with("pareto") {
+            // One curve per output, complexity against validation error.
+            for output in ["x", "y", "z"] {
+                assert!(
+                    svg.contains(&format!("phi1: {output}")),
+                    "{figure}.svg: {output}"
+                );
+            }
+            continue;
+        }
         for method in methods
             .iter()
             .filter(|m| !m.contains("without") || m.contains('γ'))
@@ -372,9 +382,12 @@ fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
             );
         }
     }
-    // The score file: a header and one row per scored demonstration (10 own + 4 beyond).
+    // The score file: a header and one row per scored demonstration: 10 of the task's own,
+    // 4 beyond and the far ones that stay inside the workspace.
     let csv = std::fs::read_to_string(d.join("r/phi1-scores.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 10 + 4, "{csv}");
+    let far = eqln_core::data::BuiltinTask::Phi1.far().len();
+    assert!(far >= 1);
+    assert_eq!(csv.lines().count(), 1 + 10 + 4 + far, "{csv}");
     assert!(csv
         .lines()
         .next()
@@ -401,4 +414,66 @@ fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
         d,
     ));
     assert!(err.contains("phi9"), "{err}");
+}
+
+#[test]
+fn sharded_search_merges_to_the_unsharded_model_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = [
+        "train",
+        "--task",
+        "phi4",
+        "--config",
+        QUICK_SEARCH,
+        "--seed",
+        "3",
+        "-q",
+    ];
+    let mut whole: Vec<&str> = base.to_vec();
+    whole.extend(["-o", "whole.json"]);
+    ok(&eqln(&whole, d));
+    // Three processes at once, one share each (as a job array would run them).
+    let children: Vec<_> = (0..3)
+        .map(|k| {
+            let shard = format!("{k}/3");
+            Command::new(env!("CARGO_BIN_EXE_eqln"))
+                .args(base)
+                .args(["--shard", &shard, "--out", "shards"])
+                .current_dir(d)
+                .output()
+        })
+        .collect();
+    for c in children {
+        let out = c.unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let stdout = ok(&eqln(&["select", "shards", "-o", "merged.json"], d));
+    assert!(stdout.contains("merged 3 shards"), "{stdout}");
+    let a = std::fs::read(d.join("whole.json")).unwrap();
+    let b = std::fs::read(d.join("merged.json")).unwrap();
+    assert!(a == b, "the merged model differs from the unsharded one");
+    // The picked equations and the front are shown.
+    let front = ok(&eqln(&["show", "merged.json", "--pareto"], d));
+    assert!(
+        front.contains("network for y") && front.contains("* "),
+        "{front}"
+    );
+    let shown = ok(&eqln(&["show", "merged.json", "--pick", "0"], d));
+    assert!(shown.starts_with("x = "), "{shown}");
+    // A missing share and a share of another search are refused.
+    std::fs::rename(d.join("shards/shard-1-of-3.json"), d.join("s1.json")).unwrap();
+    let e = err(&eqln(&["select", "shards", "-o", "m2.json"], d));
+    assert!(e.contains("shard 1/3 is missing"), "{e}");
+    let mut other: Vec<&str> = base.to_vec();
+    other[6] = "4";
+    other.extend(["--shard", "1/3", "--out", "shards"]);
+    ok(&eqln(&other, d));
+    let e = err(&eqln(&["select", "shards", "-o", "m2.json"], d));
+    assert!(e.contains("another search"), "{e}");
+    assert!(!d.join("m2.json").exists());
 }

@@ -301,18 +301,21 @@ fn check(lang: &str, cases: &[Case], output: &str) -> std::collections::BTreeMap
                 #[allow(clippy::needless_range_loop)] // ten vectors indexed alike
                 for i in 0..want.len() {
                     let (m2, m1, y0, p1, p2) = (v[6][i], v[7][i], v[0][i], v[8][i], v[9][i]);
-                    // Fourth-order central differences.
+                    // Fourth-order central differences; the gap to the second-order ones
+                    // bounds their truncation error, which is large where higher derivatives
+                    // are (an exp of an exp).
                     let d1 = (m2 - 8.0 * m1 + 8.0 * p1 - p2) / (12.0 * H);
                     let d2 = (-m2 + 16.0 * m1 - 30.0 * y0 + 16.0 * p1 - p2) / (12.0 * H * H);
+                    let (c1, c2) = ((p1 - m1) / (2.0 * H), (m1 - 2.0 * y0 + p1) / (H * H));
                     let scale = 1f64.max(y0.abs()).max(v[2][i].abs()).max(v[4][i].abs());
                     assert!(
-                        (d1 - v[2][i]).abs() <= 1e-6 * scale,
+                        (d1 - v[2][i]).abs() <= 1e-6 * scale + (d1 - c1).abs(),
                         "{}: traj_dt {} vs finite difference {d1}",
                         ctx(),
                         v[2][i]
                     );
                     assert!(
-                        (d2 - v[4][i]).abs() <= 1e-5 * scale,
+                        (d2 - v[4][i]).abs() <= 1e-5 * scale + (d2 - c2).abs(),
                         "{}: traj_dt2 {} vs finite difference {d2}",
                         ctx(),
                         v[4][i]

@@ -185,14 +185,15 @@ fn ctrl_c_during_training_exits_130_and_writes_nothing() {
 fn checkpoint_keeps_a_usable_model_through_an_interrupted_run() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    // 48 small brackets (16 families for each of the three outputs) of a few hundred
+    // 24 small brackets (8 families for each of the three outputs) of a few hundred
     // milliseconds each; interrupted well before all have finished.
     let config = d.join("many-brackets.json");
     std::fs::write(
         &config,
-        r#"{"space": {"unit_sets": [["id", "sin", "cos", "sigmoid", "mul", "sech"],
-            ["id", "sin", "cos", "sigmoid", "mul"], ["id", "sin", "cos", "mul", "sech"],
-            ["id", "sin", "cos", "mul"]], "shapes": [[1, 1], [1, 2], [2, 1], [3, 1]],
+        r#"{"space": {"unit_sets": [
+            {"units": ["id", "sin", "cos", "sigmoid", "mul", "sech"], "shapes": [[1, 1], [2, 1]]},
+            {"units": ["id", "sin", "cos", "mul"], "shapes": [[1, 1], [1, 2], [2, 1]]},
+            {"units": ["id", "mul", "gauss"], "shapes": [[1, 1], [2, 1], [3, 1]]}],
             "l1": [0.00004], "starts": 1}, "epochs": 300, "polish_iterations": [20],
             "term_attempts": 2}"#,
     )

@@ -104,6 +104,8 @@ impl Printer<'_> {
                     Func::Sin => format!("{}({a})", self.math("sin")),
                     Func::Cos => format!("{}({a})", self.math("cos")),
                     Func::Tanh => format!("{}({a})", self.math("tanh")),
+                    Func::Exp => format!("{}({a})", self.math("exp")),
+                    Func::InvSqrt => format!("{} / {}({a})", self.lit(1.0)?, self.math("sqrt")),
                     Func::Sigmoid => format!("eqln_sigmoid({a})"),
                     Func::Sech => format!("eqln_sech({a})"),
                 });

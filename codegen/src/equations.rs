@@ -93,11 +93,11 @@ fn identifier(name: &str) -> String {
 
 /// Python keywords and the names the SymPy script itself binds: a name equal to one gets a
 /// trailing `_`.
-const PYTHON_RESERVED: [&str; 43] = [
+const PYTHON_RESERVED: [&str; 44] = [
     "False", "None", "True", "and", "as", "assert", "async", "await", "break", "class", "continue",
     "def", "del", "elif", "else", "except", "finally", "for", "from", "global", "if", "import",
     "in", "is", "lambda", "nonlocal", "not", "or", "pass", "raise", "return", "try", "while",
-    "with", "yield", "symbols", "sin", "cos", "exp", "sech", "tanh", "outputs", "inputs",
+    "with", "yield", "symbols", "sin", "cos", "exp", "sech", "tanh", "outputs", "inputs", "sqrt",
 ];
 
 struct Printer<'a> {
@@ -134,6 +134,7 @@ impl Printer<'_> {
             Atom::Apply(f, arg) => {
                 let inner = self.poly(arg);
                 match (self.format, f) {
+                    (Format::Text, Func::InvSqrt) => format!("1/√({inner})"),
                     (Format::Text, _) => format!("{}({inner})", f.name()),
                     (Format::Latex, Func::Sin) => format!("\\sin\\left({inner}\\right)"),
                     (Format::Latex, Func::Cos) => format!("\\cos\\left({inner}\\right)"),
@@ -147,6 +148,12 @@ impl Printer<'_> {
                     (Format::Sympy, Func::Sech) => format!("sech({inner})"),
                     (Format::Latex, Func::Tanh) => format!("\\tanh\\left({inner}\\right)"),
                     (Format::Sympy, Func::Tanh) => format!("tanh({inner})"),
+                    (Format::Latex, Func::Exp) => format!("\\exp\\left({inner}\\right)"),
+                    (Format::Sympy, Func::Exp) => format!("exp({inner})"),
+                    (Format::Latex, Func::InvSqrt) => {
+                        format!("\\frac{{1}}{{\\sqrt{{{inner}}}}}")
+                    }
+                    (Format::Sympy, Func::InvSqrt) => format!("(1/sqrt({inner}))"),
                 }
             }
         }
@@ -278,7 +285,7 @@ pub fn print(e: &Expansion, names: &Names, format: Format) -> String {
         }
         Format::Sympy => {
             let ids: Vec<String> = names.inputs.iter().map(|n| identifier(n)).collect();
-            out.push_str("from sympy import symbols, sin, cos, exp, sech, tanh\n\n");
+            out.push_str("from sympy import symbols, sin, cos, exp, sech, tanh, sqrt\n\n");
             out.push_str(&format!(
                 "{} = symbols(\"{}\")\n",
                 ids.join(", ") + if ids.len() == 1 { "," } else { "" },
@@ -338,6 +345,69 @@ mod tests {
         assert!(py.contains("g1, t = symbols(\"g1 t\")"), "{py}");
         assert!(
             py.contains("f = -g1*t**2 + 1e-7*t + 2 + sin(g1 - 0.5)"),
+            "{py}"
+        );
+    }
+
+    #[test]
+    fn sines_and_cosines_print_in_one_phase_convention() {
+        // −0.2·sin(−1.4·g − 0.8) + 0.5·cos(0.15·g − 1.2·t + 4.94): what training found.
+        let mut d = Dag::new(2);
+        let (g, t) = (d.input(0), d.input(1));
+        let a1 = d.sum(&[(g, -1.4)], -0.8);
+        let a2 = d.sum(&[(g, 0.15), (t, -1.2)], 4.94);
+        let (s, c) = (d.apply(Func::Sin, a1), d.apply(Func::Cos, a2));
+        let root = d.sum(&[(s, -0.2), (c, 0.5)], 0.0);
+        d.roots = vec![root];
+        let e = expand(&d).unwrap();
+        let names = Names {
+            inputs: vec!["g".into(), "t".into()],
+            outputs: vec!["f".into()],
+        };
+        assert_eq!(
+            print(&e.rounded(3), &names, Format::Text),
+            "f = 0.2·sin(1.4·γ + 0.8) + 0.5·cos(0.15·γ − 1.2·t − 1.34)\n"
+        );
+        for (x0, x1) in [(0.3, 2.0), (-4.0, 7.5), (2.2, -1.0)] {
+            let (a, b) = (e.evaluate(&[x0, x1])[0], d.evaluate(&[x0, x1])[0]);
+            assert!((a - b).abs() < 1e-14, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn the_wider_library_prints_in_every_format() {
+        // 1.9·g·exp(−11.3·t² + 11.3·t) + g/√(1 + t²)
+        let mut d = Dag::new(2);
+        let (g, t) = (d.input(0), d.input(1));
+        let t2 = d.product(&[(t, 2)]);
+        let q = d.sum(&[(t2, -11.3), (t, 11.3)], 0.0);
+        let e = d.apply(Func::Exp, q);
+        let bump = d.product(&[(g, 1), (e, 1)]);
+        let under = d.sum(&[(t2, 1.0)], 1.0);
+        let r = d.apply(Func::InvSqrt, under);
+        let quotient = d.product(&[(g, 1), (r, 1)]);
+        let root = d.sum(&[(bump, 1.9), (quotient, 1.0)], 0.0);
+        d.roots = vec![root];
+        let x = expand(&d).unwrap();
+        let names = Names {
+            inputs: vec!["g".into(), "t".into()],
+            outputs: vec!["f".into()],
+        };
+        assert_eq!(
+            print(&x, &names, Format::Text),
+            "f = 1.9·γ·exp(−11.3·t² + 11.3·t) + γ·1/√(t² + 1)\n"
+        );
+        assert_eq!(
+            print(&x, &names, Format::Latex),
+            "f(\\gamma, t) &= 1.9 \\gamma \\exp\\left(-11.3 t^{2} + 11.3 t\\right) + \\gamma \\frac{1}{\\sqrt{t^{2} + 1}}\n"
+        );
+        let py = print(&x, &names, Format::Sympy);
+        assert!(
+            py.contains("f = 1.9*g*exp(-11.3*t**2 + 11.3*t) + g*(1/sqrt(t**2 + 1))"),
+            "{py}"
+        );
+        assert!(
+            py.contains("import symbols, sin, cos, exp, sech, tanh, sqrt"),
             "{py}"
         );
     }

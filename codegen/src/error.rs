@@ -14,6 +14,17 @@ pub enum CodegenError {
         "`{0}` cannot be #included: a header name has only letters, digits, `_`, `-`, `.` and `+`"
     )]
     BadHeaderName(String),
+    /// Interval bounds cannot prove every value of the code finite over the feature box ×
+    /// time range (an `exp` of an unbounded argument), and outputs are not clamped.
+    #[error("the generated code could overflow inside the feature box × time range: a sub-expression ({what}) has the guaranteed bound [{lo}, {hi}]; export with --clamp (outputs saturated to the workspace) or retrain")]
+    Unbounded {
+        /// The sub-expression, abbreviated.
+        what: String,
+        /// Its lower bound.
+        lo: f64,
+        /// Its upper bound.
+        hi: f64,
+    },
     /// `--clamp` was asked for a model without workspace bounds.
     #[error("the model has no workspace bounds to clamp to")]
     NoWorkspace,

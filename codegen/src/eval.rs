@@ -16,7 +16,7 @@ pub enum Precision {
     F32,
 }
 
-/// Where generated code takes sin, cos and exp from.
+/// Where generated code takes sin, cos, exp and sqrt from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum MathLib {
     /// The platform's: Rust `std` methods, C `<math.h>`.
@@ -37,6 +37,9 @@ mod builtin_f64 {
     pub(crate) fn exp(x: f64) -> f64 {
         eqln_exp(x)
     }
+    pub(crate) fn sqrt(x: f64) -> f64 {
+        eqln_sqrt(x)
+    }
 }
 
 #[allow(clippy::excessive_precision)]
@@ -50,6 +53,9 @@ mod builtin_f32 {
     }
     pub(crate) fn exp(x: f32) -> f32 {
         eqln_exp(x)
+    }
+    pub(crate) fn sqrt(x: f32) -> f32 {
+        eqln_sqrt(x)
     }
 }
 
@@ -67,6 +73,10 @@ pub mod builtin {
     pub fn exp_f64(x: f64) -> f64 {
         super::builtin_f64::exp(x)
     }
+    /// Built-in `sqrt` (f64).
+    pub fn sqrt_f64(x: f64) -> f64 {
+        super::builtin_f64::sqrt(x)
+    }
     /// Built-in `sin` (f32).
     pub fn sin_f32(x: f32) -> f32 {
         super::builtin_f32::sin(x)
@@ -78,6 +88,10 @@ pub mod builtin {
     /// Built-in `exp` (f32).
     pub fn exp_f32(x: f32) -> f32 {
         super::builtin_f32::exp(x)
+    }
+    /// Built-in `sqrt` (f32).
+    pub fn sqrt_f32(x: f32) -> f32 {
+        super::builtin_f32::sqrt(x)
     }
 }
 
@@ -97,6 +111,7 @@ trait Real:
     fn sin(self, m: MathLib) -> Self;
     fn cos(self, m: MathLib) -> Self;
     fn exp(self, m: MathLib) -> Self;
+    fn sqrt(self, m: MathLib) -> Self;
     fn std_tanh(self) -> Self;
 }
 
@@ -123,6 +138,12 @@ impl Real for f64 {
         match m {
             MathLib::Std => f64::exp(self),
             MathLib::Builtin => builtin_f64::exp(self),
+        }
+    }
+    fn sqrt(self, m: MathLib) -> f64 {
+        match m {
+            MathLib::Std => f64::sqrt(self),
+            MathLib::Builtin => builtin_f64::sqrt(self),
         }
     }
     fn std_tanh(self) -> f64 {
@@ -155,6 +176,12 @@ impl Real for f32 {
             MathLib::Builtin => builtin_f32::exp(self),
         }
     }
+    fn sqrt(self, m: MathLib) -> f32 {
+        match m {
+            MathLib::Std => f32::sqrt(self),
+            MathLib::Builtin => builtin_f32::sqrt(self),
+        }
+    }
     fn std_tanh(self) -> f32 {
         f32::tanh(self)
     }
@@ -179,6 +206,8 @@ fn call<R: Real>(f: Func, z: R, m: MathLib) -> R {
             let e = (-a).exp(m);
             two * e / (one + e * e)
         }
+        Func::Exp => z.exp(m),
+        Func::InvSqrt => one / z.sqrt(m),
         Func::Tanh => match m {
             MathLib::Std => z.std_tanh(),
             MathLib::Builtin => {

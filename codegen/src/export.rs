@@ -6,8 +6,8 @@
 
 use eqln_core::domain::grid_points;
 use eqln_core::expr::interval::pieces_for;
-use eqln_core::expr::model_dag;
 use eqln_core::expr::poly::expand;
+use eqln_core::expr::{model_dag, Node};
 use eqln_core::model::Model;
 
 use crate::c;
@@ -107,9 +107,11 @@ pub fn measured_deviation(
 }
 
 fn cost_text(c: Cost) -> String {
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
     format!(
-        "{} arithmetic operations, {} calls of sin/cos/exp/tanh",
-        c.arithmetic, c.transcendental
+        "{}, {} of sin/cos/exp/tanh/sqrt",
+        plural(c.arithmetic, "arithmetic operation"),
+        plural(c.transcendental, "call")
     )
 }
 
@@ -123,7 +125,7 @@ fn doc_lines(model: &Model, plan: &Plan, opts: &ExportOptions) -> Vec<String> {
     };
     let math = match opts.math {
         MathLib::Std => "the platform's math library",
-        MathLib::Builtin => "built-in sin/cos/exp (no dependency)",
+        MathLib::Builtin => "built-in sin/cos/exp/sqrt (no dependency)",
     };
     let mut lines = vec![
         format!(
@@ -148,11 +150,11 @@ fn doc_lines(model: &Model, plan: &Plan, opts: &ExportOptions) -> Vec<String> {
     lines.push(format!("- time {} in [{lo}, {hi}]", model.time));
     if let Ok(e) = expand(&model_dag(model)) {
         lines.push(String::new());
-        lines.push("Equations (constants rounded to 4 significant digits):".into());
+        lines.push("Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):".into());
         lines.push(String::new());
         lines.push("```text".into());
         let text = print(
-            &e.rounded(4),
+            &e.rounded_over(4, &model.input_region()),
             &Names {
                 inputs,
                 outputs: model.outputs.clone(),
@@ -194,6 +196,38 @@ fn doc_lines(model: &Model, plan: &Plan, opts: &ExportOptions) -> Vec<String> {
     lines
 }
 
+/// Proves with interval bounds that every value the generated code computes (the outputs,
+/// their time derivatives if asked for, and every sub-expression) is finite for every input
+/// in the feature box × time range; `exp` of an unbounded argument is what can break this.
+fn check_finite(model: &Model, derivatives: bool) -> Result<(), CodegenError> {
+    let mut dag = model_dag(model);
+    if derivatives {
+        let t = dag.inputs - 1;
+        let roots = dag.roots.clone();
+        let d1 = dag.derivative(&roots, t);
+        let d2 = dag.derivative(&d1, t);
+        dag.roots.extend(d1);
+        dag.roots.extend(d2);
+        dag = dag.compact();
+    }
+    let mut region = model.domain.feature_box.clone();
+    region.push(model.domain.time);
+    let pieces = pieces_for(region.len(), 4096).max(1);
+    match dag.first_unbounded(&region, pieces) {
+        None => Ok(()),
+        Some((node, [lo, hi])) => Err(CodegenError::Unbounded {
+            what: match &dag.nodes()[node] {
+                Node::Apply(f, _) => format!("{}(…)", f.name()),
+                Node::Product(_) => "a product".into(),
+                Node::Sum(..) => "a sum".into(),
+                Node::Const(_) | Node::Input(_) => "an input".into(),
+            },
+            lo,
+            hi,
+        }),
+    }
+}
+
 /// The plan and backend options for `model`.
 fn prepare(model: &Model, opts: &ExportOptions) -> Result<(Plan, CodeOptions), CodegenError> {
     rust::check_name(&opts.name)?;
@@ -202,6 +236,9 @@ fn prepare(model: &Model, opts: &ExportOptions) -> Result<(Plan, CodeOptions), C
     }
     let plan = Plan::new(&model_dag(model), opts.derivatives)
         .map_err(|e| CodegenError::Unsupported(e.0))?;
+    if !opts.clamp {
+        check_finite(model, opts.derivatives)?;
+    }
     let domains = Domains {
         params: model.params.clone(),
         outputs: model.outputs.clone(),
@@ -259,4 +296,68 @@ pub fn export(model: &Model, opts: &ExportOptions) -> Result<Exported, CodegenEr
             }
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use eqln_core::domain::{Domain, Workspace};
+    use eqln_core::model::SubNetwork;
+    use eqln_core::network::{Architecture, Network};
+    use eqln_core::units::UnitCounts;
+
+    /// y = e^(10·g) − 1 over g in `[0, hi]`.
+    fn exp_model(hi: f64) -> Model {
+        let arch = Architecture {
+            inputs: 2,
+            hidden: vec![UnitCounts {
+                exp: 1,
+                ..UnitCounts::default()
+            }],
+            outputs: 1,
+        };
+        let network = Network::from_params(arch, vec![10.0, 0.0, 0.0, 1.0, -1.0]).unwrap();
+        Model {
+            params: vec!["g".into()],
+            time: "t".into(),
+            outputs: vec!["y".into()],
+            domain: Domain {
+                feature_box: vec![[0.0, hi]],
+                training_box: vec![[0.0, hi / 2.0]],
+                time: [0.0, 1.0],
+            },
+            workspace: Some(Workspace {
+                min: vec![-1.0],
+                max: vec![1e3],
+            }),
+            networks: vec![SubNetwork {
+                outputs: vec![0],
+                network,
+            }],
+            training: serde_json::Value::Null,
+            meta: serde_json::Value::Null,
+        }
+    }
+
+    #[test]
+    fn an_exp_that_can_overflow_in_the_feature_box_needs_clamp() {
+        let opts = ExportOptions::new(Lang::C);
+        // e^(10·100) overflows: refused, naming the exp.
+        let err = export(&exp_model(100.0), &opts).unwrap_err().to_string();
+        assert!(err.contains("exp(…)") && err.contains("--clamp"), "{err}");
+        // With clamped outputs the code is finite by construction.
+        let clamped = ExportOptions {
+            clamp: true,
+            ..opts.clone()
+        };
+        assert!(export(&exp_model(100.0), &clamped).is_ok());
+        // Over g in [0, 1] e^10 is finite: the proof goes through.
+        assert!(export(&exp_model(1.0), &opts).is_ok());
+        // So do the derivatives: 10 e^(10 g) and 100 e^(10 g).
+        let with_derivatives = ExportOptions {
+            derivatives: true,
+            ..opts
+        };
+        assert!(export(&exp_model(1.0), &with_derivatives).is_ok());
+    }
 }

@@ -233,6 +233,10 @@ impl Printer<'_> {
                     (Func::Sin, MathLib::Builtin) => (quote!(eqln_sin(#at)), 10),
                     (Func::Cos, MathLib::Builtin) => (quote!(eqln_cos(#at)), 10),
                     (Func::Tanh, MathLib::Builtin) => (quote!(eqln_tanh(#at)), 11),
+                    (Func::Exp, MathLib::Std) => (quote!(#at.exp()), 6),
+                    (Func::Exp, MathLib::Builtin) => (quote!(eqln_exp(#at)), 10),
+                    (Func::InvSqrt, MathLib::Std) => (quote!(1.0 / #at.sqrt()), 13),
+                    (Func::InvSqrt, MathLib::Builtin) => (quote!(1.0 / eqln_sqrt(#at)), 17),
                     (Func::Sigmoid, _) => (quote!(eqln_sigmoid(#at)), 14),
                     (Func::Sech, _) => (quote!(eqln_sech(#at)), 11),
                 };
@@ -336,10 +340,12 @@ pub(crate) fn needed(plan: &Plan, math: MathLib) -> Needs {
                 Func::Sigmoid => n.sigmoid = true,
                 Func::Sech => n.sech = true,
                 Func::Tanh => n.tanh = true,
+                Func::Exp => n.exp = true,
+                Func::InvSqrt => n.sqrt = true,
             }
         }
     }
-    n.exp = n.sigmoid || n.sech || (n.tanh && math == MathLib::Builtin);
+    n.exp |= n.sigmoid || n.sech || (n.tanh && math == MathLib::Builtin);
     n
 }
 
@@ -352,6 +358,7 @@ pub(crate) struct Needs {
     pub sigmoid: bool,
     pub sech: bool,
     pub tanh: bool,
+    pub sqrt: bool,
 }
 
 /// Sections of a built-in math source (`// eqln:section NAME` markers) that `needs` calls.
@@ -362,8 +369,9 @@ pub(crate) fn builtin_sections(text: &str, marker: &str, needs: &Needs) -> Strin
         if let Some(name) = line.strip_prefix(marker) {
             let name = name.trim().trim_end_matches("*/").trim();
             keep = match name {
-                "bits" => needs.exp || needs.sin || needs.cos,
+                "bits" => needs.exp || needs.sin || needs.cos || needs.sqrt,
                 "exp" => needs.exp,
+                "sqrt" => needs.sqrt,
                 "trig" => needs.sin || needs.cos,
                 "sin" => needs.sin,
                 "cos" => needs.cos,
@@ -540,6 +548,7 @@ fn items(plan: &Plan, opts: &CodeOptions) -> Result<Parts, CodegenError> {
             #(#[doc = #doc])*
             #[inline]
             #[must_use]
+            #[allow(clippy::approx_constant)]
             pub fn #fname(gamma: &[#ty; #n], t: #ty) -> [#ty; #dim] {
                 #unused_gamma
                 #unused_t
@@ -618,6 +627,9 @@ fn items(plan: &Plan, opts: &CodeOptions) -> Result<Parts, CodegenError> {
             state: [#ty; #k],
         }
 
+        // A learned constant can equal π/2 or e to every printed digit (Φ4's lid turns by
+        // π/2): it is a fitted number, not a misspelt `std` constant.
+        #[allow(clippy::approx_constant)]
         impl #strukt {
             /// Whether `gamma` lies in the training box (outside it the model extrapolates).
             #[inline]
@@ -724,7 +736,7 @@ fn constants_text(p: &Printer<'_>, plan: &Plan, strukt: &str) -> Result<String, 
             })
             .collect()
     };
-    let mut s = format!("impl {strukt} {{\n");
+    let mut s = format!("#[allow(clippy::approx_constant)]\nimpl {strukt} {{\n");
     s.push_str("    /// Task parameter names, in `gamma` order.\n");
     s.push_str(&array_text(
         &format!("pub const PARAMS: [&str; {n}] = "),

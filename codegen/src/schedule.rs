@@ -54,7 +54,7 @@ pub struct Function {
 pub struct Cost {
     /// Additions, subtractions and multiplications of the statements themselves.
     pub arithmetic: usize,
-    /// Calls of sin, cos, exp or tanh (sigmoid and sech are one exp each).
+    /// Calls of sin, cos, exp, tanh or 1/sqrt (sigmoid and sech are one exp each).
     pub transcendental: usize,
 }
 

@@ -1,9 +1,11 @@
-//! The six unit types of TP-EQLN (paper §3.2, eq. 2), plus tanh for the MLP baseline, and how a
-//! hidden layer is described by them.
+//! The six unit types of TP-EQLN (paper §3.2, eq. 2), tanh for the MLP baseline, and the wider
+//! library of symbolic regression (`exp`, square, a safe division and the Gaussian bell:
+//! docs/training.md, "Unit library"), and how a hidden layer is described by them.
 //!
-//! A layer is given by a count per unit type, in the canonical order identity, sin, cos, sigmoid,
-//! product, sech, tanh. Every unit consumes one pre-activation except the product unit, which consumes
-//! two, so a layer with `n` outputs has `n + mul` pre-activations.
+//! A layer is given by a count per unit type, in the canonical order identity, sin, cos,
+//! sigmoid, product, sech, tanh, exp, square, division, Gaussian. Every unit consumes one pre-activation
+//! except the product and the division, which consume two, so a layer with `n` outputs has
+//! `n + mul + div` pre-activations.
 
 use serde::{Deserialize, Serialize};
 
@@ -25,11 +27,31 @@ pub enum UnitKind {
     /// `tanh z`: not one of the paper's units; it makes a plain MLP (the reproduction's
     /// baseline) trainable by the same trainer.
     Tanh,
+    /// `e^z`. Training and polishing clamp its input at [`EXP_TRAINING_LIMIT`] so that a
+    /// wandering weight cannot overflow the loss; the model itself computes `e^z`.
+    Exp,
+    /// `z²`.
+    Square,
+    /// The analytic quotient `z0 / √(1 + z1²)` (Ni, Drieberg & Rockett 2013): division that
+    /// is smooth and bounded for every denominator; consumes two pre-activations.
+    Div,
+    /// The Gaussian bell `e^(−z²)`: a bump in one unit (the `exp` of a `square` in two).
+    Gauss,
+}
+
+/// Largest input of an `exp` unit in training and polishing (`e^50 ≈ 5·10²¹`): beyond it the
+/// unit is held at `e^50` with zero slope. The model and generated code compute `e^z` itself.
+pub const EXP_TRAINING_LIMIT: f64 = 50.0;
+
+/// `a / √(1 + b²)`.
+#[inline]
+pub fn analytic_quotient(a: f64, b: f64) -> f64 {
+    a / (1.0 + b * b).sqrt()
 }
 
 impl UnitKind {
     /// All unit kinds in the canonical order of a layer.
-    pub const ALL: [UnitKind; 7] = [
+    pub const ALL: [UnitKind; 11] = [
         UnitKind::Id,
         UnitKind::Sin,
         UnitKind::Cos,
@@ -37,7 +59,19 @@ impl UnitKind {
         UnitKind::Mul,
         UnitKind::Sech,
         UnitKind::Tanh,
+        UnitKind::Exp,
+        UnitKind::Square,
+        UnitKind::Div,
+        UnitKind::Gauss,
     ];
+
+    /// Pre-activations one unit consumes: 2 for the product and the division, else 1.
+    pub fn arity(self) -> usize {
+        match self {
+            UnitKind::Mul | UnitKind::Div => 2,
+            _ => 1,
+        }
+    }
 
     /// The name used in model files and on the command line.
     pub fn name(self) -> &'static str {
@@ -49,11 +83,15 @@ impl UnitKind {
             UnitKind::Mul => "mul",
             UnitKind::Sech => "sech",
             UnitKind::Tanh => "tanh",
+            UnitKind::Exp => "exp",
+            UnitKind::Square => "square",
+            UnitKind::Div => "div",
+            UnitKind::Gauss => "gauss",
         }
     }
 
     /// Parses a unit name as written in model files (`id`, `sin`, `cos`, `sigmoid`, `mul`, `sech`,
-    /// `tanh`).
+    /// `tanh`, `exp`, `square`, `div`, `gauss`).
     pub fn from_name(name: &str) -> Option<UnitKind> {
         UnitKind::ALL.into_iter().find(|k| k.name() == name)
     }
@@ -77,14 +115,27 @@ pub fn sech(z: f64) -> f64 {
     2.0 * e / (1.0 + e * e)
 }
 
-/// A unit's value and its derivative with respect to its (single) pre-activation.
+/// A unit's value and its derivative with respect to its (single) pre-activation, as training
+/// and polishing compute them (`exp` clamped at [`EXP_TRAINING_LIMIT`]).
 ///
-/// Used by training, which needs both; the product unit has two inputs and is handled by the
-/// layer code directly.
+/// The product and the division have two inputs and are handled by the layer code directly.
 #[inline(always)]
 pub fn value_and_derivative(kind: UnitKind, z: f64) -> (f64, f64) {
     match kind {
-        UnitKind::Id | UnitKind::Mul => (z, 1.0),
+        UnitKind::Id | UnitKind::Mul | UnitKind::Div => (z, 1.0),
+        UnitKind::Exp => {
+            if z < EXP_TRAINING_LIMIT {
+                let e = z.exp();
+                (e, e)
+            } else {
+                (EXP_TRAINING_LIMIT.exp(), 0.0)
+            }
+        }
+        UnitKind::Square => (z * z, 2.0 * z),
+        UnitKind::Gauss => {
+            let e = (-(z * z)).exp();
+            (e, -2.0 * z * e)
+        }
         UnitKind::Sin => {
             let (s, c) = z.sin_cos();
             (s, c)
@@ -112,11 +163,15 @@ pub fn value_and_derivative(kind: UnitKind, z: f64) -> (f64, f64) {
     }
 }
 
-/// A unit's value at pre-activation `z` (not for [`UnitKind::Mul`], which takes two).
+/// A unit's value at pre-activation `z` as the model computes it (not for the two-input
+/// [`UnitKind::Mul`] and [`UnitKind::Div`]).
 #[inline]
 pub fn value(kind: UnitKind, z: f64) -> f64 {
     match kind {
-        UnitKind::Id | UnitKind::Mul => z,
+        UnitKind::Id | UnitKind::Mul | UnitKind::Div => z,
+        UnitKind::Exp => z.exp(),
+        UnitKind::Square => z * z,
+        UnitKind::Gauss => (-(z * z)).exp(),
         UnitKind::Sin => z.sin(),
         UnitKind::Cos => z.cos(),
         UnitKind::Sigmoid => sigmoid(z),
@@ -152,6 +207,18 @@ pub struct UnitCounts {
     /// Hyperbolic tangent units (not the paper's; the MLP baseline's).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub tanh: usize,
+    /// Exponential units.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub exp: usize,
+    /// Square units.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub square: usize,
+    /// Analytic-quotient division units (two pre-activations each).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub div: usize,
+    /// Gaussian units `e^(−z²)`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub gauss: usize,
 }
 
 fn is_zero(n: &usize) -> bool {
@@ -168,7 +235,7 @@ impl UnitCounts {
             sigmoid: k,
             mul: k,
             sech: k,
-            tanh: 0,
+            ..UnitCounts::default()
         }
     }
 
@@ -182,6 +249,10 @@ impl UnitCounts {
             UnitKind::Mul => self.mul,
             UnitKind::Sech => self.sech,
             UnitKind::Tanh => self.tanh,
+            UnitKind::Exp => self.exp,
+            UnitKind::Square => self.square,
+            UnitKind::Div => self.div,
+            UnitKind::Gauss => self.gauss,
         }
     }
 
@@ -195,6 +266,10 @@ impl UnitCounts {
             UnitKind::Mul => &mut self.mul,
             UnitKind::Sech => &mut self.sech,
             UnitKind::Tanh => &mut self.tanh,
+            UnitKind::Exp => &mut self.exp,
+            UnitKind::Square => &mut self.square,
+            UnitKind::Div => &mut self.div,
+            UnitKind::Gauss => &mut self.gauss,
         }
     }
 
@@ -203,9 +278,10 @@ impl UnitCounts {
         UnitKind::ALL.iter().map(|&k| self.get(k)).sum()
     }
 
-    /// Number of pre-activations (rows of the layer's weight matrix): product units take two.
+    /// Number of pre-activations (rows of the layer's weight matrix): products and divisions
+    /// take two.
     pub fn pre_activations(&self) -> usize {
-        self.outputs() + self.mul
+        self.outputs() + self.mul + self.div
     }
 
     /// Blocks of units in canonical order: `(kind, count, first output, first pre-activation)`.
@@ -221,11 +297,7 @@ impl UnitCounts {
                 pre,
             };
             out += count;
-            pre += if kind == UnitKind::Mul {
-                2 * count
-            } else {
-                count
-            };
+            pre += kind.arity() * count;
             block
         })
     }
@@ -239,13 +311,9 @@ impl UnitCounts {
 }
 
 impl UnitBlock {
-    /// Pre-activations each unit of the block consumes (2 for products, else 1).
+    /// Pre-activations each unit of the block consumes (2 for products and divisions, else 1).
     pub fn width(&self) -> usize {
-        if self.kind == UnitKind::Mul {
-            2
-        } else {
-            1
-        }
+        self.kind.arity()
     }
 }
 
@@ -278,7 +346,15 @@ pub fn apply_blocks(blocks: &[UnitBlock], z: &[f64], y: &mut [f64]) {
                     *o = pair[0] * pair[1];
                 }
             }
+            UnitKind::Div => {
+                for (o, pair) in outs.iter_mut().zip(pre.chunks_exact(2)) {
+                    *o = analytic_quotient(pair[0], pair[1]);
+                }
+            }
             UnitKind::Id => outs.copy_from_slice(pre),
+            UnitKind::Exp => map_into(outs, pre, f64::exp),
+            UnitKind::Square => map_into(outs, pre, |z| z * z),
+            UnitKind::Gauss => map_into(outs, pre, |z| (-(z * z)).exp()),
             UnitKind::Sin => map_into(outs, pre, f64::sin),
             UnitKind::Cos => map_into(outs, pre, f64::cos),
             UnitKind::Sigmoid => map_into(outs, pre, sigmoid),
@@ -313,6 +389,9 @@ mod tests {
             UnitKind::Sigmoid,
             UnitKind::Sech,
             UnitKind::Tanh,
+            UnitKind::Exp,
+            UnitKind::Square,
+            UnitKind::Gauss,
         ] {
             for &z in &[-30.0, -3.1, -0.7, -1e-3, 0.0, 0.2, 1.9, 12.0] {
                 let (v, d) = value_and_derivative(kind, z);
@@ -324,6 +403,14 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn exp_is_clamped_in_training_only() {
+        let (v, d) = value_and_derivative(UnitKind::Exp, 800.0);
+        assert_eq!((v, d), (EXP_TRAINING_LIMIT.exp(), 0.0));
+        assert!(value(UnitKind::Exp, 800.0).is_infinite());
+        assert_eq!(value(UnitKind::Exp, 1.5), 1.5f64.exp());
     }
 
     #[test]
@@ -346,6 +433,7 @@ mod tests {
             mul: 2,
             sech: 1,
             tanh: 1,
+            ..UnitCounts::default()
         };
         assert_eq!(c.outputs(), 8);
         assert_eq!(c.pre_activations(), 10);
@@ -364,5 +452,40 @@ mod tests {
         assert_eq!(y[4..6], [12.0, -10.0]);
         assert_eq!(y[6], 1.0);
         assert_eq!(y[7], 0.5f64.tanh());
+    }
+
+    #[test]
+    fn the_wider_library_lays_out_after_the_paper_units() {
+        let c = UnitCounts {
+            id: 1,
+            mul: 1,
+            exp: 1,
+            square: 2,
+            div: 1,
+            ..UnitCounts::default()
+        };
+        assert_eq!(c.outputs(), 6);
+        assert_eq!(c.pre_activations(), 8);
+        let blocks: Vec<UnitBlock> = c.blocks().filter(|b| b.count > 0).collect();
+        let kinds: Vec<UnitKind> = blocks.iter().map(|b| b.kind).collect();
+        assert_eq!(
+            kinds,
+            [
+                UnitKind::Id,
+                UnitKind::Mul,
+                UnitKind::Exp,
+                UnitKind::Square,
+                UnitKind::Div
+            ]
+        );
+        // Rows: id, mul a, mul b, exp, square, square, div a, div b.
+        let z = [1.0, 2.0, 3.0, 0.5, -3.0, 0.25, 6.0, 0.75];
+        let mut y = [0.0; 6];
+        apply_blocks(&blocks, &z, &mut y);
+        assert_eq!(y[..2], [1.0, 6.0]);
+        assert_eq!(y[2], 0.5f64.exp());
+        assert_eq!(y[3..5], [9.0, 0.0625]);
+        assert_eq!(y[5], 6.0 / 1.5625f64.sqrt());
+        assert_eq!(c.unit_of_output(5), Some((UnitKind::Div, 0)));
     }
 }

@@ -117,6 +117,10 @@ fn architectures() -> Vec<Vec<UnitCounts>> {
         mul: 2,
         sech: 1,
         tanh: 2,
+        exp: 1,
+        square: 1,
+        div: 2,
+        gauss: 1,
     };
     let sparse = UnitCounts {
         id: 0,
@@ -126,6 +130,10 @@ fn architectures() -> Vec<Vec<UnitCounts>> {
         mul: 1,
         sech: 2,
         tanh: 0,
+        exp: 0,
+        square: 1,
+        div: 1,
+        gauss: 2,
     };
     let mlp = UnitCounts {
         tanh: 3,

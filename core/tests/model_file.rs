@@ -314,3 +314,96 @@ fn size_limits_refuse_absurd_model_files() {
         "{err}"
     );
 }
+
+/// A searched model of Φ4 (three networks, each with its front), from a small search.
+fn searched_model() -> Model {
+    use eqln_core::search::{search, Observer, SearchConfig, SearchSpace, UnitSet};
+    let mut config = SearchConfig::standard();
+    config.space = SearchSpace {
+        unit_sets: vec![
+            UnitSet::new(&["id", "cos", "mul"], &[[1, 1], [2, 1]]),
+            UnitSet::new(&["id", "sin", "mul"], &[[1, 1], [2, 1]]),
+        ],
+        l1: vec![0.0, 4e-4],
+        starts: 1,
+    };
+    config.epochs = 30;
+    config.polish_iterations = vec![5, 10];
+    config.term_attempts = 2;
+    let observer = Observer {
+        search: &|_| {},
+        training: &|_| {},
+        checkpoint: None,
+    };
+    search(&BuiltinTask::Phi4.task(), &config, &[], &observer).unwrap()
+}
+
+#[test]
+fn the_pareto_front_round_trips_through_the_model_file() {
+    use eqln_core::model::Pick;
+    let model = searched_model();
+    let record = model.search_record().expect("a searched model has a front");
+    assert_eq!(record.networks.len(), 3);
+    assert_eq!(record.selection, "edge");
+    let [lo, hi] = BuiltinTask::Phi4.task().domain.training_box[0];
+    assert_eq!(record.edge, vec![vec![lo], vec![hi]]);
+    let text = model.to_json();
+    let back = Model::from_json(&text, Path::new("m.json")).unwrap();
+    assert_eq!(back, model);
+    assert_eq!(back.search_record(), Some(record.clone()));
+    assert_eq!(back.to_json(), text);
+    // Every front candidate can stand in for the picked one, and round-trips too.
+    for (g, f) in record.networks.iter().enumerate() {
+        for k in 0..f.front.len() {
+            let name = model.outputs[f.outputs[0]].clone();
+            let picked = model.with_pick(&Pick::Named(vec![(name, k)])).unwrap();
+            assert_eq!(picked.search_record().unwrap().networks[g].picked, k);
+            assert_eq!(
+                picked.networks[g].network.nonzero_count(),
+                f.front[k].complexity
+            );
+            let again = Model::from_json(&picked.to_json(), Path::new("p.json")).unwrap();
+            assert_eq!(again, picked);
+        }
+    }
+    let longest = record.networks.iter().map(|f| f.front.len()).max().unwrap();
+    let err = model
+        .with_pick(&Pick::All(longest))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("candidates"), "{err}");
+    assert!(Pick::parse("x=1,z=0").is_ok() && Pick::parse("2").is_ok());
+    assert!(Pick::parse("x=").is_err() && Pick::parse("").is_err());
+}
+
+#[test]
+fn a_damaged_front_is_refused_with_its_place() {
+    let model = searched_model();
+    let mut v: serde_json::Value = serde_json::from_str(&model.to_json()).unwrap();
+    v["training"]["search"]["networks"][1]["front"][0]["network"]["output"]["weights"][0]
+        .as_array_mut()
+        .unwrap()
+        .pop();
+    let err = Model::from_json(&v.to_string(), Path::new("bad.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("training.search.networks[1].front[0].network.output.weights[0]"),
+        "{err}"
+    );
+    let mut v: serde_json::Value = serde_json::from_str(&model.to_json()).unwrap();
+    v["training"]["search"]["networks"][0]["picked"] = 99.into();
+    let err = Model::from_json(&v.to_string(), Path::new("bad.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("training.search.networks[0].picked"), "{err}");
+    let mut v: serde_json::Value = serde_json::from_str(&model.to_json()).unwrap();
+    v["training"]["search"]["networks"][0]["front"][0]["score"] = "x".into();
+    let err = Model::from_json(&v.to_string(), Path::new("bad.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("training.search") && err.contains("score"),
+        "{err}"
+    );
+}

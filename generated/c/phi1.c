@@ -6,26 +6,26 @@
  * - feature range g1 in [0.085, 0.4]
  * - time s in [0, 1]
  *
- * Equations (constants rounded to 4 significant digits):
+ * Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
  *
  * ```text
- * x = −3.289e-6·γ₁ − 0.1737·s + 0.57
- * y = 1.865e-5·γ₁ + 0.9849·s − 0.41
- * z = −0.5488 + 0.5372·sin(−1.254·cos(1.941·γ₁ + 2.514·s)) + 1.065·sech(1.042·γ₁·s − 1.875·γ₁² + 4.493·s² − 0.5877·γ₁ − 0.7611·s + 0.2083·cos(1.941·γ₁ + 2.514·s))
+ * x = −0.1736·s + 0.57
+ * y = 0.9848·s − 0.41
+ * z = 1.9·γ₁·exp(−11.34·s² + 11.34·s − 2.834)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 6.1e-16, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
- * - traj_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
- * - traj_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
- * - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 19 arithmetic operations, 3 calls of sin/cos/exp/tanh
- * - eval_dt: 21 arithmetic operations, 5 calls of sin/cos/exp/tanh
- * - eval_dt2: 39 arithmetic operations, 6 calls of sin/cos/exp/tanh
+ * - traj: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 8 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 0 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 8 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi1.h"
 
@@ -36,172 +36,96 @@ const double traj_feature_box[1][2] = {{0.085, 0.4}};
 const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
-/* 2 / (e^z + e^-z), evaluated so that e^... never overflows. */
-static double eqln_sech(double z) {
-    const double e = exp(z < 0.0 ? z : -z);
-    return 2.0 * e / (1.0 + e * e);
-}
-
 void traj(const double gamma[1], double t, double out[3]) {
-    const double v0 = 1.9414722812305707 * gamma[0] + 2.5140105387256235 * t;
-    const double v1 = -1.463478249788215 * gamma[0] - 1.8950565396850796 * t;
-    const double v2 = -0.3514098328813714 - 1.1211447441844986 * gamma[0]
-                          + 2.074541873861197 * t;
-    const double v3 = cos(v0);
-    const double v4 = v1 * v2;
-    const double v5 = -1.2537934547491376 * v3;
-    const double v6 = 0.2083086341841684 * v3 - 1.1428532135812872 * v4;
-    const double v7 = sin(v5);
-    const double v8 = eqln_sech(v6);
-    const double v9 = 0.5699882467600131 - 3.2888607414672286e-6 * gamma[0]
-                          - 0.17368161936893986 * t;
-    const double v10 = -0.4100359578376715 + 1.8649592939180286e-5 * gamma[0]
-                           + 0.9848673315378363 * t;
-    const double v11 = -0.5488149993894961 + 0.5372217541550847 * v7 + 1.0653516460667258 * v8;
-    out[0] = v9;
-    out[1] = v10;
-    out[2] = v11;
+    const double v0 = 0.57 - 0.1736481776669303 * t;
+    const double v1 = -0.41 + 0.984807753012208 * t;
+    const double v2 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v3 = v2 * v2;
+    const double v4 = -v3;
+    const double v5 = exp(v4);
+    const double v6 = gamma[0] * v5;
+    const double v7 = 1.8997251447687273 * v6;
+    out[0] = v0;
+    out[1] = v1;
+    out[2] = v7;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[1], double t, double out[3]) {
-    const double v0 = 1.9414722812305707 * gamma[0] + 2.5140105387256235 * t;
-    const double v1 = -1.463478249788215 * gamma[0] - 1.8950565396850796 * t;
-    const double v2 = -0.3514098328813714 - 1.1211447441844986 * gamma[0]
-                          + 2.074541873861197 * t;
-    const double v3 = cos(v0);
-    const double v4 = v1 * v2;
-    const double v5 = -1.2537934547491376 * v3;
-    const double v6 = 0.2083086341841684 * v3 - 1.1428532135812872 * v4;
-    const double v7 = eqln_sech(v6);
-    const double v8 = sin(v0);
-    const double v9 = -0.7610733855166882 + 1.0416126831110484 * gamma[0]
-                          + 8.985967150604303 * t - 0.5236901016465401 * v8;
-    const double v10 = cos(v5);
-    const double v11 = v8 * v10;
-    const double v12 = tanh(v6);
-    const double v13 = v7 * v9 * v12;
-    const double v14 = 1.6933498079567375 * v11 - 1.0653516460667258 * v13;
-    out[0] = -0.17368161936893986;
-    out[1] = 0.9848673315378363;
-    out[2] = v14;
+    const double v0 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v1 = v0 * v0;
+    const double v2 = -v1;
+    const double v3 = exp(v2);
+    const double v4 = 11.337868480725627 - 22.675736961451253 * t;
+    const double v5 = gamma[0] * v3 * v4;
+    const double v6 = 1.8997251447687273 * v5;
+    out[0] = -0.1736481776669303;
+    out[1] = 0.984807753012208;
+    out[2] = v6;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[1], double t, double out[3]) {
-    const double v0 = 1.9414722812305707 * gamma[0] + 2.5140105387256235 * t;
-    const double v1 = -1.463478249788215 * gamma[0] - 1.8950565396850796 * t;
-    const double v2 = -0.3514098328813714 - 1.1211447441844986 * gamma[0]
-                          + 2.074541873861197 * t;
-    const double v3 = cos(v0);
-    const double v4 = v1 * v2;
-    const double v5 = -1.2537934547491376 * v3;
-    const double v6 = 0.2083086341841684 * v3 - 1.1428532135812872 * v4;
-    const double v7 = sin(v5);
-    const double v8 = eqln_sech(v6);
-    const double v9 = sin(v0);
-    const double v10 = -0.7610733855166882 + 1.0416126831110484 * gamma[0]
-                           + 8.985967150604303 * t - 0.5236901016465401 * v9;
-    const double v11 = cos(v5);
-    const double v12 = tanh(v6);
-    const double v13 = 8.985967150604303 - 1.3165624345656948 * v3;
-    const double v14 = v3 * v11;
-    const double v15 = v7 * v9 * v9;
-    const double v16 = v8 * v10 * v10 * v12 * v12;
-    const double v17 = v8 * v12 * v13;
-    const double v18 = v8 * v8 * v8 * v10 * v10;
-    const double v19 = 4.257099262952249 * v14 - 5.337523192106907 * v15
-                           + 1.0653516460667258 * v16 - 1.0653516460667258 * v17
-                           - 1.0653516460667258 * v18;
+    const double v0 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v1 = v0 * v0;
+    const double v2 = -v1;
+    const double v3 = exp(v2);
+    const double v4 = gamma[0] * v3;
+    const double v5 = 11.337868480725627 - 22.675736961451253 * t;
+    const double v6 = gamma[0] * v3 * v5 * v5;
+    const double v7 = -43.07766768183056 * v4 + 1.8997251447687273 * v6;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = v19;
+    out[2] = v7;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[1]) {
-    const double v0 = 1.9414722812305707 * gamma[0];
-    const double v1 = -1.463478249788215 * gamma[0];
-    const double v2 = -0.3514098328813714 - 1.1211447441844986 * gamma[0];
-    const double v3 = 0.5699882467600131 - 3.2888607414672286e-6 * gamma[0];
-    const double v4 = -0.4100359578376715 + 1.8649592939180286e-5 * gamma[0];
-    const double v5 = -0.7610733855166882 + 1.0416126831110484 * gamma[0];
-    state->s[0] = v0;
-    state->s[1] = v1;
-    state->s[2] = v2;
-    state->s[3] = v3;
-    state->s[4] = v4;
-    state->s[5] = v5;
+    state->s[0] = gamma[0];
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[0] + 2.5140105387256235 * t;
-    const double v1 = state->s[1] - 1.8950565396850796 * t;
-    const double v2 = state->s[2] + 2.074541873861197 * t;
-    const double v3 = cos(v0);
-    const double v4 = v1 * v2;
-    const double v5 = -1.2537934547491376 * v3;
-    const double v6 = 0.2083086341841684 * v3 - 1.1428532135812872 * v4;
-    const double v7 = sin(v5);
-    const double v8 = eqln_sech(v6);
-    const double v9 = state->s[3] - 0.17368161936893986 * t;
-    const double v10 = state->s[4] + 0.9848673315378363 * t;
-    const double v11 = -0.5488149993894961 + 0.5372217541550847 * v7 + 1.0653516460667258 * v8;
-    out[0] = v9;
-    out[1] = v10;
-    out[2] = v11;
+    const double v0 = 0.57 - 0.1736481776669303 * t;
+    const double v1 = -0.41 + 0.984807753012208 * t;
+    const double v2 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v3 = v2 * v2;
+    const double v4 = -v3;
+    const double v5 = exp(v4);
+    const double v6 = state->s[0] * v5;
+    const double v7 = 1.8997251447687273 * v6;
+    out[0] = v0;
+    out[1] = v1;
+    out[2] = v7;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[0] + 2.5140105387256235 * t;
-    const double v1 = state->s[1] - 1.8950565396850796 * t;
-    const double v2 = state->s[2] + 2.074541873861197 * t;
-    const double v3 = cos(v0);
-    const double v4 = v1 * v2;
-    const double v5 = -1.2537934547491376 * v3;
-    const double v6 = 0.2083086341841684 * v3 - 1.1428532135812872 * v4;
-    const double v7 = eqln_sech(v6);
-    const double v8 = sin(v0);
-    const double v9 = state->s[5] + 8.985967150604303 * t - 0.5236901016465401 * v8;
-    const double v10 = cos(v5);
-    const double v11 = v8 * v10;
-    const double v12 = tanh(v6);
-    const double v13 = v7 * v9 * v12;
-    const double v14 = 1.6933498079567375 * v11 - 1.0653516460667258 * v13;
-    out[0] = -0.17368161936893986;
-    out[1] = 0.9848673315378363;
-    out[2] = v14;
+    const double v0 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v1 = v0 * v0;
+    const double v2 = -v1;
+    const double v3 = exp(v2);
+    const double v4 = 11.337868480725627 - 22.675736961451253 * t;
+    const double v5 = state->s[0] * v3 * v4;
+    const double v6 = 1.8997251447687273 * v5;
+    out[0] = -0.1736481776669303;
+    out[1] = 0.984807753012208;
+    out[2] = v6;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[0] + 2.5140105387256235 * t;
-    const double v1 = state->s[1] - 1.8950565396850796 * t;
-    const double v2 = state->s[2] + 2.074541873861197 * t;
-    const double v3 = cos(v0);
-    const double v4 = v1 * v2;
-    const double v5 = -1.2537934547491376 * v3;
-    const double v6 = 0.2083086341841684 * v3 - 1.1428532135812872 * v4;
-    const double v7 = sin(v5);
-    const double v8 = eqln_sech(v6);
-    const double v9 = sin(v0);
-    const double v10 = state->s[5] + 8.985967150604303 * t - 0.5236901016465401 * v9;
-    const double v11 = cos(v5);
-    const double v12 = tanh(v6);
-    const double v13 = 8.985967150604303 - 1.3165624345656948 * v3;
-    const double v14 = v3 * v11;
-    const double v15 = v7 * v9 * v9;
-    const double v16 = v8 * v10 * v10 * v12 * v12;
-    const double v17 = v8 * v12 * v13;
-    const double v18 = v8 * v8 * v8 * v10 * v10;
-    const double v19 = 4.257099262952249 * v14 - 5.337523192106907 * v15
-                           + 1.0653516460667258 * v16 - 1.0653516460667258 * v17
-                           - 1.0653516460667258 * v18;
+    const double v0 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v1 = v0 * v0;
+    const double v2 = -v1;
+    const double v3 = exp(v2);
+    const double v4 = state->s[0] * v3;
+    const double v5 = 11.337868480725627 - 22.675736961451253 * t;
+    const double v6 = state->s[0] * v3 * v5 * v5;
+    const double v7 = -43.07766768183056 * v4 + 1.8997251447687273 * v6;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = v19;
+    out[2] = v7;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

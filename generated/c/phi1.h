@@ -6,26 +6,26 @@
  * - feature range g1 in [0.085, 0.4]
  * - time s in [0, 1]
  *
- * Equations (constants rounded to 4 significant digits):
+ * Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
  *
  * ```text
- * x = −3.289e-6·γ₁ − 0.1737·s + 0.57
- * y = 1.865e-5·γ₁ + 0.9849·s − 0.41
- * z = −0.5488 + 0.5372·sin(−1.254·cos(1.941·γ₁ + 2.514·s)) + 1.065·sech(1.042·γ₁·s − 1.875·γ₁² + 4.493·s² − 0.5877·γ₁ − 0.7611·s + 0.2083·cos(1.941·γ₁ + 2.514·s))
+ * x = −0.1736·s + 0.57
+ * y = 0.9848·s − 0.41
+ * z = 1.9·γ₁·exp(−11.34·s² + 11.34·s − 2.834)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 6.1e-16, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
- * - traj_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
- * - traj_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
- * - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 19 arithmetic operations, 3 calls of sin/cos/exp/tanh
- * - eval_dt: 21 arithmetic operations, 5 calls of sin/cos/exp/tanh
- * - eval_dt2: 39 arithmetic operations, 6 calls of sin/cos/exp/tanh
+ * - traj: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 8 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 0 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 8 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -41,7 +41,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[6];
+    double s[1];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

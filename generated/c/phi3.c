@@ -10,26 +10,26 @@
  * - feature range g3 in [-0.2, 0]
  * - time s in [0, 1]
  *
- * Equations (constants rounded to 4 significant digits):
+ * Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
  *
  * ```text
- * x = −0.001583·γ₁·s + 0.1753·γ₂·s + 8.986e-6·γ₁ − 0.0009952·γ₂ − 0.08565·s + 0.5695
- * y = 0.008976·γ₁·s − 0.9942·γ₂·s − 5.097e-5·γ₁ + 0.005645·γ₂ + 0.4858·s − 0.4072
- * z = −0.001305·γ₁·s + 0.1445·γ₂·s + 7.41e-6·γ₁ − 0.0008207·γ₂ − 0.07063·s + 0.08066 − 0.004179·γ₁·s·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) − 0.0009716·γ₁·s·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) + 0.01961·γ₁·s·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) + 0.4629·γ₂·s·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) + 0.1076·γ₂·s·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) − 2.172·γ₂·s·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) + 2.373e-5·γ₁·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) + 5.517e-6·γ₁·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) − 0.0001113·γ₁·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) − 0.002628·γ₂·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) − 0.000611·γ₂·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) + 0.01233·γ₂·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) − 0.2262·s·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) − 0.05259·s·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) + 1.061·s·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) + 0.1761·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) − 0.3168·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844)·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) + 1.198·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844)·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) − 0.2633·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844)² − 0.01974·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) + 1.19·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727)·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) − 0.05941·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727)² − 1.224·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) + 0.1782·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055))²
+ * x = 0.1736·γ₂·s − 0.08682·s + 0.57
+ * y = −0.9848·γ₂·s + 0.4924·s − 0.41
+ * z = 0.3537·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 4.887·γ₂·s − 8.681·s² + 2.443·s − 0.1719 − 37.81·γ₂·s·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) + 3.341·γ₁·exp(−1.844·γ₁ + 0.8499) + 18.91·s·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) − 0.1728·exp(−1.844·γ₁ + 0.8499)² − 2.661·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) − 10.3·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428)²)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.2e-15, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.0e-15, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 45 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - traj_dt: 85 arithmetic operations, 8 calls of sin/cos/exp/tanh
- * - traj_dt2: 112 arithmetic operations, 8 calls of sin/cos/exp/tanh
- * - init (once per gamma): 40 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 31 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - eval_dt: 47 arithmetic operations, 8 calls of sin/cos/exp/tanh
- * - eval_dt2: 80 arithmetic operations, 8 calls of sin/cos/exp/tanh
+ * - traj: 31 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 29 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 31 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 26 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi3.h"
 
@@ -40,295 +40,160 @@ const double traj_feature_box[3][2] = {{0.085, 0.365}, {-0.6, -0.35}, {-0.2, 0.0
 const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
-/* 2 / (e^z + e^-z), evaluated so that e^... never overflows. */
-static double eqln_sech(double z) {
-    const double e = exp(z < 0.0 ? z : -z);
-    return 2.0 * e / (1.0 + e * e);
-}
-
 void traj(const double gamma[3], double t, double out[3]) {
-    const double v0 = 0.7055122120924905 + 0.19184017217726357 * gamma[0]
-                          - 0.013116795810597813 * gamma[1] - 1.9349028849709522 * gamma[2]
-                          + 0.0229050177899252 * t;
-    const double v1 = 0.016522773487917815 - 2.910006405905405 * t;
-    const double v2 = 0.9581488564307385 + 0.01770397901874886 * gamma[0]
-                          - 1.9607354380823752 * gamma[1];
-    const double v3 = cos(v0);
-    const double v4 = v1 * v2;
-    const double v5 = -0.5586673528289157 * v4;
-    const double v6 = 0.7381326251044987 - 4.045548700297653 * gamma[0]
-                          - 1.256665921900173 * gamma[2] - 0.7001656184533407 * v4;
-    const double v7 = 4.639046028087636 * v3 + 1.130041774278044 * v4;
-    const double v8 = sin(v5);
-    const double v9 = cos(v6);
-    const double v10 = eqln_sech(v7);
-    const double v11 = -0.08985683369023188 - 0.28775542708086016 * v8
-                           - 0.06689773411263795 * v9 + 1.3500591835191993 * v10;
-    const double v12 = 0.562403704012713 + 0.17751372232546403 * v4 - 0.5762225178030927 * v8
-                           - 0.5591473201454463 * v9 - 0.08312122056272989 * v10;
-    const double v13 = v11 * v12;
-    const double v14 = 0.5689879042004168 + 0.03072023313229493 * v4;
-    const double v15 = -0.4044191919684982 - 0.17423700425308541 * v4;
-    const double v16 = -1.5881718610100823 * v13;
-    out[0] = v14;
-    out[1] = v15;
-    out[2] = v16;
+    const double v0 = 0.2194036520290214 - 0.4388073040580435 * gamma[1];
+    const double v1 = t * v0;
+    const double v2 = 0.57 - 0.39572763730469035 * v1;
+    const double v3 = 0.38158266547546915 - 0.7631653309509401 * gamma[1];
+    const double v4 = t * v3;
+    const double v5 = -0.41 + 1.2904251714174335 * v4;
+    const double v6 = -0.6810917375788271 + 1.3621834751576556 * gamma[1];
+    const double v7 = 0.849927050068862 - 1.8435138687036667 * gamma[0];
+    const double v8 = -0.49271709686941845 + 2.1576206801753046 * gamma[2];
+    const double v9 = t * v6;
+    const double v10 = exp(v7);
+    const double v11 = v8 * v8;
+    const double v12 = -v11;
+    const double v13 = exp(v12);
+    const double v14 = -2.0378855381016616 * gamma[0] + 0.10541923983985392 * v10;
+    const double v15 = 0.22731487517542398 + 2.3715400966981415 * v9 + 1.7590948960196082 * v13;
+    const double v16 = v10 * v14;
+    const double v17 = v15 * v15;
+    const double v18 = -1.6395262034066194 * v16 - 3.327172773710574 * v17;
+    const double v19 = exp(v18);
+    const double v20 = 0.35371169580854833 * v19;
+    out[0] = v2;
+    out[1] = v5;
+    out[2] = v20;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[3], double t, double out[3]) {
-    const double v0 = 0.7055122120924905 + 0.19184017217726357 * gamma[0]
-                          - 0.013116795810597813 * gamma[1] - 1.9349028849709522 * gamma[2]
-                          + 0.0229050177899252 * t;
-    const double v1 = 0.016522773487917815 - 2.910006405905405 * t;
-    const double v2 = 0.9581488564307385 + 0.01770397901874886 * gamma[0]
-                          - 1.9607354380823752 * gamma[1];
-    const double v3 = cos(v0);
-    const double v4 = v1 * v2;
-    const double v5 = -0.5586673528289157 * v4;
-    const double v6 = 0.7381326251044987 - 4.045548700297653 * gamma[0]
-                          - 1.256665921900173 * gamma[2] - 0.7001656184533407 * v4;
-    const double v7 = 4.639046028087636 * v3 + 1.130041774278044 * v4;
-    const double v8 = sin(v5);
-    const double v9 = cos(v6);
-    const double v10 = eqln_sech(v7);
-    const double v11 = -0.08985683369023188 - 0.28775542708086016 * v8
-                           - 0.06689773411263795 * v9 + 1.3500591835191993 * v10;
-    const double v12 = 0.562403704012713 + 0.17751372232546403 * v4 - 0.5762225178030927 * v8
-                           - 0.5591473201454463 * v9 - 0.08312122056272989 * v10;
-    const double v13 = sin(v0);
-    const double v14 = 1.5576871010377902 + 0.028781811478937193 * gamma[0]
-                           - 3.18761774848434 * gamma[1];
-    const double v15 = 1.952215297586772 + 0.036071617094347745 * gamma[0]
-                           - 3.994971857508668 * gamma[1];
-    const double v16 = -3.150804296176262 - 0.05821827451684758 * gamma[0]
-                           + 6.447738887868279 * gamma[1] - 0.10625743180162914 * v13;
-    const double v17 = cos(v5);
-    const double v18 = v14 * v17;
-    const double v19 = sin(v6);
-    const double v20 = v15 * v19;
-    const double v21 = tanh(v7);
-    const double v22 = v10 * v16 * v21;
-    const double v23 = -0.28775542708086016 * v18 + 0.06689773411263795 * v20
-                           - 1.3500591835191993 * v22;
-    const double v24 = -0.494947188382166 - 0.009145274849200868 * gamma[0]
-                           + 1.01284939780158 * gamma[1] - 0.5762225178030927 * v18
-                           + 0.5591473201454463 * v20 + 0.08312122056272989 * v22;
-    const double v25 = v12 * v23;
-    const double v26 = v11 * v24;
-    const double v27 = -0.08565474722791569 - 0.001582666239803496 * gamma[0]
-                           + 0.17528205268165728 * gamma[1];
-    const double v28 = 0.485810979779254 + 0.008976462618897322 * gamma[0]
-                           - 0.9941532548617722 * gamma[1];
-    const double v29 = -1.5881718610100823 * v25 - 1.5881718610100823 * v26;
-    out[0] = v27;
-    out[1] = v28;
-    out[2] = v29;
+    const double v0 = -0.6810917375788271 + 1.3621834751576556 * gamma[1];
+    const double v1 = 0.849927050068862 - 1.8435138687036667 * gamma[0];
+    const double v2 = -0.49271709686941845 + 2.1576206801753046 * gamma[2];
+    const double v3 = t * v0;
+    const double v4 = exp(v1);
+    const double v5 = v2 * v2;
+    const double v6 = -v5;
+    const double v7 = exp(v6);
+    const double v8 = -2.0378855381016616 * gamma[0] + 0.10541923983985392 * v4;
+    const double v9 = 0.22731487517542398 + 2.3715400966981415 * v3 + 1.7590948960196082 * v7;
+    const double v10 = v4 * v8;
+    const double v11 = v9 * v9;
+    const double v12 = -1.6395262034066194 * v10 - 3.327172773710574 * v11;
+    const double v13 = exp(v12);
+    const double v14 = -0.08682408883346507 + 0.17364817766693041 * gamma[1];
+    const double v15 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
+    const double v16 = -1.6152363651979968 + 3.230472730395997 * gamma[1];
+    const double v17 = v9 * v13 * v16;
+    const double v18 = -2.353719848074397 * v17;
+    out[0] = v14;
+    out[1] = v15;
+    out[2] = v18;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[3], double t, double out[3]) {
-    const double v0 = 0.7055122120924905 + 0.19184017217726357 * gamma[0]
-                          - 0.013116795810597813 * gamma[1] - 1.9349028849709522 * gamma[2]
-                          + 0.0229050177899252 * t;
-    const double v1 = 0.016522773487917815 - 2.910006405905405 * t;
-    const double v2 = 0.9581488564307385 + 0.01770397901874886 * gamma[0]
-                          - 1.9607354380823752 * gamma[1];
-    const double v3 = cos(v0);
-    const double v4 = v1 * v2;
-    const double v5 = -0.5586673528289157 * v4;
-    const double v6 = 0.7381326251044987 - 4.045548700297653 * gamma[0]
-                          - 1.256665921900173 * gamma[2] - 0.7001656184533407 * v4;
-    const double v7 = 4.639046028087636 * v3 + 1.130041774278044 * v4;
-    const double v8 = sin(v5);
-    const double v9 = cos(v6);
-    const double v10 = eqln_sech(v7);
-    const double v11 = -0.08985683369023188 - 0.28775542708086016 * v8
-                           - 0.06689773411263795 * v9 + 1.3500591835191993 * v10;
-    const double v12 = 0.562403704012713 + 0.17751372232546403 * v4 - 0.5762225178030927 * v8
-                           - 0.5591473201454463 * v9 - 0.08312122056272989 * v10;
-    const double v13 = sin(v0);
-    const double v14 = 1.5576871010377902 + 0.028781811478937193 * gamma[0]
-                           - 3.18761774848434 * gamma[1];
-    const double v15 = 1.952215297586772 + 0.036071617094347745 * gamma[0]
-                           - 3.994971857508668 * gamma[1];
-    const double v16 = -3.150804296176262 - 0.05821827451684758 * gamma[0]
-                           + 6.447738887868279 * gamma[1] - 0.10625743180162914 * v13;
-    const double v17 = cos(v5);
-    const double v18 = v14 * v17;
-    const double v19 = sin(v6);
-    const double v20 = v15 * v19;
-    const double v21 = tanh(v7);
-    const double v22 = v10 * v16 * v21;
-    const double v23 = -0.28775542708086016 * v18 + 0.06689773411263795 * v20
-                           - 1.3500591835191993 * v22;
-    const double v24 = -0.494947188382166 - 0.009145274849200868 * gamma[0]
-                           + 1.01284939780158 * gamma[1] - 0.5762225178030927 * v18
-                           + 0.5591473201454463 * v20 + 0.08312122056272989 * v22;
-    const double v25 = v8 * v14 * v14;
-    const double v26 = v9 * v15 * v15;
-    const double v27 = v10 * v16 * v16 * v21 * v21;
-    const double v28 = v3 * v10 * v21;
-    const double v29 = v10 * v10 * v10 * v16 * v16;
-    const double v30 = 0.28775542708086016 * v25 + 0.06689773411263795 * v26
-                           + 1.3500591835191993 * v27 + 0.0032858123362607176 * v28
-                           - 1.3500591835191993 * v29;
-    const double v31 = 0.5762225178030927 * v25 + 0.5591473201454463 * v26
-                           - 0.08312122056272989 * v27 - 0.0002023027843995121 * v28
-                           + 0.08312122056272989 * v29;
-    const double v32 = v23 * v24;
-    const double v33 = v12 * v30;
-    const double v34 = v11 * v31;
-    const double v35 = -3.1763437220201647 * v32 - 1.5881718610100823 * v33
-                           - 1.5881718610100823 * v34;
+    const double v0 = -0.6810917375788271 + 1.3621834751576556 * gamma[1];
+    const double v1 = 0.849927050068862 - 1.8435138687036667 * gamma[0];
+    const double v2 = -0.49271709686941845 + 2.1576206801753046 * gamma[2];
+    const double v3 = t * v0;
+    const double v4 = exp(v1);
+    const double v5 = v2 * v2;
+    const double v6 = -v5;
+    const double v7 = exp(v6);
+    const double v8 = -2.0378855381016616 * gamma[0] + 0.10541923983985392 * v4;
+    const double v9 = 0.22731487517542398 + 2.3715400966981415 * v3 + 1.7590948960196082 * v7;
+    const double v10 = v4 * v8;
+    const double v11 = v9 * v9;
+    const double v12 = -1.6395262034066194 * v10 - 3.327172773710574 * v11;
+    const double v13 = exp(v12);
+    const double v14 = -1.6152363651979968 + 3.230472730395997 * gamma[1];
+    const double v15 = v13 * v14 * v14;
+    const double v16 = v9 * v9 * v13 * v14 * v14;
+    const double v17 = -2.353719848074397 * v15 + 15.662465190910643 * v16;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = v35;
+    out[2] = v17;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[3]) {
-    const double v0 = 0.9581488564307385 + 0.01770397901874886 * gamma[0]
-                          - 1.9607354380823752 * gamma[1];
-    const double v1 = 1.5576871010377902 + 0.028781811478937193 * gamma[0]
-                          - 3.18761774848434 * gamma[1];
-    const double v2 = 1.952215297586772 + 0.036071617094347745 * gamma[0]
-                          - 3.994971857508668 * gamma[1];
-    const double v3 = -0.08565474722791569 - 0.001582666239803496 * gamma[0]
-                          + 0.17528205268165728 * gamma[1];
-    const double v4 = 0.485810979779254 + 0.008976462618897322 * gamma[0]
-                          - 0.9941532548617722 * gamma[1];
-    const double v5 = 0.7055122120924905 + 0.19184017217726357 * gamma[0]
-                          - 0.013116795810597813 * gamma[1] - 1.9349028849709522 * gamma[2];
-    const double v6 = 0.7381326251044987 - 4.045548700297653 * gamma[0]
-                          - 1.256665921900173 * gamma[2];
-    const double v7 = -3.150804296176262 - 0.05821827451684758 * gamma[0]
-                          + 6.447738887868279 * gamma[1];
-    const double v8 = -0.494947188382166 - 0.009145274849200868 * gamma[0]
-                          + 1.01284939780158 * gamma[1];
-    const double v9 = v1 * v1;
-    const double v10 = v2 * v2;
-    state->s[0] = v5;
-    state->s[1] = v0;
-    state->s[2] = v6;
-    state->s[3] = v1;
-    state->s[4] = v2;
-    state->s[5] = v7;
-    state->s[6] = v8;
-    state->s[7] = v3;
-    state->s[8] = v4;
-    state->s[9] = v9;
-    state->s[10] = v10;
+    const double v0 = 0.2194036520290214 - 0.4388073040580435 * gamma[1];
+    const double v1 = 0.38158266547546915 - 0.7631653309509401 * gamma[1];
+    const double v2 = -0.6810917375788271 + 1.3621834751576556 * gamma[1];
+    const double v3 = 0.849927050068862 - 1.8435138687036667 * gamma[0];
+    const double v4 = -0.49271709686941845 + 2.1576206801753046 * gamma[2];
+    const double v5 = exp(v3);
+    const double v6 = v4 * v4;
+    const double v7 = -v6;
+    const double v8 = exp(v7);
+    const double v9 = -2.0378855381016616 * gamma[0] + 0.10541923983985392 * v5;
+    const double v10 = v5 * v9;
+    const double v11 = -0.08682408883346507 + 0.17364817766693041 * gamma[1];
+    const double v12 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
+    const double v13 = -1.6152363651979968 + 3.230472730395997 * gamma[1];
+    const double v14 = 0.22731487517542398 + 1.7590948960196082 * v8;
+    const double v15 = -1.6395262034066194 * v10;
+    const double v16 = v13 * v13;
+    const double v17 = v13 * v13;
+    state->s[0] = v0;
+    state->s[1] = v1;
+    state->s[2] = v2;
+    state->s[3] = v14;
+    state->s[4] = v15;
+    state->s[5] = v11;
+    state->s[6] = v12;
+    state->s[7] = v13;
+    state->s[8] = v16;
+    state->s[9] = v17;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[0] + 0.0229050177899252 * t;
-    const double v1 = 0.016522773487917815 - 2.910006405905405 * t;
-    const double v2 = cos(v0);
-    const double v3 = v1 * state->s[1];
-    const double v4 = -0.5586673528289157 * v3;
-    const double v5 = state->s[2] - 0.7001656184533407 * v3;
-    const double v6 = 4.639046028087636 * v2 + 1.130041774278044 * v3;
-    const double v7 = sin(v4);
-    const double v8 = cos(v5);
-    const double v9 = eqln_sech(v6);
-    const double v10 = -0.08985683369023188 - 0.28775542708086016 * v7
-                           - 0.06689773411263795 * v8 + 1.3500591835191993 * v9;
-    const double v11 = 0.562403704012713 + 0.17751372232546403 * v3 - 0.5762225178030927 * v7
-                           - 0.5591473201454463 * v8 - 0.08312122056272989 * v9;
-    const double v12 = v10 * v11;
-    const double v13 = 0.5689879042004168 + 0.03072023313229493 * v3;
-    const double v14 = -0.4044191919684982 - 0.17423700425308541 * v3;
-    const double v15 = -1.5881718610100823 * v12;
-    out[0] = v13;
-    out[1] = v14;
-    out[2] = v15;
+    const double v0 = t * state->s[0];
+    const double v1 = 0.57 - 0.39572763730469035 * v0;
+    const double v2 = t * state->s[1];
+    const double v3 = -0.41 + 1.2904251714174335 * v2;
+    const double v4 = t * state->s[2];
+    const double v5 = state->s[3] + 2.3715400966981415 * v4;
+    const double v6 = v5 * v5;
+    const double v7 = state->s[4] - 3.327172773710574 * v6;
+    const double v8 = exp(v7);
+    const double v9 = 0.35371169580854833 * v8;
+    out[0] = v1;
+    out[1] = v3;
+    out[2] = v9;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[0] + 0.0229050177899252 * t;
-    const double v1 = 0.016522773487917815 - 2.910006405905405 * t;
-    const double v2 = cos(v0);
-    const double v3 = v1 * state->s[1];
-    const double v4 = -0.5586673528289157 * v3;
-    const double v5 = state->s[2] - 0.7001656184533407 * v3;
-    const double v6 = 4.639046028087636 * v2 + 1.130041774278044 * v3;
-    const double v7 = sin(v4);
-    const double v8 = cos(v5);
-    const double v9 = eqln_sech(v6);
-    const double v10 = -0.08985683369023188 - 0.28775542708086016 * v7
-                           - 0.06689773411263795 * v8 + 1.3500591835191993 * v9;
-    const double v11 = 0.562403704012713 + 0.17751372232546403 * v3 - 0.5762225178030927 * v7
-                           - 0.5591473201454463 * v8 - 0.08312122056272989 * v9;
-    const double v12 = sin(v0);
-    const double v13 = state->s[5] - 0.10625743180162914 * v12;
-    const double v14 = cos(v4);
-    const double v15 = state->s[3] * v14;
-    const double v16 = sin(v5);
-    const double v17 = state->s[4] * v16;
-    const double v18 = tanh(v6);
-    const double v19 = v9 * v13 * v18;
-    const double v20 = -0.28775542708086016 * v15 + 0.06689773411263795 * v17
-                           - 1.3500591835191993 * v19;
-    const double v21 = state->s[6] - 0.5762225178030927 * v15 + 0.5591473201454463 * v17
-                           + 0.08312122056272989 * v19;
-    const double v22 = v11 * v20;
-    const double v23 = v10 * v21;
-    const double v24 = -1.5881718610100823 * v22 - 1.5881718610100823 * v23;
-    out[0] = state->s[7];
-    out[1] = state->s[8];
-    out[2] = v24;
+    const double v0 = t * state->s[2];
+    const double v1 = state->s[3] + 2.3715400966981415 * v0;
+    const double v2 = v1 * v1;
+    const double v3 = state->s[4] - 3.327172773710574 * v2;
+    const double v4 = exp(v3);
+    const double v5 = v1 * v4 * state->s[7];
+    const double v6 = -2.353719848074397 * v5;
+    out[0] = state->s[5];
+    out[1] = state->s[6];
+    out[2] = v6;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[0] + 0.0229050177899252 * t;
-    const double v1 = 0.016522773487917815 - 2.910006405905405 * t;
-    const double v2 = cos(v0);
-    const double v3 = v1 * state->s[1];
-    const double v4 = -0.5586673528289157 * v3;
-    const double v5 = state->s[2] - 0.7001656184533407 * v3;
-    const double v6 = 4.639046028087636 * v2 + 1.130041774278044 * v3;
-    const double v7 = sin(v4);
-    const double v8 = cos(v5);
-    const double v9 = eqln_sech(v6);
-    const double v10 = -0.08985683369023188 - 0.28775542708086016 * v7
-                           - 0.06689773411263795 * v8 + 1.3500591835191993 * v9;
-    const double v11 = 0.562403704012713 + 0.17751372232546403 * v3 - 0.5762225178030927 * v7
-                           - 0.5591473201454463 * v8 - 0.08312122056272989 * v9;
-    const double v12 = sin(v0);
-    const double v13 = state->s[5] - 0.10625743180162914 * v12;
-    const double v14 = cos(v4);
-    const double v15 = state->s[3] * v14;
-    const double v16 = sin(v5);
-    const double v17 = state->s[4] * v16;
-    const double v18 = tanh(v6);
-    const double v19 = v9 * v13 * v18;
-    const double v20 = -0.28775542708086016 * v15 + 0.06689773411263795 * v17
-                           - 1.3500591835191993 * v19;
-    const double v21 = state->s[6] - 0.5762225178030927 * v15 + 0.5591473201454463 * v17
-                           + 0.08312122056272989 * v19;
-    const double v22 = state->s[9] * v7;
-    const double v23 = state->s[10] * v8;
-    const double v24 = v9 * v13 * v13 * v18 * v18;
-    const double v25 = v2 * v9 * v18;
-    const double v26 = v9 * v9 * v9 * v13 * v13;
-    const double v27 = 0.28775542708086016 * v22 + 0.06689773411263795 * v23
-                           + 1.3500591835191993 * v24 + 0.0032858123362607176 * v25
-                           - 1.3500591835191993 * v26;
-    const double v28 = 0.5762225178030927 * v22 + 0.5591473201454463 * v23
-                           - 0.08312122056272989 * v24 - 0.0002023027843995121 * v25
-                           + 0.08312122056272989 * v26;
-    const double v29 = v20 * v21;
-    const double v30 = v11 * v27;
-    const double v31 = v10 * v28;
-    const double v32 = -3.1763437220201647 * v29 - 1.5881718610100823 * v30
-                           - 1.5881718610100823 * v31;
+    const double v0 = t * state->s[2];
+    const double v1 = state->s[3] + 2.3715400966981415 * v0;
+    const double v2 = v1 * v1;
+    const double v3 = state->s[4] - 3.327172773710574 * v2;
+    const double v4 = exp(v3);
+    const double v5 = state->s[8] * v4;
+    const double v6 = state->s[9] * v1 * v1 * v4;
+    const double v7 = -2.353719848074397 * v5 + 15.662465190910643 * v6;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = v32;
+    out[2] = v7;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

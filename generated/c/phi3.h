@@ -10,26 +10,26 @@
  * - feature range g3 in [-0.2, 0]
  * - time s in [0, 1]
  *
- * Equations (constants rounded to 4 significant digits):
+ * Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
  *
  * ```text
- * x = −0.001583·γ₁·s + 0.1753·γ₂·s + 8.986e-6·γ₁ − 0.0009952·γ₂ − 0.08565·s + 0.5695
- * y = 0.008976·γ₁·s − 0.9942·γ₂·s − 5.097e-5·γ₁ + 0.005645·γ₂ + 0.4858·s − 0.4072
- * z = −0.001305·γ₁·s + 0.1445·γ₂·s + 7.41e-6·γ₁ − 0.0008207·γ₂ − 0.07063·s + 0.08066 − 0.004179·γ₁·s·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) − 0.0009716·γ₁·s·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) + 0.01961·γ₁·s·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) + 0.4629·γ₂·s·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) + 0.1076·γ₂·s·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) − 2.172·γ₂·s·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) + 2.373e-5·γ₁·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) + 5.517e-6·γ₁·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) − 0.0001113·γ₁·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) − 0.002628·γ₂·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) − 0.000611·γ₂·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) + 0.01233·γ₂·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) − 0.2262·s·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) − 0.05259·s·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) + 1.061·s·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) + 0.1761·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844) − 0.3168·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844)·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) + 1.198·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844)·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) − 0.2633·sin(0.02878·γ₁·s − 3.188·γ₂·s − 0.0001634·γ₁ + 0.0181·γ₂ + 1.558·s − 0.008844)² − 0.01974·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727) + 1.19·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727)·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) − 0.05941·cos(0.03607·γ₁·s − 3.995·γ₂·s − 4.046·γ₁ + 0.02268·γ₂ − 1.257·γ₃ + 1.952·s + 0.727)² − 1.224·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055)) + 0.1782·sech(−0.05822·γ₁·s + 6.448·γ₂·s + 0.0003306·γ₁ − 0.03661·γ₂ − 3.151·s + 0.01789 + 4.639·cos(0.1918·γ₁ − 0.01312·γ₂ − 1.935·γ₃ + 0.02291·s + 0.7055))²
+ * x = 0.1736·γ₂·s − 0.08682·s + 0.57
+ * y = −0.9848·γ₂·s + 0.4924·s − 0.41
+ * z = 0.3537·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 4.887·γ₂·s − 8.681·s² + 2.443·s − 0.1719 − 37.81·γ₂·s·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) + 3.341·γ₁·exp(−1.844·γ₁ + 0.8499) + 18.91·s·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) − 0.1728·exp(−1.844·γ₁ + 0.8499)² − 2.661·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) − 10.3·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428)²)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.2e-15, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.0e-15, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 45 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - traj_dt: 85 arithmetic operations, 8 calls of sin/cos/exp/tanh
- * - traj_dt2: 112 arithmetic operations, 8 calls of sin/cos/exp/tanh
- * - init (once per gamma): 40 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 31 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - eval_dt: 47 arithmetic operations, 8 calls of sin/cos/exp/tanh
- * - eval_dt2: 80 arithmetic operations, 8 calls of sin/cos/exp/tanh
+ * - traj: 31 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 29 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 31 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 26 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -45,7 +45,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[11];
+    double s[10];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

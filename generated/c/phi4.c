@@ -6,26 +6,26 @@
  * - feature range g1 in [0.06, 0.6]
  * - time s in [0, 1]
  *
- * Equations (constants rounded to 4 significant digits):
+ * Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
  *
  * ```text
  * x = 0
- * y = 1.249·γ₁·s − 0.08699·γ₁ − 0.07938·s + 0.2532 + 0.1837·cos(0.4761·γ₁ + 1.948·s + 0.3177) − 0.3963·cos(0.4162·γ₁ − 1.883·s)
- * z = 0.7704·γ₁·s − 0.05364·γ₁ − 0.04895·s + 0.003408 − 0.4856·cos(0.4761·γ₁ + 1.948·s + 0.3177) + 0.449·cos(0.4162·γ₁ − 1.883·s)
+ * y = 0.8515·γ₁·s·sin(0.7172·s) + 0.4475·γ₁·s·cos(1.392·s − 1.571) + 0.1277·s·sin(0.7172·s) + 0.06712·s·cos(1.392·s − 1.571)
+ * z = γ₁·sin(1.571·s) + 0.15·sin(1.571·s)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 3.3e-16, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 23 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - traj_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - traj_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - init (once per gamma): 9 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt: 12 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt2: 10 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - traj: 17 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 13 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
  */
 #include "phi4.h"
 
@@ -37,108 +37,140 @@ const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
 void traj(const double gamma[1], double t, double out[3]) {
-    const double v0 = 0.31773932956537576 + 0.4761139584961117 * gamma[0]
-                          + 1.947807760179067 * t;
-    const double v1 = 0.41618882714973476 * gamma[0] - 1.8831557985286347 * t;
-    const double v2 = 0.08682007426713197 - 1.2468916870428008 * t;
-    const double v3 = -0.08149475903108441 + 1.2826032159676248 * gamma[0];
-    const double v4 = cos(v0);
-    const double v5 = cos(v1);
-    const double v6 = v2 * v3;
-    const double v7 = 0.24771003728294194 + 0.18369606256218682 * v4 - 0.39631468080375326 * v5
-                          - 0.7811771922621912 * v6;
-    const double v8 = -0.48557517305963405 * v4 + 0.4490409545214702 * v5
-                          - 0.4817193583682025 * v6;
+    const double v0 = -0.7171687383973283 * t;
+    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
+    const double v2 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
+    const double v3 = sin(v0);
+    const double v4 = cos(v1);
+    const double v5 = 0.8479077351829726 * v3 - 0.4456046716389979 * v4;
+    const double v6 = t * v2 * v5;
+    const double v7 = -5.748132247962445e-10 + 0.6504040802724036 * v6;
+    const double v8 = -1.5707963267948966 * t;
+    const double v9 = sin(v8);
+    const double v10 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    const double v11 = v9 * v10;
+    const double v12 = 1.1474091177012904 * v11;
     out[0] = 0.0;
     out[1] = v7;
-    out[2] = v8;
+    out[2] = v12;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[1], double t, double out[3]) {
-    const double v0 = 0.31773932956537576 + 0.4761139584961117 * gamma[0]
-                          + 1.947807760179067 * t;
-    const double v1 = 0.41618882714973476 * gamma[0] - 1.8831557985286347 * t;
-    const double v2 = sin(v0);
-    const double v3 = sin(v1);
-    const double v4 = -0.07937942786093691 + 1.2493111295325587 * gamma[0]
-                          - 0.3578046161729669 * v2 - 0.7463222891976129 * v3;
-    const double v5 = -0.048949978872362285 + 0.7703980117211192 * gamma[0]
-                          + 0.9458070902358486 * v2 + 0.8456140772839396 * v3;
+    const double v0 = -0.7171687383973283 * t;
+    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
+    const double v2 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
+    const double v3 = sin(v0);
+    const double v4 = cos(v1);
+    const double v5 = 0.8479077351829726 * v3 - 0.4456046716389979 * v4;
+    const double v6 = -1.5707963267948966 * t;
+    const double v7 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    const double v8 = cos(v0);
+    const double v9 = sin(v1);
+    const double v10 = -0.6080929207185084 * v8 + 0.620452787563861 * v9;
+    const double v11 = v2 * v5;
+    const double v12 = t * v2 * v10;
+    const double v13 = 0.6504040802724036 * v11 + 0.6504040802724036 * v12;
+    const double v14 = cos(v6);
+    const double v15 = v7 * v14;
+    const double v16 = -1.80234602741616 * v15;
     out[0] = 0.0;
-    out[1] = v4;
-    out[2] = v5;
+    out[1] = v13;
+    out[2] = v16;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[1], double t, double out[3]) {
-    const double v0 = 0.31773932956537576 + 0.4761139584961117 * gamma[0]
-                          + 1.947807760179067 * t;
-    const double v1 = 0.41618882714973476 * gamma[0] - 1.8831557985286347 * t;
-    const double v2 = cos(v0);
-    const double v3 = cos(v1);
-    const double v4 = -0.6969346080095974 * v2 + 1.4054411464736494 * v3;
-    const double v5 = 1.8422503899937692 * v2 - 1.5924230529546919 * v3;
+    const double v0 = -0.7171687383973283 * t;
+    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
+    const double v2 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
+    const double v3 = sin(v0);
+    const double v4 = cos(v1);
+    const double v5 = -1.5707963267948966 * t;
+    const double v6 = sin(v5);
+    const double v7 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    const double v8 = v6 * v7;
+    const double v9 = cos(v0);
+    const double v10 = sin(v1);
+    const double v11 = -0.6080929207185084 * v9 + 0.620452787563861 * v10;
+    const double v12 = -0.43610523278003926 * v3 + 0.8639084957970063 * v4;
+    const double v13 = v2 * v11;
+    const double v14 = t * v2 * v12;
+    const double v15 = 1.3008081605448072 * v13 + 0.6504040802724036 * v14;
+    const double v16 = -2.831118519478678 * v8;
     out[0] = 0.0;
-    out[1] = v4;
-    out[2] = v5;
+    out[1] = v15;
+    out[2] = v16;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[1]) {
-    const double v0 = -0.08149475903108441 + 1.2826032159676248 * gamma[0];
-    const double v1 = 0.31773932956537576 + 0.4761139584961117 * gamma[0];
-    const double v2 = 0.41618882714973476 * gamma[0];
-    const double v3 = -0.07937942786093691 + 1.2493111295325587 * gamma[0];
-    const double v4 = -0.048949978872362285 + 0.7703980117211192 * gamma[0];
-    state->s[0] = v1;
-    state->s[1] = v2;
-    state->s[2] = v0;
-    state->s[3] = v3;
-    state->s[4] = v4;
+    const double v0 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
+    const double v1 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    state->s[0] = v0;
+    state->s[1] = v1;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[0] + 1.947807760179067 * t;
-    const double v1 = state->s[1] - 1.8831557985286347 * t;
-    const double v2 = 0.08682007426713197 - 1.2468916870428008 * t;
-    const double v3 = cos(v0);
-    const double v4 = cos(v1);
-    const double v5 = v2 * state->s[2];
-    const double v6 = 0.24771003728294194 + 0.18369606256218682 * v3 - 0.39631468080375326 * v4
-                          - 0.7811771922621912 * v5;
-    const double v7 = -0.48557517305963405 * v3 + 0.4490409545214702 * v4
-                          - 0.4817193583682025 * v5;
+    const double v0 = -0.7171687383973283 * t;
+    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
+    const double v2 = sin(v0);
+    const double v3 = cos(v1);
+    const double v4 = 0.8479077351829726 * v2 - 0.4456046716389979 * v3;
+    const double v5 = t * state->s[0] * v4;
+    const double v6 = -5.748132247962445e-10 + 0.6504040802724036 * v5;
+    const double v7 = -1.5707963267948966 * t;
+    const double v8 = sin(v7);
+    const double v9 = v8 * state->s[1];
+    const double v10 = 1.1474091177012904 * v9;
     out[0] = 0.0;
     out[1] = v6;
-    out[2] = v7;
+    out[2] = v10;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[0] + 1.947807760179067 * t;
-    const double v1 = state->s[1] - 1.8831557985286347 * t;
+    const double v0 = -0.7171687383973283 * t;
+    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
     const double v2 = sin(v0);
-    const double v3 = sin(v1);
-    const double v4 = state->s[3] - 0.3578046161729669 * v2 - 0.7463222891976129 * v3;
-    const double v5 = state->s[4] + 0.9458070902358486 * v2 + 0.8456140772839396 * v3;
+    const double v3 = cos(v1);
+    const double v4 = 0.8479077351829726 * v2 - 0.4456046716389979 * v3;
+    const double v5 = -1.5707963267948966 * t;
+    const double v6 = cos(v0);
+    const double v7 = sin(v1);
+    const double v8 = -0.6080929207185084 * v6 + 0.620452787563861 * v7;
+    const double v9 = state->s[0] * v4;
+    const double v10 = t * state->s[0] * v8;
+    const double v11 = 0.6504040802724036 * v9 + 0.6504040802724036 * v10;
+    const double v12 = cos(v5);
+    const double v13 = state->s[1] * v12;
+    const double v14 = -1.80234602741616 * v13;
     out[0] = 0.0;
-    out[1] = v4;
-    out[2] = v5;
+    out[1] = v11;
+    out[2] = v14;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[0] + 1.947807760179067 * t;
-    const double v1 = state->s[1] - 1.8831557985286347 * t;
-    const double v2 = cos(v0);
+    const double v0 = -0.7171687383973283 * t;
+    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
+    const double v2 = sin(v0);
     const double v3 = cos(v1);
-    const double v4 = -0.6969346080095974 * v2 + 1.4054411464736494 * v3;
-    const double v5 = 1.8422503899937692 * v2 - 1.5924230529546919 * v3;
+    const double v4 = -1.5707963267948966 * t;
+    const double v5 = sin(v4);
+    const double v6 = v5 * state->s[1];
+    const double v7 = cos(v0);
+    const double v8 = sin(v1);
+    const double v9 = -0.6080929207185084 * v7 + 0.620452787563861 * v8;
+    const double v10 = -0.43610523278003926 * v2 + 0.8639084957970063 * v3;
+    const double v11 = state->s[0] * v9;
+    const double v12 = t * state->s[0] * v10;
+    const double v13 = 1.3008081605448072 * v11 + 0.6504040802724036 * v12;
+    const double v14 = -2.831118519478678 * v6;
     out[0] = 0.0;
-    out[1] = v4;
-    out[2] = v5;
+    out[1] = v13;
+    out[2] = v14;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

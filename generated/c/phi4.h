@@ -6,26 +6,26 @@
  * - feature range g1 in [0.06, 0.6]
  * - time s in [0, 1]
  *
- * Equations (constants rounded to 4 significant digits):
+ * Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
  *
  * ```text
  * x = 0
- * y = 1.249·γ₁·s − 0.08699·γ₁ − 0.07938·s + 0.2532 + 0.1837·cos(0.4761·γ₁ + 1.948·s + 0.3177) − 0.3963·cos(0.4162·γ₁ − 1.883·s)
- * z = 0.7704·γ₁·s − 0.05364·γ₁ − 0.04895·s + 0.003408 − 0.4856·cos(0.4761·γ₁ + 1.948·s + 0.3177) + 0.449·cos(0.4162·γ₁ − 1.883·s)
+ * y = 0.8515·γ₁·s·sin(0.7172·s) + 0.4475·γ₁·s·cos(1.392·s − 1.571) + 0.1277·s·sin(0.7172·s) + 0.06712·s·cos(1.392·s − 1.571)
+ * z = γ₁·sin(1.571·s) + 0.15·sin(1.571·s)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 3.3e-16, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 23 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - traj_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - traj_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - init (once per gamma): 9 arithmetic operations, 0 calls of sin/cos/exp/tanh
- * - eval: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt: 12 arithmetic operations, 2 calls of sin/cos/exp/tanh
- * - eval_dt2: 10 arithmetic operations, 2 calls of sin/cos/exp/tanh
+ * - traj: 17 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 13 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -41,7 +41,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[5];
+    double s[2];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

@@ -6,24 +6,24 @@
  * - feature range g in [0, 3]
  * - time t in [0, 10]
  *
- * Equations (constants rounded to 4 significant digits):
+ * Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
  *
  * ```text
- * f = −0.1121·γ·t − 0.02499·t² + 0.1426·γ + 0.08593·t − 0.06887 + 0.5002·sin(−0.1498·γ + 1.2·t − 3.372) + 0.3235·cos(−1.225·γ + 0.7558) + 1.159·σ(0.5465·γ + 1.442·t − 0.1295) + 0.102·sech(0.2826·t)
+ * f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t + 0.5·sin(0.15·γ − 1.2·t + 0.2292) + 0.2·cos(1.4·γ − 0.7708) + 1.3·σ(0.5·γ + 1.4·t)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.3e-15, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.4e-15, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 27 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - traj_dt: 23 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - traj_dt2: 30 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - init (once per gamma): 11 arithmetic operations, 1 calls of sin/cos/exp/tanh
- * - eval: 18 arithmetic operations, 3 calls of sin/cos/exp/tanh
- * - eval_dt: 17 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - eval_dt2: 26 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - traj: 30 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #include "toy.h"
 
@@ -44,142 +44,108 @@ static double eqln_sigmoid(double z) {
     }
 }
 
-/* 2 / (e^z + e^-z), evaluated so that e^... never overflows. */
-static double eqln_sech(double z) {
-    const double e = exp(z < 0.0 ? z : -z);
-    return 2.0 * e / (1.0 + e * e);
-}
-
 void traj(const double gamma[1], double t, double out[1]) {
-    const double v0 = -3.371538179093763 - 0.14976922514965763 * gamma[0]
-                          + 1.1999599582100815 * t;
-    const double v1 = 0.7557568523153101 - 1.2246535375449643 * gamma[0];
-    const double v2 = -0.12947292997686868 + 0.5465060787748282 * gamma[0]
-                          + 1.4424988209078609 * t;
-    const double v3 = 0.5611905885121826 - 0.4411547031635637 * t;
-    const double v4 = 0.34049635273067524 - 0.7049469153277844 * gamma[0]
-                          - 0.1572083136702768 * t;
-    const double v5 = 0.28256194481846153 * t;
-    const double v6 = sin(v0);
-    const double v7 = cos(v1);
-    const double v8 = eqln_sigmoid(v2);
-    const double v9 = v3 * v4;
-    const double v10 = eqln_sech(v5);
-    const double v11 = 0.5001854799709873 * v6 + 0.32354097061027376 * v7
-                           + 1.1593282957683313 * v8 - 0.36040086988622 * v9
-                           + 0.1020130293218805 * v10;
-    out[0] = v11;
+    const double v0 = -3.3707963267948964 - 0.15 * gamma[0] + 1.2 * t;
+    const double v1 = 0.7707963267949479 - 1.4000000000000148 * gamma[0];
+    const double v2 = 0.5000000000000013 * gamma[0] + 1.4000000000000004 * t;
+    const double v3 = 0.6523044830950614 - 0.37434669213766963 * gamma[0]
+                          - 0.5615200382065555 * t;
+    const double v4 = 0.5511303948838813 - 0.4851073960770848 * gamma[0]
+                          - 0.12127684901926941 * t;
+    const double v5 = sin(v0);
+    const double v6 = cos(v1);
+    const double v7 = eqln_sigmoid(v2);
+    const double v8 = v3 * v4;
+    const double v9 = 0.12669888834651616 + 0.07176869711211226 * gamma[0]
+                          - 0.07294580629545927 * t + 0.5 * v5 + 0.1999999999999941 * v6
+                          + 1.3000000000000005 * v7 - 0.35242611143631797 * v8;
+    out[0] = v9;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[1], double t, double out[1]) {
-    const double v0 = -3.371538179093763 - 0.14976922514965763 * gamma[0]
-                          + 1.1999599582100815 * t;
-    const double v1 = -0.12947292997686868 + 0.5465060787748282 * gamma[0]
-                          + 1.4424988209078609 * t;
-    const double v2 = 0.28256194481846153 * t;
-    const double v3 = eqln_sigmoid(v1);
-    const double v4 = eqln_sech(v2);
-    const double v5 = cos(v0);
-    const double v6 = v3 * v3;
-    const double v7 = tanh(v2);
-    const double v8 = v4 * v7;
-    const double v9 = 0.08593232322358779 - 0.11208129976924902 * gamma[0]
-                          - 0.0499898978138048 * t + 1.6723296996909376 * v3
-                          + 0.6002025476432754 * v5 - 1.6723296996909376 * v6
-                          - 0.028824999962013296 * v8;
-    out[0] = v9;
+    const double v0 = -3.3707963267948964 - 0.15 * gamma[0] + 1.2 * t;
+    const double v1 = 0.5000000000000013 * gamma[0] + 1.4000000000000004 * t;
+    const double v2 = eqln_sigmoid(v1);
+    const double v3 = cos(v0);
+    const double v4 = v2 * v2;
+    const double v5 = 0.06400000000000006 - 0.11200000000000002 * gamma[0]
+                          - 0.04800000000000001 * t + 1.8200000000000012 * v2 + 0.6 * v3
+                          - 1.8200000000000012 * v4;
+    out[0] = v5;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[1], double t, double out[1]) {
-    const double v0 = -3.371538179093763 - 0.14976922514965763 * gamma[0]
-                          + 1.1999599582100815 * t;
-    const double v1 = -0.12947292997686868 + 0.5465060787748282 * gamma[0]
-                          + 1.4424988209078609 * t;
-    const double v2 = 0.28256194481846153 * t;
-    const double v3 = sin(v0);
-    const double v4 = eqln_sigmoid(v1);
-    const double v5 = eqln_sech(v2);
-    const double v6 = v4 * v4;
-    const double v7 = 1.4424988209078609 * v4 - 1.4424988209078609 * v6;
-    const double v8 = tanh(v2);
-    const double v9 = v4 * v7;
-    const double v10 = v5 * v8 * v8;
-    const double v11 = v5 * v5 * v5;
-    const double v12 = -0.0499898978138048 - 0.7202190239876092 * v3 + 2.4123336199733747 * v4
-                           - 2.4123336199733747 * v6 - 3.344659399381875 * v9
-                           + 0.008144848048658556 * v10 - 0.008144848048658556 * v11;
-    out[0] = v12;
+    const double v0 = -3.3707963267948964 - 0.15 * gamma[0] + 1.2 * t;
+    const double v1 = 0.5000000000000013 * gamma[0] + 1.4000000000000004 * t;
+    const double v2 = sin(v0);
+    const double v3 = eqln_sigmoid(v1);
+    const double v4 = v3 * v3;
+    const double v5 = 1.4000000000000004 * v3 - 1.4000000000000004 * v4;
+    const double v6 = v3 * v5;
+    const double v7 = -0.04800000000000001 - 0.72 * v2 + 2.5480000000000023 * v3
+                          - 2.5480000000000023 * v4 - 3.6400000000000023 * v6;
+    out[0] = v7;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[1]) {
-    const double v0 = 0.7557568523153101 - 1.2246535375449643 * gamma[0];
+    const double v0 = 0.7707963267949479 - 1.4000000000000148 * gamma[0];
     const double v1 = cos(v0);
-    const double v2 = -3.371538179093763 - 0.14976922514965763 * gamma[0];
-    const double v3 = -0.12947292997686868 + 0.5465060787748282 * gamma[0];
-    const double v4 = 0.34049635273067524 - 0.7049469153277844 * gamma[0];
-    const double v5 = 0.32354097061027376 * v1;
-    const double v6 = 0.08593232322358779 - 0.11208129976924902 * gamma[0];
+    const double v2 = -3.3707963267948964 - 0.15 * gamma[0];
+    const double v3 = 0.5000000000000013 * gamma[0];
+    const double v4 = 0.6523044830950614 - 0.37434669213766963 * gamma[0];
+    const double v5 = 0.5511303948838813 - 0.4851073960770848 * gamma[0];
+    const double v6 = 0.12669888834651616 + 0.07176869711211226 * gamma[0]
+                          + 0.1999999999999941 * v1;
+    const double v7 = 0.06400000000000006 - 0.11200000000000002 * gamma[0];
     state->s[0] = v2;
     state->s[1] = v3;
     state->s[2] = v4;
     state->s[3] = v5;
     state->s[4] = v6;
+    state->s[5] = v7;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[1]) {
-    const double v0 = state->s[0] + 1.1999599582100815 * t;
-    const double v1 = state->s[1] + 1.4424988209078609 * t;
-    const double v2 = 0.5611905885121826 - 0.4411547031635637 * t;
-    const double v3 = state->s[2] - 0.1572083136702768 * t;
-    const double v4 = 0.28256194481846153 * t;
-    const double v5 = sin(v0);
-    const double v6 = eqln_sigmoid(v1);
-    const double v7 = v2 * v3;
-    const double v8 = eqln_sech(v4);
-    const double v9 = state->s[3] + 0.5001854799709873 * v5 + 1.1593282957683313 * v6
-                          - 0.36040086988622 * v7 + 0.1020130293218805 * v8;
-    out[0] = v9;
+    const double v0 = state->s[0] + 1.2 * t;
+    const double v1 = state->s[1] + 1.4000000000000004 * t;
+    const double v2 = state->s[2] - 0.5615200382065555 * t;
+    const double v3 = state->s[3] - 0.12127684901926941 * t;
+    const double v4 = sin(v0);
+    const double v5 = eqln_sigmoid(v1);
+    const double v6 = v2 * v3;
+    const double v7 = state->s[4] - 0.07294580629545927 * t + 0.5 * v4 + 1.3000000000000005 * v5
+                          - 0.35242611143631797 * v6;
+    out[0] = v7;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[1]) {
-    const double v0 = state->s[0] + 1.1999599582100815 * t;
-    const double v1 = state->s[1] + 1.4424988209078609 * t;
-    const double v2 = 0.28256194481846153 * t;
-    const double v3 = eqln_sigmoid(v1);
-    const double v4 = eqln_sech(v2);
-    const double v5 = cos(v0);
-    const double v6 = v3 * v3;
-    const double v7 = tanh(v2);
-    const double v8 = v4 * v7;
-    const double v9 = state->s[4] - 0.0499898978138048 * t + 1.6723296996909376 * v3
-                          + 0.6002025476432754 * v5 - 1.6723296996909376 * v6
-                          - 0.028824999962013296 * v8;
-    out[0] = v9;
+    const double v0 = state->s[0] + 1.2 * t;
+    const double v1 = state->s[1] + 1.4000000000000004 * t;
+    const double v2 = eqln_sigmoid(v1);
+    const double v3 = cos(v0);
+    const double v4 = v2 * v2;
+    const double v5 = state->s[5] - 0.04800000000000001 * t + 1.8200000000000012 * v2 + 0.6 * v3
+                          - 1.8200000000000012 * v4;
+    out[0] = v5;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[1]) {
-    const double v0 = state->s[0] + 1.1999599582100815 * t;
-    const double v1 = state->s[1] + 1.4424988209078609 * t;
-    const double v2 = 0.28256194481846153 * t;
-    const double v3 = sin(v0);
-    const double v4 = eqln_sigmoid(v1);
-    const double v5 = eqln_sech(v2);
-    const double v6 = v4 * v4;
-    const double v7 = 1.4424988209078609 * v4 - 1.4424988209078609 * v6;
-    const double v8 = tanh(v2);
-    const double v9 = v4 * v7;
-    const double v10 = v5 * v8 * v8;
-    const double v11 = v5 * v5 * v5;
-    const double v12 = -0.0499898978138048 - 0.7202190239876092 * v3 + 2.4123336199733747 * v4
-                           - 2.4123336199733747 * v6 - 3.344659399381875 * v9
-                           + 0.008144848048658556 * v10 - 0.008144848048658556 * v11;
-    out[0] = v12;
+    const double v0 = state->s[0] + 1.2 * t;
+    const double v1 = state->s[1] + 1.4000000000000004 * t;
+    const double v2 = sin(v0);
+    const double v3 = eqln_sigmoid(v1);
+    const double v4 = v3 * v3;
+    const double v5 = 1.4000000000000004 * v3 - 1.4000000000000004 * v4;
+    const double v6 = v3 * v5;
+    const double v7 = -0.04800000000000001 - 0.72 * v2 + 2.5480000000000023 * v3
+                          - 2.5480000000000023 * v4 - 3.6400000000000023 * v6;
+    out[0] = v7;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

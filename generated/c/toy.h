@@ -6,24 +6,24 @@
  * - feature range g in [0, 3]
  * - time t in [0, 10]
  *
- * Equations (constants rounded to 4 significant digits):
+ * Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
  *
  * ```text
- * f = −0.1121·γ·t − 0.02499·t² + 0.1426·γ + 0.08593·t − 0.06887 + 0.5002·sin(−0.1498·γ + 1.2·t − 3.372) + 0.3235·cos(−1.225·γ + 0.7558) + 1.159·σ(0.5465·γ + 1.442·t − 0.1295) + 0.102·sech(0.2826·t)
+ * f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t + 0.5·sin(0.15·γ − 1.2·t + 0.2292) + 0.2·cos(1.4·γ − 0.7708) + 1.3·σ(0.5·γ + 1.4·t)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.3e-15, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.4e-15, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 27 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - traj_dt: 23 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - traj_dt2: 30 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - init (once per gamma): 11 arithmetic operations, 1 calls of sin/cos/exp/tanh
- * - eval: 18 arithmetic operations, 3 calls of sin/cos/exp/tanh
- * - eval_dt: 17 arithmetic operations, 4 calls of sin/cos/exp/tanh
- * - eval_dt2: 26 arithmetic operations, 4 calls of sin/cos/exp/tanh
+ * - traj: 30 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -39,7 +39,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[5];
+    double s[6];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

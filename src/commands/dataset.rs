@@ -6,11 +6,25 @@ use anyhow::Result;
 use eqln_core::data::csv_file::write_task;
 use eqln_core::data::Split;
 
-use crate::args::DatasetArgs;
+use crate::args::{DatasetArgs, SplitArg};
 use crate::source::builtin;
 
 pub fn run(args: DatasetArgs) -> Result<ExitCode> {
-    let (_, task) = builtin(&args.task)?;
+    let (_, mut task) = builtin(&args.task)?;
+    if let Some(split) = args.split {
+        let keep = match split {
+            SplitArg::Training => Split::Training,
+            SplitArg::Extrapolation => Split::Extrapolation,
+        };
+        let (demos, splits): (Vec<_>, Vec<_>) = task
+            .demos
+            .into_iter()
+            .zip(task.splits)
+            .filter(|(_, s)| *s == keep)
+            .unzip();
+        task.demos = demos;
+        task.splits = splits;
+    }
     write_task(&args.output, &task)?;
     let boxes = |b: &[[f64; 2]]| {
         task.params

@@ -76,7 +76,11 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
     };
     match expand(&model_dag(&model)) {
         Ok(e) => {
-            let learned = print(&e.rounded(3), &names, Format::Text);
+            let learned = print(
+                &e.rounded_over(3, &model.input_region()),
+                &names,
+                Format::Text,
+            );
             println!("\nlearned (3 significant digits): {}", learned.trim_end());
         }
         Err(_) => println!("\nlearned equation: too large to expand"),

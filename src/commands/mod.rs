@@ -80,7 +80,7 @@ pub fn apply_search_overrides(config: SearchConfig, o: &ConfigOverrides) -> Resu
         config.seed = v;
     }
     if let Some(v) = o.restarts {
-        config.space.starts = v;
+        config.space = config.space.with_starts(v);
     }
     if let Some(v) = o.lr {
         config.learning_rate = v;
@@ -111,6 +111,33 @@ pub fn train_in(
     quiet: bool,
 ) -> Result<(TrainReport, f64)> {
     train_bar(Some(bars), task, config, &[], quiet, None)
+}
+
+/// Runs the default preset's search with its bars below the bars of `bars`; returns the model
+/// and the wall time in seconds.
+pub fn search_in(
+    bars: &MultiProgress,
+    task: &Task,
+    config: &SearchConfig,
+    quiet: bool,
+) -> Result<(Model, f64)> {
+    use eqln_core::search::{network_groups, search, shard_candidates, Observer, Shard};
+    let networks = network_groups(task, &[]).len();
+    let shown = crate::progress::SearchBars::new(
+        shard_candidates(config, networks, Shard::WHOLE),
+        config.epochs,
+        quiet,
+        Some(bars),
+    );
+    let observer = Observer {
+        search: &|p| shown.search(p),
+        training: &|p| shown.training(p),
+        checkpoint: None,
+    };
+    let start = Instant::now();
+    let model = search(task, config, &[], &observer);
+    shown.finish();
+    Ok((model?, start.elapsed().as_secs_f64()))
 }
 
 fn train_bar(

@@ -42,7 +42,7 @@ pub fn run(args: ShowArgs) -> Result<ExitCode> {
         )
     })?;
     let shown = match args.digits {
-        Some(d) => expansion.rounded(d),
+        Some(d) => expansion.rounded_over(d, &region),
         None => expansion.clone(),
     };
     let printed = print(
@@ -147,7 +147,7 @@ fn pareto(model: &Model, args: &ShowArgs, format: Format) -> Result<ExitCode> {
             };
             match expand(&model_dag(&single)) {
                 Ok(x) => {
-                    let shown = x.rounded(args.digits.unwrap_or(3));
+                    let shown = x.rounded_over(args.digits.unwrap_or(3), &model.input_region());
                     let text = print(
                         &shown,
                         &Names {

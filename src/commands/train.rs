@@ -84,7 +84,8 @@ pub fn run(args: TrainArgs) -> Result<ExitCode> {
         Preset::Default => {
             let mut config = apply_search_overrides(SearchConfig::standard(), &args.overrides)?;
             if args.layers.is_some() || args.units.is_some() {
-                config.space.shapes = vec![[args.layers.unwrap_or(1), args.units.unwrap_or(1)]];
+                let shape = [args.layers.unwrap_or(1), args.units.unwrap_or(1)];
+                config.space = config.space.with_shapes(&[shape]);
             }
             match &args.shard {
                 Some(text) => {

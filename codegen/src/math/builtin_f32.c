@@ -215,3 +215,37 @@ static float eqln_cos(float x) {
     /* Large, infinite or NaN. */
     return eqln_trig_far(x, 1);
 }
+
+/* eqln:section sqrt */
+/* sqrtf(x) for zero, subnormal, infinite, negative and NaN x. */
+static float eqln_sqrt(float x);
+static float eqln_sqrt_far(float x) {
+    if (x == 0.0f || x != x || x == eqln_from_bits(0x7f800000U)) {
+        return x;
+    }
+    if (x < 0.0f) {
+        return eqln_from_bits(0x7fc00000U);
+    }
+    /* Subnormal: sqrt(x * 2^50) * 2^-25. */
+    return eqln_sqrt(x * 1125899906842624.0f) * (1.0f / 33554432.0f);
+}
+
+/* sqrtf(x) without a math library: 1/sqrt(x) estimated from the bit pattern, three Newton
+ * steps y <- y (3/2 - x y^2 / 2), then s = x y corrected once from the residual x - s^2.
+ * Within 1 ulp of the true value; zero, subnormals, infinity, negatives and NaN take the
+ * cold path. */
+static float eqln_sqrt(float x) {
+    const uint32_t bits = eqln_to_bits(x);
+    float h, y, s;
+    /* Positive normal numbers: 0x0080... <= bits < 0x7f80.... */
+    if (bits - 0x00800000U >= 0x7f000000U) {
+        return eqln_sqrt_far(x);
+    }
+    h = 0.5f * x;
+    y = eqln_from_bits(0x5f375a86U - (bits >> 1));
+    y *= 1.5f - h * y * y;
+    y *= 1.5f - h * y * y;
+    y *= 1.5f - h * y * y;
+    s = x * y;
+    return s + (0.5f * y) * (x - s * s);
+}

@@ -221,3 +221,37 @@ fn eqln_cos(x: f32) -> f32 {
     // Large, infinite or NaN.
     eqln_trig_far(x, true)
 }
+
+// eqln:section sqrt
+/// `√x` in single precision without a math library: `1/√x` estimated from the bit pattern,
+/// three Newton steps `y ← y (3/2 − x y²/2)` (relative error 3.4·10⁻² → 2·10⁻³ → 5·10⁻⁶ →
+/// round-off), then `s = x y` corrected once from the residual `x − s²`. Within 1 ulp of the
+/// true value; zero, subnormals, infinity, negatives and NaN take the cold path.
+#[inline]
+fn eqln_sqrt(x: f32) -> f32 {
+    let bits = x.to_bits();
+    // Positive normal numbers: 0x0080… ≤ bits < 0x7f80….
+    if bits.wrapping_sub(0x0080_0000) >= 0x7f00_0000 {
+        return eqln_sqrt_far(x);
+    }
+    let h = 0.5 * x;
+    let mut y = f32::from_bits(0x5f37_5a86 - (bits >> 1));
+    y *= 1.5 - h * y * y;
+    y *= 1.5 - h * y * y;
+    y *= 1.5 - h * y * y;
+    let s = x * y;
+    s + (0.5 * y) * (x - s * s)
+}
+
+/// `√x` for zero, subnormal, infinite, negative and NaN `x`.
+#[cold]
+fn eqln_sqrt_far(x: f32) -> f32 {
+    if x == 0.0 || x.is_nan() || x == f32::INFINITY {
+        return x;
+    }
+    if x < 0.0 {
+        return f32::NAN;
+    }
+    // Subnormal: √(x·2⁵⁰) · 2⁻²⁵.
+    eqln_sqrt(x * 1_125_899_906_842_624.0) * (1.0 / 33_554_432.0)
+}

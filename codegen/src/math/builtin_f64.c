@@ -247,3 +247,37 @@ static double eqln_cos(double x) {
     /* Large, infinite or NaN. */
     return eqln_trig_far(x, 1);
 }
+
+/* eqln:section sqrt */
+/* sqrt(x) for zero, subnormal, infinite, negative and NaN x. */
+static double eqln_sqrt(double x);
+static double eqln_sqrt_far(double x) {
+    if (x == 0.0 || x != x || x == eqln_from_bits(0x7ff0000000000000ULL)) {
+        return x;
+    }
+    if (x < 0.0) {
+        return eqln_from_bits(0x7ff8000000000000ULL);
+    }
+    /* Subnormal: sqrt(x * 2^108) * 2^-54. */
+    return eqln_sqrt(x * 324518553658426726783156020576256.0) * (1.0 / 18014398509481984.0);
+}
+
+/* sqrt(x) without a math library: 1/sqrt(x) estimated from the bit pattern, four Newton steps
+ * y <- y (3/2 - x y^2 / 2), then s = x y corrected once from the residual x - s^2. Within
+ * 1 ulp of the true value; zero, subnormals, infinity, negatives and NaN take the cold path. */
+static double eqln_sqrt(double x) {
+    const uint64_t bits = eqln_to_bits(x);
+    double h, y, s;
+    /* Positive normal numbers: 0x0010... <= bits < 0x7ff0.... */
+    if (bits - 0x0010000000000000ULL >= 0x7fe0000000000000ULL) {
+        return eqln_sqrt_far(x);
+    }
+    h = 0.5 * x;
+    y = eqln_from_bits(0x5fe6eb50c7b537a9ULL - (bits >> 1));
+    y *= 1.5 - h * y * y;
+    y *= 1.5 - h * y * y;
+    y *= 1.5 - h * y * y;
+    y *= 1.5 - h * y * y;
+    s = x * y;
+    return s + (0.5 * y) * (x - s * s);
+}

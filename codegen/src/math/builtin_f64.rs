@@ -245,3 +245,38 @@ fn eqln_cos(x: f64) -> f64 {
     // Large, infinite or NaN.
     eqln_trig_far(x, true)
 }
+
+// eqln:section sqrt
+/// `√x` without a math library: `1/√x` estimated from the bit pattern, four Newton steps
+/// `y ← y (3/2 − x y²/2)` (relative error 3.4·10⁻² → 2·10⁻³ → 5·10⁻⁶ → 3·10⁻¹¹ → round-off),
+/// then `s = x y` corrected once from the residual `x − s²`. Within 1 ulp of the true value;
+/// zero, subnormals, infinity, negatives and NaN take the cold path.
+#[inline]
+fn eqln_sqrt(x: f64) -> f64 {
+    let bits = x.to_bits();
+    // Positive normal numbers: 0x0010… ≤ bits < 0x7ff0….
+    if bits.wrapping_sub(0x0010_0000_0000_0000) >= 0x7fe0_0000_0000_0000 {
+        return eqln_sqrt_far(x);
+    }
+    let h = 0.5 * x;
+    let mut y = f64::from_bits(0x5fe6_eb50_c7b5_37a9 - (bits >> 1));
+    y *= 1.5 - h * y * y;
+    y *= 1.5 - h * y * y;
+    y *= 1.5 - h * y * y;
+    y *= 1.5 - h * y * y;
+    let s = x * y;
+    s + (0.5 * y) * (x - s * s)
+}
+
+/// `√x` for zero, subnormal, infinite, negative and NaN `x`.
+#[cold]
+fn eqln_sqrt_far(x: f64) -> f64 {
+    if x == 0.0 || x.is_nan() || x == f64::INFINITY {
+        return x;
+    }
+    if x < 0.0 {
+        return f64::NAN;
+    }
+    // Subnormal: √(x·2¹⁰⁸) · 2⁻⁵⁴.
+    eqln_sqrt(x * 324_518_553_658_426_726_783_156_020_576_256.0) * (1.0 / 18_014_398_509_481_984.0)
+}

@@ -129,27 +129,6 @@ impl BuiltinTask {
         }
     }
 
-    /// Starts of the `default` preset for this task (ours, not the paper's): the toy task's
-    /// loss has many basins that fit the training gammas but extrapolate badly (about one
-    /// start in five finds the generating structure), so it gets 16; the others get
-    /// [`crate::train::DEFAULT_RESTARTS`].
-    pub fn default_restarts(self) -> usize {
-        match self {
-            BuiltinTask::Toy => 16,
-            _ => crate::train::DEFAULT_RESTARTS,
-        }
-    }
-
-    /// L1 weight of the `default` preset for this task (ours): [`crate::train::DEFAULT_L1`]
-    /// except for the toy task, whose one-layer network selects more reliably with 10× less
-    /// (docs/training.md, "L1 weight").
-    pub fn default_l1(self) -> f64 {
-        match self {
-            BuiltinTask::Toy => crate::train::DEFAULT_L1 / 10.0,
-            _ => crate::train::DEFAULT_L1,
-        }
-    }
-
     /// The range of the network's time input: the toy task's t ∈ [0, 10] (§3.5), the path
     /// parameter s ∈ [0, 1] of Φ1–Φ4.
     fn time_range(self) -> [f64; 2] {

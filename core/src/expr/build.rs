@@ -3,7 +3,8 @@
 //! * sums: zero coefficients vanish, constants fold into the constant term, nested sums
 //!   flatten (this merges chains of linear maps through identity units), like terms combine;
 //! * products: nested products flatten, constant factors and scaled single terms move out as a
-//!   coefficient, equal factors merge into powers;
+//!   coefficient, equal factors merge into powers (so a square unit is a power 2), and
+//!   exponentials merge into one (`e^a · e^b = e^(a + b)`);
 //! * functions of constants fold.
 
 use super::{Dag, Func, Id, Node, Value};
@@ -73,6 +74,23 @@ impl Dag {
         }
         if coef == 0.0 {
             return self.constant_node(0.0);
+        }
+        // e^a · e^b = e^(a + b), and (e^a)^p = e^(p·a): one call instead of several.
+        let exps: Vec<(Id, f64)> = flat
+            .iter()
+            .filter_map(|&(id, p)| match self.node(id) {
+                Node::Apply(Func::Exp, arg) => Some((*arg, f64::from(p))),
+                _ => None,
+            })
+            .collect();
+        if exps.len() > 1 || exps.first().is_some_and(|&(_, p)| p != 1.0) {
+            flat.retain(|&(id, _)| !matches!(self.node(id), Node::Apply(Func::Exp, _)));
+            let arg = self.sum(&exps, 0.0);
+            let e = self.apply(Func::Exp, arg);
+            match self.constant(e) {
+                Some(c) => coef *= c,
+                None => flat.push((e, 1)),
+            }
         }
         flat.sort_by_key(|f| f.0);
         let mut merged: Vec<(Id, i32)> = Vec::with_capacity(flat.len());

@@ -76,6 +76,14 @@ impl Dag {
                 let s = self.apply(Func::Sech, z);
                 self.product(&[(s, 2)])
             }
+            // exp' = exp
+            Func::Exp => self.apply(Func::Exp, z),
+            // (z^(−1/2))' = −½ z^(−3/2) = −½ invsqrt(z)³
+            Func::InvSqrt => {
+                let r = self.apply(Func::InvSqrt, z);
+                let r3 = self.product(&[(r, 3)]);
+                self.sum(&[(r3, -0.5)], 0.0)
+            }
         }
     }
 }

@@ -55,6 +55,20 @@ pub fn network_into(dag: &mut Dag, net: &Network, inputs: &[Id]) -> Vec<Id> {
                     UnitKind::Sech => dag.apply(Func::Sech, z[p]),
                     UnitKind::Tanh => dag.apply(Func::Tanh, z[p]),
                     UnitKind::Mul => dag.product(&[(z[p], 1), (z[p + 1], 1)]),
+                    UnitKind::Exp => dag.apply(Func::Exp, z[p]),
+                    UnitKind::Square => dag.product(&[(z[p], 2)]),
+                    UnitKind::Gauss => {
+                        let sq = dag.product(&[(z[p], 2)]);
+                        let arg = dag.sum(&[(sq, -1.0)], 0.0);
+                        dag.apply(Func::Exp, arg)
+                    }
+                    UnitKind::Div => {
+                        // a / √(1 + b²) = a · invsqrt(1 + b²).
+                        let b2 = dag.product(&[(z[p + 1], 2)]);
+                        let under = dag.sum(&[(b2, 1.0)], 1.0);
+                        let r = dag.apply(Func::InvSqrt, under);
+                        dag.product(&[(z[p], 1), (r, 1)])
+                    }
                 };
                 next.push(id);
             }

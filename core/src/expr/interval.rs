@@ -108,17 +108,50 @@ fn apply(f: Func, x: Interval) -> Interval {
                 [a.min(b), a.max(b)]
             }
         }
+        // Monotone increasing; e^hi overflows to +∞ for hi > 709.78, which the bound reports.
+        Func::Exp => [x[0].exp(), x[1].exp()],
+        // Decreasing on (0, ∞); undefined (NaN in code) for arguments ≤ 0, unbounded near 0.
+        Func::InvSqrt => {
+            if x[0] <= 0.0 {
+                [f64::NEG_INFINITY, f64::INFINITY]
+            } else {
+                [1.0 / x[1].sqrt(), 1.0 / x[0].sqrt()]
+            }
+        }
     };
     let [lo, hi] = widen(r);
     match f {
         Func::Sin | Func::Cos | Func::Tanh => [lo.max(-1.0), hi.min(1.0)],
         Func::Sigmoid | Func::Sech => [lo.max(0.0), hi.min(1.0)],
+        Func::Exp | Func::InvSqrt => [lo.max(0.0), hi],
     }
 }
 
 impl Dag {
     /// An enclosure of every root over the input box `inputs` (one interval per input).
     pub fn bounds(&self, inputs: &[Interval]) -> Vec<Interval> {
+        let v = self.node_bounds(inputs);
+        self.roots.iter().map(|r| v[r.0 as usize]).collect()
+    }
+
+    /// A node whose enclosure over some sub-box of a grid of `pieces` per dimension is not
+    /// finite, with that enclosure: `None` proves every node — every value straight-line code
+    /// computes — finite for every input in the box.
+    pub fn first_unbounded(&self, inputs: &[Interval], pieces: usize) -> Option<(usize, Interval)> {
+        let mut found = None;
+        for_each_cell(inputs, pieces, |sub| {
+            if found.is_none() {
+                found = self
+                    .node_bounds(sub)
+                    .into_iter()
+                    .enumerate()
+                    .find(|(_, iv)| !(iv[0].is_finite() && iv[1].is_finite()));
+            }
+        });
+        found
+    }
+
+    fn node_bounds(&self, inputs: &[Interval]) -> Vec<Interval> {
         let mut v: Vec<Interval> = Vec::with_capacity(self.len());
         for node in self.nodes() {
             let iv = match node {
@@ -149,36 +182,43 @@ impl Dag {
             };
             v.push(iv);
         }
-        self.roots.iter().map(|r| v[r.0 as usize]).collect()
+        v
     }
 
     /// The union of [`Dag::bounds`] over a grid of `pieces` sub-boxes per input dimension.
     pub fn bounds_subdivided(&self, inputs: &[Interval], pieces: usize) -> Vec<Interval> {
-        let pieces = pieces.max(1);
-        let dims = inputs.len();
         let mut out = vec![[f64::INFINITY, f64::NEG_INFINITY]; self.roots.len()];
-        let total = pieces.checked_pow(dims as u32).unwrap_or(usize::MAX);
-        let mut sub = vec![[0.0, 0.0]; dims];
-        for cell in 0..total {
-            let mut rest = cell;
-            for (d, &[lo, hi]) in inputs.iter().enumerate() {
-                let k = rest % pieces;
-                rest /= pieces;
-                let w = (hi - lo) / pieces as f64;
-                let a = if k == 0 { lo } else { lo + w * k as f64 };
-                let b = if k + 1 == pieces {
-                    hi
-                } else {
-                    lo + w * (k + 1) as f64
-                };
-                sub[d] = [a, b];
-            }
-            for (o, iv) in out.iter_mut().zip(self.bounds(&sub)) {
+        for_each_cell(inputs, pieces, |sub| {
+            for (o, iv) in out.iter_mut().zip(self.bounds(sub)) {
                 o[0] = o[0].min(iv[0]);
                 o[1] = o[1].max(iv[1]);
             }
-        }
+        });
         out
+    }
+}
+
+/// Calls `f` with every sub-box of a grid of `pieces` per dimension over `inputs`.
+fn for_each_cell(inputs: &[Interval], pieces: usize, mut f: impl FnMut(&[Interval])) {
+    let pieces = pieces.max(1);
+    let dims = inputs.len();
+    let total = pieces.checked_pow(dims as u32).unwrap_or(usize::MAX);
+    let mut sub = vec![[0.0, 0.0]; dims];
+    for cell in 0..total {
+        let mut rest = cell;
+        for (d, &[lo, hi]) in inputs.iter().enumerate() {
+            let k = rest % pieces;
+            rest /= pieces;
+            let w = (hi - lo) / pieces as f64;
+            let a = if k == 0 { lo } else { lo + w * k as f64 };
+            let b = if k + 1 == pieces {
+                hi
+            } else {
+                lo + w * (k + 1) as f64
+            };
+            sub[d] = [a, b];
+        }
+        f(&sub);
     }
 }
 

@@ -33,8 +33,14 @@ pub enum Func {
     Sigmoid,
     /// `2 / (e^z + e^-z)`.
     Sech,
-    /// `(e^z - e^-z) / (e^z + e^-z)`: no unit uses it; it appears in derivatives of `sech`.
+    /// `(e^z - e^-z) / (e^z + e^-z)`: the MLP baseline's unit; it appears in derivatives of
+    /// `sech`.
     Tanh,
+    /// `e^z`.
+    Exp,
+    /// `1 / √z`: the denominator of the analytic-quotient division unit, `√(1 + b²)`, and
+    /// its derivatives.
+    InvSqrt,
 }
 
 impl Func {
@@ -46,6 +52,8 @@ impl Func {
             Func::Sigmoid => crate::units::sigmoid(z),
             Func::Sech => crate::units::sech(z),
             Func::Tanh => z.tanh(),
+            Func::Exp => z.exp(),
+            Func::InvSqrt => 1.0 / z.sqrt(),
         }
     }
 
@@ -57,6 +65,8 @@ impl Func {
             Func::Sigmoid => "σ",
             Func::Sech => "sech",
             Func::Tanh => "tanh",
+            Func::Exp => "exp",
+            Func::InvSqrt => "1/√",
         }
     }
 }

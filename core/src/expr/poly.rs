@@ -221,10 +221,79 @@ pub fn expand(dag: &Dag) -> Result<Expansion, TooLarge> {
         .iter()
         .map(|r| polys[r.0 as usize].clone())
         .collect();
-    Ok(Expansion { atoms, outputs })
+    let mut e = Expansion { atoms, outputs };
+    e.canonical_phases();
+    Ok(e)
+}
+
+/// The leading coefficient of a polynomial in print order: the first monomial by falling
+/// degree, constant last.
+fn leading(p: &Poly, atoms: &[Atom]) -> Option<f64> {
+    p.terms
+        .iter()
+        .filter(|(m, _)| !m.is_empty())
+        .min_by(|a, b| {
+            let (fa, da) = Poly::monomial_kind(a.0, atoms);
+            let (fb, db) = Poly::monomial_kind(b.0, atoms);
+            fa.cmp(&fb).then(db.cmp(&da)).then(a.0.cmp(b.0))
+        })
+        .map(|(_, c)| *c)
 }
 
 impl Expansion {
+    /// Writes every `sin` and `cos` in one form, so that equal terms print alike whatever
+    /// phase training found: the argument's leading coefficient positive (`cos` is even, `sin`
+    /// odd) and its constant in `(−π/2, π/2]` (a shift by `kπ` flips the sign for odd `k`); the
+    /// sign goes into the coefficients of the terms the atom appears in. Equal up to rounding.
+    fn canonical_phases(&mut self) {
+        use std::f64::consts::PI;
+        for a in 0..self.atoms.len() {
+            let Atom::Apply(f @ (Func::Sin | Func::Cos), arg) = &self.atoms[a] else {
+                continue;
+            };
+            let (f, mut arg) = (*f, arg.clone());
+            let mut flip = false;
+            if leading(&arg, &self.atoms).is_some_and(|c| c < 0.0) {
+                for c in arg.terms.values_mut() {
+                    *c = -*c;
+                }
+                flip ^= f == Func::Sin;
+            }
+            let c = arg.terms.get(&Vec::new()).copied().unwrap_or(0.0);
+            let k = (c / PI).round();
+            let mut reduced = c - k * PI;
+            let mut k = k;
+            if reduced <= -PI / 2.0 {
+                reduced += PI;
+                k -= 1.0;
+            }
+            if k != 0.0 {
+                if reduced == 0.0 {
+                    arg.terms.remove(&Vec::new());
+                } else {
+                    arg.terms.insert(Vec::new(), reduced);
+                }
+                flip ^= k.rem_euclid(2.0) == 1.0;
+            }
+            self.atoms[a] = Atom::Apply(f, arg);
+            if flip {
+                let negate = |p: &mut Poly| {
+                    for (m, c) in p.terms.iter_mut() {
+                        if m.iter().any(|&(i, pw)| i == a && pw % 2 == 1) {
+                            *c = -*c;
+                        }
+                    }
+                };
+                self.outputs.iter_mut().for_each(negate);
+                for later in &mut self.atoms[a + 1..] {
+                    if let Atom::Apply(_, p) = later {
+                        negate(p);
+                    }
+                }
+            }
+        }
+    }
+
     /// Value of every output at `inputs`.
     pub fn evaluate(&self, inputs: &[f64]) -> Vec<f64> {
         let values = atom_values(&self.atoms, inputs);
@@ -232,6 +301,56 @@ impl Expansion {
             .iter()
             .map(|p| p.evaluate_with(&values))
             .collect()
+    }
+
+    /// The expansion as people read it over a region of the inputs: terms that cannot show
+    /// at `digits` significant digits dropped — those whose largest magnitude on a grid of
+    /// about 4 096 points over `region` (one interval per input) is below `10^−(digits+3)` of
+    /// the largest magnitude of what they are added to (the output, or a function's
+    /// argument) — then every constant rounded to `digits` significant digits. Round-off
+    /// leftovers of a polished fit (a `1e-14·γ³` beside `1.9·γ·exp(…)`) go; `eqln show`
+    /// reports what all of it costs.
+    pub fn rounded_over(&self, digits: usize, region: &[crate::domain::Interval]) -> Expansion {
+        let per = super::interval::pieces_for(region.len(), 4096).max(2);
+        let points = crate::domain::grid_points(region, per);
+        let values: Vec<Vec<f64>> = points.iter().map(|x| atom_values(&self.atoms, x)).collect();
+        let keep = 10f64.powi(-(digits as i32 + 3));
+        let prune = |p: &Poly| -> Poly {
+            let term = |m: &Monomial, c: f64, v: &[f64]| {
+                m.iter().fold(c, |acc, &(a, q)| acc * v[a].powi(q as i32))
+            };
+            let mut size: BTreeMap<&Monomial, f64> = BTreeMap::new();
+            let mut whole = 0.0f64;
+            for v in &values {
+                let mut sum = 0.0;
+                for (m, c) in &p.terms {
+                    let t = term(m, *c, v);
+                    sum += t;
+                    let e = size.entry(m).or_insert(0.0);
+                    *e = e.max(t.abs());
+                }
+                whole = whole.max(sum.abs());
+            }
+            let mut out = Poly::default();
+            for (m, c) in &p.terms {
+                let s = size.get(m).copied().unwrap_or(0.0);
+                // NaN or infinite magnitudes are kept: nothing is known about them.
+                if s.is_nan() || whole.is_nan() || s >= keep * whole {
+                    out.terms.insert(m.clone(), *c);
+                }
+            }
+            out
+        };
+        let atoms = self
+            .atoms
+            .iter()
+            .map(|a| match a {
+                Atom::Input(i) => Atom::Input(*i),
+                Atom::Apply(f, arg) => Atom::Apply(*f, prune(arg)),
+            })
+            .collect();
+        let outputs = self.outputs.iter().map(prune).collect();
+        Expansion { atoms, outputs }.rounded(digits)
     }
 
     /// Every constant rounded to `digits` significant digits.

@@ -102,6 +102,13 @@ impl Model {
         out
     }
 
+    /// The feature box and the time range: the inputs' region the model is meant for.
+    pub fn input_region(&self) -> Vec<crate::domain::Interval> {
+        let mut r = self.domain.feature_box.clone();
+        r.push(self.domain.time);
+        r
+    }
+
     /// Number of parameters that are not exactly zero, over all networks.
     pub fn nonzero_count(&self) -> usize {
         self.networks

@@ -6,7 +6,7 @@
 //! transcendental call. Nothing here allocates once the workspace is sized.
 
 use super::{dot, Network};
-use crate::units::{value_and_derivative, UnitBlock, UnitKind};
+use crate::units::{analytic_quotient, value_and_derivative, UnitBlock, UnitKind};
 
 /// Buffers for a batched forward/backward pass of one network, sized for a batch capacity.
 #[derive(Clone, Debug)]
@@ -139,35 +139,44 @@ impl Network {
                 let z = &ws.pre[l];
                 let d = &ws.deriv[l];
                 let gp = &mut ws.grad_pre[..n * rows];
+                let blocks = &self.blocks[l];
                 for s in 0..n {
                     let gys = &gy[s * outs..(s + 1) * outs];
                     let ds = &d[s * outs..(s + 1) * outs];
                     let zs = &z[s * rows..(s + 1) * rows];
                     let gps = &mut gp[s * rows..(s + 1) * rows];
-                    // Single-input units before the products share their index in z and y;
-                    // after the products (sech, tanh) z runs ahead of y by the product count.
-                    let single = counts.id + counts.sin + counts.cos + counts.sigmoid;
-                    let (m, e) = (counts.mul, counts.sech + counts.tanh);
-                    for ((gp, &gy), &dv) in gps[..single]
-                        .iter_mut()
-                        .zip(&gys[..single])
-                        .zip(&ds[..single])
-                    {
-                        *gp = gy * dv;
-                    }
-                    for i in 0..m {
-                        let g = gys[single + i];
-                        let p = single + 2 * i;
-                        gps[p] = g * zs[p + 1];
-                        gps[p + 1] = g * zs[p];
-                    }
-                    let (zo, yo) = (single + 2 * m, single + m);
-                    for ((gp, &gy), &dv) in gps[zo..zo + e]
-                        .iter_mut()
-                        .zip(&gys[yo..yo + e])
-                        .zip(&ds[yo..yo + e])
-                    {
-                        *gp = gy * dv;
+                    for b in blocks {
+                        let (o, p, c) = (b.output, b.pre, b.count);
+                        match b.kind {
+                            UnitKind::Mul => {
+                                for i in 0..c {
+                                    let g = gys[o + i];
+                                    let q = p + 2 * i;
+                                    gps[q] = g * zs[q + 1];
+                                    gps[q + 1] = g * zs[q];
+                                }
+                            }
+                            UnitKind::Div => {
+                                // y = a (1 + b²)^(-1/2): dy/da = r, dy/db = −a b r³.
+                                for i in 0..c {
+                                    let g = gys[o + i];
+                                    let q = p + 2 * i;
+                                    let (a, bb) = (zs[q], zs[q + 1]);
+                                    let r = 1.0 / (1.0 + bb * bb).sqrt();
+                                    gps[q] = g * r;
+                                    gps[q + 1] = -g * a * bb * r * r * r;
+                                }
+                            }
+                            _ => {
+                                for ((gp, &gy), &dv) in gps[p..p + c]
+                                    .iter_mut()
+                                    .zip(&gys[o..o + c])
+                                    .zip(&ds[o..o + c])
+                                {
+                                    *gp = gy * dv;
+                                }
+                            }
+                        }
                     }
                 }
                 &ws.grad_pre[..n * rows]
@@ -243,7 +252,8 @@ fn map_block(
 }
 
 /// Applies one block's unit type to its pre-activations for every sample, writing values to
-/// `y` and, for single-input units, derivatives to `d`.
+/// `y` and, for single-input units, derivatives to `d` (as training computes them: `exp`'s
+/// input clamped at [`crate::units::EXP_TRAINING_LIMIT`]).
 fn activate(b: &UnitBlock, st: Strides, pre: &[f64], y: &mut [f64], d: &mut [f64]) {
     // Each arm passes a constant kind, so the match inside value_and_derivative folds away.
     match b.kind {
@@ -263,11 +273,28 @@ fn activate(b: &UnitBlock, st: Strides, pre: &[f64], y: &mut [f64], d: &mut [f64
                 }
             }
         }
+        UnitKind::Div => {
+            let (o, c, p) = (b.output, b.count, b.pre);
+            for s in 0..st.n {
+                let zs = &pre[s * st.rows + p..s * st.rows + p + 2 * c];
+                let ys = &mut y[s * st.outs + o..s * st.outs + o + c];
+                for (y, pair) in ys.iter_mut().zip(zs.chunks_exact(2)) {
+                    *y = analytic_quotient(pair[0], pair[1]);
+                }
+            }
+        }
         UnitKind::Sech => map_block(b, st, pre, y, d, |z| {
             value_and_derivative(UnitKind::Sech, z)
         }),
         UnitKind::Tanh => map_block(b, st, pre, y, d, |z| {
             value_and_derivative(UnitKind::Tanh, z)
+        }),
+        UnitKind::Exp => map_block(b, st, pre, y, d, |z| value_and_derivative(UnitKind::Exp, z)),
+        UnitKind::Square => map_block(b, st, pre, y, d, |z| {
+            value_and_derivative(UnitKind::Square, z)
+        }),
+        UnitKind::Gauss => map_block(b, st, pre, y, d, |z| {
+            value_and_derivative(UnitKind::Gauss, z)
         }),
     }
 }

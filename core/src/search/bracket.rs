@@ -134,7 +134,8 @@ pub(super) fn run_bracket(
         max_iterations: iterations,
         ..PolishConfig::default()
     };
-    let per = config.space.per_bracket();
+    let per = config.space.per_bracket(place.family);
+    let starts = place.family.starts;
     let train_data = TrainData {
         fit: &data.fit,
         holdout: &data.steps,
@@ -147,10 +148,11 @@ pub(super) fn run_bracket(
     let mut live: Vec<Live> = (0..per)
         .into_par_iter()
         .filter_map(|index| {
-            let (li, start) = (index / config.space.starts, index % config.space.starts);
+            let (li, start) = (index / starts, index % starts);
             let l1 = config.space.l1[li];
             let tc = train_config_for(config, place.family, l1);
-            let restart = place.family_index * per + index;
+            // Unique per network: brackets hold fewer than 2¹⁶ candidates.
+            let restart = (place.family_index << 16) + index;
             let run = crate::train::run_start(&train_data, &tc, restart, tally.training);
             if run.outcome != Outcome::Completed {
                 tally.decided(1, f64::INFINITY);

@@ -17,7 +17,7 @@ pub mod polish;
 pub mod prune;
 pub mod space;
 
-pub use space::{Family, SearchSpace};
+pub use space::{Family, SearchSpace, UnitSet};
 
 use std::sync::atomic::AtomicUsize;
 use std::sync::Mutex;
@@ -88,9 +88,12 @@ pub struct SearchConfig {
     pub pick_window: f64,
 }
 
-fn unit_set(names: &[&str]) -> Vec<String> {
-    names.iter().map(|s| s.to_string()).collect()
-}
+/// The paper's six units (§3.2, eq. 2).
+pub const PAPER_UNITS: &[&str] = &["id", "sin", "cos", "sigmoid", "mul", "sech"];
+/// The paper's units and the wider library (`exp`, square, division, Gaussian).
+pub const WIDE_UNITS: &[&str] = &[
+    "id", "sin", "cos", "sigmoid", "mul", "sech", "exp", "square", "div", "gauss",
+];
 
 impl SearchConfig {
     /// The `default` preset's search (docs/training.md gives the measurements behind it).
@@ -98,14 +101,18 @@ impl SearchConfig {
         SearchConfig {
             space: SearchSpace {
                 unit_sets: vec![
-                    unit_set(&["id", "sin", "cos", "sigmoid", "mul", "sech"]),
-                    unit_set(&["id", "sin", "cos", "sigmoid", "mul"]),
-                    unit_set(&["id", "sin", "cos", "mul", "sech"]),
-                    unit_set(&["id", "sin", "cos", "mul"]),
+                    UnitSet::new(PAPER_UNITS, &[[1, 1], [2, 1], [3, 1]]),
+                    UnitSet::new(&["id", "sin", "cos", "sigmoid", "mul"], &[[1, 1], [1, 2]]),
+                    UnitSet::new(&["id", "sin", "cos", "mul"], &[[1, 1], [1, 2], [2, 1]])
+                        .with_starts(8),
+                    UnitSet::new(
+                        &["id", "mul", "exp", "square", "gauss"],
+                        &[[1, 1], [2, 1], [3, 1]],
+                    ),
+                    UnitSet::new(WIDE_UNITS, &[[1, 1], [2, 1]]),
                 ],
-                shapes: vec![[1, 1], [1, 2], [2, 1], [3, 1]],
                 l1: vec![0.0, 4e-6, 4e-5, 4e-4],
-                starts: 3,
+                starts: 4,
             },
             epochs: 3000,
             batch_size: 150,
@@ -133,10 +140,9 @@ impl SearchConfig {
         let mut c = SearchConfig::standard();
         c.space = SearchSpace {
             unit_sets: vec![
-                unit_set(&["id", "sin", "cos", "sigmoid", "mul", "sech"]),
-                unit_set(&["id", "sin", "cos", "sigmoid", "mul"]),
+                UnitSet::new(PAPER_UNITS, &[[1, 1]]),
+                UnitSet::new(&["id", "sin", "cos", "sigmoid", "mul"], &[[1, 1]]),
             ],
-            shapes: vec![[1, 1]],
             l1: vec![0.0, 4e-6],
             starts: 8,
         };
@@ -179,13 +185,11 @@ impl SearchConfig {
         if self.eta < 2 {
             return bad("eta", format!("{} must be at least 2", self.eta));
         }
-        if self.finalists == 0 || self.finalists > self.space.per_bracket() {
+        let smallest = self.space.smallest_bracket();
+        if self.finalists == 0 || self.finalists > smallest {
             return bad(
                 "finalists",
-                format!(
-                    "must be 1 to {} (candidates per bracket)",
-                    self.space.per_bracket()
-                ),
+                format!("must be 1 to {smallest} (candidates of the smallest bracket)"),
             );
         }
         if self.max_samples < 10 {
@@ -339,8 +343,11 @@ pub fn network_groups(task: &Task, groups: &[Vec<usize>]) -> Vec<Vec<usize>> {
 
 /// Candidates one shard trains, over all its brackets.
 pub fn shard_candidates(config: &SearchConfig, groups: usize, shard: Shard) -> usize {
-    let families = config.space.families().len();
-    (0..groups * families).filter(|&b| shard.takes(b)).count() * config.space.per_bracket()
+    let families = config.space.families();
+    (0..groups * families.len())
+        .filter(|&b| shard.takes(b))
+        .map(|b| config.space.per_bracket(&families[b % families.len()]))
+        .sum()
 }
 
 fn fnv(hash: &mut u64, bytes: &[u8]) {
@@ -423,7 +430,7 @@ pub fn run_shard(
     let brackets: Vec<usize> = (0..groups.len() * families.len())
         .filter(|&b| shard.takes(b))
         .collect();
-    let total = brackets.len() * config.space.per_bracket();
+    let total = shard_candidates(&config, groups.len(), shard);
     let done = AtomicUsize::new(0);
     let best = Mutex::new(f64::INFINITY);
     let report = |done: usize, best: f64| (observer.search)(&SearchProgress { done, total, best });

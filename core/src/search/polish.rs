@@ -9,7 +9,9 @@
 //! The Jacobian rows come from the network's own backward pass, one sample at a time; the
 //! normal equations `(JᵀJ + λ·D) δ = −Jᵀr` (Marquardt's scaling `D = diag(JᵀJ)`) are solved by
 //! nalgebra's Cholesky factorisation, and λ follows Nielsen's update. Parameters outside the
-//! mask never move, so pruned weights stay exactly zero.
+//! mask never move, so pruned weights stay exactly zero. Polishing stops at the iteration
+//! limit, at round-off, when a step gains less than the relative tolerance, or when 50
+//! iterations together gain less than 1 %.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -61,6 +63,11 @@ fn sse(net: &Network, samples: &Samples, ws: &mut BatchWorkspace) -> f64 {
         .map(|(p, y)| (p - y) * (p - y))
         .sum()
 }
+
+/// Iterations over which polishing must gain [`STALL_GAIN`] of the squared error to go on.
+const STALL_WINDOW: usize = 50;
+/// Smallest relative gain over [`STALL_WINDOW`] iterations.
+const STALL_GAIN: f64 = 0.01;
 
 /// Jacobian rows gathered before each `JᵀJ` update (one matrix product per block).
 const BLOCK: usize = 128;
@@ -154,8 +161,17 @@ pub fn polish(net: &Network, mask: &[bool], samples: &Samples, config: &PolishCo
     let mut nu = 2.0;
     let mut iterations = 0;
     let mut trial = best.clone();
+    // Stalled: less than STALL_GAIN gained over the last STALL_WINDOW iterations (a local
+    // minimum or a plateau; a structure that states the law gains orders of magnitude).
+    let mut window_start = cost;
     while iterations < config.max_iterations && cost > floor {
         iterations += 1;
+        if iterations % STALL_WINDOW == 0 {
+            if cost > window_start * (1.0 - STALL_GAIN) {
+                break;
+            }
+            window_start = cost;
+        }
         let p = free.len();
         let mut a = jtj.clone();
         for i in 0..p {

@@ -15,14 +15,43 @@ use crate::units::{UnitCounts, UnitKind};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SearchSpace {
-    /// Unit sets, each a list of unit names (`id`, `sin`, `cos`, `sigmoid`, `mul`, `sech`, …).
-    pub unit_sets: Vec<Vec<String>>,
-    /// `[depth, width]` pairs: hidden layers, and units of each kind per layer.
-    pub shapes: Vec<[usize; 2]>,
+    /// Unit sets, each with the shapes it is tried at.
+    pub unit_sets: Vec<UnitSet>,
     /// L1 weights of phase 2.
     pub l1: Vec<f64>,
     /// Independent starts per family and L1 weight.
     pub starts: usize,
+}
+
+/// A set of unit kinds and the network shapes it is tried at.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UnitSet {
+    /// Unit names (`id`, `sin`, `cos`, `sigmoid`, `mul`, `sech`, `exp`, `square`, `div`,
+    /// `gauss`, `tanh`).
+    pub units: Vec<String>,
+    /// `[depth, width]` pairs: hidden layers, and units of each kind per layer.
+    pub shapes: Vec<[usize; 2]>,
+    /// Starts per shape and L1 weight, if not the space's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub starts: Option<usize>,
+}
+
+impl UnitSet {
+    /// The set `units` at every shape of `shapes`, with the space's starts.
+    pub fn new(units: &[&str], shapes: &[[usize; 2]]) -> UnitSet {
+        UnitSet {
+            units: units.iter().map(|s| s.to_string()).collect(),
+            shapes: shapes.to_vec(),
+            starts: None,
+        }
+    }
+
+    /// The set with its own number of starts.
+    pub fn with_starts(mut self, starts: usize) -> UnitSet {
+        self.starts = Some(starts);
+        self
+    }
 }
 
 /// One unit set at one depth and width.
@@ -34,6 +63,8 @@ pub struct Family {
     pub depth: usize,
     /// Units of each kind per layer.
     pub width: usize,
+    /// Starts per L1 weight.
+    pub starts: usize,
 }
 
 impl Family {
@@ -71,53 +102,90 @@ impl SearchSpace {
             // Canonical order, so that equal sets written differently are one family.
             let units: Vec<String> = UnitKind::ALL
                 .iter()
-                .filter(|k| set.iter().any(|n| n == k.name()))
+                .filter(|k| set.units.iter().any(|n| n == k.name()))
                 .map(|k| k.name().to_string())
                 .collect();
-            for &[depth, width] in &self.shapes {
+            for &[depth, width] in &set.shapes {
                 out.push(Family {
                     units: units.clone(),
                     depth,
                     width,
+                    starts: set.starts.unwrap_or(self.starts),
                 });
             }
         }
         out
     }
 
-    /// Candidates per bracket.
-    pub fn per_bracket(&self) -> usize {
-        self.l1.len() * self.starts
+    /// Every unit set with `starts` starts (`--restarts`).
+    pub fn with_starts(mut self, starts: usize) -> SearchSpace {
+        self.starts = starts;
+        for set in &mut self.unit_sets {
+            set.starts = None;
+        }
+        self
+    }
+
+    /// The same unit sets, each tried at `shapes` only (`--layers`, `--units`).
+    pub fn with_shapes(mut self, shapes: &[[usize; 2]]) -> SearchSpace {
+        for set in &mut self.unit_sets {
+            set.shapes = shapes.to_vec();
+        }
+        self
+    }
+
+    /// Candidates of the bracket of `family`.
+    pub fn per_bracket(&self, family: &Family) -> usize {
+        self.l1.len() * family.starts
+    }
+
+    /// Fewest candidates of any bracket.
+    pub fn smallest_bracket(&self) -> usize {
+        self.families()
+            .iter()
+            .map(|f| self.per_bracket(f))
+            .min()
+            .unwrap_or(0)
     }
 
     /// Checks the space: known unit names, no empty set, sensible shapes, finite L1 weights.
     pub fn check(&self) -> Result<(), BadSpace> {
         let bad = |s: String| Err(BadSpace(s));
-        if self.unit_sets.is_empty() || self.shapes.is_empty() || self.l1.is_empty() {
-            return bad("unit_sets, shapes and l1 each need at least one entry".into());
+        if self.unit_sets.is_empty() || self.l1.is_empty() {
+            return bad("unit_sets and l1 each need at least one entry".into());
         }
         for (i, set) in self.unit_sets.iter().enumerate() {
-            if set.is_empty() {
-                return bad(format!("unit_sets[{i}] is empty"));
+            if set.units.is_empty() || set.shapes.is_empty() {
+                return bad(format!("unit_sets[{i}] needs units and shapes"));
             }
-            for name in set {
+            for name in &set.units {
                 if UnitKind::from_name(name).is_none() {
-                    return bad(format!("unit_sets[{i}]: unknown unit `{name}`"));
+                    return bad(format!(
+                        "unit_sets[{i}]: unknown unit `{}`",
+                        name.escape_debug()
+                    ));
                 }
             }
-        }
-        for (i, &[depth, width]) in self.shapes.iter().enumerate() {
-            if !(1..=8).contains(&depth) || !(1..=8).contains(&width) {
-                return bad(format!(
-                    "shapes[{i}] = [{depth}, {width}]: depth and width must be 1 to 8"
-                ));
+            for (j, &[depth, width]) in set.shapes.iter().enumerate() {
+                if !(1..=8).contains(&depth) || !(1..=8).contains(&width) {
+                    return bad(format!(
+                        "unit_sets[{i}].shapes[{j}] = [{depth}, {width}]: depth and width must be 1 to 8"
+                    ));
+                }
             }
         }
         if let Some(v) = self.l1.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
             return bad(format!("l1 weight {v} is not a non-negative number"));
         }
-        if self.starts == 0 || self.starts > 256 {
-            return bad(format!("starts = {} must be 1 to 256", self.starts));
+        let starts = self
+            .unit_sets
+            .iter()
+            .filter_map(|u| u.starts)
+            .chain([self.starts]);
+        for n in starts {
+            if n == 0 || n > 256 {
+                return bad(format!("starts = {n} must be 1 to 256"));
+            }
         }
         Ok(())
     }
@@ -130,35 +198,51 @@ mod tests {
     #[test]
     fn families_in_canonical_order() {
         let space = SearchSpace {
-            unit_sets: vec![vec!["mul".into(), "id".into(), "sin".into()]],
-            shapes: vec![[1, 1], [2, 2]],
+            unit_sets: vec![
+                UnitSet::new(&["mul", "id", "sin"], &[[1, 1], [2, 2]]),
+                UnitSet::new(&["gauss", "id"], &[[3, 1]]),
+            ],
             l1: vec![0.0, 4e-5],
             starts: 3,
         };
         assert!(space.check().is_ok());
+        assert_eq!(space.smallest_bracket(), 6);
         let f = space.families();
-        assert_eq!(f.len(), 2);
+        assert_eq!(f.len(), 3);
         assert_eq!(f[0].units, vec!["id", "sin", "mul"]);
         assert_eq!(f[1].hidden().len(), 2);
         assert_eq!(f[1].hidden()[0].mul, 2);
         assert_eq!(f[1].hidden()[0].cos, 0);
-        assert_eq!(space.per_bracket(), 6);
+        assert_eq!(f[2].hidden()[2].gauss, 1);
+        assert_eq!(space.per_bracket(&f[0]), 6);
+        let more = SearchSpace {
+            unit_sets: vec![space.unit_sets[0].clone().with_starts(5)],
+            ..space.clone()
+        };
+        assert_eq!(more.families()[0].starts, 5);
+        assert_eq!(more.smallest_bracket(), 10);
+        assert_eq!(more.clone().with_starts(2).families()[0].starts, 2);
         assert_eq!(f[0].label(), "1×{id, sin, mul}×1");
+        assert_eq!(f[0].starts, 3);
+        let one = space.with_shapes(&[[2, 1]]);
+        assert_eq!(one.families().len(), 2);
     }
 
     #[test]
     fn bad_spaces_are_refused() {
         let good = SearchSpace {
-            unit_sets: vec![vec!["id".into()]],
-            shapes: vec![[1, 1]],
+            unit_sets: vec![UnitSet::new(&["id"], &[[1, 1]])],
             l1: vec![0.0],
             starts: 1,
         };
         let mut s = good.clone();
-        s.unit_sets[0][0] = "relu".into();
+        s.unit_sets[0].units[0] = "relu".into();
         assert!(s.check().unwrap_err().0.contains("relu"));
         let mut s = good.clone();
-        s.shapes[0] = [0, 1];
+        s.unit_sets[0].shapes[0] = [0, 1];
+        assert!(s.check().is_err());
+        let mut s = good.clone();
+        s.unit_sets[0].shapes.clear();
         assert!(s.check().is_err());
         let mut s = good.clone();
         s.l1[0] = f64::NAN;

@@ -44,7 +44,8 @@ pub const MAX_RESTARTS: usize = 4096;
 pub enum Preset {
     /// The paper's numbers verbatim, one start.
     Paper,
-    /// What works best in our experiments (see `docs/training.md`).
+    /// eqln's structure search (`docs/training.md`); as a [`TrainConfig`], the
+    /// single-architecture trainer with eqln's schedule.
     Default,
 }
 
@@ -182,14 +183,13 @@ impl TrainConfig {
         }
     }
 
-    /// A preset's configuration for a built-in task (network and schedule from Table 2).
+    /// A preset's single-architecture configuration for a built-in task (network and
+    /// schedule from Table 2). For `Preset::Default` this is the trainer with eqln's schedule
+    /// on the paper's network, which `eqln reproduce` uses for its ablation, the network
+    /// without γ and the MLP; the `default` preset itself is the structure search
+    /// ([`crate::search::SearchConfig::standard`]).
     pub fn for_task(preset: Preset, task: BuiltinTask) -> TrainConfig {
-        let mut config = TrainConfig::preset(preset, &task.network_preset());
-        if preset == Preset::Default {
-            config.restarts = task.default_restarts();
-            config.l1 = task.default_l1();
-        }
-        config
+        TrainConfig::preset(preset, &task.network_preset())
     }
 
     /// Checks every value, returning the configuration unchanged when all are usable.

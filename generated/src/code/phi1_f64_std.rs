@@ -5,128 +5,78 @@
 /// - feature range g1 in [0.085, 0.4]
 /// - time s in [0, 1]
 ///
-/// Equations (constants rounded to 4 significant digits):
+/// Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
 ///
 /// ```text
-/// x = −3.289e-6·γ₁ − 0.1737·s + 0.57
-/// y = 1.865e-5·γ₁ + 0.9849·s − 0.41
-/// z = −0.5488 + 0.5372·sin(−1.254·cos(1.941·γ₁ + 2.514·s)) + 1.065·sech(1.042·γ₁·s − 1.875·γ₁² + 4.493·s² − 0.5877·γ₁ − 0.7611·s + 0.2083·cos(1.941·γ₁ + 2.514·s))
+/// x = −0.1736·s + 0.57
+/// y = 0.9848·s − 0.41
+/// z = 1.9·γ₁·exp(−11.34·s² + 11.34·s − 2.834)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 6.1e-16, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 27 arithmetic operations, 3 calls of sin/cos/exp/tanh
-/// - traj_dt: 27 arithmetic operations, 5 calls of sin/cos/exp/tanh
-/// - traj_dt2: 45 arithmetic operations, 6 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh
-/// - eval: 19 arithmetic operations, 3 calls of sin/cos/exp/tanh
-/// - eval_dt: 21 arithmetic operations, 5 calls of sin/cos/exp/tanh
-/// - eval_dt2: 39 arithmetic operations, 6 calls of sin/cos/exp/tanh
+/// - traj: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 8 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 0 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 8 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
+#[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let mut v0: f64 = 1.9414722812305707 * gamma[0];
-    v0 += 2.5140105387256235 * t;
-    let mut v1: f64 = -1.463478249788215 * gamma[0];
-    v1 -= 1.8950565396850796 * t;
-    let mut v2: f64 = -0.3514098328813714;
-    v2 -= 1.1211447441844986 * gamma[0];
-    v2 += 2.074541873861197 * t;
-    let v3: f64 = v0.cos();
-    let v4: f64 = v1 * v2;
-    let v5: f64 = -1.2537934547491376 * v3;
-    let mut v6: f64 = 0.2083086341841684 * v3;
-    v6 -= 1.1428532135812872 * v4;
-    let v7: f64 = v5.sin();
-    let v8: f64 = eqln_sech(v6);
-    let mut v9: f64 = 0.5699882467600131;
-    v9 -= 3.2888607414672286e-6 * gamma[0];
-    v9 -= 0.17368161936893986 * t;
-    let mut v10: f64 = -0.4100359578376715;
-    v10 += 1.8649592939180286e-5 * gamma[0];
-    v10 += 0.9848673315378363 * t;
-    let mut v11: f64 = -0.5488149993894961 + 0.5372217541550847 * v7;
-    v11 += 1.0653516460667258 * v8;
-    [v9, v10, v11]
+    let v0: f64 = 0.57 - 0.1736481776669303 * t;
+    let v1: f64 = -0.41 + 0.984807753012208 * t;
+    let v2: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+    let v3: f64 = v2 * v2;
+    let v4: f64 = -v3;
+    let v5: f64 = v4.exp();
+    let v6: f64 = gamma[0] * v5;
+    let v7: f64 = 1.8997251447687273 * v6;
+    [v0, v1, v7]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
+#[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let mut v0: f64 = 1.9414722812305707 * gamma[0];
-    v0 += 2.5140105387256235 * t;
-    let mut v1: f64 = -1.463478249788215 * gamma[0];
-    v1 -= 1.8950565396850796 * t;
-    let mut v2: f64 = -0.3514098328813714;
-    v2 -= 1.1211447441844986 * gamma[0];
-    v2 += 2.074541873861197 * t;
-    let v3: f64 = v0.cos();
-    let v4: f64 = v1 * v2;
-    let v5: f64 = -1.2537934547491376 * v3;
-    let mut v6: f64 = 0.2083086341841684 * v3;
-    v6 -= 1.1428532135812872 * v4;
-    let v7: f64 = eqln_sech(v6);
-    let v8: f64 = v0.sin();
-    let mut v9: f64 = -0.7610733855166882;
-    v9 += 1.0416126831110484 * gamma[0];
-    v9 += 8.985967150604303 * t;
-    v9 -= 0.5236901016465401 * v8;
-    let v10: f64 = v5.cos();
-    let v11: f64 = v8 * v10;
-    let v12: f64 = v6.tanh();
-    let v13: f64 = v7 * v9 * v12;
-    let mut v14: f64 = 1.6933498079567375 * v11;
-    v14 -= 1.0653516460667258 * v13;
-    [-0.17368161936893986, 0.9848673315378363, v14]
+    let v0: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+    let v1: f64 = v0 * v0;
+    let v2: f64 = -v1;
+    let v3: f64 = v2.exp();
+    let v4: f64 = 11.337868480725627 - 22.675736961451253 * t;
+    let v5: f64 = gamma[0] * v3 * v4;
+    let v6: f64 = 1.8997251447687273 * v5;
+    [-0.1736481776669303, 0.984807753012208, v6]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
+#[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let mut v0: f64 = 1.9414722812305707 * gamma[0];
-    v0 += 2.5140105387256235 * t;
-    let mut v1: f64 = -1.463478249788215 * gamma[0];
-    v1 -= 1.8950565396850796 * t;
-    let mut v2: f64 = -0.3514098328813714;
-    v2 -= 1.1211447441844986 * gamma[0];
-    v2 += 2.074541873861197 * t;
-    let v3: f64 = v0.cos();
-    let v4: f64 = v1 * v2;
-    let v5: f64 = -1.2537934547491376 * v3;
-    let mut v6: f64 = 0.2083086341841684 * v3;
-    v6 -= 1.1428532135812872 * v4;
-    let v7: f64 = v5.sin();
-    let v8: f64 = eqln_sech(v6);
-    let v9: f64 = v0.sin();
-    let mut v10: f64 = -0.7610733855166882;
-    v10 += 1.0416126831110484 * gamma[0];
-    v10 += 8.985967150604303 * t;
-    v10 -= 0.5236901016465401 * v9;
-    let v11: f64 = v5.cos();
-    let v12: f64 = v6.tanh();
-    let v13: f64 = 8.985967150604303 - 1.3165624345656948 * v3;
-    let v14: f64 = v3 * v11;
-    let v15: f64 = v7 * v9 * v9;
-    let v16: f64 = v8 * v10 * v10 * v12 * v12;
-    let v17: f64 = v8 * v12 * v13;
-    let v18: f64 = v8 * v8 * v8 * v10 * v10;
-    let mut v19: f64 = 4.257099262952249 * v14;
-    v19 -= 5.337523192106907 * v15;
-    v19 += 1.0653516460667258 * v16;
-    v19 -= 1.0653516460667258 * v17;
-    v19 -= 1.0653516460667258 * v18;
-    [0.0, 0.0, v19]
+    let v0: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+    let v1: f64 = v0 * v0;
+    let v2: f64 = -v1;
+    let v3: f64 = v2.exp();
+    let v4: f64 = gamma[0] * v3;
+    let v5: f64 = 11.337868480725627 - 22.675736961451253 * t;
+    let v6: f64 = gamma[0] * v3 * v5 * v5;
+    let mut v7: f64 = -43.07766768183056 * v4;
+    v7 += 1.8997251447687273 * v6;
+    [0.0, 0.0, v7]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 6],
+    state: [f64; 1],
 }
+#[allow(clippy::approx_constant)]
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
     #[inline]
@@ -142,97 +92,54 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 1]) -> Self {
-        let v0: f64 = 1.9414722812305707 * gamma[0];
-        let v1: f64 = -1.463478249788215 * gamma[0];
-        let mut v2: f64 = -0.3514098328813714;
-        v2 -= 1.1211447441844986 * gamma[0];
-        let mut v3: f64 = 0.5699882467600131;
-        v3 -= 3.2888607414672286e-6 * gamma[0];
-        let mut v4: f64 = -0.4100359578376715;
-        v4 += 1.8649592939180286e-5 * gamma[0];
-        let mut v5: f64 = -0.7610733855166882;
-        v5 += 1.0416126831110484 * gamma[0];
-        let state = [v0, v1, v2, v3, v4, v5];
+        let state = [gamma[0]];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = self.state[0] + 2.5140105387256235 * t;
-        let v1: f64 = self.state[1] - 1.8950565396850796 * t;
-        let v2: f64 = self.state[2] + 2.074541873861197 * t;
-        let v3: f64 = v0.cos();
-        let v4: f64 = v1 * v2;
-        let v5: f64 = -1.2537934547491376 * v3;
-        let mut v6: f64 = 0.2083086341841684 * v3;
-        v6 -= 1.1428532135812872 * v4;
-        let v7: f64 = v5.sin();
-        let v8: f64 = eqln_sech(v6);
-        let v9: f64 = self.state[3] - 0.17368161936893986 * t;
-        let v10: f64 = self.state[4] + 0.9848673315378363 * t;
-        let mut v11: f64 = -0.5488149993894961 + 0.5372217541550847 * v7;
-        v11 += 1.0653516460667258 * v8;
-        [v9, v10, v11]
+        let v0: f64 = 0.57 - 0.1736481776669303 * t;
+        let v1: f64 = -0.41 + 0.984807753012208 * t;
+        let v2: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+        let v3: f64 = v2 * v2;
+        let v4: f64 = -v3;
+        let v5: f64 = v4.exp();
+        let v6: f64 = self.state[0] * v5;
+        let v7: f64 = 1.8997251447687273 * v6;
+        [v0, v1, v7]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = self.state[0] + 2.5140105387256235 * t;
-        let v1: f64 = self.state[1] - 1.8950565396850796 * t;
-        let v2: f64 = self.state[2] + 2.074541873861197 * t;
-        let v3: f64 = v0.cos();
-        let v4: f64 = v1 * v2;
-        let v5: f64 = -1.2537934547491376 * v3;
-        let mut v6: f64 = 0.2083086341841684 * v3;
-        v6 -= 1.1428532135812872 * v4;
-        let v7: f64 = eqln_sech(v6);
-        let v8: f64 = v0.sin();
-        let mut v9: f64 = self.state[5] + 8.985967150604303 * t;
-        v9 -= 0.5236901016465401 * v8;
-        let v10: f64 = v5.cos();
-        let v11: f64 = v8 * v10;
-        let v12: f64 = v6.tanh();
-        let v13: f64 = v7 * v9 * v12;
-        let mut v14: f64 = 1.6933498079567375 * v11;
-        v14 -= 1.0653516460667258 * v13;
-        [-0.17368161936893986, 0.9848673315378363, v14]
+        let v0: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+        let v1: f64 = v0 * v0;
+        let v2: f64 = -v1;
+        let v3: f64 = v2.exp();
+        let v4: f64 = 11.337868480725627 - 22.675736961451253 * t;
+        let v5: f64 = self.state[0] * v3 * v4;
+        let v6: f64 = 1.8997251447687273 * v5;
+        [-0.1736481776669303, 0.984807753012208, v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = self.state[0] + 2.5140105387256235 * t;
-        let v1: f64 = self.state[1] - 1.8950565396850796 * t;
-        let v2: f64 = self.state[2] + 2.074541873861197 * t;
-        let v3: f64 = v0.cos();
-        let v4: f64 = v1 * v2;
-        let v5: f64 = -1.2537934547491376 * v3;
-        let mut v6: f64 = 0.2083086341841684 * v3;
-        v6 -= 1.1428532135812872 * v4;
-        let v7: f64 = v5.sin();
-        let v8: f64 = eqln_sech(v6);
-        let v9: f64 = v0.sin();
-        let mut v10: f64 = self.state[5] + 8.985967150604303 * t;
-        v10 -= 0.5236901016465401 * v9;
-        let v11: f64 = v5.cos();
-        let v12: f64 = v6.tanh();
-        let v13: f64 = 8.985967150604303 - 1.3165624345656948 * v3;
-        let v14: f64 = v3 * v11;
-        let v15: f64 = v7 * v9 * v9;
-        let v16: f64 = v8 * v10 * v10 * v12 * v12;
-        let v17: f64 = v8 * v12 * v13;
-        let v18: f64 = v8 * v8 * v8 * v10 * v10;
-        let mut v19: f64 = 4.257099262952249 * v14;
-        v19 -= 5.337523192106907 * v15;
-        v19 += 1.0653516460667258 * v16;
-        v19 -= 1.0653516460667258 * v17;
-        v19 -= 1.0653516460667258 * v18;
-        [0.0, 0.0, v19]
+        let v0: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+        let v1: f64 = v0 * v0;
+        let v2: f64 = -v1;
+        let v3: f64 = v2.exp();
+        let v4: f64 = self.state[0] * v3;
+        let v5: f64 = 11.337868480725627 - 22.675736961451253 * t;
+        let v6: f64 = self.state[0] * v3 * v5 * v5;
+        let mut v7: f64 = -43.07766768183056 * v4;
+        v7 += 1.8997251447687273 * v6;
+        [0.0, 0.0, v7]
     }
 }
 
+#[allow(clippy::approx_constant)]
 impl Traj {
     /// Task parameter names, in `gamma` order.
     pub const PARAMS: [&str; 1] = ["g1"];
@@ -246,11 +153,4 @@ impl Traj {
     pub const TIME: [f64; 2] = [0.0, 1.0];
     /// `[lo, hi]` per output: the workspace bounds of the demonstrations.
     pub const WORKSPACE: [[f64; 2]; 3] = [[-0.9, 0.9], [-0.9, 0.9], [-0.1, 1.2]];
-}
-
-/// `2 / (e^z + e^-z)`, evaluated so that `e^…` never overflows.
-#[inline]
-fn eqln_sech(z: f64) -> f64 {
-    let e = (-z.abs()).exp();
-    2.0 * e / (1.0 + e * e)
 }

@@ -5,93 +5,114 @@
 /// - feature range g1 in [0.06, 0.6]
 /// - time s in [0, 1]
 ///
-/// Equations (constants rounded to 4 significant digits):
+/// Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
 ///
 /// ```text
 /// x = 0
-/// y = 1.249·γ₁·s − 0.08699·γ₁ − 0.07938·s + 0.2532 + 0.1837·cos(0.4761·γ₁ + 1.948·s + 0.3177) − 0.3963·cos(0.4162·γ₁ − 1.883·s)
-/// z = 0.7704·γ₁·s − 0.05364·γ₁ − 0.04895·s + 0.003408 − 0.4856·cos(0.4761·γ₁ + 1.948·s + 0.3177) + 0.449·cos(0.4162·γ₁ − 1.883·s)
+/// y = 0.8515·γ₁·s·sin(0.7172·s) + 0.4475·γ₁·s·cos(1.392·s − 1.571) + 0.1277·s·sin(0.7172·s) + 0.06712·s·cos(1.392·s − 1.571)
+/// z = γ₁·sin(1.571·s) + 0.15·sin(1.571·s)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 3.3e-16, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 23 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - traj_dt: 19 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - traj_dt2: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 9 arithmetic operations, 0 calls of sin/cos/exp/tanh
-/// - eval: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - eval_dt: 12 arithmetic operations, 2 calls of sin/cos/exp/tanh
-/// - eval_dt2: 10 arithmetic operations, 2 calls of sin/cos/exp/tanh
+/// - traj: 17 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 13 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
+#[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let mut v0: f64 = 0.31773932956537576;
-    v0 += 0.4761139584961117 * gamma[0];
-    v0 += 1.947807760179067 * t;
-    let mut v1: f64 = 0.41618882714973476 * gamma[0];
-    v1 -= 1.8831557985286347 * t;
-    let v2: f64 = 0.08682007426713197 - 1.2468916870428008 * t;
-    let mut v3: f64 = -0.08149475903108441;
-    v3 += 1.2826032159676248 * gamma[0];
-    let v4: f64 = v0.cos();
-    let v5: f64 = v1.cos();
-    let v6: f64 = v2 * v3;
-    let mut v7: f64 = 0.24771003728294194 + 0.18369606256218682 * v4;
-    v7 -= 0.39631468080375326 * v5;
-    v7 -= 0.7811771922621912 * v6;
-    let mut v8: f64 = -0.48557517305963405 * v4;
-    v8 += 0.4490409545214702 * v5;
-    v8 -= 0.4817193583682025 * v6;
-    [0.0, v7, v8]
+    let v0: f64 = -0.7171687383973283 * t;
+    let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
+    let mut v2: f64 = -0.23159351416478852;
+    v2 -= 1.5439567516566122 * gamma[0];
+    let v3: f64 = v0.sin();
+    let v4: f64 = v1.cos();
+    let mut v5: f64 = 0.8479077351829726 * v3;
+    v5 -= 0.4456046716389979 * v4;
+    let v6: f64 = t * v2 * v5;
+    let v7: f64 = -5.748132247962445e-10 + 0.6504040802724036 * v6;
+    let v8: f64 = -1.5707963267948966 * t;
+    let v9: f64 = v8.sin();
+    let mut v10: f64 = -0.13072930804359362;
+    v10 -= 0.8715287202906244 * gamma[0];
+    let v11: f64 = v9 * v10;
+    let v12: f64 = 1.1474091177012904 * v11;
+    [0.0, v7, v12]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
+#[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let mut v0: f64 = 0.31773932956537576;
-    v0 += 0.4761139584961117 * gamma[0];
-    v0 += 1.947807760179067 * t;
-    let mut v1: f64 = 0.41618882714973476 * gamma[0];
-    v1 -= 1.8831557985286347 * t;
-    let v2: f64 = v0.sin();
-    let v3: f64 = v1.sin();
-    let mut v4: f64 = -0.07937942786093691;
-    v4 += 1.2493111295325587 * gamma[0];
-    v4 -= 0.3578046161729669 * v2;
-    v4 -= 0.7463222891976129 * v3;
-    let mut v5: f64 = -0.048949978872362285;
-    v5 += 0.7703980117211192 * gamma[0];
-    v5 += 0.9458070902358486 * v2;
-    v5 += 0.8456140772839396 * v3;
-    [0.0, v4, v5]
+    let v0: f64 = -0.7171687383973283 * t;
+    let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
+    let mut v2: f64 = -0.23159351416478852;
+    v2 -= 1.5439567516566122 * gamma[0];
+    let v3: f64 = v0.sin();
+    let v4: f64 = v1.cos();
+    let mut v5: f64 = 0.8479077351829726 * v3;
+    v5 -= 0.4456046716389979 * v4;
+    let v6: f64 = -1.5707963267948966 * t;
+    let mut v7: f64 = -0.13072930804359362;
+    v7 -= 0.8715287202906244 * gamma[0];
+    let v8: f64 = v0.cos();
+    let v9: f64 = v1.sin();
+    let mut v10: f64 = -0.6080929207185084 * v8;
+    v10 += 0.620452787563861 * v9;
+    let v11: f64 = v2 * v5;
+    let v12: f64 = t * v2 * v10;
+    let mut v13: f64 = 0.6504040802724036 * v11;
+    v13 += 0.6504040802724036 * v12;
+    let v14: f64 = v6.cos();
+    let v15: f64 = v7 * v14;
+    let v16: f64 = -1.80234602741616 * v15;
+    [0.0, v13, v16]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
+#[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let mut v0: f64 = 0.31773932956537576;
-    v0 += 0.4761139584961117 * gamma[0];
-    v0 += 1.947807760179067 * t;
-    let mut v1: f64 = 0.41618882714973476 * gamma[0];
-    v1 -= 1.8831557985286347 * t;
-    let v2: f64 = v0.cos();
-    let v3: f64 = v1.cos();
-    let mut v4: f64 = -0.6969346080095974 * v2;
-    v4 += 1.4054411464736494 * v3;
-    let mut v5: f64 = 1.8422503899937692 * v2;
-    v5 -= 1.5924230529546919 * v3;
-    [0.0, v4, v5]
+    let v0: f64 = -0.7171687383973283 * t;
+    let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
+    let mut v2: f64 = -0.23159351416478852;
+    v2 -= 1.5439567516566122 * gamma[0];
+    let v3: f64 = v0.sin();
+    let v4: f64 = v1.cos();
+    let v5: f64 = -1.5707963267948966 * t;
+    let v6: f64 = v5.sin();
+    let mut v7: f64 = -0.13072930804359362;
+    v7 -= 0.8715287202906244 * gamma[0];
+    let v8: f64 = v6 * v7;
+    let v9: f64 = v0.cos();
+    let v10: f64 = v1.sin();
+    let mut v11: f64 = -0.6080929207185084 * v9;
+    v11 += 0.620452787563861 * v10;
+    let mut v12: f64 = -0.43610523278003926 * v3;
+    v12 += 0.8639084957970063 * v4;
+    let v13: f64 = v2 * v11;
+    let v14: f64 = t * v2 * v12;
+    let mut v15: f64 = 1.3008081605448072 * v13;
+    v15 += 0.6504040802724036 * v14;
+    let v16: f64 = -2.831118519478678 * v8;
+    [0.0, v15, v16]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 5],
+    state: [f64; 2],
 }
+#[allow(clippy::approx_constant)]
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
     #[inline]
@@ -107,66 +128,82 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 1]) -> Self {
-        let mut v0: f64 = -0.08149475903108441;
-        v0 += 1.2826032159676248 * gamma[0];
-        let mut v1: f64 = 0.31773932956537576;
-        v1 += 0.4761139584961117 * gamma[0];
-        let v2: f64 = 0.41618882714973476 * gamma[0];
-        let mut v3: f64 = -0.07937942786093691;
-        v3 += 1.2493111295325587 * gamma[0];
-        let mut v4: f64 = -0.048949978872362285;
-        v4 += 0.7703980117211192 * gamma[0];
-        let state = [v1, v2, v0, v3, v4];
+        let mut v0: f64 = -0.23159351416478852;
+        v0 -= 1.5439567516566122 * gamma[0];
+        let mut v1: f64 = -0.13072930804359362;
+        v1 -= 0.8715287202906244 * gamma[0];
+        let state = [v0, v1];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = self.state[0] + 1.947807760179067 * t;
-        let v1: f64 = self.state[1] - 1.8831557985286347 * t;
-        let v2: f64 = 0.08682007426713197 - 1.2468916870428008 * t;
-        let v3: f64 = v0.cos();
-        let v4: f64 = v1.cos();
-        let v5: f64 = v2 * self.state[2];
-        let mut v6: f64 = 0.24771003728294194 + 0.18369606256218682 * v3;
-        v6 -= 0.39631468080375326 * v4;
-        v6 -= 0.7811771922621912 * v5;
-        let mut v7: f64 = -0.48557517305963405 * v3;
-        v7 += 0.4490409545214702 * v4;
-        v7 -= 0.4817193583682025 * v5;
-        [0.0, v6, v7]
+        let v0: f64 = -0.7171687383973283 * t;
+        let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
+        let v2: f64 = v0.sin();
+        let v3: f64 = v1.cos();
+        let mut v4: f64 = 0.8479077351829726 * v2;
+        v4 -= 0.4456046716389979 * v3;
+        let v5: f64 = t * self.state[0] * v4;
+        let v6: f64 = -5.748132247962445e-10 + 0.6504040802724036 * v5;
+        let v7: f64 = -1.5707963267948966 * t;
+        let v8: f64 = v7.sin();
+        let v9: f64 = v8 * self.state[1];
+        let v10: f64 = 1.1474091177012904 * v9;
+        [0.0, v6, v10]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = self.state[0] + 1.947807760179067 * t;
-        let v1: f64 = self.state[1] - 1.8831557985286347 * t;
+        let v0: f64 = -0.7171687383973283 * t;
+        let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
         let v2: f64 = v0.sin();
-        let v3: f64 = v1.sin();
-        let mut v4: f64 = self.state[3] - 0.3578046161729669 * v2;
-        v4 -= 0.7463222891976129 * v3;
-        let mut v5: f64 = self.state[4] + 0.9458070902358486 * v2;
-        v5 += 0.8456140772839396 * v3;
-        [0.0, v4, v5]
+        let v3: f64 = v1.cos();
+        let mut v4: f64 = 0.8479077351829726 * v2;
+        v4 -= 0.4456046716389979 * v3;
+        let v5: f64 = -1.5707963267948966 * t;
+        let v6: f64 = v0.cos();
+        let v7: f64 = v1.sin();
+        let mut v8: f64 = -0.6080929207185084 * v6;
+        v8 += 0.620452787563861 * v7;
+        let v9: f64 = self.state[0] * v4;
+        let v10: f64 = t * self.state[0] * v8;
+        let mut v11: f64 = 0.6504040802724036 * v9;
+        v11 += 0.6504040802724036 * v10;
+        let v12: f64 = v5.cos();
+        let v13: f64 = self.state[1] * v12;
+        let v14: f64 = -1.80234602741616 * v13;
+        [0.0, v11, v14]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = self.state[0] + 1.947807760179067 * t;
-        let v1: f64 = self.state[1] - 1.8831557985286347 * t;
-        let v2: f64 = v0.cos();
+        let v0: f64 = -0.7171687383973283 * t;
+        let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
+        let v2: f64 = v0.sin();
         let v3: f64 = v1.cos();
-        let mut v4: f64 = -0.6969346080095974 * v2;
-        v4 += 1.4054411464736494 * v3;
-        let mut v5: f64 = 1.8422503899937692 * v2;
-        v5 -= 1.5924230529546919 * v3;
-        [0.0, v4, v5]
+        let v4: f64 = -1.5707963267948966 * t;
+        let v5: f64 = v4.sin();
+        let v6: f64 = v5 * self.state[1];
+        let v7: f64 = v0.cos();
+        let v8: f64 = v1.sin();
+        let mut v9: f64 = -0.6080929207185084 * v7;
+        v9 += 0.620452787563861 * v8;
+        let mut v10: f64 = -0.43610523278003926 * v2;
+        v10 += 0.8639084957970063 * v3;
+        let v11: f64 = self.state[0] * v9;
+        let v12: f64 = t * self.state[0] * v10;
+        let mut v13: f64 = 1.3008081605448072 * v11;
+        v13 += 0.6504040802724036 * v12;
+        let v14: f64 = -2.831118519478678 * v6;
+        [0.0, v13, v14]
     }
 }
 
+#[allow(clippy::approx_constant)]
 impl Traj {
     /// Task parameter names, in `gamma` order.
     pub const PARAMS: [&str; 1] = ["g1"];

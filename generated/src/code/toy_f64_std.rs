@@ -5,114 +5,99 @@
 /// - feature range g in [0, 3]
 /// - time t in [0, 10]
 ///
-/// Equations (constants rounded to 4 significant digits):
+/// Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
 ///
 /// ```text
-/// f = −0.1121·γ·t − 0.02499·t² + 0.1426·γ + 0.08593·t − 0.06887 + 0.5002·sin(−0.1498·γ + 1.2·t − 3.372) + 0.3235·cos(−1.225·γ + 0.7558) + 1.159·σ(0.5465·γ + 1.442·t − 0.1295) + 0.102·sech(0.2826·t)
+/// f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t + 0.5·sin(0.15·γ − 1.2·t + 0.2292) + 0.2·cos(1.4·γ − 0.7708) + 1.3·σ(0.5·γ + 1.4·t)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 1.3e-15, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 1.4e-15, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 27 arithmetic operations, 4 calls of sin/cos/exp/tanh
-/// - traj_dt: 23 arithmetic operations, 4 calls of sin/cos/exp/tanh
-/// - traj_dt2: 30 arithmetic operations, 4 calls of sin/cos/exp/tanh
-/// - init (once per gamma): 11 arithmetic operations, 1 calls of sin/cos/exp/tanh
-/// - eval: 18 arithmetic operations, 3 calls of sin/cos/exp/tanh
-/// - eval_dt: 17 arithmetic operations, 4 calls of sin/cos/exp/tanh
-/// - eval_dt2: 26 arithmetic operations, 4 calls of sin/cos/exp/tanh
+/// - traj: 30 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
+#[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 1] {
-    let mut v0: f64 = -3.371538179093763;
-    v0 -= 0.14976922514965763 * gamma[0];
-    v0 += 1.1999599582100815 * t;
-    let mut v1: f64 = 0.7557568523153101;
-    v1 -= 1.2246535375449643 * gamma[0];
-    let mut v2: f64 = -0.12947292997686868;
-    v2 += 0.5465060787748282 * gamma[0];
-    v2 += 1.4424988209078609 * t;
-    let v3: f64 = 0.5611905885121826 - 0.4411547031635637 * t;
-    let mut v4: f64 = 0.34049635273067524;
-    v4 -= 0.7049469153277844 * gamma[0];
-    v4 -= 0.1572083136702768 * t;
-    let v5: f64 = 0.28256194481846153 * t;
-    let v6: f64 = v0.sin();
-    let v7: f64 = v1.cos();
-    let v8: f64 = eqln_sigmoid(v2);
-    let v9: f64 = v3 * v4;
-    let v10: f64 = eqln_sech(v5);
-    let mut v11: f64 = 0.5001854799709873 * v6;
-    v11 += 0.32354097061027376 * v7;
-    v11 += 1.1593282957683313 * v8;
-    v11 -= 0.36040086988622 * v9;
-    v11 += 0.1020130293218805 * v10;
-    [v11]
+    let v0: f64 = -3.3707963267948964 - 0.15 * gamma[0] + 1.2 * t;
+    let mut v1: f64 = 0.7707963267949479;
+    v1 -= 1.4000000000000148 * gamma[0];
+    let mut v2: f64 = 0.5000000000000013 * gamma[0];
+    v2 += 1.4000000000000004 * t;
+    let mut v3: f64 = 0.6523044830950614;
+    v3 -= 0.37434669213766963 * gamma[0];
+    v3 -= 0.5615200382065555 * t;
+    let mut v4: f64 = 0.5511303948838813;
+    v4 -= 0.4851073960770848 * gamma[0];
+    v4 -= 0.12127684901926941 * t;
+    let v5: f64 = v0.sin();
+    let v6: f64 = v1.cos();
+    let v7: f64 = eqln_sigmoid(v2);
+    let v8: f64 = v3 * v4;
+    let mut v9: f64 = 0.12669888834651616;
+    v9 += 0.07176869711211226 * gamma[0];
+    v9 -= 0.07294580629545927 * t;
+    v9 += 0.5 * v5;
+    v9 += 0.1999999999999941 * v6;
+    v9 += 1.3000000000000005 * v7;
+    v9 -= 0.35242611143631797 * v8;
+    [v9]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
+#[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 1] {
-    let mut v0: f64 = -3.371538179093763;
-    v0 -= 0.14976922514965763 * gamma[0];
-    v0 += 1.1999599582100815 * t;
-    let mut v1: f64 = -0.12947292997686868;
-    v1 += 0.5465060787748282 * gamma[0];
-    v1 += 1.4424988209078609 * t;
-    let v2: f64 = 0.28256194481846153 * t;
-    let v3: f64 = eqln_sigmoid(v1);
-    let v4: f64 = eqln_sech(v2);
-    let v5: f64 = v0.cos();
-    let v6: f64 = v3 * v3;
-    let v7: f64 = v2.tanh();
-    let v8: f64 = v4 * v7;
-    let mut v9: f64 = 0.08593232322358779;
-    v9 -= 0.11208129976924902 * gamma[0];
-    v9 -= 0.0499898978138048 * t;
-    v9 += 1.6723296996909376 * v3;
-    v9 += 0.6002025476432754 * v5;
-    v9 -= 1.6723296996909376 * v6;
-    v9 -= 0.028824999962013296 * v8;
-    [v9]
+    let v0: f64 = -3.3707963267948964 - 0.15 * gamma[0] + 1.2 * t;
+    let mut v1: f64 = 0.5000000000000013 * gamma[0];
+    v1 += 1.4000000000000004 * t;
+    let v2: f64 = eqln_sigmoid(v1);
+    let v3: f64 = v0.cos();
+    let v4: f64 = v2 * v2;
+    let mut v5: f64 = 0.06400000000000006;
+    v5 -= 0.11200000000000002 * gamma[0];
+    v5 -= 0.04800000000000001 * t;
+    v5 += 1.8200000000000012 * v2;
+    v5 += 0.6 * v3;
+    v5 -= 1.8200000000000012 * v4;
+    [v5]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
+#[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 1] {
-    let mut v0: f64 = -3.371538179093763;
-    v0 -= 0.14976922514965763 * gamma[0];
-    v0 += 1.1999599582100815 * t;
-    let mut v1: f64 = -0.12947292997686868;
-    v1 += 0.5465060787748282 * gamma[0];
-    v1 += 1.4424988209078609 * t;
-    let v2: f64 = 0.28256194481846153 * t;
-    let v3: f64 = v0.sin();
-    let v4: f64 = eqln_sigmoid(v1);
-    let v5: f64 = eqln_sech(v2);
-    let v6: f64 = v4 * v4;
-    let mut v7: f64 = 1.4424988209078609 * v4;
-    v7 -= 1.4424988209078609 * v6;
-    let v8: f64 = v2.tanh();
-    let v9: f64 = v4 * v7;
-    let v10: f64 = v5 * v8 * v8;
-    let v11: f64 = v5 * v5 * v5;
-    let mut v12: f64 = -0.0499898978138048 - 0.7202190239876092 * v3;
-    v12 += 2.4123336199733747 * v4;
-    v12 -= 2.4123336199733747 * v6;
-    v12 -= 3.344659399381875 * v9;
-    v12 += 0.008144848048658556 * v10;
-    v12 -= 0.008144848048658556 * v11;
-    [v12]
+    let v0: f64 = -3.3707963267948964 - 0.15 * gamma[0] + 1.2 * t;
+    let mut v1: f64 = 0.5000000000000013 * gamma[0];
+    v1 += 1.4000000000000004 * t;
+    let v2: f64 = v0.sin();
+    let v3: f64 = eqln_sigmoid(v1);
+    let v4: f64 = v3 * v3;
+    let mut v5: f64 = 1.4000000000000004 * v3;
+    v5 -= 1.4000000000000004 * v4;
+    let v6: f64 = v3 * v5;
+    let mut v7: f64 = -0.04800000000000001 - 0.72 * v2;
+    v7 += 2.5480000000000023 * v3;
+    v7 -= 2.5480000000000023 * v4;
+    v7 -= 3.6400000000000023 * v6;
+    [v7]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 5],
+    state: [f64; 6],
 }
+#[allow(clippy::approx_constant)]
 impl Traj {
     /// Whether `gamma` lies in the training box (outside it the model extrapolates).
     #[inline]
@@ -128,87 +113,76 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 1]) -> Self {
-        let mut v0: f64 = 0.7557568523153101;
-        v0 -= 1.2246535375449643 * gamma[0];
+        let mut v0: f64 = 0.7707963267949479;
+        v0 -= 1.4000000000000148 * gamma[0];
         let v1: f64 = v0.cos();
-        let mut v2: f64 = -3.371538179093763;
-        v2 -= 0.14976922514965763 * gamma[0];
-        let mut v3: f64 = -0.12947292997686868;
-        v3 += 0.5465060787748282 * gamma[0];
-        let mut v4: f64 = 0.34049635273067524;
-        v4 -= 0.7049469153277844 * gamma[0];
-        let v5: f64 = 0.32354097061027376 * v1;
-        let mut v6: f64 = 0.08593232322358779;
-        v6 -= 0.11208129976924902 * gamma[0];
-        let state = [v2, v3, v4, v5, v6];
+        let v2: f64 = -3.3707963267948964 - 0.15 * gamma[0];
+        let v3: f64 = 0.5000000000000013 * gamma[0];
+        let mut v4: f64 = 0.6523044830950614;
+        v4 -= 0.37434669213766963 * gamma[0];
+        let mut v5: f64 = 0.5511303948838813;
+        v5 -= 0.4851073960770848 * gamma[0];
+        let mut v6: f64 = 0.12669888834651616;
+        v6 += 0.07176869711211226 * gamma[0];
+        v6 += 0.1999999999999941 * v1;
+        let mut v7: f64 = 0.06400000000000006;
+        v7 -= 0.11200000000000002 * gamma[0];
+        let state = [v2, v3, v4, v5, v6, v7];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 1] {
-        let v0: f64 = self.state[0] + 1.1999599582100815 * t;
-        let v1: f64 = self.state[1] + 1.4424988209078609 * t;
-        let v2: f64 = 0.5611905885121826 - 0.4411547031635637 * t;
-        let v3: f64 = self.state[2] - 0.1572083136702768 * t;
-        let v4: f64 = 0.28256194481846153 * t;
-        let v5: f64 = v0.sin();
-        let v6: f64 = eqln_sigmoid(v1);
-        let v7: f64 = v2 * v3;
-        let v8: f64 = eqln_sech(v4);
-        let mut v9: f64 = self.state[3] + 0.5001854799709873 * v5;
-        v9 += 1.1593282957683313 * v6;
-        v9 -= 0.36040086988622 * v7;
-        v9 += 0.1020130293218805 * v8;
-        [v9]
+        let v0: f64 = self.state[0] + 1.2 * t;
+        let v1: f64 = self.state[1] + 1.4000000000000004 * t;
+        let v2: f64 = self.state[2] - 0.5615200382065555 * t;
+        let v3: f64 = self.state[3] - 0.12127684901926941 * t;
+        let v4: f64 = v0.sin();
+        let v5: f64 = eqln_sigmoid(v1);
+        let v6: f64 = v2 * v3;
+        let mut v7: f64 = self.state[4] - 0.07294580629545927 * t;
+        v7 += 0.5 * v4;
+        v7 += 1.3000000000000005 * v5;
+        v7 -= 0.35242611143631797 * v6;
+        [v7]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 1] {
-        let v0: f64 = self.state[0] + 1.1999599582100815 * t;
-        let v1: f64 = self.state[1] + 1.4424988209078609 * t;
-        let v2: f64 = 0.28256194481846153 * t;
-        let v3: f64 = eqln_sigmoid(v1);
-        let v4: f64 = eqln_sech(v2);
-        let v5: f64 = v0.cos();
-        let v6: f64 = v3 * v3;
-        let v7: f64 = v2.tanh();
-        let v8: f64 = v4 * v7;
-        let mut v9: f64 = self.state[4] - 0.0499898978138048 * t;
-        v9 += 1.6723296996909376 * v3;
-        v9 += 0.6002025476432754 * v5;
-        v9 -= 1.6723296996909376 * v6;
-        v9 -= 0.028824999962013296 * v8;
-        [v9]
+        let v0: f64 = self.state[0] + 1.2 * t;
+        let v1: f64 = self.state[1] + 1.4000000000000004 * t;
+        let v2: f64 = eqln_sigmoid(v1);
+        let v3: f64 = v0.cos();
+        let v4: f64 = v2 * v2;
+        let mut v5: f64 = self.state[5] - 0.04800000000000001 * t;
+        v5 += 1.8200000000000012 * v2;
+        v5 += 0.6 * v3;
+        v5 -= 1.8200000000000012 * v4;
+        [v5]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 1] {
-        let v0: f64 = self.state[0] + 1.1999599582100815 * t;
-        let v1: f64 = self.state[1] + 1.4424988209078609 * t;
-        let v2: f64 = 0.28256194481846153 * t;
-        let v3: f64 = v0.sin();
-        let v4: f64 = eqln_sigmoid(v1);
-        let v5: f64 = eqln_sech(v2);
-        let v6: f64 = v4 * v4;
-        let mut v7: f64 = 1.4424988209078609 * v4;
-        v7 -= 1.4424988209078609 * v6;
-        let v8: f64 = v2.tanh();
-        let v9: f64 = v4 * v7;
-        let v10: f64 = v5 * v8 * v8;
-        let v11: f64 = v5 * v5 * v5;
-        let mut v12: f64 = -0.0499898978138048 - 0.7202190239876092 * v3;
-        v12 += 2.4123336199733747 * v4;
-        v12 -= 2.4123336199733747 * v6;
-        v12 -= 3.344659399381875 * v9;
-        v12 += 0.008144848048658556 * v10;
-        v12 -= 0.008144848048658556 * v11;
-        [v12]
+        let v0: f64 = self.state[0] + 1.2 * t;
+        let v1: f64 = self.state[1] + 1.4000000000000004 * t;
+        let v2: f64 = v0.sin();
+        let v3: f64 = eqln_sigmoid(v1);
+        let v4: f64 = v3 * v3;
+        let mut v5: f64 = 1.4000000000000004 * v3;
+        v5 -= 1.4000000000000004 * v4;
+        let v6: f64 = v3 * v5;
+        let mut v7: f64 = -0.04800000000000001 - 0.72 * v2;
+        v7 += 2.5480000000000023 * v3;
+        v7 -= 2.5480000000000023 * v4;
+        v7 -= 3.6400000000000023 * v6;
+        [v7]
     }
 }
 
+#[allow(clippy::approx_constant)]
 impl Traj {
     /// Task parameter names, in `gamma` order.
     pub const PARAMS: [&str; 1] = ["g"];
@@ -231,10 +205,4 @@ fn eqln_sigmoid(z: f64) -> f64 {
         let e = z.exp();
         e / (1.0 + e)
     }
-}
-/// `2 / (e^z + e^-z)`, evaluated so that `e^…` never overflows.
-#[inline]
-fn eqln_sech(z: f64) -> f64 {
-    let e = (-z.abs()).exp();
-    2.0 * e / (1.0 + e * e)
 }

@@ -9,6 +9,7 @@ use eqln_core::baselines::gp::{Gp, GpConfig};
 use eqln_core::baselines::mlp::{mlp_config, MLP_LAYERS, MLP_WIDTH};
 use eqln_core::data::{BuiltinTask, Demonstration, Split, Task};
 use eqln_core::model::Model;
+use eqln_core::search::{SearchConfig, SearchSpace, UnitSet};
 use eqln_core::train::{Preset, TrainConfig};
 use eqln_core::units::UnitKind;
 use indicatif::MultiProgress;
@@ -23,9 +24,11 @@ pub const GMR_ITERATIONS: usize = 100;
 pub enum Method {
     /// TP-EQLN with a preset's configuration.
     TpEqln(Preset),
-    /// The `default` preset's network and schedule with the task parameters removed (Fig. 5).
+    /// The paper's network (Table 2) on eqln's single-architecture schedule, with the task
+    /// parameters removed (Fig. 5).
     WithoutGamma,
-    /// The `default` preset with one unit type removed from every hidden layer (§3.6).
+    /// The paper's network (Table 2) on eqln's single-architecture schedule with one unit type
+    /// removed from every hidden layer (§3.6).
     Ablation(UnitKind),
     /// Two tanh layers trained by the same trainer.
     Mlp,
@@ -212,11 +215,38 @@ fn train(task: &Task, config: &TrainConfig, ctx: &FitContext) -> Result<Model> {
     Ok(report.model)
 }
 
+/// The default preset's search; with `--quick`, two small families and short schedules.
+pub fn search_config(ctx: &FitContext) -> SearchConfig {
+    let mut config = SearchConfig::standard();
+    if ctx.quick {
+        config.space = SearchSpace {
+            unit_sets: vec![
+                UnitSet::new(&["id", "sin", "cos", "mul"], &[[1, 1]]),
+                UnitSet::new(&["id", "mul", "gauss"], &[[2, 1]]),
+            ],
+            l1: vec![4e-5],
+            starts: 2,
+        };
+        config.epochs = 300;
+        config.polish_iterations = vec![10, 30];
+        config.term_attempts = 4;
+    }
+    if let Some(s) = ctx.seed {
+        config.seed = s;
+    }
+    config
+}
+
 /// Fits `method` on the training split of `task`; returns the predictor and the seconds taken.
 pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64)> {
     let start = Instant::now();
     let default = || schedule(TrainConfig::for_task(Preset::Default, ctx.kind), ctx);
     let fitted = match method {
+        Method::TpEqln(Preset::Default) => {
+            let (model, _) =
+                super::super::search_in(ctx.bars, task, &search_config(ctx), ctx.quiet)?;
+            Fitted::Network(model)
+        }
         Method::TpEqln(preset) => {
             let config = schedule(TrainConfig::for_task(preset, ctx.kind), ctx);
             Fitted::Network(train(task, &config, ctx)?)

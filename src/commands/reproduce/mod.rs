@@ -10,6 +10,7 @@ mod methods;
 mod plots;
 mod report;
 mod score;
+mod structure;
 
 use std::process::ExitCode;
 use std::time::Instant;
@@ -28,8 +29,9 @@ fn run_task(
     bars: &MultiProgress,
     overall: &ProgressBar,
 ) -> Result<TaskResult> {
-    let task = kind.task();
-    let cases = score::cases(kind, &task);
+    let clean = kind.task();
+    let cases = score::cases(kind, &clean);
+    let task = add_noise(clean, noise_sigma(kind, args.noise.as_deref())?);
     let ctx = FitContext {
         kind,
         quick: args.quick,
@@ -63,16 +65,68 @@ fn run_task(
         }
         overall.inc(1);
     }
-    let figures = plots::draw(&args.out, &task, &cases, &scored)?;
+    let figures = plots::draw(&args.out, &task, &cases, &scored, default_model.as_ref())?;
     report::write_scores_csv(&args.out, &task, &cases, &scored)?;
+    let structure = default_model
+        .as_ref()
+        .map(|m| structure::judge(kind, m))
+        .unwrap_or_default();
     Ok(TaskResult {
         kind,
         cases,
         scored,
         figures,
         default_model,
+        structure,
     })
 }
+
+/// The noise level of `--noise` for a task: `auto` is 2 mm for Φ1–Φ4 and 0.01 for the toy
+/// task (the evaluation protocol of docs/results.md), a number is used as given.
+fn noise_sigma(kind: BuiltinTask, text: Option<&str>) -> Result<f64> {
+    match text {
+        None => Ok(0.0),
+        Some("auto") => Ok(if kind == BuiltinTask::Toy {
+            0.01
+        } else {
+            0.002
+        }),
+        Some(v) => {
+            let sigma: f64 = v.parse().map_err(|_| {
+                anyhow::anyhow!("--noise `{}`: expected auto or a number", v.escape_debug())
+            })?;
+            if !(sigma.is_finite() && sigma >= 0.0) {
+                anyhow::bail!("--noise {sigma}: must be a non-negative number");
+            }
+            Ok(sigma)
+        }
+    }
+}
+
+/// The task with seeded Gaussian noise of `sigma` added to its training demonstrations'
+/// outputs (the extrapolation demonstrations are only scored on, against the clean cases).
+fn add_noise(mut task: eqln_core::data::Task, sigma: f64) -> eqln_core::data::Task {
+    use rand::{RngExt, SeedableRng};
+    if sigma == 0.0 {
+        return task;
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(NOISE_SEED);
+    for (demo, split) in task.demos.iter_mut().zip(&task.splits) {
+        if *split != eqln_core::data::Split::Training {
+            continue;
+        }
+        for v in &mut demo.values {
+            // Box–Muller.
+            let u1: f64 = 1.0 - rng.random::<f64>();
+            let u2: f64 = rng.random::<f64>();
+            *v += sigma * (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+        }
+    }
+    task
+}
+
+/// Seed of `--noise`.
+const NOISE_SEED: u64 = 0x006e_015e;
 
 /// Runs the comparison on the chosen tasks and writes the report.
 pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
@@ -98,7 +152,16 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
         results.push(run_task(kind, &args, &bars, &overall)?);
     }
     overall.finish_and_clear();
-    let text = report::render(&results, args.quick, start.elapsed().as_secs_f64());
+    let noise = match args.noise.as_deref() {
+        None => "the noise-free ground truth".to_string(),
+        Some("auto") => "the ground truth plus Gaussian noise of 2 mm (Φ1–Φ4) and 0.01 (toy) per \
+                         output and time step (seeded), the kinesthetic-teaching protocol"
+            .to_string(),
+        Some(v) => format!(
+            "the ground truth plus Gaussian noise of σ = {v} per output and time step (seeded)"
+        ),
+    };
+    let text = report::render(&results, args.quick, &noise, start.elapsed().as_secs_f64());
     let path = args.out.join("report.md");
     eqln_core::atomic_file::write_atomically(&path, |w| w.write_all(text.as_bytes()))
         .with_context(|| format!("writing {}", path.display()))?;

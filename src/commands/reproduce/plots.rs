@@ -1,6 +1,6 @@
 //! The report's figures, drawn with plotters as SVG and PNG: demonstrations against each
-//! method's prediction for one training and two extrapolation γ (the paper's Figs. 6–9), and
-//! MSE per γ with the extrapolation region shaded.
+//! method's prediction for one training and three extrapolation γ (the paper's Figs. 6–9),
+//! MSE per γ with the extrapolation region shaded, and the default model's Pareto fronts.
 //!
 //! PNG text is rendered with the DejaVu Sans font compiled into the binary, so no system font
 //! is needed; both files of a figure are written atomically.
@@ -10,6 +10,7 @@ use std::sync::Once;
 
 use anyhow::{anyhow, Context, Result};
 use eqln_core::data::Task;
+use eqln_core::model::{Model, SearchRecord};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -134,9 +135,9 @@ fn gamma_text(task: &Task, gamma: &[f64]) -> String {
         .join(", ")
 }
 
-/// The three demonstrations the trajectory figure shows: the training one nearest the middle
-/// of the training box, the paper's extrapolation one furthest out, and the one beyond the
-/// feature box furthest out and furthest from the second.
+/// The demonstrations the trajectory figure shows: the training one nearest the middle of the
+/// training box, the paper's extrapolation one furthest out, and the ones of the beyond and
+/// far sets furthest out and furthest from the second.
 pub fn chosen_cases(task: &Task, cases: &[Case]) -> Vec<usize> {
     let normalised = |g: &[f64]| -> Vec<f64> {
         g.iter()
@@ -184,6 +185,15 @@ pub fn chosen_cases(task: &Task, cases: &[Case]) -> Vec<usize> {
         })
         .map(|(i, _)| i);
     chosen.extend(beyond);
+    let furthest_far = furthest(Region::Far);
+    let far = of(Region::Far)
+        .filter(|(_, c)| distance_outside(&c.demo.gamma, task) >= furthest_far - TIE)
+        .max_by(|a, b| match &reference {
+            Some(r) => apart(&a.1.demo.gamma, r).total_cmp(&apart(&b.1.demo.gamma, r)),
+            None => std::cmp::Ordering::Equal,
+        })
+        .map(|(i, _)| i);
+    chosen.extend(far);
     chosen
 }
 
@@ -225,6 +235,7 @@ impl Figure for Trajectories<'_> {
                 Region::Training => "training",
                 Region::Extrapolation => "extrapolation",
                 Region::Beyond => "beyond the paper's range",
+                Region::Far => "far beyond the paper's range",
             };
             for (o, name) in self.task.outputs.iter().enumerate() {
                 let area = &panels[row * d + o];
@@ -337,8 +348,8 @@ impl MsePerGamma<'_> {
     }
 }
 
-/// MSEs below this are drawn at it (a log axis has no zero).
-const MSE_FLOOR: f64 = 1e-12;
+/// MSEs below this are drawn at it (a log axis has no zero): round-off of an exact law.
+const MSE_FLOOR: f64 = 1e-32;
 
 impl Figure for MsePerGamma<'_> {
     fn size(&self) -> (u32, u32) {
@@ -420,8 +431,74 @@ impl Figure for MsePerGamma<'_> {
     }
 }
 
-/// Draws the task's two figures into `dir`; returns the PNG file names for the report.
-pub fn draw(dir: &Path, task: &Task, cases: &[Case], scored: &[Scored]) -> Result<[String; 2]> {
+/// The default model's Pareto fronts: one panel per network, complexity against validation
+/// score, the picked candidate ringed.
+struct ParetoFronts<'a> {
+    task: &'a Task,
+    record: SearchRecord,
+}
+
+impl Figure for ParetoFronts<'_> {
+    fn size(&self) -> (u32, u32) {
+        (360 * self.record.networks.len().max(1) as u32, 380)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        root.fill(&WHITE)?;
+        let panels = root.split_evenly((1, self.record.networks.len().max(1)));
+        let red = colour(Method::TpEqln(eqln_core::train::Preset::Default));
+        for (panel, f) in panels.iter().zip(&self.record.networks) {
+            let names: Vec<&str> = f
+                .outputs
+                .iter()
+                .map(|&o| self.task.outputs[o].as_str())
+                .collect();
+            let points: Vec<(f64, f64)> = f
+                .front
+                .iter()
+                .map(|e| (e.complexity as f64, e.score.max(f.floor).max(MSE_FLOOR)))
+                .collect();
+            let (x0, x1) = range_of(points.iter().map(|p| p.0));
+            let (ylo, yhi) = range_of(points.iter().map(|p| p.1.log10()));
+            let (y0, y1) = (10f64.powf(ylo.floor() - 1.0), 10f64.powf(yhi.ceil() + 1.0));
+            let mut chart = ChartBuilder::on(panel)
+                .caption(
+                    format!("{}: {}", self.task.name, names.join(", ")),
+                    (FAMILY, 18),
+                )
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(62)
+                .build_cartesian_2d((x0 - 1.0)..(x1 + 1.0), (y0..y1).log_scale())?;
+            chart
+                .configure_mesh()
+                .x_desc("non-zero parameters")
+                .y_desc(format!("{} MSE", self.record.selection))
+                .label_style((FAMILY, 12))
+                .y_label_formatter(&|v| format!("{v:.0e}"))
+                .draw()?;
+            chart.draw_series(LineSeries::new(points.clone(), red.stroke_width(1)))?;
+            chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, red.filled())))?;
+            if let Some(&p) = points.get(f.picked) {
+                chart.draw_series([Circle::new(p, 9, BLACK.stroke_width(2))])?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Draws the task's figures into `dir`; returns the PNG file names for the report (the
+/// Pareto-front figure's is empty when `default` has no front).
+pub fn draw(
+    dir: &Path,
+    task: &Task,
+    cases: &[Case],
+    scored: &[Scored],
+    default: Option<&Model>,
+) -> Result<[String; 3]> {
     let shown: Vec<&Scored> = scored.iter().filter(|s| s.method.plotted()).collect();
     let trajectories = Trajectories {
         task,
@@ -444,5 +521,13 @@ pub fn draw(dir: &Path, task: &Task, cases: &[Case], scored: &[Scored]) -> Resul
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default()
     };
-    Ok([name(&a), name(&b)])
+    let pareto = match default.and_then(Model::search_record) {
+        Some(record) => {
+            let figure = ParetoFronts { task, record };
+            let [_, c] = save(&figure, &dir.join(format!("{}-pareto", task.name)))?;
+            name(&c)
+        }
+        None => String::new(),
+    };
+    Ok([name(&a), name(&b), pareto])
 }

@@ -13,6 +13,7 @@ use eqln_core::train::Preset;
 
 use super::methods::Method;
 use super::score::{distance_outside, Case, Region, Scored, BEYOND_MARGIN};
+use super::structure::Finding;
 
 /// Everything the report needs of one task.
 pub struct TaskResult {
@@ -22,10 +23,13 @@ pub struct TaskResult {
     pub cases: Vec<Case>,
     /// Every method's scores, in [`Method::all`] order.
     pub scored: Vec<Scored>,
-    /// File names of the trajectory and MSE figures (PNG).
-    pub figures: [String; 2],
+    /// File names of the trajectory, MSE and Pareto-front figures (PNG; the last is empty
+    /// when the default model has no front).
+    pub figures: [String; 3],
     /// The TP-EQLN (default preset) model.
     pub default_model: Option<Model>,
+    /// Whether its equations have the generating structure.
+    pub structure: Vec<Finding>,
 }
 
 fn region_name(r: Region) -> &'static str {
@@ -33,6 +37,7 @@ fn region_name(r: Region) -> &'static str {
         Region::Training => "training",
         Region::Extrapolation => "extrapolation",
         Region::Beyond => "beyond",
+        Region::Far => "far",
     }
 }
 
@@ -50,9 +55,13 @@ fn equation(model: &Model) -> Option<String> {
         outputs: vec!["f".into()],
     };
     expand(&model_dag(model)).ok().map(|e| {
-        print(&e.rounded(3), &names, Format::Text)
-            .trim_end()
-            .to_string()
+        print(
+            &e.rounded_over(3, &model.input_region()),
+            &names,
+            Format::Text,
+        )
+        .trim_end()
+        .to_string()
     })
 }
 
@@ -60,34 +69,33 @@ fn table(out: &mut String, r: &TaskResult) {
     let phi1 = r.kind == BuiltinTask::Phi1;
     let _ = write!(
         out,
-        "| method | training MSE | extrapolation MSE | beyond MSE |"
+        "| method | training MSE | extrapolation MSE | beyond MSE | far MSE |"
     );
     if phi1 {
         let _ = write!(
             out,
-            " highest-point error, training | extrapolation | beyond |"
+            " highest-point error, training | extrapolation | beyond | far |"
         );
     }
     let _ = writeln!(out, " fit s |");
-    let columns = if phi1 { 8 } else { 5 };
+    let columns = if phi1 { 10 } else { 6 };
     let _ = writeln!(out, "|{}", "---|".repeat(columns));
     for s in &r.scored {
         let mse = Region::ALL.map(|g| sci(s.mean_mse(&r.cases, g)));
-        let _ = write!(
-            out,
-            "| {} | {} | {} | {} |",
-            s.label, mse[0], mse[1], mse[2]
-        );
+        let _ = write!(out, "| {} | {} |", s.label, mse.join(" | "));
         if phi1 {
             let h = Region::ALL.map(|g| sci(s.mean(&s.highest_point, &r.cases, g)));
-            let _ = write!(out, " {} | {} | {} |", h[0], h[1], h[2]);
+            let _ = write!(out, " {} |", h.join(" | "));
         }
         let _ = writeln!(out, " {:.1} |", s.seconds);
     }
 }
 
+/// The sets the verdicts compare on.
+const VERDICT_SETS: [Region; 3] = [Region::Extrapolation, Region::Beyond, Region::Far];
+
 /// Whether TP-EQLN (default) has the lower mean MSE than each rival, in the paper's
-/// extrapolation split and beyond it; written out plainly either way.
+/// extrapolation split, beyond it and far beyond; written out plainly either way.
 fn verdict(out: &mut String, r: &TaskResult) -> (usize, usize) {
     let Some(ours) = r
         .scored
@@ -100,52 +108,76 @@ fn verdict(out: &mut String, r: &TaskResult) -> (usize, usize) {
     let mut total = 0;
     let _ = writeln!(
         out,
-        "| TP-EQLN (default) against | extrapolation MSE: theirs / ours | lower? | beyond MSE: theirs / ours | lower? |\n|---|---|---|---|---|"
+        "| TP-EQLN (default) against | extrapolation MSE: theirs / ours | lower? | beyond MSE: theirs / ours | lower? | far MSE: theirs / ours | lower? |\n|---|---|---|---|---|---|---|"
     );
     for s in r.scored.iter().filter(|s| s.method.is_rival()) {
         let mut cells = Vec::new();
-        for g in [Region::Extrapolation, Region::Beyond] {
+        for g in VERDICT_SETS {
             let (a, b) = (s.mean_mse(&r.cases, g), ours.mean_mse(&r.cases, g));
             let won = b < a;
             total += 1;
             beaten += usize::from(won);
             cells.push(format!(
-                "{} / {} ({:.1}×) | {} |",
+                "{} / {} ({}×) | {} |",
                 sci(a),
                 sci(b),
-                a / b,
+                sci(a / b),
                 if won { "yes" } else { "**no**" }
             ));
         }
-        let _ = writeln!(out, "| {} | {} {}", s.label, cells[0], cells[1]);
+        let _ = writeln!(out, "| {} | {}", s.label, cells.join(" "));
     }
     (beaten, total)
 }
 
+fn structure(out: &mut String, r: &TaskResult) {
+    if r.structure.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        "\nRecovered structure (TP-EQLN default; the rule of each output, read at 3 significant \
+         digits; measured after training, never used by it):\n\n| output | recovered? | rule: what was found | equation |\n|---|---|---|---|"
+    );
+    for f in &r.structure {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | `{}` |",
+            f.output,
+            if f.recovered { "yes" } else { "**no**" },
+            f.note,
+            f.equation
+        );
+    }
+}
+
 /// The whole report.
-pub fn render(results: &[TaskResult], quick: bool, wall_seconds: f64) -> String {
+pub fn render(results: &[TaskResult], quick: bool, noise: &str, wall_seconds: f64) -> String {
     let mut out = String::from("# eqln reproduce\n\n");
     let _ = writeln!(
         out,
-        "Schedule: {}.\n\nEvery method is fitted on the task's training demonstrations only and \
-         scored on three sets: *training*, the paper's *extrapolation* demonstrations (inside \
-         the paper's γ range, outside the training box), and *beyond*: demonstrations up to \
-         {:.0} % of the range's width further out on every axis (`BuiltinTask::beyond`). MSE \
-         is over time steps and outputs, averaged over a set's demonstrations. `fit s` is the \
-         fit's wall time.\n",
+        "Schedule: {}.\n\nTraining outputs: {noise}.\n\nEvery method is fitted on the task's training \
+         demonstrations only and scored on four sets: *training*, the paper's *extrapolation* \
+         demonstrations (inside the paper's γ range, outside the training box), *beyond*: \
+         demonstrations up to {:.0} % of the range's width further out on every axis \
+         (`BuiltinTask::beyond`), and *far*: up to 100 % of the width further out, where the \
+         ground truth stays inside the workspace (`BuiltinTask::far`). Scores are against the \
+         noise-free ground truth. MSE is over time steps and outputs, averaged over a set's \
+         demonstrations. `fit s` is the fit's wall time.\n",
         if quick {
-            "`--quick` (300 epochs, 2 starts; GMR with 5 components and 20 EM steps; the GP \
-             fitted on 150 samples in 30 steps): a smoke test, not the paper's numbers"
+            "`--quick` (a two-family search of 300 epochs, the trainers at 300 epochs and 2 \
+             starts; GMR with 5 components and 20 EM steps; the GP fitted on 150 samples in 30 \
+             steps): a smoke test, not the paper's numbers"
         } else {
-            "each task's full schedule (paper Table 2 epochs and batches; the presets of \
-             docs/training.md; MLP 2×16 tanh on the default preset's schedule with at most 4 \
-             starts; GP hyper-parameters by 120 Adam steps on 500 samples, conditioned on 2 000; \
-             GMR 30 components, 100 EM steps)"
+            "full (TP-EQLN default: the structure search of docs/training.md; the paper preset, \
+             the ablation and the network without γ: the Table 2 network and epochs; MLP 2×16 \
+             tanh on the same schedule with at most 4 starts; GP hyper-parameters by 120 Adam \
+             steps on 500 samples, conditioned on 2 000; GMR 30 components, 100 EM steps)"
         },
         BEYOND_MARGIN * 100.0
     );
     let mut summary = String::from(
-        "## Summary: does TP-EQLN (default) have the lowest MSE?\n\n| task | extrapolation: ours | best rival | beyond: ours | best rival | rivals beaten |\n|---|---|---|---|---|---|\n",
+        "## Summary: does TP-EQLN (default) have the lowest MSE?\n\n| task | extrapolation: ours | best rival | beyond: ours | best rival | far: ours | best rival | rivals beaten | structure recovered |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     let mut body = String::new();
     for r in results {
@@ -153,6 +185,7 @@ pub fn render(results: &[TaskResult], quick: bool, wall_seconds: f64) -> String 
         table(&mut body, r);
         body.push('\n');
         let (beaten, total) = verdict(&mut body, r);
+        structure(&mut body, r);
         if let (BuiltinTask::Toy, Some(model)) = (r.kind, &r.default_model) {
             if let Some(eq) = equation(model) {
                 let _ = writeln!(
@@ -170,6 +203,14 @@ pub fn render(results: &[TaskResult], quick: bool, wall_seconds: f64) -> String 
             r.figures[0],
             r.figures[1]
         );
+        if !r.figures[2].is_empty() {
+            let _ = writeln!(
+                body,
+                "![{0} Pareto fronts of TP-EQLN default]({1})\n",
+                r.kind.name(),
+                r.figures[2]
+            );
+        }
         let ours = r
             .scored
             .iter()
@@ -182,22 +223,26 @@ pub fn render(results: &[TaskResult], quick: bool, wall_seconds: f64) -> String 
                 .min_by(|a, b| a.0.total_cmp(&b.0))
                 .map_or("—".to_string(), |(v, l)| format!("{} ({l})", sci(v)))
         };
+        let recovered = r.structure.iter().filter(|f| f.recovered).count();
         if let Some(ours) = ours {
             let _ = writeln!(
                 summary,
-                "| {} | {} | {} | {} | {} | {beaten} of {total} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {beaten} of {total} | {recovered} of {} outputs |",
                 r.kind.name(),
                 sci(ours.mean_mse(&r.cases, Region::Extrapolation)),
                 best(Region::Extrapolation),
                 sci(ours.mean_mse(&r.cases, Region::Beyond)),
                 best(Region::Beyond),
+                sci(ours.mean_mse(&r.cases, Region::Far)),
+                best(Region::Far),
+                r.structure.len(),
             );
         }
     }
     out.push_str(&summary);
     let _ = writeln!(
         out,
-        "\n\"Rivals beaten\" counts (rival, set) pairs, sets extrapolation and beyond, rivals \
+        "\n\"Rivals beaten\" counts (rival, set) pairs, sets extrapolation, beyond and far, rivals \
          EQLN without γ, MLP, GP and GMR.\n"
     );
     out.push_str(&body);

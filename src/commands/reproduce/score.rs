@@ -1,6 +1,6 @@
 //! What every method is scored on: the task's own demonstrations (training and extrapolation
-//! split) and demonstrations further out ([`BuiltinTask::beyond`]), with each method's
-//! predictions kept for the tables and the plots.
+//! split) and demonstrations further out ([`BuiltinTask::beyond`] and [`BuiltinTask::far`]),
+//! with each method's predictions kept for the tables and the plots.
 
 use eqln_core::data::{BuiltinTask, Demonstration, Split, Task};
 
@@ -19,11 +19,19 @@ pub enum Region {
     Extrapolation,
     /// Outside the feature box, up to [`BEYOND_MARGIN`] of its width further out.
     Beyond,
+    /// Outside the feature box, up to its whole width further out, where the ground truth
+    /// stays inside the workspace ([`BuiltinTask::far`]).
+    Far,
 }
 
 impl Region {
     /// The regions in report order.
-    pub const ALL: [Region; 3] = [Region::Training, Region::Extrapolation, Region::Beyond];
+    pub const ALL: [Region; 4] = [
+        Region::Training,
+        Region::Extrapolation,
+        Region::Beyond,
+        Region::Far,
+    ];
 }
 
 /// One demonstration the methods are scored on.
@@ -47,7 +55,11 @@ pub fn cases(kind: BuiltinTask, task: &Task) -> Vec<Case> {
         demo,
         region: Region::Beyond,
     });
-    own.chain(beyond).collect()
+    let far = kind.far().into_iter().map(|demo| Case {
+        demo,
+        region: Region::Far,
+    });
+    own.chain(beyond).chain(far).collect()
 }
 
 /// A fitted method's predictions and scores on every case.
