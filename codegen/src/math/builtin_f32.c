@@ -230,8 +230,9 @@ static float eqln_sqrt_far(float x) {
     return eqln_sqrt(x * 1125899906842624.0f) * (1.0f / 33554432.0f);
 }
 
-/* sqrtf(x) without a math library: 1/sqrt(x) estimated from the bit pattern, three Newton
- * steps y <- y (3/2 - x y^2 / 2), then s = x y corrected once from the residual x - s^2.
+/* sqrtf(x) without a math library: 1/sqrt(x) estimated from the bit pattern, two Newton
+ * steps y <- y (3/2 - x y^2 / 2) (relative error 3.4e-2 -> 2e-3 -> 5e-6), then s = x y
+ * corrected once from the residual x - s^2, which squares the error (to ~4e-11).
  * Within 1 ulp of the true value; zero, subnormals, infinity, negatives and NaN take the
  * cold path. */
 static float eqln_sqrt(float x) {
@@ -243,7 +244,6 @@ static float eqln_sqrt(float x) {
     }
     h = 0.5f * x;
     y = eqln_from_bits(0x5f375a86U - (bits >> 1));
-    y *= 1.5f - h * y * y;
     y *= 1.5f - h * y * y;
     y *= 1.5f - h * y * y;
     s = x * y;

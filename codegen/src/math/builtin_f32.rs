@@ -224,9 +224,10 @@ fn eqln_cos(x: f32) -> f32 {
 
 // eqln:section sqrt
 /// `√x` in single precision without a math library: `1/√x` estimated from the bit pattern,
-/// three Newton steps `y ← y (3/2 − x y²/2)` (relative error 3.4·10⁻² → 2·10⁻³ → 5·10⁻⁶ →
-/// round-off), then `s = x y` corrected once from the residual `x − s²`. Within 1 ulp of the
-/// true value; zero, subnormals, infinity, negatives and NaN take the cold path.
+/// two Newton steps `y ← y (3/2 − x y²/2)` (relative error 3.4·10⁻² → 2·10⁻³ → 5·10⁻⁶), then
+/// `s = x y` corrected once from the residual `x − s²`, which squares the error (to ~4·10⁻¹¹).
+/// Within 1 ulp of the true value; zero, subnormals, infinity, negatives and NaN take the
+/// cold path.
 #[inline]
 fn eqln_sqrt(x: f32) -> f32 {
     let bits = x.to_bits();
@@ -236,7 +237,6 @@ fn eqln_sqrt(x: f32) -> f32 {
     }
     let h = 0.5 * x;
     let mut y = f32::from_bits(0x5f37_5a86 - (bits >> 1));
-    y *= 1.5 - h * y * y;
     y *= 1.5 - h * y * y;
     y *= 1.5 - h * y * y;
     let s = x * y;

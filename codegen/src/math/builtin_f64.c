@@ -262,8 +262,9 @@ static double eqln_sqrt_far(double x) {
     return eqln_sqrt(x * 324518553658426726783156020576256.0) * (1.0 / 18014398509481984.0);
 }
 
-/* sqrt(x) without a math library: 1/sqrt(x) estimated from the bit pattern, four Newton steps
- * y <- y (3/2 - x y^2 / 2), then s = x y corrected once from the residual x - s^2. Within
+/* sqrt(x) without a math library: 1/sqrt(x) estimated from the bit pattern, three Newton steps
+ * y <- y (3/2 - x y^2 / 2) (relative error 3.4e-2 -> 2e-3 -> 5e-6 -> 3e-11), then s = x y
+ * corrected once from the residual x - s^2, which squares the error (to ~1e-21). Within
  * 1 ulp of the true value; zero, subnormals, infinity, negatives and NaN take the cold path. */
 static double eqln_sqrt(double x) {
     const uint64_t bits = eqln_to_bits(x);
@@ -274,7 +275,6 @@ static double eqln_sqrt(double x) {
     }
     h = 0.5 * x;
     y = eqln_from_bits(0x5fe6eb50c7b537a9ULL - (bits >> 1));
-    y *= 1.5 - h * y * y;
     y *= 1.5 - h * y * y;
     y *= 1.5 - h * y * y;
     y *= 1.5 - h * y * y;

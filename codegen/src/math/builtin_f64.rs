@@ -247,10 +247,11 @@ fn eqln_cos(x: f64) -> f64 {
 }
 
 // eqln:section sqrt
-/// `√x` without a math library: `1/√x` estimated from the bit pattern, four Newton steps
-/// `y ← y (3/2 − x y²/2)` (relative error 3.4·10⁻² → 2·10⁻³ → 5·10⁻⁶ → 3·10⁻¹¹ → round-off),
-/// then `s = x y` corrected once from the residual `x − s²`. Within 1 ulp of the true value;
-/// zero, subnormals, infinity, negatives and NaN take the cold path.
+/// `√x` without a math library: `1/√x` estimated from the bit pattern, three Newton steps
+/// `y ← y (3/2 − x y²/2)` (relative error 3.4·10⁻² → 2·10⁻³ → 5·10⁻⁶ → 3·10⁻¹¹), then
+/// `s = x y` corrected once from the residual `x − s²`, which squares the error (to ~10⁻²¹):
+/// a fourth Newton step would cost four instructions and gain nothing. Within 1 ulp of the
+/// true value; zero, subnormals, infinity, negatives and NaN take the cold path.
 #[inline]
 fn eqln_sqrt(x: f64) -> f64 {
     let bits = x.to_bits();
@@ -260,7 +261,6 @@ fn eqln_sqrt(x: f64) -> f64 {
     }
     let h = 0.5 * x;
     let mut y = f64::from_bits(0x5fe6_eb50_c7b5_37a9 - (bits >> 1));
-    y *= 1.5 - h * y * y;
     y *= 1.5 - h * y * y;
     y *= 1.5 - h * y * y;
     y *= 1.5 - h * y * y;
