@@ -477,3 +477,47 @@ fn sharded_search_merges_to_the_unsharded_model_bit_for_bit() {
     assert!(e.contains("another search"), "{e}");
     assert!(!d.join("m2.json").exists());
 }
+
+#[test]
+fn a_builtin_task_and_its_training_rows_as_csv_give_the_same_search() {
+    // The search may only use what a user's demonstrations hold: the built-in task and its
+    // training rows exported to CSV (no boxes, no workspace, no task name) must agree.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let common = ["--config", QUICK_SEARCH, "--seed", "5", "-q"];
+    let mut builtin = vec!["train", "--task", "phi4", "-o", "builtin.json"];
+    builtin.extend(common);
+    ok(&eqln(&builtin, d));
+    ok(&eqln(
+        &[
+            "dataset", "--task", "phi4", "--split", "training", "-o", "rows.csv",
+        ],
+        d,
+    ));
+    let mut csv = vec![
+        "train",
+        "--csv",
+        "rows.csv",
+        "--demo-column",
+        "demo",
+        "--params",
+        "g1",
+        "--time",
+        "s",
+        "--outputs",
+        "x,y,z",
+        "-o",
+        "csv.json",
+    ];
+    csv.extend(common);
+    ok(&eqln(&csv, d));
+    let read = |name: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join(name)).unwrap()).unwrap()
+    };
+    let (a, b) = (read("builtin.json"), read("csv.json"));
+    assert_eq!(a["networks"], b["networks"], "the networks differ");
+    assert_eq!(
+        a["training"]["search"], b["training"]["search"],
+        "the fronts differ"
+    );
+}

@@ -155,3 +155,17 @@ fn bounds_are_printed_and_enclose_the_samples() {
     let (lo, hi, slo, shi) = (nums[0], nums[1], nums[2], nums[3]);
     assert!(lo <= slo && shi <= hi, "{line}");
 }
+
+#[test]
+fn a_constant_output_is_reported_as_enclosed_exactly() {
+    // Φ4's x is exactly 0 (the lid turns in the y-z plane): no width to compare with.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model = root.join("generated/models/phi4.json");
+    let out = eqln(&["show", model.to_str().unwrap(), "--bounds"]);
+    let line = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("x ∈"))
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(line.contains("constant, enclosed exactly"), "{line}");
+    assert!(!out.contains("NaN"), "{out}");
+}

@@ -228,14 +228,17 @@ fn bounds_report(model: &Model, dag: &Dag, names: &[String], region: &[Interval]
     for (o, name) in model.outputs.iter().enumerate() {
         let [lo, hi] = enclosure[o];
         let [slo, shi] = sampled[o];
+        // A constant output has no sampled width to compare with: say whether the
+        // enclosure is that constant instead of printing 0/0.
         let ratio = if shi > slo {
-            (hi - lo) / (shi - slo)
+            format!("width ratio {:.3}", (hi - lo) / (shi - slo))
+        } else if hi == lo {
+            "constant, enclosed exactly".to_string()
         } else {
-            f64::NAN
+            format!("constant; enclosure width {:.3e}", hi - lo)
         };
-        let mut line = format!(
-            "  {name} ∈ [{lo:.6}, {hi:.6}]  (sampled [{slo:.6}, {shi:.6}], width ratio {ratio:.3})"
-        );
+        let mut line =
+            format!("  {name} ∈ [{lo:.6}, {hi:.6}]  (sampled [{slo:.6}, {shi:.6}], {ratio})");
         if let Some(ws) = &model.workspace {
             let inside = lo >= ws.min[o] && hi <= ws.max[o];
             line.push_str(&format!(
