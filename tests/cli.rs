@@ -521,3 +521,28 @@ fn a_builtin_task_and_its_training_rows_as_csv_give_the_same_search() {
         "the fronts differ"
     );
 }
+
+#[test]
+fn a_closed_pipe_is_not_an_error() {
+    // `eqln show model.json | head`: the reader is gone before eqln writes anything.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model = root.join("generated/models/phi2.json");
+    let model = model.to_str().unwrap();
+    for args in [
+        vec!["show", model],
+        vec!["show", model, "--pareto"],
+        vec!["eval", model, "--task", "phi2"],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_eqln"))
+            .args(&args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {:?}\n{stderr}", out.status);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+}

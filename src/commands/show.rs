@@ -53,7 +53,10 @@ pub fn run(args: ShowArgs) -> Result<ExitCode> {
         },
         format,
     );
-    print!("{printed}");
+    // `eqln show … | head` closes the pipe early: a write error, which main treats as success,
+    // rather than print!'s panic.
+    let mut out = std::io::stdout().lock();
+    write!(out, "{printed}")?;
     // Diagnostics go to stdout for text, to stderr otherwise, so LaTeX and SymPy stay clean.
     let mut notes = Vec::new();
     notes.push(format!(
@@ -79,7 +82,7 @@ pub fn run(args: ShowArgs) -> Result<ExitCode> {
     }
     for line in notes {
         if format == Format::Text {
-            println!("{line}");
+            writeln!(out, "{line}")?;
         } else {
             eprintln!("{line}");
         }
