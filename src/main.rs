@@ -2,6 +2,16 @@
 //!
 //! The binary is thin: argument parsing and printing. The work lives in `eqln-core`.
 
+/// `println!` that hands a write error back to the caller instead of panicking, so that
+/// `eqln … | head` closing the pipe ends the command quietly (`is_broken_pipe`). Use it in
+/// functions returning `anyhow::Result`.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)?
+    }};
+}
+
 mod args;
 mod commands;
 mod export;

@@ -528,10 +528,14 @@ fn a_closed_pipe_is_not_an_error() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let model = root.join("generated/models/phi2.json");
     let model = model.to_str().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("toy.csv");
+    let csv = csv.to_str().unwrap();
     for args in [
         vec!["show", model],
         vec!["show", model, "--pareto"],
         vec!["eval", model, "--task", "phi2"],
+        vec!["dataset", "--task", "toy", "-o", csv],
     ] {
         let mut child = Command::new(env!("CARGO_BIN_EXE_eqln"))
             .args(&args)

@@ -34,14 +34,14 @@ pub fn run(args: DatasetArgs) -> Result<ExitCode> {
             .collect::<Vec<_>>()
             .join(",")
     };
-    println!(
+    say!(
         "wrote {} demonstrations ({} training) of `{}` to {}",
         task.demos.len(),
         task.count(Split::Training),
         task.name,
         args.output.display()
     );
-    println!(
+    say!(
         "train on it with: eqln train --csv {} --demo-column demo --params {} --time {} \
          --outputs {} --train-box {} --feature-box {}{} -o model.json",
         args.output.display(),

@@ -29,7 +29,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
     let task = kind.task();
     let config = apply_search_overrides(SearchConfig::demo(), &args.overrides)?;
     let candidates = shard_candidates(&config, 1, Shard::WHOLE);
-    println!(
+    say!(
         "eqln demo: learning the toy function of the paper's §3.5 from {} of its {} gammas \
          ({candidates} candidates of {} epochs, selected on the two outermost)",
         task.count(Split::Training),
@@ -51,9 +51,9 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
         .with_context(|| format!("creating {}", args.out.display()))?;
     let model_path = args.out.join("model.json");
     model.save(&model_path)?;
-    println!("searched in {seconds:.1} s");
-    print_picks(&model);
-    print_means(&evaluate(&model, &task));
+    say!("searched in {seconds:.1} s");
+    print_picks(&model)?;
+    print_means(&evaluate(&model, &task))?;
     let far = kind.far();
     let (pred, truth): (Vec<f64>, Vec<f64>) = far
         .iter()
@@ -64,12 +64,12 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
                 .map(|(&t, &y)| (model.evaluate(&d.gamma, t)[0], y))
         })
         .unzip();
-    println!(
+    say!(
         "          far MSE: {:.3e} ({} demonstrations with γ up to the range's width outside [0, 3])",
         mse(&pred, &truth),
         far.len()
     );
-    println!("non-zero parameters: {}", model.nonzero_count());
+    say!("non-zero parameters: {}", model.nonzero_count());
     let names = Names {
         inputs: vec!["g".into(), "t".into()],
         outputs: vec!["f".into()],
@@ -81,26 +81,26 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
                 &names,
                 Format::Text,
             );
-            println!("\nlearned (3 significant digits): {}", learned.trim_end());
+            say!("\nlearned (3 significant digits): {}", learned.trim_end());
         }
-        Err(_) => println!("\nlearned equation: too large to expand"),
+        Err(_) => say!("\nlearned equation: too large to expand"),
     }
-    println!("ground truth (§3.5, eq. 7):      {GROUND_TRUTH}");
+    say!("ground truth (§3.5, eq. 7):      {GROUND_TRUTH}");
     let mut written = vec![model_path.clone()];
     for (lang, file) in [(LangArg::Rust, "traj.rs"), (LangArg::C, "traj.c")] {
         let mut export = ExportArgs::new(model_path.clone(), lang, Some(args.out.join(file)));
         export.derivatives = true;
         written.extend(crate::export::run(&export)?);
     }
-    println!("\nwritten to {}:", args.out.display());
+    say!("\nwritten to {}:", args.out.display());
     for path in &written {
         let name = path
             .file_name()
             .map(|f| f.to_string_lossy())
             .unwrap_or_default();
-        println!("  {name}");
+        say!("  {name}");
     }
-    println!(
+    say!(
         "see it with: eqln show {} --digits 3 --bounds (the other candidates: --pareto)",
         model_path.display()
     );

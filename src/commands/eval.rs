@@ -56,6 +56,6 @@ pub fn run(args: EvalArgs) -> Result<ExitCode> {
         )?;
     }
     drop(out);
-    print_means(&eval);
+    print_means(&eval)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -60,14 +60,14 @@ pub fn run(args: SelectArgs) -> Result<ExitCode> {
     model
         .save(&args.output)
         .with_context(|| format!("writing the model to {}", args.output.display()))?;
-    println!(
+    say!(
         "merged {} shards of `{}` from {}",
         shards.len(),
         shards[0].header.task,
         args.dir.display()
     );
-    print_picks(&model);
-    println!("non-zero parameters: {}", model.nonzero_count());
-    println!("model written to {}", args.output.display());
+    print_picks(&model)?;
+    say!("non-zero parameters: {}", model.nonzero_count());
+    say!("model written to {}", args.output.display());
     Ok(ExitCode::SUCCESS)
 }

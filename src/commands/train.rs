@@ -121,13 +121,16 @@ fn train_paper(
         .model
         .save(path)
         .with_context(|| format!("writing the model to {}", path.display()))?;
-    println!(
+    say!(
         "trained `{}` (paper preset, {} epochs, {} starts) in {seconds:.1} s; selected start {:?}",
-        task.name, config.epochs, config.restarts, report.selected
+        task.name,
+        config.epochs,
+        config.restarts,
+        report.selected
     );
-    print_means(&evaluate(&report.model, task));
-    println!("non-zero parameters: {}", report.model.nonzero_count());
-    println!("model written to {}", path.display());
+    print_means(&evaluate(&report.model, task))?;
+    say!("non-zero parameters: {}", report.model.nonzero_count());
+    say!("model written to {}", path.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -194,14 +197,15 @@ fn train_search(
         .save(path)
         .with_context(|| format!("writing the model to {}", path.display()))?;
     let candidates = shard_candidates(config, network_groups(task, groups).len(), Shard::WHOLE);
-    println!(
+    say!(
         "searched `{}` (default preset, {candidates} candidates of {} epochs) in {seconds:.1} s",
-        task.name, config.epochs
+        task.name,
+        config.epochs
     );
-    print_picks(&model);
-    print_means(&evaluate(&model, task));
-    println!("non-zero parameters: {}", model.nonzero_count());
-    println!("model written to {}", path.display());
+    print_picks(&model)?;
+    print_means(&evaluate(&model, task))?;
+    say!("non-zero parameters: {}", model.nonzero_count());
+    say!("model written to {}", path.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -227,7 +231,7 @@ fn train_shard(
     let text = serde_json::to_string(&result)? + "\n";
     eqln_core::atomic_file::write_atomically(&path, |w| w.write_all(text.as_bytes()))
         .with_context(|| format!("writing {}", path.display()))?;
-    println!(
+    say!(
         "shard {}/{} of `{}`: {} brackets in {seconds:.1} s, written to {}",
         shard.index,
         shard.count,
@@ -235,7 +239,7 @@ fn train_shard(
         result.brackets.len(),
         path.display()
     );
-    println!(
+    say!(
         "merge the {} shards with: eqln select {} -o model.json",
         shard.count,
         dir.display()
@@ -244,9 +248,9 @@ fn train_shard(
 }
 
 /// One line per network: the picked candidate and the size of its front.
-pub fn print_picks(model: &Model) {
+pub fn print_picks(model: &Model) -> Result<()> {
     let Some(record) = model.search_record() else {
-        return;
+        return Ok(());
     };
     for f in &record.networks {
         let names: Vec<&str> = f
@@ -255,7 +259,7 @@ pub fn print_picks(model: &Model) {
             .map(|&o| model.outputs[o].as_str())
             .collect();
         let e = &f.front[f.picked];
-        println!(
+        say!(
             "{:>13}: picked {} of {} on the front ({} finalists): {} parameters, {} MSE {:.3e}, from {} (L1 {})",
             names.join(", "),
             f.picked,
@@ -268,14 +272,16 @@ pub fn print_picks(model: &Model) {
             e.l1
         );
     }
+    Ok(())
 }
 
 /// Prints the mean MSE of the training and extrapolation splits.
-pub fn print_means(eval: &eqln_core::evaluate::Evaluation) {
+pub fn print_means(eval: &eqln_core::evaluate::Evaluation) -> Result<()> {
     for split in [Split::Training, Split::Extrapolation] {
         match eval.mean(split) {
-            Some(m) => println!("{:>13} MSE: {m:.3e}", split.name()),
-            None => println!("{:>13} MSE: (no demonstrations)", split.name()),
+            Some(m) => say!("{:>13} MSE: {m:.3e}", split.name()),
+            None => say!("{:>13} MSE: (no demonstrations)", split.name()),
         }
     }
+    Ok(())
 }

@@ -165,7 +165,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     let path = args.out.join("report.md");
     eqln_core::atomic_file::write_atomically(&path, |w| w.write_all(text.as_bytes()))
         .with_context(|| format!("writing {}", path.display()))?;
-    println!("{text}");
-    println!("report written to {}", path.display());
+    say!("{text}");
+    say!("report written to {}", path.display());
     Ok(ExitCode::SUCCESS)
 }
