@@ -6,18 +6,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --quiet --release -p eqln-generated --example calls
 bin=target/release/examples/calls
-instructions() {
-    local out
-    out=$(mktemp)
-    valgrind --tool=callgrind --callgrind-out-file="$out" "$bin" "$@" >/dev/null 2>&1
-    callgrind_annotate "$out" 2>/dev/null | awk '/PROGRAM TOTALS/ { gsub(",", "", $1); print $1 }'
-    rm -f "$out"
-}
+# shellcheck source=scripts/callgrind-count.sh
+. scripts/callgrind-count.sh
 printf '%-6s %-24s %s\n' task variant instructions/call
 for task in phi1 phi3; do
     for variant in ${VARIANTS:-network_forward rust_f64_std rust_f64_builtin rust_f32_builtin traj_eval_f64_std traj_eval_f64_builtin traj_eval_f32_builtin}; do
-        one=$(instructions "$task" "$variant" 1)
-        many=$(instructions "$task" "$variant" 100001)
+        one=$(instructions "$bin" "$task" "$variant" 1)
+        many=$(instructions "$bin" "$task" "$variant" 100001)
         printf '%-6s %-24s %s\n' "$task" "$variant" "$(( (many - one) / 100000 ))"
     done
 done

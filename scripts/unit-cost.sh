@@ -6,16 +6,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --quiet --release -p eqln-codegen --example unit_cost
 bin=target/release/examples/unit_cost
-instructions() {
-    local out
-    out=$(mktemp)
-    valgrind --tool=callgrind --callgrind-out-file="$out" "$bin" "$@" >/dev/null 2>&1
-    callgrind_annotate "$out" 2>/dev/null | awk '/PROGRAM TOTALS/ { gsub(",", "", $1); print $1 }'
-    rm -f "$out"
-}
+# shellcheck source=scripts/callgrind-count.sh
+. scripts/callgrind-count.sh
 printf '%-10s %s\n' unit instructions/evaluation
 for unit in ${UNITS:-none sin cos exp square gauss div sigmoid sech sin_f32 cos_f32 exp_f32 gauss_f32 div_f32}; do
-    one=$(instructions "$unit" 1)
-    many=$(instructions "$unit" 100001)
+    one=$(instructions "$bin" "$unit" 1)
+    many=$(instructions "$bin" "$unit" 100001)
     printf '%-10s %s\n' "$unit" "$(( (many - one) / 100000 ))"
 done
