@@ -54,7 +54,6 @@ fn files(task: &str) -> Vec<(String, Lang, Precision, MathLib, bool)> {
 #[test]
 fn golden_generated_crate_files_match_a_fresh_export() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("generated");
-    let bless = std::env::var_os("EQLN_BLESS").is_some_and(|v| v == "1");
     let mut stale = Vec::new();
     for task in TASKS {
         let model = Model::load(&root.join(format!("models/{task}.json"))).unwrap();
@@ -72,19 +71,17 @@ fn golden_generated_crate_files_match_a_fresh_export() {
                 expected.push((path.replace(".c", ".h"), h));
             }
             for (p, text) in expected {
-                let full = root.join(&p);
-                if bless {
-                    std::fs::create_dir_all(full.parent().unwrap()).unwrap();
-                    std::fs::write(&full, &text).unwrap();
-                } else if std::fs::read_to_string(&full).ok().as_deref() != Some(text.as_str()) {
-                    stale.push(p);
+                if let Some(diff) = crate::bless::compare(&root.join(&p), &text) {
+                    stale.push(diff);
                 }
             }
         }
     }
     assert!(
         stale.is_empty(),
-        "generated files differ from a fresh export (EQLN_BLESS=1 regenerates): {stale:?}"
+        "generated files differ from a fresh export (EQLN_BLESS=1 regenerates; review the \
+         diff before committing):\n{}",
+        stale.join("\n")
     );
 }
 

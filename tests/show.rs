@@ -110,17 +110,9 @@ fn sympy_output_evaluates_like_the_network() {
 /// Compares with a golden file; `EQLN_BLESS=1` rewrites it instead.
 fn golden(name: &str, actual: &str) {
     let path = data(&format!("golden/{name}"));
-    if std::env::var_os("EQLN_BLESS").is_some() {
-        std::fs::write(&path, actual).unwrap();
-        return;
+    if let Some(diff) = crate::bless::compare(&path, actual) {
+        panic!("{diff}\n(if the change is intended: EQLN_BLESS=1 cargo test, then review the diff)");
     }
-    let expected = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(
-        expected == actual,
-        "{} differs from the output:\n--- expected\n{expected}\n--- actual\n{actual}\n\
-         (if the change is intended: EQLN_BLESS=1 cargo test, then review the diff)",
-        path.display()
-    );
 }
 
 #[test]

@@ -72,16 +72,34 @@ impl Func {
 }
 
 /// An f64 compared and hashed by its bits, so constants can key the hash-consing table.
-#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+///
+/// Equality is by bits, not by `==`: a NaN constant equals itself (so `Eq` holds), and the
+/// two zeros, which are equal values, are one key.
+#[derive(Clone, Copy, Debug)]
 pub struct Value(pub f64);
+
+impl Value {
+    /// The bits equality and hashing use: those of the value, with −0 as +0.
+    fn key(self) -> u64 {
+        if self.0 == 0.0 {
+            0
+        } else {
+            self.0.to_bits()
+        }
+    }
+}
+
+impl PartialEq for Value {
+    fn eq(&self, other: &Value) -> bool {
+        self.key() == other.key()
+    }
+}
 
 impl Eq for Value {}
 
 impl std::hash::Hash for Value {
     fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
-        // +0 and -0 are equal values and must hash alike.
-        let v = if self.0 == 0.0 { 0.0 } else { self.0 };
-        v.to_bits().hash(state);
+        self.key().hash(state);
     }
 }
 
@@ -209,5 +227,32 @@ impl Dag {
         }
         out.roots = self.roots.iter().map(|r| map[r.0 as usize]).collect();
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hash_of(v: Value) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        v.hash(&mut h);
+        h.finish()
+    }
+
+    #[test]
+    fn values_compare_by_bits() {
+        let nan = Value(f64::NAN);
+        assert_eq!(nan, nan, "a NaN constant is one key");
+        assert_eq!(Value(0.0), Value(-0.0));
+        assert_eq!(hash_of(Value(0.0)), hash_of(Value(-0.0)));
+        assert_ne!(Value(1.0), Value(1.0 + f64::EPSILON));
+        assert_ne!(Value(1.0), nan);
+        // A NaN constant interns once.
+        let mut dag = Dag::new(1);
+        let a = dag.intern(Node::Const(nan));
+        let b = dag.intern(Node::Const(Value(f64::NAN)));
+        assert_eq!(a, b);
     }
 }
