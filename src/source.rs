@@ -11,9 +11,9 @@ use eqln_core::model::Model;
 use crate::args::DataArgs;
 
 /// Parses `name=lo:hi,name=lo:hi` against a list of known names (see
-/// [`eqln_core::domain::parse_ranges`]).
+/// [`eqln_core::syntax::parse_ranges`]).
 pub fn parse_ranges(flag: &str, text: &str, names: &[String]) -> Result<Vec<Option<Interval>>> {
-    Ok(eqln_core::domain::parse_ranges(flag, text, names)?)
+    Ok(eqln_core::syntax::parse_ranges(flag, text, names)?)
 }
 
 /// A built-in task by name.

@@ -1,7 +1,5 @@
 //! The ranges a model knows about: the feature box, the training box, time, and the workspace.
 
-use crate::error::{Error, Result};
-
 use rand::RngExt;
 
 /// A closed interval `[lo, hi]`.
@@ -114,48 +112,4 @@ pub fn grid_points(b: &[Interval], per_dim: usize) -> Vec<Vec<f64>> {
             .collect();
     }
     points
-}
-
-/// Parses `name=lo:hi,name=lo:hi` (the `--box`, `--train-box`, `--workspace` syntax) against a
-/// list of known names; names not given stay `None`. `flag` names the option in errors.
-pub fn parse_ranges(flag: &str, text: &str, names: &[String]) -> Result<Vec<Option<Interval>>> {
-    let mut out = vec![None; names.len()];
-    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let bad = |reason: String| Error::InvalidRange {
-            flag: flag.to_string(),
-            item: item.to_string(),
-            reason,
-        };
-        let (name, range) = item
-            .split_once('=')
-            .ok_or_else(|| bad("expected NAME=LO:HI".into()))?;
-        let i = names.iter().position(|n| n == name.trim()).ok_or_else(|| {
-            bad(format!(
-                "`{}` is not one of {}",
-                name.trim(),
-                names.join(", ")
-            ))
-        })?;
-        let (lo, hi) = range
-            .split_once(':')
-            .ok_or_else(|| bad("expected LO:HI after `=`".into()))?;
-        let num = |s: &str| -> Result<f64> {
-            let v: f64 = s
-                .trim()
-                .parse()
-                .map_err(|_| bad(format!("`{}` is not a number", s.trim())))?;
-            if !v.is_finite() {
-                return Err(bad(format!("`{}` is not finite", s.trim())));
-            }
-            Ok(v)
-        };
-        let (lo, hi) = (num(lo)?, num(hi)?);
-        if lo > hi {
-            return Err(bad(format!("{lo} is above {hi}")));
-        }
-        if out[i].replace([lo, hi]).is_some() {
-            return Err(bad(format!("`{}` is given twice", name.trim())));
-        }
-    }
-    Ok(out)
 }

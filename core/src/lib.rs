@@ -28,6 +28,7 @@ pub mod model;
 pub mod names;
 pub mod network;
 pub mod search;
+pub mod syntax;
 pub mod train;
 pub mod units;
 

@@ -14,7 +14,8 @@ use eqln_core::model::Model;
 use eqln_core::search::{
     network_groups, run_shard, search, shard_candidates, Observer, SearchConfig, Shard,
 };
-use eqln_core::train::{parse_groups, Preset, TrainConfig};
+use eqln_core::syntax::parse_groups;
+use eqln_core::train::{Preset, TrainConfig};
 use eqln_core::units::UnitCounts;
 
 use super::{apply_overrides, apply_search_overrides, train_with_bar};

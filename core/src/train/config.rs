@@ -337,32 +337,6 @@ pub(crate) fn merge_json(base: &mut serde_json::Value, patch: serde_json::Value)
     }
 }
 
-/// Parses `--networks x,y,z;qw,qx`: per network, the indices of its outputs among `outputs`
-/// (whether every output is produced exactly once is checked when training starts).
-pub fn parse_groups(text: &str, outputs: &[String]) -> Result<Vec<Vec<usize>>> {
-    text.split(';')
-        .map(|group| {
-            group
-                .split(',')
-                .map(str::trim)
-                .filter(|s| !s.is_empty())
-                .map(|name| {
-                    outputs
-                        .iter()
-                        .position(|o| o == name)
-                        .ok_or_else(|| Error::InvalidConfig {
-                            field: "networks",
-                            reason: format!(
-                                "`{name}` is not an output (outputs: {})",
-                                outputs.join(", ")
-                            ),
-                        })
-                })
-                .collect()
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
