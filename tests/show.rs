@@ -111,7 +111,9 @@ fn sympy_output_evaluates_like_the_network() {
 fn golden(name: &str, actual: &str) {
     let path = data(&format!("golden/{name}"));
     if let Some(diff) = crate::bless::compare(&path, actual) {
-        panic!("{diff}\n(if the change is intended: EQLN_BLESS=1 cargo test, then review the diff)");
+        panic!(
+            "{diff}\n(if the change is intended: EQLN_BLESS=1 cargo test, then review the diff)"
+        );
     }
 }
 

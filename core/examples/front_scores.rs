@@ -45,7 +45,7 @@ fn run(task: &str, path: &str) -> Result<(), String> {
         .collect();
     let far_demos = kind.far();
     let far: Vec<&Demonstration> = far_demos.iter().collect();
-    println!("pick complexity edge_mse steps_mse extrapolation_mse far_mse family l1");
+    println!("pick complexity edge_mse level_mse steps_mse extrapolation_mse far_mse family l1");
     for front in &record.networks {
         let name = &model.outputs[front.outputs[0]];
         println!("network for {name}:");
@@ -54,10 +54,11 @@ fn run(task: &str, path: &str) -> Result<(), String> {
                 .with_pick(&Pick::Named(vec![(name.clone(), k)]))
                 .map_err(|e| e.to_string())?;
             println!(
-                "{}{k} {} {:.2e} {:.2e} {:.2e} {:.2e} {} {}",
+                "{}{k} {} {:.2e} {:.2e} {:.2e} {:.2e} {:.2e} {} {}",
                 if k == front.picked { "*" } else { " " },
                 entry.complexity,
                 entry.edge_mse.unwrap_or(f64::NAN),
+                entry.level_mse.unwrap_or(f64::NAN),
                 entry.steps_mse,
                 mse(&picked, &extrapolation, &front.outputs),
                 mse(&picked, &far, &front.outputs),

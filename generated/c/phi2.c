@@ -13,21 +13,21 @@
  * ```text
  * x = 0.1736·γ₂·s − 0.08682·s + 0.57
  * y = −0.9848·γ₂·s + 0.4924·s − 0.41
- * z = −0.07731 + 0.0005901·exp(1.423·γ₁) + 0.001748·exp(1.423·γ₁)·exp(−0.7901·γ₁²) − 4.412e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)·exp(0.7353·exp(1.423·γ₁)) + 1.122·exp(1.423·γ₁)·exp(−0.7901·γ₁²)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) − 4.4e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)² − 3.211e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)³ − 3.995e-5·exp(1.423·γ₁)·exp(0.7353·exp(1.423·γ₁)) + 1.333·exp(1.423·γ₁)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.0004389·exp(1.423·γ₁)² − 5.788e-5·exp(1.423·γ₁)²·exp(−0.7901·γ₁²) − 3.12e-5·exp(1.423·γ₁)²·exp(−0.7901·γ₁²)² − 6.559e-6·exp(1.423·γ₁)²·exp(0.7353·exp(1.423·γ₁)) + 0.09682·exp(1.423·γ₁)²·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 1.05e-6·exp(1.423·γ₁)³ − 5.665e-6·exp(1.423·γ₁)³·exp(−0.7901·γ₁²) − 1.102e-6·exp(1.423·γ₁)⁴ + 0.0008346·exp(−0.7901·γ₁²) − 1.759e-5·exp(−0.7901·γ₁²)·exp(0.7353·exp(1.423·γ₁)) + 0.406·exp(−0.7901·γ₁²)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.001501·exp(−0.7901·γ₁²)² − 3.005e-5·exp(−0.7901·γ₁²)²·exp(0.7353·exp(1.423·γ₁)) + 0.6687·exp(−0.7901·γ₁²)²·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) − 1.335e-5·exp(−0.7901·γ₁²)³ − 1.157e-5·exp(−0.7901·γ₁²)⁴ + 0.0002902·exp(0.7353·exp(1.423·γ₁)) − 0.2065·exp(0.7353·exp(1.423·γ₁))·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 6.212e-6·exp(0.7353·exp(1.423·γ₁))² − 3.195·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.07707·exp(−0.001499 − 0.006239·exp(1.423·γ₁) − 0.02259·exp(1.423·γ₁)·exp(−0.7901·γ₁²) − 0.006493·exp(1.423·γ₁)² − 0.01086·exp(−0.7901·γ₁²) − 0.01965·exp(−0.7901·γ₁²)²)
+ * z = 3.325·γ₁·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 3.7e-15, measured at export over 9261 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 6.7e-16, measured at export over 9261 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 88 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 119 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 172 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 66 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
- * - eval: 50 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt: 69 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 114 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 35 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 37 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 27 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi2.h"
 
@@ -45,261 +45,102 @@ void traj(const double gamma[2], double t, double out[3]) {
     const double v3 = 0.3817038418093195 - 0.7634076836186391 * gamma[1];
     const double v4 = t * v3;
     const double v5 = -0.41 + 1.2900155109051399 * v4;
-    const double v6 = 0.1836848983098708 + 2.5062021001565118e-11 * gamma[0]
-                          - 0.644867908579107 * gamma[1] + 1.1493883865046952 * t;
-    const double v7 = -0.37939139102679187 + 2.052705698491764e-11 * gamma[0]
-                          + 0.5311465468690594 * gamma[1] - 0.9390439755730267 * t;
-    const double v8 = 1.4233380355818759 * gamma[0];
-    const double v9 = -0.4041906486071299 + 0.8090862384492784 * gamma[1]
-                          + 1.4362452932033407 * t;
-    const double v10 = v6 * v7;
-    const double v11 = exp(v8);
-    const double v12 = v9 * v9;
-    const double v13 = gamma[0] * gamma[0];
-    const double v14 = -0.7900920390838855 * v13;
-    const double v15 = exp(v14);
-    const double v16 = -8.825009014575654e-13 * v10 + 0.912007049512713 * v11
-                           + 0.03639704174778086 * v15;
-    const double v17 = -2.4982271398953775 + 0.2645199000702145 * v11 - 0.8325615419706844 * v15;
-    const double v18 = 0.735306804078699 * v11;
-    const double v19 = -0.2908695516734617 - 5.212659505198558e-13 * v10
-                           - 0.6053975160855737 * v11 - 1.053283640441661 * v15;
-    const double v20 = 2.9080163781163533 + 2.4228305752289616 * v10
-                           + 1.1014832438020144e-11 * v11 + 1.2677059954254288 * v12
-                           + 2.1887563453390897e-11 * v15;
-    const double v21 = v16 * v17;
-    const double v22 = exp(v18);
-    const double v23 = v19 * v19;
-    const double v24 = v20 * v20;
-    const double v25 = -v24;
-    const double v26 = exp(v25);
-    const double v27 = 0.5467553722389995 * v21 + 0.2285306860235331 * v22
-                           - 0.6523166867378819 * v23;
-    const double v28 = -0.19867782627020458 - 0.08487227009697855 * v21
-                           - 0.03463584277464437 * v22 + 0.10504385432244906 * v23
-                           + 1.6715123870352375 * v26;
-    const double v29 = -0.01771654046905811 * v23;
-    const double v30 = 0.29979528874967887 + 0.2559951137752995 * v21
-                           + 0.10563462972325516 * v22 - 0.31106798478941744 * v23;
-    const double v31 = v27 * v28;
-    const double v32 = exp(v29);
-    const double v33 = v30 * v30;
-    const double v34 = -0.04302020619375789 - 3.245317011734906 * v26 - 0.5404719828440344 * v31
-                           + 0.07707092193178318 * v32 - 0.38282455902065765 * v33;
+    const double v6 = 0.3784793446721244 - 1.8249956920481505 * t;
+    const double v7 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
+    const double v8 = v6 * v7;
+    const double v9 = 3.0625541609686575 + 1.2220362689201296 * gamma[1]
+                          - 3.5069509325187864 * t - 1.6303427515451618 * v8;
+    const double v10 = v9 * v9;
+    const double v11 = -v10;
+    const double v12 = exp(v11);
+    const double v13 = -0.1056655151060834 - 2.7755575615628914e-16 * gamma[0]
+                           + 0.6932999553557166 * v12;
+    const double v14 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
+    const double v15 = v13 * v14;
+    const double v16 = 0.003840796155111126 + 0.5066883536552432 * gamma[0]
+                           - 0.025200499900044693 * v12 - 1.3023545477420144 * v15;
     out[0] = v2;
     out[1] = v5;
-    out[2] = v34;
+    out[2] = v16;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[2], double t, double out[3]) {
-    const double v0 = 0.1836848983098708 + 2.5062021001565118e-11 * gamma[0]
-                          - 0.644867908579107 * gamma[1] + 1.1493883865046952 * t;
-    const double v1 = -0.37939139102679187 + 2.052705698491764e-11 * gamma[0]
-                          + 0.5311465468690594 * gamma[1] - 0.9390439755730267 * t;
-    const double v2 = 1.4233380355818759 * gamma[0];
-    const double v3 = -0.4041906486071299 + 0.8090862384492784 * gamma[1]
-                          + 1.4362452932033407 * t;
-    const double v4 = v0 * v1;
-    const double v5 = exp(v2);
-    const double v6 = v3 * v3;
-    const double v7 = gamma[0] * gamma[0];
-    const double v8 = -0.7900920390838855 * v7;
-    const double v9 = exp(v8);
-    const double v10 = -8.825009014575654e-13 * v4 + 0.912007049512713 * v5
-                           + 0.03639704174778086 * v9;
-    const double v11 = -2.4982271398953775 + 0.2645199000702145 * v5 - 0.8325615419706844 * v9;
-    const double v12 = 0.735306804078699 * v5;
-    const double v13 = -0.2908695516734617 - 5.212659505198558e-13 * v4
-                           - 0.6053975160855737 * v5 - 1.053283640441661 * v9;
-    const double v14 = 2.9080163781163533 + 2.4228305752289616 * v4
-                           + 1.1014832438020144e-11 * v5 + 1.2677059954254288 * v6
-                           + 2.1887563453390897e-11 * v9;
-    const double v15 = v10 * v11;
-    const double v16 = exp(v12);
-    const double v17 = v13 * v13;
-    const double v18 = v14 * v14;
-    const double v19 = -v18;
-    const double v20 = exp(v19);
-    const double v21 = 0.5467553722389995 * v15 + 0.2285306860235331 * v16
-                           - 0.6523166867378819 * v17;
-    const double v22 = -0.19867782627020458 - 0.08487227009697855 * v15
-                           - 0.03463584277464437 * v16 + 0.10504385432244906 * v17
-                           + 1.6715123870352375 * v20;
-    const double v23 = -0.01771654046905811 * v17;
-    const double v24 = 0.29979528874967887 + 0.2559951137752995 * v15
-                           + 0.10563462972325516 * v16 - 0.31106798478941744 * v17;
-    const double v25 = exp(v23);
-    const double v26 = -0.08682408883346515 + 0.1736481776669303 * gamma[1];
-    const double v27 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
-    const double v28 = 5.370514444614724e-13 - 5.226264799565512e-26 * gamma[0]
-                           - 1.073167866156473e-12 * gamma[1] + 1.9050127594291834e-12 * t;
-    const double v29 = 3.172196552013744e-13 - 3.086992754244768e-26 * gamma[0]
-                           - 6.338870214132218e-13 * gamma[1] + 1.125232036767563e-12 * t;
-    const double v30 = -2.946278254943974 + 1.434826200145139e-13 * gamma[0]
-                           + 5.8925565098879 * gamma[1] - 8.881784197001252e-16 * t;
-    const double v31 = v11 * v28;
-    const double v32 = v13 * v29;
-    const double v33 = v14 * v20 * v30;
-    const double v34 = 0.5467553722389995 * v31 - 1.3046333734757638 * v32;
-    const double v35 = -0.08487227009697855 * v31 + 0.21008770864489812 * v32
-                           - 3.343024774070475 * v33;
-    const double v36 = 0.2559951137752995 * v31 - 0.6221359695788349 * v32;
-    const double v37 = v22 * v34;
-    const double v38 = v21 * v35;
-    const double v39 = v13 * v25 * v29;
-    const double v40 = v24 * v36;
-    const double v41 = 6.490634023469812 * v33 - 0.5404719828440344 * v37
-                           - 0.5404719828440344 * v38 - 0.00273086021478411 * v39
-                           - 0.7656491180413153 * v40;
-    out[0] = v26;
-    out[1] = v27;
-    out[2] = v41;
+    const double v0 = 0.3784793446721244 - 1.8249956920481505 * t;
+    const double v1 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
+    const double v2 = v0 * v1;
+    const double v3 = 3.0625541609686575 + 1.2220362689201296 * gamma[1]
+                          - 3.5069509325187864 * t - 1.6303427515451618 * v2;
+    const double v4 = v3 * v3;
+    const double v5 = -v4;
+    const double v6 = exp(v5);
+    const double v7 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
+    const double v8 = -0.08682408883346515 + 0.1736481776669303 * gamma[1];
+    const double v9 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
+    const double v10 = -2.946278254943948 + 5.892556509887895 * gamma[1];
+    const double v11 = v3 * v6 * v10;
+    const double v12 = v3 * v6 * v7 * v10;
+    const double v13 = 0.050400999800089386 * v11 + 1.8058446996137063 * v12;
+    out[0] = v8;
+    out[1] = v9;
+    out[2] = v13;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[2], double t, double out[3]) {
-    const double v0 = 0.1836848983098708 + 2.5062021001565118e-11 * gamma[0]
-                          - 0.644867908579107 * gamma[1] + 1.1493883865046952 * t;
-    const double v1 = -0.37939139102679187 + 2.052705698491764e-11 * gamma[0]
-                          + 0.5311465468690594 * gamma[1] - 0.9390439755730267 * t;
-    const double v2 = 1.4233380355818759 * gamma[0];
-    const double v3 = -0.4041906486071299 + 0.8090862384492784 * gamma[1]
-                          + 1.4362452932033407 * t;
-    const double v4 = v0 * v1;
-    const double v5 = exp(v2);
-    const double v6 = v3 * v3;
-    const double v7 = gamma[0] * gamma[0];
-    const double v8 = -0.7900920390838855 * v7;
-    const double v9 = exp(v8);
-    const double v10 = -8.825009014575654e-13 * v4 + 0.912007049512713 * v5
-                           + 0.03639704174778086 * v9;
-    const double v11 = -2.4982271398953775 + 0.2645199000702145 * v5 - 0.8325615419706844 * v9;
-    const double v12 = 0.735306804078699 * v5;
-    const double v13 = -0.2908695516734617 - 5.212659505198558e-13 * v4
-                           - 0.6053975160855737 * v5 - 1.053283640441661 * v9;
-    const double v14 = 2.9080163781163533 + 2.4228305752289616 * v4
-                           + 1.1014832438020144e-11 * v5 + 1.2677059954254288 * v6
-                           + 2.1887563453390897e-11 * v9;
-    const double v15 = v10 * v11;
-    const double v16 = exp(v12);
-    const double v17 = v13 * v13;
-    const double v18 = v14 * v14;
-    const double v19 = -v18;
-    const double v20 = exp(v19);
-    const double v21 = 0.5467553722389995 * v15 + 0.2285306860235331 * v16
-                           - 0.6523166867378819 * v17;
-    const double v22 = -0.19867782627020458 - 0.08487227009697855 * v15
-                           - 0.03463584277464437 * v16 + 0.10504385432244906 * v17
-                           + 1.6715123870352375 * v20;
-    const double v23 = -0.01771654046905811 * v17;
-    const double v24 = 0.29979528874967887 + 0.2559951137752995 * v15
-                           + 0.10563462972325516 * v16 - 0.31106798478941744 * v17;
-    const double v25 = exp(v23);
-    const double v26 = 5.370514444614724e-13 - 5.226264799565512e-26 * gamma[0]
-                           - 1.073167866156473e-12 * gamma[1] + 1.9050127594291834e-12 * t;
-    const double v27 = 3.172196552013744e-13 - 3.086992754244768e-26 * gamma[0]
-                           - 6.338870214132218e-13 * gamma[1] + 1.125232036767563e-12 * t;
-    const double v28 = -2.946278254943974 + 1.434826200145139e-13 * gamma[0]
-                           + 5.8925565098879 * gamma[1] - 8.881784197001252e-16 * t;
-    const double v29 = v11 * v26;
-    const double v30 = v13 * v27;
-    const double v31 = v14 * v20 * v28;
-    const double v32 = 0.5467553722389995 * v29 - 1.3046333734757638 * v30;
-    const double v33 = -0.08487227009697855 * v29 + 0.21008770864489812 * v30
-                           - 3.343024774070475 * v31;
-    const double v34 = 0.2559951137752995 * v29 - 0.6221359695788349 * v30;
-    const double v35 = v27 * v27;
-    const double v36 = v20 * v28 * v28;
-    const double v37 = v14 * v14 * v20 * v28 * v28;
-    const double v38 = v14 * v20;
-    const double v39 = -2.175092389664608e-12 + 7.652263740887274e-25 * v4
-                           + 1.1642503658269313e-12 * v5 + 6.79060378106163e-13 * v9
-                           - 1.3046333734757638 * v35;
-    const double v40 = 3.3515944107192243e-13 - 1.2322592599225036e-25 * v4
-                           - 1.858827179031064e-13 * v5 - 1.1438268958481553e-13 * v9
-                           + 0.21008770864489812 * v35 - 3.343024774070475 * v36
-                           + 6.68604954814095 * v37 + 2.9692024608522827e-15 * v38;
-    const double v41 = -1.0146978661903428e-12 + 3.6491083385567764e-25 * v4
-                           + 5.528063778720722e-13 * v5 + 3.3132981158089067e-13 * v9
-                           - 0.6221359695788349 * v35;
-    const double v42 = v32 * v33;
-    const double v43 = v22 * v39;
-    const double v44 = v21 * v40;
-    const double v45 = v25 * v27 * v27;
-    const double v46 = v13 * v13 * v25 * v27 * v27;
-    const double v47 = v13 * v25;
-    const double v48 = v34 * v34;
-    const double v49 = v24 * v41;
-    const double v50 = 6.490634023469812 * v36 - 12.981268046939624 * v37
-                           - 5.764841069817283e-15 * v38 - 1.0809439656880688 * v42
-                           - 0.5404719828440344 * v43 - 0.5404719828440344 * v44
-                           - 0.00273086021478411 * v45 + 9.676279102112682e-5 * v46
-                           - 3.072851401609029e-15 * v47 - 0.7656491180413153 * v48
-                           - 0.7656491180413153 * v49;
+    const double v0 = 0.3784793446721244 - 1.8249956920481505 * t;
+    const double v1 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
+    const double v2 = v0 * v1;
+    const double v3 = 3.0625541609686575 + 1.2220362689201296 * gamma[1]
+                          - 3.5069509325187864 * t - 1.6303427515451618 * v2;
+    const double v4 = v3 * v3;
+    const double v5 = -v4;
+    const double v6 = exp(v5);
+    const double v7 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
+    const double v8 = -2.946278254943948 + 5.892556509887895 * gamma[1];
+    const double v9 = v6 * v8 * v8;
+    const double v10 = v3 * v3 * v6 * v8 * v8;
+    const double v11 = v6 * v7 * v8 * v8;
+    const double v12 = v3 * v3 * v6 * v7 * v8 * v8;
+    const double v13 = 0.050400999800089386 * v9 - 0.10080199960017877 * v10
+                           + 1.8058446996137063 * v11 - 3.6116893992274126 * v12;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = v50;
+    out[2] = v13;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[2]) {
     const double v0 = -0.2193361241597338 + 0.4386722483194676 * gamma[1];
     const double v1 = 0.3817038418093195 - 0.7634076836186391 * gamma[1];
-    const double v2 = 1.4233380355818759 * gamma[0];
-    const double v3 = exp(v2);
-    const double v4 = gamma[0] * gamma[0];
-    const double v5 = -0.7900920390838855 * v4;
-    const double v6 = exp(v5);
-    const double v7 = -2.4982271398953775 + 0.2645199000702145 * v3 - 0.8325615419706844 * v6;
-    const double v8 = 0.735306804078699 * v3;
-    const double v9 = exp(v8);
-    const double v10 = -0.08682408883346515 + 0.1736481776669303 * gamma[1];
-    const double v11 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
-    const double v12 = 0.1836848983098708 + 2.5062021001565118e-11 * gamma[0]
-                           - 0.644867908579107 * gamma[1];
-    const double v13 = -0.37939139102679187 + 2.052705698491764e-11 * gamma[0]
-                           + 0.5311465468690594 * gamma[1];
-    const double v14 = -0.4041906486071299 + 0.8090862384492784 * gamma[1];
-    const double v15 = 0.912007049512713 * v3 + 0.03639704174778086 * v6;
-    const double v16 = -0.2908695516734617 - 0.6053975160855737 * v3 - 1.053283640441661 * v6;
-    const double v17 = 2.9080163781163533 + 1.1014832438020144e-11 * v3
-                           + 2.1887563453390897e-11 * v6;
-    const double v18 = 0.2285306860235331 * v9;
-    const double v19 = -0.19867782627020458 - 0.03463584277464437 * v9;
-    const double v20 = 0.29979528874967887 + 0.10563462972325516 * v9;
-    const double v21 = 5.370514444614724e-13 - 5.226264799565512e-26 * gamma[0]
-                           - 1.073167866156473e-12 * gamma[1];
-    const double v22 = 3.172196552013744e-13 - 3.086992754244768e-26 * gamma[0]
-                           - 6.338870214132218e-13 * gamma[1];
-    const double v23 = -2.946278254943974 + 1.434826200145139e-13 * gamma[0]
-                           + 5.8925565098879 * gamma[1];
-    const double v24 = -2.175092389664608e-12 + 1.1642503658269313e-12 * v3
-                           + 6.79060378106163e-13 * v6;
-    const double v25 = 3.3515944107192243e-13 - 1.858827179031064e-13 * v3
-                           - 1.1438268958481553e-13 * v6;
-    const double v26 = -1.0146978661903428e-12 + 5.528063778720722e-13 * v3
-                           + 3.3132981158089067e-13 * v6;
+    const double v2 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
+    const double v3 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
+    const double v4 = -0.08682408883346515 + 0.1736481776669303 * gamma[1];
+    const double v5 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
+    const double v6 = -2.946278254943948 + 5.892556509887895 * gamma[1];
+    const double v7 = 3.0625541609686575 + 1.2220362689201296 * gamma[1];
+    const double v8 = -0.1056655151060834 - 2.7755575615628914e-16 * gamma[0];
+    const double v9 = 0.003840796155111126 + 0.5066883536552432 * gamma[0];
+    const double v10 = v3 * v6;
+    const double v11 = v6 * v6;
+    const double v12 = v6 * v6;
+    const double v13 = v3 * v6 * v6;
+    const double v14 = v3 * v6 * v6;
     state->s[0] = v0;
     state->s[1] = v1;
-    state->s[2] = v12;
-    state->s[3] = v13;
-    state->s[4] = v14;
-    state->s[5] = v15;
-    state->s[6] = v7;
-    state->s[7] = v16;
-    state->s[8] = v17;
-    state->s[9] = v18;
-    state->s[10] = v19;
-    state->s[11] = v20;
-    state->s[12] = v10;
-    state->s[13] = v11;
-    state->s[14] = v21;
-    state->s[15] = v22;
-    state->s[16] = v23;
-    state->s[17] = v24;
-    state->s[18] = v25;
-    state->s[19] = v26;
+    state->s[2] = v2;
+    state->s[3] = v7;
+    state->s[4] = v8;
+    state->s[5] = v3;
+    state->s[6] = v9;
+    state->s[7] = v4;
+    state->s[8] = v5;
+    state->s[9] = v6;
+    state->s[10] = v10;
+    state->s[11] = v11;
+    state->s[12] = v12;
+    state->s[13] = v13;
+    state->s[14] = v14;
 }
 
 /* traj at time t for the gamma given to traj_init. */
@@ -308,134 +149,53 @@ void traj_eval(const traj_state *state, double t, double out[3]) {
     const double v1 = 0.57 + 0.3958494715181281 * v0;
     const double v2 = t * state->s[1];
     const double v3 = -0.41 + 1.2900155109051399 * v2;
-    const double v4 = state->s[2] + 1.1493883865046952 * t;
-    const double v5 = state->s[3] - 0.9390439755730267 * t;
-    const double v6 = state->s[4] + 1.4362452932033407 * t;
-    const double v7 = v4 * v5;
-    const double v8 = v6 * v6;
-    const double v9 = state->s[5] - 8.825009014575654e-13 * v7;
-    const double v10 = state->s[7] - 5.212659505198558e-13 * v7;
-    const double v11 = state->s[8] + 2.4228305752289616 * v7 + 1.2677059954254288 * v8;
-    const double v12 = v9 * state->s[6];
-    const double v13 = v10 * v10;
-    const double v14 = v11 * v11;
-    const double v15 = -v14;
-    const double v16 = exp(v15);
-    const double v17 = state->s[9] + 0.5467553722389995 * v12 - 0.6523166867378819 * v13;
-    const double v18 = state->s[10] - 0.08487227009697855 * v12 + 0.10504385432244906 * v13
-                           + 1.6715123870352375 * v16;
-    const double v19 = -0.01771654046905811 * v13;
-    const double v20 = state->s[11] + 0.2559951137752995 * v12 - 0.31106798478941744 * v13;
-    const double v21 = v17 * v18;
-    const double v22 = exp(v19);
-    const double v23 = v20 * v20;
-    const double v24 = -0.04302020619375789 - 3.245317011734906 * v16 - 0.5404719828440344 * v21
-                           + 0.07707092193178318 * v22 - 0.38282455902065765 * v23;
+    const double v4 = 0.3784793446721244 - 1.8249956920481505 * t;
+    const double v5 = v4 * state->s[2];
+    const double v6 = state->s[3] - 3.5069509325187864 * t - 1.6303427515451618 * v5;
+    const double v7 = v6 * v6;
+    const double v8 = -v7;
+    const double v9 = exp(v8);
+    const double v10 = state->s[4] + 0.6932999553557166 * v9;
+    const double v11 = v10 * state->s[5];
+    const double v12 = state->s[6] - 0.025200499900044693 * v9 - 1.3023545477420144 * v11;
     out[0] = v1;
     out[1] = v3;
-    out[2] = v24;
+    out[2] = v12;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[2] + 1.1493883865046952 * t;
-    const double v1 = state->s[3] - 0.9390439755730267 * t;
-    const double v2 = state->s[4] + 1.4362452932033407 * t;
-    const double v3 = v0 * v1;
-    const double v4 = v2 * v2;
-    const double v5 = state->s[5] - 8.825009014575654e-13 * v3;
-    const double v6 = state->s[7] - 5.212659505198558e-13 * v3;
-    const double v7 = state->s[8] + 2.4228305752289616 * v3 + 1.2677059954254288 * v4;
-    const double v8 = v5 * state->s[6];
-    const double v9 = v6 * v6;
-    const double v10 = v7 * v7;
-    const double v11 = -v10;
-    const double v12 = exp(v11);
-    const double v13 = state->s[9] + 0.5467553722389995 * v8 - 0.6523166867378819 * v9;
-    const double v14 = state->s[10] - 0.08487227009697855 * v8 + 0.10504385432244906 * v9
-                           + 1.6715123870352375 * v12;
-    const double v15 = -0.01771654046905811 * v9;
-    const double v16 = state->s[11] + 0.2559951137752995 * v8 - 0.31106798478941744 * v9;
-    const double v17 = exp(v15);
-    const double v18 = state->s[14] + 1.9050127594291834e-12 * t;
-    const double v19 = state->s[15] + 1.125232036767563e-12 * t;
-    const double v20 = state->s[16] - 8.881784197001252e-16 * t;
-    const double v21 = state->s[6] * v18;
-    const double v22 = v6 * v19;
-    const double v23 = v7 * v12 * v20;
-    const double v24 = 0.5467553722389995 * v21 - 1.3046333734757638 * v22;
-    const double v25 = -0.08487227009697855 * v21 + 0.21008770864489812 * v22
-                           - 3.343024774070475 * v23;
-    const double v26 = 0.2559951137752995 * v21 - 0.6221359695788349 * v22;
-    const double v27 = v14 * v24;
-    const double v28 = v13 * v25;
-    const double v29 = v6 * v17 * v19;
-    const double v30 = v16 * v26;
-    const double v31 = 6.490634023469812 * v23 - 0.5404719828440344 * v27
-                           - 0.5404719828440344 * v28 - 0.00273086021478411 * v29
-                           - 0.7656491180413153 * v30;
-    out[0] = state->s[12];
-    out[1] = state->s[13];
-    out[2] = v31;
+    const double v0 = 0.3784793446721244 - 1.8249956920481505 * t;
+    const double v1 = v0 * state->s[2];
+    const double v2 = state->s[3] - 3.5069509325187864 * t - 1.6303427515451618 * v1;
+    const double v3 = v2 * v2;
+    const double v4 = -v3;
+    const double v5 = exp(v4);
+    const double v6 = v2 * v5 * state->s[9];
+    const double v7 = state->s[10] * v2 * v5;
+    const double v8 = 0.050400999800089386 * v6 + 1.8058446996137063 * v7;
+    out[0] = state->s[7];
+    out[1] = state->s[8];
+    out[2] = v8;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[2] + 1.1493883865046952 * t;
-    const double v1 = state->s[3] - 0.9390439755730267 * t;
-    const double v2 = state->s[4] + 1.4362452932033407 * t;
-    const double v3 = v0 * v1;
-    const double v4 = v2 * v2;
-    const double v5 = state->s[5] - 8.825009014575654e-13 * v3;
-    const double v6 = state->s[7] - 5.212659505198558e-13 * v3;
-    const double v7 = state->s[8] + 2.4228305752289616 * v3 + 1.2677059954254288 * v4;
-    const double v8 = v5 * state->s[6];
-    const double v9 = v6 * v6;
-    const double v10 = v7 * v7;
-    const double v11 = -v10;
-    const double v12 = exp(v11);
-    const double v13 = state->s[9] + 0.5467553722389995 * v8 - 0.6523166867378819 * v9;
-    const double v14 = state->s[10] - 0.08487227009697855 * v8 + 0.10504385432244906 * v9
-                           + 1.6715123870352375 * v12;
-    const double v15 = -0.01771654046905811 * v9;
-    const double v16 = state->s[11] + 0.2559951137752995 * v8 - 0.31106798478941744 * v9;
-    const double v17 = exp(v15);
-    const double v18 = state->s[14] + 1.9050127594291834e-12 * t;
-    const double v19 = state->s[15] + 1.125232036767563e-12 * t;
-    const double v20 = state->s[16] - 8.881784197001252e-16 * t;
-    const double v21 = state->s[6] * v18;
-    const double v22 = v6 * v19;
-    const double v23 = v7 * v12 * v20;
-    const double v24 = 0.5467553722389995 * v21 - 1.3046333734757638 * v22;
-    const double v25 = -0.08487227009697855 * v21 + 0.21008770864489812 * v22
-                           - 3.343024774070475 * v23;
-    const double v26 = 0.2559951137752995 * v21 - 0.6221359695788349 * v22;
-    const double v27 = v19 * v19;
-    const double v28 = v12 * v20 * v20;
-    const double v29 = v7 * v7 * v12 * v20 * v20;
-    const double v30 = v7 * v12;
-    const double v31 = state->s[17] + 7.652263740887274e-25 * v3 - 1.3046333734757638 * v27;
-    const double v32 = state->s[18] - 1.2322592599225036e-25 * v3 + 0.21008770864489812 * v27
-                           - 3.343024774070475 * v28 + 6.68604954814095 * v29
-                           + 2.9692024608522827e-15 * v30;
-    const double v33 = state->s[19] + 3.6491083385567764e-25 * v3 - 0.6221359695788349 * v27;
-    const double v34 = v24 * v25;
-    const double v35 = v14 * v31;
-    const double v36 = v13 * v32;
-    const double v37 = v17 * v19 * v19;
-    const double v38 = v6 * v6 * v17 * v19 * v19;
-    const double v39 = v6 * v17;
-    const double v40 = v26 * v26;
-    const double v41 = v16 * v33;
-    const double v42 = 6.490634023469812 * v28 - 12.981268046939624 * v29
-                           - 5.764841069817283e-15 * v30 - 1.0809439656880688 * v34
-                           - 0.5404719828440344 * v35 - 0.5404719828440344 * v36
-                           - 0.00273086021478411 * v37 + 9.676279102112682e-5 * v38
-                           - 3.072851401609029e-15 * v39 - 0.7656491180413153 * v40
-                           - 0.7656491180413153 * v41;
+    const double v0 = 0.3784793446721244 - 1.8249956920481505 * t;
+    const double v1 = v0 * state->s[2];
+    const double v2 = state->s[3] - 3.5069509325187864 * t - 1.6303427515451618 * v1;
+    const double v3 = v2 * v2;
+    const double v4 = -v3;
+    const double v5 = exp(v4);
+    const double v6 = state->s[11] * v5;
+    const double v7 = state->s[12] * v2 * v2 * v5;
+    const double v8 = state->s[13] * v5;
+    const double v9 = state->s[14] * v2 * v2 * v5;
+    const double v10 = 0.050400999800089386 * v6 - 0.10080199960017877 * v7
+                           + 1.8058446996137063 * v8 - 3.6116893992274126 * v9;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = v42;
+    out[2] = v10;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

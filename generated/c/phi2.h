@@ -13,21 +13,21 @@
  * ```text
  * x = 0.1736·γ₂·s − 0.08682·s + 0.57
  * y = −0.9848·γ₂·s + 0.4924·s − 0.41
- * z = −0.07731 + 0.0005901·exp(1.423·γ₁) + 0.001748·exp(1.423·γ₁)·exp(−0.7901·γ₁²) − 4.412e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)·exp(0.7353·exp(1.423·γ₁)) + 1.122·exp(1.423·γ₁)·exp(−0.7901·γ₁²)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) − 4.4e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)² − 3.211e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)³ − 3.995e-5·exp(1.423·γ₁)·exp(0.7353·exp(1.423·γ₁)) + 1.333·exp(1.423·γ₁)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.0004389·exp(1.423·γ₁)² − 5.788e-5·exp(1.423·γ₁)²·exp(−0.7901·γ₁²) − 3.12e-5·exp(1.423·γ₁)²·exp(−0.7901·γ₁²)² − 6.559e-6·exp(1.423·γ₁)²·exp(0.7353·exp(1.423·γ₁)) + 0.09682·exp(1.423·γ₁)²·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 1.05e-6·exp(1.423·γ₁)³ − 5.665e-6·exp(1.423·γ₁)³·exp(−0.7901·γ₁²) − 1.102e-6·exp(1.423·γ₁)⁴ + 0.0008346·exp(−0.7901·γ₁²) − 1.759e-5·exp(−0.7901·γ₁²)·exp(0.7353·exp(1.423·γ₁)) + 0.406·exp(−0.7901·γ₁²)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.001501·exp(−0.7901·γ₁²)² − 3.005e-5·exp(−0.7901·γ₁²)²·exp(0.7353·exp(1.423·γ₁)) + 0.6687·exp(−0.7901·γ₁²)²·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) − 1.335e-5·exp(−0.7901·γ₁²)³ − 1.157e-5·exp(−0.7901·γ₁²)⁴ + 0.0002902·exp(0.7353·exp(1.423·γ₁)) − 0.2065·exp(0.7353·exp(1.423·γ₁))·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 6.212e-6·exp(0.7353·exp(1.423·γ₁))² − 3.195·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.07707·exp(−0.001499 − 0.006239·exp(1.423·γ₁) − 0.02259·exp(1.423·γ₁)·exp(−0.7901·γ₁²) − 0.006493·exp(1.423·γ₁)² − 0.01086·exp(−0.7901·γ₁²) − 0.01965·exp(−0.7901·γ₁²)²)
+ * z = 3.325·γ₁·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 3.7e-15, measured at export over 9261 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 6.7e-16, measured at export over 9261 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 88 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 119 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 172 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 66 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
- * - eval: 50 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt: 69 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 114 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 35 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 37 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 27 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -43,7 +43,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[20];
+    double s[15];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

@@ -13,21 +13,21 @@
  * ```text
  * x = 0.1736·γ₂·s − 0.08682·s + 0.57
  * y = −0.9848·γ₂·s + 0.4924·s − 0.41
- * z = −0.07731 + 0.0005901·exp(1.423·γ₁) + 0.001748·exp(1.423·γ₁)·exp(−0.7901·γ₁²) − 4.412e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)·exp(0.7353·exp(1.423·γ₁)) + 1.122·exp(1.423·γ₁)·exp(−0.7901·γ₁²)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) − 4.4e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)² − 3.211e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)³ − 3.995e-5·exp(1.423·γ₁)·exp(0.7353·exp(1.423·γ₁)) + 1.333·exp(1.423·γ₁)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.0004389·exp(1.423·γ₁)² − 5.788e-5·exp(1.423·γ₁)²·exp(−0.7901·γ₁²) − 3.12e-5·exp(1.423·γ₁)²·exp(−0.7901·γ₁²)² − 6.559e-6·exp(1.423·γ₁)²·exp(0.7353·exp(1.423·γ₁)) + 0.09682·exp(1.423·γ₁)²·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 1.05e-6·exp(1.423·γ₁)³ − 5.665e-6·exp(1.423·γ₁)³·exp(−0.7901·γ₁²) − 1.102e-6·exp(1.423·γ₁)⁴ + 0.0008346·exp(−0.7901·γ₁²) − 1.759e-5·exp(−0.7901·γ₁²)·exp(0.7353·exp(1.423·γ₁)) + 0.406·exp(−0.7901·γ₁²)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.001501·exp(−0.7901·γ₁²)² − 3.005e-5·exp(−0.7901·γ₁²)²·exp(0.7353·exp(1.423·γ₁)) + 0.6687·exp(−0.7901·γ₁²)²·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) − 1.335e-5·exp(−0.7901·γ₁²)³ − 1.157e-5·exp(−0.7901·γ₁²)⁴ + 0.0002902·exp(0.7353·exp(1.423·γ₁)) − 0.2065·exp(0.7353·exp(1.423·γ₁))·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 6.212e-6·exp(0.7353·exp(1.423·γ₁))² − 3.195·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.07707·exp(−0.001499 − 0.006239·exp(1.423·γ₁) − 0.02259·exp(1.423·γ₁)·exp(−0.7901·γ₁²) − 0.006493·exp(1.423·γ₁)² − 0.01086·exp(−0.7901·γ₁²) − 0.01965·exp(−0.7901·γ₁²)²)
+ * z = 3.325·γ₁·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.4e-6, measured at export over 9261 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 3.6e-7, measured at export over 9261 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 88 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 119 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 172 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 66 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
- * - eval: 50 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt: 69 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 114 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 35 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 37 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 27 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -45,7 +45,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    float s[20];
+    float s[15];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */
@@ -168,223 +168,97 @@ static inline void traj(const float gamma[2], float t, float out[3]) {
     const float v3 = 0.38170385f - 0.7634077f * gamma[1];
     const float v4 = t * v3;
     const float v5 = -0.41f + 1.2900155f * v4;
-    const float v6 = 0.1836849f + 2.506202e-11f * gamma[0] - 0.6448679f * gamma[1]
-                         + 1.1493884f * t;
-    const float v7 = -0.3793914f + 2.0527057e-11f * gamma[0] + 0.5311465f * gamma[1]
-                         - 0.939044f * t;
-    const float v8 = 1.423338f * gamma[0];
-    const float v9 = -0.40419066f + 0.80908626f * gamma[1] + 1.4362453f * t;
-    const float v10 = v6 * v7;
-    const float v11 = eqln_exp(v8);
-    const float v12 = v9 * v9;
-    const float v13 = gamma[0] * gamma[0];
-    const float v14 = -0.79009205f * v13;
-    const float v15 = eqln_exp(v14);
-    const float v16 = -8.825009e-13f * v10 + 0.91200703f * v11 + 0.03639704f * v15;
-    const float v17 = -2.4982271f + 0.2645199f * v11 - 0.83256155f * v15;
-    const float v18 = 0.7353068f * v11;
-    const float v19 = -0.29086956f - 5.21266e-13f * v10 - 0.6053975f * v11 - 1.0532837f * v15;
-    const float v20 = 2.9080164f + 2.4228306f * v10 + 1.1014832e-11f * v11 + 1.267706f * v12
-                          + 2.1887563e-11f * v15;
-    const float v21 = v16 * v17;
-    const float v22 = eqln_exp(v18);
-    const float v23 = v19 * v19;
-    const float v24 = v20 * v20;
-    const float v25 = -v24;
-    const float v26 = eqln_exp(v25);
-    const float v27 = 0.5467554f * v21 + 0.22853069f * v22 - 0.6523167f * v23;
-    const float v28 = -0.19867782f - 0.08487227f * v21 - 0.03463584f * v22 + 0.10504385f * v23
-                          + 1.6715124f * v26;
-    const float v29 = -0.01771654f * v23;
-    const float v30 = 0.2997953f + 0.25599512f * v21 + 0.10563463f * v22 - 0.311068f * v23;
-    const float v31 = v27 * v28;
-    const float v32 = eqln_exp(v29);
-    const float v33 = v30 * v30;
-    const float v34 = -0.043020207f - 3.245317f * v26 - 0.540472f * v31 + 0.07707092f * v32
-                          - 0.38282457f * v33;
+    const float v6 = 0.37847933f - 1.8249956f * t;
+    const float v7 = 0.18843806f + 1.980446f * gamma[1];
+    const float v8 = v6 * v7;
+    const float v9 = 3.0625541f + 1.2220362f * gamma[1] - 3.5069509f * t - 1.6303427f * v8;
+    const float v10 = v9 * v9;
+    const float v11 = -v10;
+    const float v12 = eqln_exp(v11);
+    const float v13 = -0.10566551f - 2.7755576e-16f * gamma[0] + 0.69329995f * v12;
+    const float v14 = -0.02790993f - 3.6819544f * gamma[0];
+    const float v15 = v13 * v14;
+    const float v16 = 0.0038407962f + 0.50668836f * gamma[0] - 0.0252005f * v12
+                          - 1.3023546f * v15;
     out[0] = v2;
     out[1] = v5;
-    out[2] = v34;
+    out[2] = v16;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt(const float gamma[2], float t, float out[3]) {
-    const float v0 = 0.1836849f + 2.506202e-11f * gamma[0] - 0.6448679f * gamma[1]
-                         + 1.1493884f * t;
-    const float v1 = -0.3793914f + 2.0527057e-11f * gamma[0] + 0.5311465f * gamma[1]
-                         - 0.939044f * t;
-    const float v2 = 1.423338f * gamma[0];
-    const float v3 = -0.40419066f + 0.80908626f * gamma[1] + 1.4362453f * t;
-    const float v4 = v0 * v1;
-    const float v5 = eqln_exp(v2);
-    const float v6 = v3 * v3;
-    const float v7 = gamma[0] * gamma[0];
-    const float v8 = -0.79009205f * v7;
-    const float v9 = eqln_exp(v8);
-    const float v10 = -8.825009e-13f * v4 + 0.91200703f * v5 + 0.03639704f * v9;
-    const float v11 = -2.4982271f + 0.2645199f * v5 - 0.83256155f * v9;
-    const float v12 = 0.7353068f * v5;
-    const float v13 = -0.29086956f - 5.21266e-13f * v4 - 0.6053975f * v5 - 1.0532837f * v9;
-    const float v14 = 2.9080164f + 2.4228306f * v4 + 1.1014832e-11f * v5 + 1.267706f * v6
-                          + 2.1887563e-11f * v9;
-    const float v15 = v10 * v11;
-    const float v16 = eqln_exp(v12);
-    const float v17 = v13 * v13;
-    const float v18 = v14 * v14;
-    const float v19 = -v18;
-    const float v20 = eqln_exp(v19);
-    const float v21 = 0.5467554f * v15 + 0.22853069f * v16 - 0.6523167f * v17;
-    const float v22 = -0.19867782f - 0.08487227f * v15 - 0.03463584f * v16 + 0.10504385f * v17
-                          + 1.6715124f * v20;
-    const float v23 = -0.01771654f * v17;
-    const float v24 = 0.2997953f + 0.25599512f * v15 + 0.10563463f * v16 - 0.311068f * v17;
-    const float v25 = eqln_exp(v23);
-    const float v26 = -0.08682409f + 0.17364818f * gamma[1];
-    const float v27 = 0.49240386f - 0.9848077f * gamma[1];
-    const float v28 = 5.3705147e-13f - 5.2262645e-26f * gamma[0] - 1.0731678e-12f * gamma[1]
-                          + 1.9050128e-12f * t;
-    const float v29 = 3.1721967e-13f - 3.0869927e-26f * gamma[0] - 6.3388704e-13f * gamma[1]
-                          + 1.1252321e-12f * t;
-    const float v30 = -2.9462783f + 1.4348262e-13f * gamma[0] + 5.8925567f * gamma[1]
-                          - 8.881784e-16f * t;
-    const float v31 = v11 * v28;
-    const float v32 = v13 * v29;
-    const float v33 = v14 * v20 * v30;
-    const float v34 = 0.5467554f * v31 - 1.3046334f * v32;
-    const float v35 = -0.08487227f * v31 + 0.2100877f * v32 - 3.3430247f * v33;
-    const float v36 = 0.25599512f * v31 - 0.622136f * v32;
-    const float v37 = v22 * v34;
-    const float v38 = v21 * v35;
-    const float v39 = v13 * v25 * v29;
-    const float v40 = v24 * v36;
-    const float v41 = 6.490634f * v33 - 0.540472f * v37 - 0.540472f * v38 - 0.0027308601f * v39
-                          - 0.76564914f * v40;
-    out[0] = v26;
-    out[1] = v27;
-    out[2] = v41;
+    const float v0 = 0.37847933f - 1.8249956f * t;
+    const float v1 = 0.18843806f + 1.980446f * gamma[1];
+    const float v2 = v0 * v1;
+    const float v3 = 3.0625541f + 1.2220362f * gamma[1] - 3.5069509f * t - 1.6303427f * v2;
+    const float v4 = v3 * v3;
+    const float v5 = -v4;
+    const float v6 = eqln_exp(v5);
+    const float v7 = -0.02790993f - 3.6819544f * gamma[0];
+    const float v8 = -0.08682409f + 0.17364818f * gamma[1];
+    const float v9 = 0.49240386f - 0.9848077f * gamma[1];
+    const float v10 = -2.9462783f + 5.8925567f * gamma[1];
+    const float v11 = v3 * v6 * v10;
+    const float v12 = v3 * v6 * v7 * v10;
+    const float v13 = 0.050401f * v11 + 1.8058447f * v12;
+    out[0] = v8;
+    out[1] = v9;
+    out[2] = v13;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt2(const float gamma[2], float t, float out[3]) {
-    const float v0 = 0.1836849f + 2.506202e-11f * gamma[0] - 0.6448679f * gamma[1]
-                         + 1.1493884f * t;
-    const float v1 = -0.3793914f + 2.0527057e-11f * gamma[0] + 0.5311465f * gamma[1]
-                         - 0.939044f * t;
-    const float v2 = 1.423338f * gamma[0];
-    const float v3 = -0.40419066f + 0.80908626f * gamma[1] + 1.4362453f * t;
-    const float v4 = v0 * v1;
-    const float v5 = eqln_exp(v2);
-    const float v6 = v3 * v3;
-    const float v7 = gamma[0] * gamma[0];
-    const float v8 = -0.79009205f * v7;
-    const float v9 = eqln_exp(v8);
-    const float v10 = -8.825009e-13f * v4 + 0.91200703f * v5 + 0.03639704f * v9;
-    const float v11 = -2.4982271f + 0.2645199f * v5 - 0.83256155f * v9;
-    const float v12 = 0.7353068f * v5;
-    const float v13 = -0.29086956f - 5.21266e-13f * v4 - 0.6053975f * v5 - 1.0532837f * v9;
-    const float v14 = 2.9080164f + 2.4228306f * v4 + 1.1014832e-11f * v5 + 1.267706f * v6
-                          + 2.1887563e-11f * v9;
-    const float v15 = v10 * v11;
-    const float v16 = eqln_exp(v12);
-    const float v17 = v13 * v13;
-    const float v18 = v14 * v14;
-    const float v19 = -v18;
-    const float v20 = eqln_exp(v19);
-    const float v21 = 0.5467554f * v15 + 0.22853069f * v16 - 0.6523167f * v17;
-    const float v22 = -0.19867782f - 0.08487227f * v15 - 0.03463584f * v16 + 0.10504385f * v17
-                          + 1.6715124f * v20;
-    const float v23 = -0.01771654f * v17;
-    const float v24 = 0.2997953f + 0.25599512f * v15 + 0.10563463f * v16 - 0.311068f * v17;
-    const float v25 = eqln_exp(v23);
-    const float v26 = 5.3705147e-13f - 5.2262645e-26f * gamma[0] - 1.0731678e-12f * gamma[1]
-                          + 1.9050128e-12f * t;
-    const float v27 = 3.1721967e-13f - 3.0869927e-26f * gamma[0] - 6.3388704e-13f * gamma[1]
-                          + 1.1252321e-12f * t;
-    const float v28 = -2.9462783f + 1.4348262e-13f * gamma[0] + 5.8925567f * gamma[1]
-                          - 8.881784e-16f * t;
-    const float v29 = v11 * v26;
-    const float v30 = v13 * v27;
-    const float v31 = v14 * v20 * v28;
-    const float v32 = 0.5467554f * v29 - 1.3046334f * v30;
-    const float v33 = -0.08487227f * v29 + 0.2100877f * v30 - 3.3430247f * v31;
-    const float v34 = 0.25599512f * v29 - 0.622136f * v30;
-    const float v35 = v27 * v27;
-    const float v36 = v20 * v28 * v28;
-    const float v37 = v14 * v14 * v20 * v28 * v28;
-    const float v38 = v14 * v20;
-    const float v39 = -2.1750924e-12f + 7.652264e-25f * v4 + 1.1642503e-12f * v5
-                          + 6.790604e-13f * v9 - 1.3046334f * v35;
-    const float v40 = 3.3515944e-13f - 1.2322593e-25f * v4 - 1.8588272e-13f * v5
-                          - 1.1438269e-13f * v9 + 0.2100877f * v35 - 3.3430247f * v36
-                          + 6.6860495f * v37 + 2.9692024e-15f * v38;
-    const float v41 = -1.0146979e-12f + 3.6491083e-25f * v4 + 5.528064e-13f * v5
-                          + 3.313298e-13f * v9 - 0.622136f * v35;
-    const float v42 = v32 * v33;
-    const float v43 = v22 * v39;
-    const float v44 = v21 * v40;
-    const float v45 = v25 * v27 * v27;
-    const float v46 = v13 * v13 * v25 * v27 * v27;
-    const float v47 = v13 * v25;
-    const float v48 = v34 * v34;
-    const float v49 = v24 * v41;
-    const float v50 = 6.490634f * v36 - 12.981268f * v37 - 5.764841e-15f * v38 - 1.080944f * v42
-                          - 0.540472f * v43 - 0.540472f * v44 - 0.0027308601f * v45
-                          + 9.676279e-5f * v46 - 3.0728513e-15f * v47 - 0.76564914f * v48
-                          - 0.76564914f * v49;
+    const float v0 = 0.37847933f - 1.8249956f * t;
+    const float v1 = 0.18843806f + 1.980446f * gamma[1];
+    const float v2 = v0 * v1;
+    const float v3 = 3.0625541f + 1.2220362f * gamma[1] - 3.5069509f * t - 1.6303427f * v2;
+    const float v4 = v3 * v3;
+    const float v5 = -v4;
+    const float v6 = eqln_exp(v5);
+    const float v7 = -0.02790993f - 3.6819544f * gamma[0];
+    const float v8 = -2.9462783f + 5.8925567f * gamma[1];
+    const float v9 = v6 * v8 * v8;
+    const float v10 = v3 * v3 * v6 * v8 * v8;
+    const float v11 = v6 * v7 * v8 * v8;
+    const float v12 = v3 * v3 * v6 * v7 * v8 * v8;
+    const float v13 = 0.050401f * v9 - 0.100802f * v10 + 1.8058447f * v11 - 3.6116893f * v12;
     out[0] = 0.0f;
     out[1] = 0.0f;
-    out[2] = v50;
+    out[2] = v13;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 static inline void traj_init(traj_state *state, const float gamma[2]) {
     const float v0 = -0.21933612f + 0.43867224f * gamma[1];
     const float v1 = 0.38170385f - 0.7634077f * gamma[1];
-    const float v2 = 1.423338f * gamma[0];
-    const float v3 = eqln_exp(v2);
-    const float v4 = gamma[0] * gamma[0];
-    const float v5 = -0.79009205f * v4;
-    const float v6 = eqln_exp(v5);
-    const float v7 = -2.4982271f + 0.2645199f * v3 - 0.83256155f * v6;
-    const float v8 = 0.7353068f * v3;
-    const float v9 = eqln_exp(v8);
-    const float v10 = -0.08682409f + 0.17364818f * gamma[1];
-    const float v11 = 0.49240386f - 0.9848077f * gamma[1];
-    const float v12 = 0.1836849f + 2.506202e-11f * gamma[0] - 0.6448679f * gamma[1];
-    const float v13 = -0.3793914f + 2.0527057e-11f * gamma[0] + 0.5311465f * gamma[1];
-    const float v14 = -0.40419066f + 0.80908626f * gamma[1];
-    const float v15 = 0.91200703f * v3 + 0.03639704f * v6;
-    const float v16 = -0.29086956f - 0.6053975f * v3 - 1.0532837f * v6;
-    const float v17 = 2.9080164f + 1.1014832e-11f * v3 + 2.1887563e-11f * v6;
-    const float v18 = 0.22853069f * v9;
-    const float v19 = -0.19867782f - 0.03463584f * v9;
-    const float v20 = 0.2997953f + 0.10563463f * v9;
-    const float v21 = 5.3705147e-13f - 5.2262645e-26f * gamma[0] - 1.0731678e-12f * gamma[1];
-    const float v22 = 3.1721967e-13f - 3.0869927e-26f * gamma[0] - 6.3388704e-13f * gamma[1];
-    const float v23 = -2.9462783f + 1.4348262e-13f * gamma[0] + 5.8925567f * gamma[1];
-    const float v24 = -2.1750924e-12f + 1.1642503e-12f * v3 + 6.790604e-13f * v6;
-    const float v25 = 3.3515944e-13f - 1.8588272e-13f * v3 - 1.1438269e-13f * v6;
-    const float v26 = -1.0146979e-12f + 5.528064e-13f * v3 + 3.313298e-13f * v6;
+    const float v2 = 0.18843806f + 1.980446f * gamma[1];
+    const float v3 = -0.02790993f - 3.6819544f * gamma[0];
+    const float v4 = -0.08682409f + 0.17364818f * gamma[1];
+    const float v5 = 0.49240386f - 0.9848077f * gamma[1];
+    const float v6 = -2.9462783f + 5.8925567f * gamma[1];
+    const float v7 = 3.0625541f + 1.2220362f * gamma[1];
+    const float v8 = -0.10566551f - 2.7755576e-16f * gamma[0];
+    const float v9 = 0.0038407962f + 0.50668836f * gamma[0];
+    const float v10 = v3 * v6;
+    const float v11 = v6 * v6;
+    const float v12 = v6 * v6;
+    const float v13 = v3 * v6 * v6;
+    const float v14 = v3 * v6 * v6;
     state->s[0] = v0;
     state->s[1] = v1;
-    state->s[2] = v12;
-    state->s[3] = v13;
-    state->s[4] = v14;
-    state->s[5] = v15;
-    state->s[6] = v7;
-    state->s[7] = v16;
-    state->s[8] = v17;
-    state->s[9] = v18;
-    state->s[10] = v19;
-    state->s[11] = v20;
-    state->s[12] = v10;
-    state->s[13] = v11;
-    state->s[14] = v21;
-    state->s[15] = v22;
-    state->s[16] = v23;
-    state->s[17] = v24;
-    state->s[18] = v25;
-    state->s[19] = v26;
+    state->s[2] = v2;
+    state->s[3] = v7;
+    state->s[4] = v8;
+    state->s[5] = v3;
+    state->s[6] = v9;
+    state->s[7] = v4;
+    state->s[8] = v5;
+    state->s[9] = v6;
+    state->s[10] = v10;
+    state->s[11] = v11;
+    state->s[12] = v12;
+    state->s[13] = v13;
+    state->s[14] = v14;
 }
 
 /* traj at time t for the gamma given to traj_init. */
@@ -393,125 +267,52 @@ static inline void traj_eval(const traj_state *state, float t, float out[3]) {
     const float v1 = 0.57f + 0.39584947f * v0;
     const float v2 = t * state->s[1];
     const float v3 = -0.41f + 1.2900155f * v2;
-    const float v4 = state->s[2] + 1.1493884f * t;
-    const float v5 = state->s[3] - 0.939044f * t;
-    const float v6 = state->s[4] + 1.4362453f * t;
-    const float v7 = v4 * v5;
-    const float v8 = v6 * v6;
-    const float v9 = state->s[5] - 8.825009e-13f * v7;
-    const float v10 = state->s[7] - 5.21266e-13f * v7;
-    const float v11 = state->s[8] + 2.4228306f * v7 + 1.267706f * v8;
-    const float v12 = v9 * state->s[6];
-    const float v13 = v10 * v10;
-    const float v14 = v11 * v11;
-    const float v15 = -v14;
-    const float v16 = eqln_exp(v15);
-    const float v17 = state->s[9] + 0.5467554f * v12 - 0.6523167f * v13;
-    const float v18 = state->s[10] - 0.08487227f * v12 + 0.10504385f * v13 + 1.6715124f * v16;
-    const float v19 = -0.01771654f * v13;
-    const float v20 = state->s[11] + 0.25599512f * v12 - 0.311068f * v13;
-    const float v21 = v17 * v18;
-    const float v22 = eqln_exp(v19);
-    const float v23 = v20 * v20;
-    const float v24 = -0.043020207f - 3.245317f * v16 - 0.540472f * v21 + 0.07707092f * v22
-                          - 0.38282457f * v23;
+    const float v4 = 0.37847933f - 1.8249956f * t;
+    const float v5 = v4 * state->s[2];
+    const float v6 = state->s[3] - 3.5069509f * t - 1.6303427f * v5;
+    const float v7 = v6 * v6;
+    const float v8 = -v7;
+    const float v9 = eqln_exp(v8);
+    const float v10 = state->s[4] + 0.69329995f * v9;
+    const float v11 = v10 * state->s[5];
+    const float v12 = state->s[6] - 0.0252005f * v9 - 1.3023546f * v11;
     out[0] = v1;
     out[1] = v3;
-    out[2] = v24;
+    out[2] = v12;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) {
-    const float v0 = state->s[2] + 1.1493884f * t;
-    const float v1 = state->s[3] - 0.939044f * t;
-    const float v2 = state->s[4] + 1.4362453f * t;
-    const float v3 = v0 * v1;
-    const float v4 = v2 * v2;
-    const float v5 = state->s[5] - 8.825009e-13f * v3;
-    const float v6 = state->s[7] - 5.21266e-13f * v3;
-    const float v7 = state->s[8] + 2.4228306f * v3 + 1.267706f * v4;
-    const float v8 = v5 * state->s[6];
-    const float v9 = v6 * v6;
-    const float v10 = v7 * v7;
-    const float v11 = -v10;
-    const float v12 = eqln_exp(v11);
-    const float v13 = state->s[9] + 0.5467554f * v8 - 0.6523167f * v9;
-    const float v14 = state->s[10] - 0.08487227f * v8 + 0.10504385f * v9 + 1.6715124f * v12;
-    const float v15 = -0.01771654f * v9;
-    const float v16 = state->s[11] + 0.25599512f * v8 - 0.311068f * v9;
-    const float v17 = eqln_exp(v15);
-    const float v18 = state->s[14] + 1.9050128e-12f * t;
-    const float v19 = state->s[15] + 1.1252321e-12f * t;
-    const float v20 = state->s[16] - 8.881784e-16f * t;
-    const float v21 = state->s[6] * v18;
-    const float v22 = v6 * v19;
-    const float v23 = v7 * v12 * v20;
-    const float v24 = 0.5467554f * v21 - 1.3046334f * v22;
-    const float v25 = -0.08487227f * v21 + 0.2100877f * v22 - 3.3430247f * v23;
-    const float v26 = 0.25599512f * v21 - 0.622136f * v22;
-    const float v27 = v14 * v24;
-    const float v28 = v13 * v25;
-    const float v29 = v6 * v17 * v19;
-    const float v30 = v16 * v26;
-    const float v31 = 6.490634f * v23 - 0.540472f * v27 - 0.540472f * v28 - 0.0027308601f * v29
-                          - 0.76564914f * v30;
-    out[0] = state->s[12];
-    out[1] = state->s[13];
-    out[2] = v31;
+    const float v0 = 0.37847933f - 1.8249956f * t;
+    const float v1 = v0 * state->s[2];
+    const float v2 = state->s[3] - 3.5069509f * t - 1.6303427f * v1;
+    const float v3 = v2 * v2;
+    const float v4 = -v3;
+    const float v5 = eqln_exp(v4);
+    const float v6 = v2 * v5 * state->s[9];
+    const float v7 = state->s[10] * v2 * v5;
+    const float v8 = 0.050401f * v6 + 1.8058447f * v7;
+    out[0] = state->s[7];
+    out[1] = state->s[8];
+    out[2] = v8;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt2(const traj_state *state, float t, float out[3]) {
-    const float v0 = state->s[2] + 1.1493884f * t;
-    const float v1 = state->s[3] - 0.939044f * t;
-    const float v2 = state->s[4] + 1.4362453f * t;
-    const float v3 = v0 * v1;
-    const float v4 = v2 * v2;
-    const float v5 = state->s[5] - 8.825009e-13f * v3;
-    const float v6 = state->s[7] - 5.21266e-13f * v3;
-    const float v7 = state->s[8] + 2.4228306f * v3 + 1.267706f * v4;
-    const float v8 = v5 * state->s[6];
-    const float v9 = v6 * v6;
-    const float v10 = v7 * v7;
-    const float v11 = -v10;
-    const float v12 = eqln_exp(v11);
-    const float v13 = state->s[9] + 0.5467554f * v8 - 0.6523167f * v9;
-    const float v14 = state->s[10] - 0.08487227f * v8 + 0.10504385f * v9 + 1.6715124f * v12;
-    const float v15 = -0.01771654f * v9;
-    const float v16 = state->s[11] + 0.25599512f * v8 - 0.311068f * v9;
-    const float v17 = eqln_exp(v15);
-    const float v18 = state->s[14] + 1.9050128e-12f * t;
-    const float v19 = state->s[15] + 1.1252321e-12f * t;
-    const float v20 = state->s[16] - 8.881784e-16f * t;
-    const float v21 = state->s[6] * v18;
-    const float v22 = v6 * v19;
-    const float v23 = v7 * v12 * v20;
-    const float v24 = 0.5467554f * v21 - 1.3046334f * v22;
-    const float v25 = -0.08487227f * v21 + 0.2100877f * v22 - 3.3430247f * v23;
-    const float v26 = 0.25599512f * v21 - 0.622136f * v22;
-    const float v27 = v19 * v19;
-    const float v28 = v12 * v20 * v20;
-    const float v29 = v7 * v7 * v12 * v20 * v20;
-    const float v30 = v7 * v12;
-    const float v31 = state->s[17] + 7.652264e-25f * v3 - 1.3046334f * v27;
-    const float v32 = state->s[18] - 1.2322593e-25f * v3 + 0.2100877f * v27 - 3.3430247f * v28
-                          + 6.6860495f * v29 + 2.9692024e-15f * v30;
-    const float v33 = state->s[19] + 3.6491083e-25f * v3 - 0.622136f * v27;
-    const float v34 = v24 * v25;
-    const float v35 = v14 * v31;
-    const float v36 = v13 * v32;
-    const float v37 = v17 * v19 * v19;
-    const float v38 = v6 * v6 * v17 * v19 * v19;
-    const float v39 = v6 * v17;
-    const float v40 = v26 * v26;
-    const float v41 = v16 * v33;
-    const float v42 = 6.490634f * v28 - 12.981268f * v29 - 5.764841e-15f * v30 - 1.080944f * v34
-                          - 0.540472f * v35 - 0.540472f * v36 - 0.0027308601f * v37
-                          + 9.676279e-5f * v38 - 3.0728513e-15f * v39 - 0.76564914f * v40
-                          - 0.76564914f * v41;
+    const float v0 = 0.37847933f - 1.8249956f * t;
+    const float v1 = v0 * state->s[2];
+    const float v2 = state->s[3] - 3.5069509f * t - 1.6303427f * v1;
+    const float v3 = v2 * v2;
+    const float v4 = -v3;
+    const float v5 = eqln_exp(v4);
+    const float v6 = state->s[11] * v5;
+    const float v7 = state->s[12] * v2 * v2 * v5;
+    const float v8 = state->s[13] * v5;
+    const float v9 = state->s[14] * v2 * v2 * v5;
+    const float v10 = 0.050401f * v6 - 0.100802f * v7 + 1.8058447f * v8 - 3.6116893f * v9;
     out[0] = 0.0f;
     out[1] = 0.0f;
-    out[2] = v42;
+    out[2] = v10;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

@@ -111,6 +111,21 @@ fn pareto(model: &Model, args: &ShowArgs, format: Format) -> Result<ExitCode> {
         },
         record.rule
     )?;
+    if !record.levels.is_empty() {
+        let faces: Vec<String> = record
+            .levels
+            .iter()
+            .map(|f| {
+                let name = inputs.get(f.param).map_or("?", String::as_str);
+                format!("{name} = {} ({} demonstrations)", f.level, f.demos)
+            })
+            .collect();
+        writeln!(
+            out,
+            "level check (the edge shares every level of these parameters with inner demonstrations): faces {}",
+            faces.join(", ")
+        )?;
+    }
     for f in &record.networks {
         let names: Vec<String> = f
             .outputs
@@ -129,9 +144,12 @@ fn pareto(model: &Model, args: &ShowArgs, format: Format) -> Result<ExitCode> {
             let edge = e
                 .edge_mse
                 .map_or_else(|| "-".to_string(), |v| format!("{v:.3e}"));
+            let level = e
+                .level_mse
+                .map_or_else(String::new, |v| format!(", level MSE {v:.3e}"));
             writeln!(
                 out,
-                "{} {k}: {} parameters, edge MSE {edge}, time-step MSE {:.3e}, training MSE {:.3e}; {}, L1 {}, start {}",
+                "{} {k}: {} parameters, edge MSE {edge}{level}, time-step MSE {:.3e}, training MSE {:.3e}; {}, L1 {}, start {}",
                 if k == f.picked { "*" } else { " " },
                 e.complexity,
                 e.steps_mse,

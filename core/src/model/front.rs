@@ -20,10 +20,26 @@ pub struct SearchRecord {
     pub selection: String,
     /// Task parameters of the edge demonstrations that were held out (empty for time steps).
     pub edge: Vec<Vec<f64>>,
+    /// The faces of the level check (empty where it does not apply).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub levels: Vec<LevelFace>,
     /// The pick rule, in words.
     pub rule: String,
     /// Per network of the model, in order.
     pub networks: Vec<NetworkFront>,
+}
+
+/// One face of the level check: the training demonstrations at an outer level of a task
+/// parameter, held out in turn.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LevelFace {
+    /// The task parameter (index into the model's `params`).
+    pub param: usize,
+    /// Its level.
+    pub level: f64,
+    /// Demonstrations at that level.
+    pub demos: usize,
 }
 
 /// One network's front.
@@ -49,10 +65,15 @@ pub struct NetworkFront {
 pub struct FrontEntry {
     /// Non-zero parameters.
     pub complexity: usize,
-    /// The validation score that ranked it (the edge MSE, or the time-step MSE).
+    /// The validation score that ranked it: the edge MSE (or the time-step MSE), or the level
+    /// score where that is larger.
     pub score: f64,
     /// MSE on the held-out edge demonstrations, if there were any.
     pub edge_mse: Option<f64>,
+    /// The level check's score (worst face MSE after a perturbed refit on the rest), where
+    /// the check applies.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub level_mse: Option<f64>,
     /// MSE on the held-out time steps of the inner demonstrations.
     pub steps_mse: f64,
     /// MSE on every training demonstration after the refit.
@@ -80,6 +101,7 @@ impl FrontEntry {
         network: &crate::network::Network,
         score: f64,
         edge_mse: Option<f64>,
+        level_mse: Option<f64>,
         steps_mse: f64,
         training_mse: f64,
         family: String,
@@ -90,6 +112,7 @@ impl FrontEntry {
             complexity: network.nonzero_count(),
             score,
             edge_mse,
+            level_mse,
             steps_mse,
             training_mse,
             family,

@@ -7,7 +7,7 @@ pub mod random;
 mod validate;
 
 pub use file::{FORMAT_NAME, FORMAT_VERSION, MAX_FILE_BYTES};
-pub use front::{FrontEntry, NetworkFront, Pick, SearchRecord};
+pub use front::{FrontEntry, LevelFace, NetworkFront, Pick, SearchRecord};
 pub use validate::{MAX_LAYERS, MAX_LAYER_WIDTH};
 
 use crate::domain::{Domain, Workspace};

@@ -14,6 +14,7 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 
 use super::data::SearchData;
+use super::levels::level_score;
 use super::polish::{nonzero_mask, polish, PolishConfig};
 use super::prune::{prune, PruneConfig};
 use super::space::Family;
@@ -88,10 +89,16 @@ pub(super) struct BracketPlace<'a> {
     pub outputs: &'a [usize],
 }
 
-/// The trainer's configuration for one candidate of `family` with L1 weight `l1`.
-pub(super) fn train_config_for(config: &SearchConfig, family: &Family, l1: f64) -> TrainConfig {
+/// The trainer's configuration for one candidate of `family` with L1 weight `l1`, for a
+/// network of `inputs` inputs.
+pub(super) fn train_config_for(
+    config: &SearchConfig,
+    family: &Family,
+    l1: f64,
+    inputs: usize,
+) -> TrainConfig {
     TrainConfig {
-        hidden: family.hidden(),
+        hidden: family.hidden(inputs),
         epochs: config.epochs,
         batch_size: config.batch_size,
         learning_rate: config.learning_rate,
@@ -123,6 +130,25 @@ fn score_of(net: &Network, data: &SearchData) -> f64 {
     }
 }
 
+/// The level score of candidate `restart` of a bracket, where the level check applies.
+fn level_of(
+    net: &Network,
+    data: &SearchData,
+    config: &SearchConfig,
+    restart: usize,
+) -> Option<f64> {
+    if config.level_iterations == 0 {
+        return None;
+    }
+    let seed = config.seed ^ (restart as u64).wrapping_mul(0xd1b5_4a32_d192_ed03);
+    level_score(net, &data.faces, config.level_iterations, seed)
+}
+
+/// The score a candidate ranks by: its validation score, or its level score where larger.
+fn ranked(score: f64, level: Option<f64>) -> f64 {
+    level.map_or(score, |l| score.max(l))
+}
+
 /// Runs one bracket; returns its finalists as front entries (not yet on a front).
 pub(super) fn run_bracket(
     data: &SearchData,
@@ -150,7 +176,7 @@ pub(super) fn run_bracket(
         .filter_map(|index| {
             let (li, start) = (index / starts, index % starts);
             let l1 = config.space.l1[li];
-            let tc = train_config_for(config, place.family, l1);
+            let tc = train_config_for(config, place.family, l1, data.fit.inputs);
             // Unique per network: brackets hold fewer than 2¹⁶ candidates.
             let restart = (place.family_index << 16) + index;
             let run = crate::train::run_start(&train_data, &tc, restart, tally.training);
@@ -199,7 +225,13 @@ pub(super) fn run_bracket(
                     &data.fit,
                     &polish_for(iterations),
                 );
-                let score = score_of(&p.network, data);
+                // From the second rung on, where the candidates have nearly converged, the
+                // level check joins the ranking (rung 0's fits are too rough for it).
+                let restart = (place.family_index << 16) + c.index;
+                let score = ranked(
+                    score_of(&p.network, data),
+                    level_of(&p.network, data, config, restart),
+                );
                 Live {
                     network: p.network,
                     score,
@@ -232,7 +264,9 @@ pub(super) fn run_bracket(
                 &polish_for(last),
             );
             let net = final_fit.network;
-            let score = score_of(&net, data);
+            let restart = (place.family_index << 16) + c.index;
+            let level_mse = level_of(&net, data, config, restart);
+            let score = ranked(score_of(&net, data), level_mse);
             let edge_mse = (!data.edge.is_empty()).then(|| mse_on(&net, &data.edge));
             let steps_mse = mse_on(&net, &data.steps);
             let refit = polish(&net, &nonzero_mask(&net), &data.all, &polish_for(last));
@@ -243,6 +277,7 @@ pub(super) fn run_bracket(
                 &refit.network,
                 score,
                 edge_mse,
+                level_mse,
                 steps_mse,
                 training_mse,
                 place.family.label(),

@@ -3,6 +3,7 @@
 //! (for the refit of the finalists).
 
 use super::edge::{edge_split, EdgeSplit};
+use super::levels::{face_demos, Face};
 use crate::data::{Samples, Split, Task};
 
 /// The samples of one network's outputs (`columns`) that the search uses.
@@ -16,6 +17,8 @@ pub struct SearchData {
     pub edge: Samples,
     /// Every time step of every training demonstration: what the finalists are refitted to.
     pub all: Samples,
+    /// The faces of the level check (empty when the edge sees every parameter).
+    pub faces: Vec<Face>,
 }
 
 /// Time steps `i` of a demonstration that `holdout_every = k` holds out: `i mod k = k / 2`.
@@ -84,11 +87,33 @@ impl SearchData {
             let stride = stride_for(count(demos, keep), max_samples);
             collect(task, demos, columns, stride, keep)
         };
+        let faces = face_demos(task, split)
+            .into_iter()
+            .map(|(param, high, face)| {
+                let rest: Vec<usize> = training
+                    .iter()
+                    .copied()
+                    .filter(|k| !face.contains(k))
+                    .collect();
+                // A quarter of the cap: the check refits every face of every ranked candidate.
+                let small = |demos: &[usize]| {
+                    let stride = stride_for(count(demos, &every), (max_samples / 4).max(10));
+                    collect(task, demos, columns, stride, every)
+                };
+                Face {
+                    param,
+                    high,
+                    rest: small(&rest),
+                    face: small(&face),
+                }
+            })
+            .collect();
         SearchData {
             fit: sized(inner, &fitted),
             steps: sized(inner, &held),
             edge: sized(edge, &every),
             all: sized(&training, &every),
+            faces,
         }
     }
 

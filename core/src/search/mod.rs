@@ -13,6 +13,7 @@ mod bracket;
 pub mod data;
 pub mod edge;
 pub mod front;
+pub mod levels;
 pub mod polish;
 pub mod prune;
 pub mod space;
@@ -29,7 +30,7 @@ use serde_json::json;
 use crate::data::{Split, Task};
 use crate::domain::{Domain, Workspace};
 use crate::error::{Error, Result};
-use crate::model::{Model, NetworkFront, SearchRecord, SubNetwork};
+use crate::model::{LevelFace, Model, NetworkFront, SearchRecord, SubNetwork};
 use crate::train::{InitConfig, Progress, DEFAULT_INIT, PAPER_LEARNING_RATE, PAPER_PHASE_ENDS};
 use crate::train::{DEFAULT_FINAL_LR_FRACTION, DEFAULT_HOLDOUT_EVERY, PAPER_PRUNE_THRESHOLD};
 use bracket::{run_bracket, BracketPlace, Tally};
@@ -86,6 +87,11 @@ pub struct SearchConfig {
     pub term_attempts: usize,
     /// Candidates within this factor of the lowest validation score compete in the pick.
     pub pick_window: f64,
+    /// Levenberg–Marquardt iterations of each face's refit in the level check
+    /// ([`levels`]); 0 turns the check off (and is what model files written before it read
+    /// as).
+    #[serde(default)]
+    pub level_iterations: usize,
 }
 
 /// The paper's six units (§3.2, eq. 2).
@@ -110,6 +116,7 @@ impl SearchConfig {
                         &[[1, 1], [2, 1], [3, 1]],
                     ),
                     UnitSet::new(WIDE_UNITS, &[[1, 1], [2, 1]]),
+                    UnitSet::new(&["id", "mul", "gauss"], &[[2, 1], [3, 1]]).with_pass_through(),
                 ],
                 l1: vec![0.0, 4e-6, 4e-5, 4e-4],
                 starts: 4,
@@ -131,6 +138,7 @@ impl SearchConfig {
             term_slack: 0.02,
             term_attempts: 24,
             pick_window: 1.5,
+            level_iterations: 100,
         }
     }
 
@@ -174,7 +182,7 @@ impl SearchConfig {
         }
         // The Adam part is checked as the trainer's configuration.
         if let Some(family) = self.space.families().first() {
-            bracket::train_config_for(&self, family, 0.0).check()?;
+            bracket::train_config_for(&self, family, 0.0, 1).check()?;
         }
         if self.polish_iterations.is_empty() || self.polish_iterations.len() > 8 {
             return bad("polish_iterations", "needs 1 to 8 rungs".into());
@@ -202,6 +210,9 @@ impl SearchConfig {
             if v.is_nan() || v < 0.0 {
                 return bad(field, format!("{v} is not a non-negative number"));
             }
+        }
+        if self.level_iterations > 100_000 {
+            return bad("level_iterations", "at most 100 000".into());
         }
         if !(self.pick_window.is_finite() && self.pick_window >= 1.0) {
             return bad(
@@ -326,6 +337,9 @@ pub struct ShardResult {
     pub selection: String,
     /// Task parameters of the edge demonstrations.
     pub edge: Vec<Vec<f64>>,
+    /// The faces of the level check.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub levels: Vec<LevelFace>,
     /// Round-off floor of the validation score, per network.
     pub floors: Vec<f64>,
     /// Finalists of this shard's brackets, in bracket order.
@@ -454,6 +468,19 @@ pub fn run_shard(
                 .collect()
         })
         .unwrap_or_default();
+    // Recorded only where the check runs.
+    let levels = if config.level_iterations == 0 {
+        Vec::new()
+    } else {
+        levels::face_demos(task, split.as_ref())
+            .into_iter()
+            .map(|(param, _, demos)| LevelFace {
+                param,
+                level: task.demos[demos[0]].gamma[param],
+                demos: demos.len(),
+            })
+            .collect()
+    };
     let mut result = ShardResult {
         format: SHARD_FORMAT.into(),
         version: SHARD_VERSION,
@@ -469,6 +496,7 @@ pub fn run_shard(
         config: config.clone(),
         groups: groups.clone(),
         edge,
+        levels,
         floors: floors.clone(),
         brackets: Vec::new(),
     };
@@ -613,6 +641,7 @@ fn assemble(meta: &ShardResult, by_bracket: &[Option<&BracketResult>]) -> Result
     let record = SearchRecord {
         selection: meta.selection.clone(),
         edge: meta.edge.clone(),
+        levels: meta.levels.clone(),
         rule: PICK_RULE.into(),
         networks: fronts,
     };

@@ -35,6 +35,10 @@ pub struct UnitSet {
     /// Starts per shape and L1 weight, if not the space's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub starts: Option<usize>,
+    /// Give every hidden layer at least one identity unit per network input, so that each
+    /// input can reach every layer unchanged (see [`Family::pass_through`]).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub pass_through: bool,
 }
 
 impl UnitSet {
@@ -44,7 +48,14 @@ impl UnitSet {
             units: units.iter().map(|s| s.to_string()).collect(),
             shapes: shapes.to_vec(),
             starts: None,
+            pass_through: false,
         }
+    }
+
+    /// The set with pass-through identity units ([`Family::pass_through`]).
+    pub fn with_pass_through(mut self) -> UnitSet {
+        self.pass_through = true;
+        self
     }
 
     /// The set with its own number of starts.
@@ -65,27 +76,44 @@ pub struct Family {
     pub width: usize,
     /// Starts per L1 weight.
     pub starts: usize,
+    /// Every hidden layer has `max(width, inputs)` identity units instead of `width`.
+    ///
+    /// An identity unit is the only way an input reaches a later layer unchanged, and one of
+    /// them carries one linear form. With `width` 1 a deep network cannot multiply a
+    /// second-layer result by an input while a third input also passes (γ₁·bell(s·γ₂ + γ₃)
+    /// needs γ₁ and γ₃ beside the product s·γ₂). One identity unit per input removes that
+    /// bottleneck for any law; it adds nothing at depth 1, where the output layer is linear.
+    #[serde(default)]
+    pub pass_through: bool,
 }
 
 impl Family {
-    /// The hidden layers of a network of this family.
-    pub fn hidden(&self) -> Vec<UnitCounts> {
+    /// The hidden layers of a network of this family with `inputs` inputs.
+    pub fn hidden(&self, inputs: usize) -> Vec<UnitCounts> {
         let mut c = UnitCounts::default();
         for name in &self.units {
             if let Some(kind) = UnitKind::from_name(name) {
                 *c.get_mut(kind) = self.width;
             }
         }
+        if self.pass_through && c.id > 0 {
+            c.id = c.id.max(inputs);
+        }
         vec![c; self.depth]
     }
 
-    /// `{id, sin, …} × depth × width`, as in reports.
+    /// `{id, sin, …} × depth × width`, as in reports, with `, pass-through` if it has them.
     pub fn label(&self) -> String {
         format!(
-            "{}×{{{}}}×{}",
+            "{}×{{{}}}×{}{}",
             self.width,
             self.units.join(", "),
-            self.depth
+            self.depth,
+            if self.pass_through {
+                ", pass-through"
+            } else {
+                ""
+            }
         )
     }
 }
@@ -111,6 +139,7 @@ impl SearchSpace {
                     depth,
                     width,
                     starts: set.starts.unwrap_or(self.starts),
+                    pass_through: set.pass_through,
                 });
             }
         }
@@ -210,10 +239,10 @@ mod tests {
         let f = space.families();
         assert_eq!(f.len(), 3);
         assert_eq!(f[0].units, vec!["id", "sin", "mul"]);
-        assert_eq!(f[1].hidden().len(), 2);
-        assert_eq!(f[1].hidden()[0].mul, 2);
-        assert_eq!(f[1].hidden()[0].cos, 0);
-        assert_eq!(f[2].hidden()[2].gauss, 1);
+        assert_eq!(f[1].hidden(2).len(), 2);
+        assert_eq!(f[1].hidden(2)[0].mul, 2);
+        assert_eq!(f[1].hidden(2)[0].cos, 0);
+        assert_eq!(f[2].hidden(2)[2].gauss, 1);
         assert_eq!(space.per_bracket(&f[0]), 6);
         let more = SearchSpace {
             unit_sets: vec![space.unit_sets[0].clone().with_starts(5)],
@@ -226,6 +255,38 @@ mod tests {
         assert_eq!(f[0].starts, 3);
         let one = space.with_shapes(&[[2, 1]]);
         assert_eq!(one.families().len(), 2);
+    }
+
+    #[test]
+    fn pass_through_gives_one_identity_unit_per_input() {
+        let set = UnitSet::new(&["id", "mul", "gauss"], &[[3, 1], [2, 5]]).with_pass_through();
+        let space = SearchSpace {
+            unit_sets: vec![set.clone()],
+            l1: vec![0.0],
+            starts: 1,
+        };
+        let f = space.families();
+        assert!(f.iter().all(|f| f.pass_through));
+        let layers = f[0].hidden(4);
+        assert_eq!(layers.len(), 3);
+        assert!(layers
+            .iter()
+            .all(|c| c.id == 4 && c.mul == 1 && c.gauss == 1));
+        // Never fewer identity units than the width asks for.
+        assert_eq!(f[1].hidden(4)[0].id, 5);
+        assert_eq!(f[0].label(), "1×{id, mul, gauss}×3, pass-through");
+        // A set without identity units gets none.
+        let no_id = SearchSpace {
+            unit_sets: vec![UnitSet::new(&["mul"], &[[2, 1]]).with_pass_through()],
+            ..space.clone()
+        };
+        assert_eq!(no_id.families()[0].hidden(4)[0].id, 0);
+        // Written only when set, and read back.
+        let text = serde_json::to_string(&set).unwrap();
+        assert!(text.contains("\"pass_through\":true"));
+        assert_eq!(serde_json::from_str::<UnitSet>(&text).unwrap(), set);
+        let plain = serde_json::to_string(&UnitSet::new(&["id"], &[[1, 1]])).unwrap();
+        assert!(!plain.contains("pass_through"));
     }
 
     #[test]

@@ -12,21 +12,21 @@
 /// ```text
 /// x = 0.1736·γ₂·s − 0.08682·s + 0.57
 /// y = −0.9848·γ₂·s + 0.4924·s − 0.41
-/// z = −0.07731 + 0.0005901·exp(1.423·γ₁) + 0.001748·exp(1.423·γ₁)·exp(−0.7901·γ₁²) − 4.412e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)·exp(0.7353·exp(1.423·γ₁)) + 1.122·exp(1.423·γ₁)·exp(−0.7901·γ₁²)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) − 4.4e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)² − 3.211e-5·exp(1.423·γ₁)·exp(−0.7901·γ₁²)³ − 3.995e-5·exp(1.423·γ₁)·exp(0.7353·exp(1.423·γ₁)) + 1.333·exp(1.423·γ₁)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.0004389·exp(1.423·γ₁)² − 5.788e-5·exp(1.423·γ₁)²·exp(−0.7901·γ₁²) − 3.12e-5·exp(1.423·γ₁)²·exp(−0.7901·γ₁²)² − 6.559e-6·exp(1.423·γ₁)²·exp(0.7353·exp(1.423·γ₁)) + 0.09682·exp(1.423·γ₁)²·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 1.05e-6·exp(1.423·γ₁)³ − 5.665e-6·exp(1.423·γ₁)³·exp(−0.7901·γ₁²) − 1.102e-6·exp(1.423·γ₁)⁴ + 0.0008346·exp(−0.7901·γ₁²) − 1.759e-5·exp(−0.7901·γ₁²)·exp(0.7353·exp(1.423·γ₁)) + 0.406·exp(−0.7901·γ₁²)·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.001501·exp(−0.7901·γ₁²)² − 3.005e-5·exp(−0.7901·γ₁²)²·exp(0.7353·exp(1.423·γ₁)) + 0.6687·exp(−0.7901·γ₁²)²·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) − 1.335e-5·exp(−0.7901·γ₁²)³ − 1.157e-5·exp(−0.7901·γ₁²)⁴ + 0.0002902·exp(0.7353·exp(1.423·γ₁)) − 0.2065·exp(0.7353·exp(1.423·γ₁))·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 6.212e-6·exp(0.7353·exp(1.423·γ₁))² − 3.195·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681) + 0.07707·exp(−0.001499 − 0.006239·exp(1.423·γ₁) − 0.02259·exp(1.423·γ₁)·exp(−0.7901·γ₁²) − 0.006493·exp(1.423·γ₁)² − 0.01086·exp(−0.7901·γ₁²) − 0.01965·exp(−0.7901·γ₁²)²)
+/// z = 3.325·γ₁·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 1.4e-6, measured at export over 9261 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 3.6e-7, measured at export over 9261 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 88 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 119 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 172 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 66 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 50 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - eval_dt: 69 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - eval_dt2: 114 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj: 35 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 37 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 27 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
@@ -37,234 +37,78 @@ pub fn traj(gamma: &[f32; 2], t: f32) -> [f32; 3] {
     let v3: f32 = 0.38170385 - 0.7634077 * gamma[1];
     let v4: f32 = t * v3;
     let v5: f32 = -0.41 + 1.2900155 * v4;
-    let mut v6: f32 = 0.1836849 + 2.506202e-11 * gamma[0];
-    v6 -= 0.6448679 * gamma[1];
-    v6 += 1.1493884 * t;
-    let mut v7: f32 = -0.3793914 + 2.0527057e-11 * gamma[0];
-    v7 += 0.5311465 * gamma[1];
-    v7 -= 0.939044 * t;
-    let v8: f32 = 1.423338 * gamma[0];
-    let mut v9: f32 = -0.40419066 + 0.80908626 * gamma[1];
-    v9 += 1.4362453 * t;
-    let v10: f32 = v6 * v7;
-    let v11: f32 = eqln_exp(v8);
-    let v12: f32 = v9 * v9;
-    let v13: f32 = gamma[0] * gamma[0];
-    let v14: f32 = -0.79009205 * v13;
-    let v15: f32 = eqln_exp(v14);
-    let mut v16: f32 = -8.825009e-13 * v10 + 0.91200703 * v11;
-    v16 += 0.03639704 * v15;
-    let v17: f32 = -2.4982271 + 0.2645199 * v11 - 0.83256155 * v15;
-    let v18: f32 = 0.7353068 * v11;
-    let mut v19: f32 = -0.29086956 - 5.21266e-13 * v10;
-    v19 -= 0.6053975 * v11;
-    v19 -= 1.0532837 * v15;
-    let mut v20: f32 = 2.9080164 + 2.4228306 * v10;
-    v20 += 1.1014832e-11 * v11;
-    v20 += 1.267706 * v12;
-    v20 += 2.1887563e-11 * v15;
-    let v21: f32 = v16 * v17;
-    let v22: f32 = eqln_exp(v18);
-    let v23: f32 = v19 * v19;
-    let v24: f32 = v20 * v20;
-    let v25: f32 = -v24;
-    let v26: f32 = eqln_exp(v25);
-    let mut v27: f32 = 0.5467554 * v21 + 0.22853069 * v22;
-    v27 -= 0.6523167 * v23;
-    let mut v28: f32 = -0.19867782 - 0.08487227 * v21;
-    v28 -= 0.03463584 * v22;
-    v28 += 0.10504385 * v23;
-    v28 += 1.6715124 * v26;
-    let v29: f32 = -0.01771654 * v23;
-    let mut v30: f32 = 0.2997953 + 0.25599512 * v21 + 0.10563463 * v22;
-    v30 -= 0.311068 * v23;
-    let v31: f32 = v27 * v28;
-    let v32: f32 = eqln_exp(v29);
-    let v33: f32 = v30 * v30;
-    let mut v34: f32 = -0.043020207 - 3.245317 * v26 - 0.540472 * v31;
-    v34 += 0.07707092 * v32;
-    v34 -= 0.38282457 * v33;
-    [v2, v5, v34]
+    let v6: f32 = 0.37847933 - 1.8249956 * t;
+    let v7: f32 = 0.18843806 + 1.980446 * gamma[1];
+    let v8: f32 = v6 * v7;
+    let mut v9: f32 = 3.0625541 + 1.2220362 * gamma[1];
+    v9 -= 3.5069509 * t;
+    v9 -= 1.6303427 * v8;
+    let v10: f32 = v9 * v9;
+    let v11: f32 = -v10;
+    let v12: f32 = eqln_exp(v11);
+    let mut v13: f32 = -0.10566551 - 2.7755576e-16 * gamma[0];
+    v13 += 0.69329995 * v12;
+    let v14: f32 = -0.02790993 - 3.6819544 * gamma[0];
+    let v15: f32 = v13 * v14;
+    let mut v16: f32 = 0.0038407962 + 0.50668836 * gamma[0];
+    v16 -= 0.0252005 * v12;
+    v16 -= 1.3023546 * v15;
+    [v2, v5, v16]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 2], t: f32) -> [f32; 3] {
-    let mut v0: f32 = 0.1836849 + 2.506202e-11 * gamma[0];
-    v0 -= 0.6448679 * gamma[1];
-    v0 += 1.1493884 * t;
-    let mut v1: f32 = -0.3793914 + 2.0527057e-11 * gamma[0];
-    v1 += 0.5311465 * gamma[1];
-    v1 -= 0.939044 * t;
-    let v2: f32 = 1.423338 * gamma[0];
-    let mut v3: f32 = -0.40419066 + 0.80908626 * gamma[1];
-    v3 += 1.4362453 * t;
-    let v4: f32 = v0 * v1;
-    let v5: f32 = eqln_exp(v2);
-    let v6: f32 = v3 * v3;
-    let v7: f32 = gamma[0] * gamma[0];
-    let v8: f32 = -0.79009205 * v7;
-    let v9: f32 = eqln_exp(v8);
-    let mut v10: f32 = -8.825009e-13 * v4 + 0.91200703 * v5;
-    v10 += 0.03639704 * v9;
-    let v11: f32 = -2.4982271 + 0.2645199 * v5 - 0.83256155 * v9;
-    let v12: f32 = 0.7353068 * v5;
-    let mut v13: f32 = -0.29086956 - 5.21266e-13 * v4 - 0.6053975 * v5;
-    v13 -= 1.0532837 * v9;
-    let mut v14: f32 = 2.9080164 + 2.4228306 * v4 + 1.1014832e-11 * v5;
-    v14 += 1.267706 * v6;
-    v14 += 2.1887563e-11 * v9;
-    let v15: f32 = v10 * v11;
-    let v16: f32 = eqln_exp(v12);
-    let v17: f32 = v13 * v13;
-    let v18: f32 = v14 * v14;
-    let v19: f32 = -v18;
-    let v20: f32 = eqln_exp(v19);
-    let mut v21: f32 = 0.5467554 * v15 + 0.22853069 * v16;
-    v21 -= 0.6523167 * v17;
-    let mut v22: f32 = -0.19867782 - 0.08487227 * v15;
-    v22 -= 0.03463584 * v16;
-    v22 += 0.10504385 * v17;
-    v22 += 1.6715124 * v20;
-    let v23: f32 = -0.01771654 * v17;
-    let mut v24: f32 = 0.2997953 + 0.25599512 * v15 + 0.10563463 * v16;
-    v24 -= 0.311068 * v17;
-    let v25: f32 = eqln_exp(v23);
-    let v26: f32 = -0.08682409 + 0.17364818 * gamma[1];
-    let v27: f32 = 0.49240386 - 0.9848077 * gamma[1];
-    let mut v28: f32 = 5.3705147e-13 - 5.2262645e-26 * gamma[0];
-    v28 -= 1.0731678e-12 * gamma[1];
-    v28 += 1.9050128e-12 * t;
-    let mut v29: f32 = 3.1721967e-13 - 3.0869927e-26 * gamma[0];
-    v29 -= 6.3388704e-13 * gamma[1];
-    v29 += 1.1252321e-12 * t;
-    let mut v30: f32 = -2.9462783 + 1.4348262e-13 * gamma[0];
-    v30 += 5.8925567 * gamma[1];
-    v30 -= 8.881784e-16 * t;
-    let v31: f32 = v11 * v28;
-    let v32: f32 = v13 * v29;
-    let v33: f32 = v14 * v20 * v30;
-    let v34: f32 = 0.5467554 * v31 - 1.3046334 * v32;
-    let mut v35: f32 = -0.08487227 * v31 + 0.2100877 * v32;
-    v35 -= 3.3430247 * v33;
-    let v36: f32 = 0.25599512 * v31 - 0.622136 * v32;
-    let v37: f32 = v22 * v34;
-    let v38: f32 = v21 * v35;
-    let v39: f32 = v13 * v25 * v29;
-    let v40: f32 = v24 * v36;
-    let mut v41: f32 = 6.490634 * v33 - 0.540472 * v37;
-    v41 -= 0.540472 * v38;
-    v41 -= 0.0027308601 * v39;
-    v41 -= 0.76564914 * v40;
-    [v26, v27, v41]
+    let v0: f32 = 0.37847933 - 1.8249956 * t;
+    let v1: f32 = 0.18843806 + 1.980446 * gamma[1];
+    let v2: f32 = v0 * v1;
+    let mut v3: f32 = 3.0625541 + 1.2220362 * gamma[1];
+    v3 -= 3.5069509 * t;
+    v3 -= 1.6303427 * v2;
+    let v4: f32 = v3 * v3;
+    let v5: f32 = -v4;
+    let v6: f32 = eqln_exp(v5);
+    let v7: f32 = -0.02790993 - 3.6819544 * gamma[0];
+    let v8: f32 = -0.08682409 + 0.17364818 * gamma[1];
+    let v9: f32 = 0.49240386 - 0.9848077 * gamma[1];
+    let v10: f32 = -2.9462783 + 5.8925567 * gamma[1];
+    let v11: f32 = v3 * v6 * v10;
+    let v12: f32 = v3 * v6 * v7 * v10;
+    let v13: f32 = 0.050401 * v11 + 1.8058447 * v12;
+    [v8, v9, v13]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f32; 2], t: f32) -> [f32; 3] {
-    let mut v0: f32 = 0.1836849 + 2.506202e-11 * gamma[0];
-    v0 -= 0.6448679 * gamma[1];
-    v0 += 1.1493884 * t;
-    let mut v1: f32 = -0.3793914 + 2.0527057e-11 * gamma[0];
-    v1 += 0.5311465 * gamma[1];
-    v1 -= 0.939044 * t;
-    let v2: f32 = 1.423338 * gamma[0];
-    let mut v3: f32 = -0.40419066 + 0.80908626 * gamma[1];
-    v3 += 1.4362453 * t;
-    let v4: f32 = v0 * v1;
-    let v5: f32 = eqln_exp(v2);
-    let v6: f32 = v3 * v3;
-    let v7: f32 = gamma[0] * gamma[0];
-    let v8: f32 = -0.79009205 * v7;
-    let v9: f32 = eqln_exp(v8);
-    let mut v10: f32 = -8.825009e-13 * v4 + 0.91200703 * v5;
-    v10 += 0.03639704 * v9;
-    let v11: f32 = -2.4982271 + 0.2645199 * v5 - 0.83256155 * v9;
-    let v12: f32 = 0.7353068 * v5;
-    let mut v13: f32 = -0.29086956 - 5.21266e-13 * v4 - 0.6053975 * v5;
-    v13 -= 1.0532837 * v9;
-    let mut v14: f32 = 2.9080164 + 2.4228306 * v4 + 1.1014832e-11 * v5;
-    v14 += 1.267706 * v6;
-    v14 += 2.1887563e-11 * v9;
-    let v15: f32 = v10 * v11;
-    let v16: f32 = eqln_exp(v12);
-    let v17: f32 = v13 * v13;
-    let v18: f32 = v14 * v14;
-    let v19: f32 = -v18;
-    let v20: f32 = eqln_exp(v19);
-    let mut v21: f32 = 0.5467554 * v15 + 0.22853069 * v16;
-    v21 -= 0.6523167 * v17;
-    let mut v22: f32 = -0.19867782 - 0.08487227 * v15;
-    v22 -= 0.03463584 * v16;
-    v22 += 0.10504385 * v17;
-    v22 += 1.6715124 * v20;
-    let v23: f32 = -0.01771654 * v17;
-    let mut v24: f32 = 0.2997953 + 0.25599512 * v15 + 0.10563463 * v16;
-    v24 -= 0.311068 * v17;
-    let v25: f32 = eqln_exp(v23);
-    let mut v26: f32 = 5.3705147e-13 - 5.2262645e-26 * gamma[0];
-    v26 -= 1.0731678e-12 * gamma[1];
-    v26 += 1.9050128e-12 * t;
-    let mut v27: f32 = 3.1721967e-13 - 3.0869927e-26 * gamma[0];
-    v27 -= 6.3388704e-13 * gamma[1];
-    v27 += 1.1252321e-12 * t;
-    let mut v28: f32 = -2.9462783 + 1.4348262e-13 * gamma[0];
-    v28 += 5.8925567 * gamma[1];
-    v28 -= 8.881784e-16 * t;
-    let v29: f32 = v11 * v26;
-    let v30: f32 = v13 * v27;
-    let v31: f32 = v14 * v20 * v28;
-    let v32: f32 = 0.5467554 * v29 - 1.3046334 * v30;
-    let mut v33: f32 = -0.08487227 * v29 + 0.2100877 * v30;
-    v33 -= 3.3430247 * v31;
-    let v34: f32 = 0.25599512 * v29 - 0.622136 * v30;
-    let v35: f32 = v27 * v27;
-    let v36: f32 = v20 * v28 * v28;
-    let v37: f32 = v14 * v14 * v20 * v28 * v28;
-    let v38: f32 = v14 * v20;
-    let mut v39: f32 = -2.1750924e-12 + 7.652264e-25 * v4;
-    v39 += 1.1642503e-12 * v5;
-    v39 += 6.790604e-13 * v9;
-    v39 -= 1.3046334 * v35;
-    let mut v40: f32 = 3.3515944e-13 - 1.2322593e-25 * v4;
-    v40 -= 1.8588272e-13 * v5;
-    v40 -= 1.1438269e-13 * v9;
-    v40 += 0.2100877 * v35;
-    v40 -= 3.3430247 * v36;
-    v40 += 6.6860495 * v37;
-    v40 += 2.9692024e-15 * v38;
-    let mut v41: f32 = -1.0146979e-12 + 3.6491083e-25 * v4;
-    v41 += 5.528064e-13 * v5;
-    v41 += 3.313298e-13 * v9;
-    v41 -= 0.622136 * v35;
-    let v42: f32 = v32 * v33;
-    let v43: f32 = v22 * v39;
-    let v44: f32 = v21 * v40;
-    let v45: f32 = v25 * v27 * v27;
-    let v46: f32 = v13 * v13 * v25 * v27 * v27;
-    let v47: f32 = v13 * v25;
-    let v48: f32 = v34 * v34;
-    let v49: f32 = v24 * v41;
-    let mut v50: f32 = 6.490634 * v36 - 12.981268 * v37;
-    v50 -= 5.764841e-15 * v38;
-    v50 -= 1.080944 * v42;
-    v50 -= 0.540472 * v43;
-    v50 -= 0.540472 * v44;
-    v50 -= 0.0027308601 * v45;
-    v50 += 9.676279e-5 * v46;
-    v50 -= 3.0728513e-15 * v47;
-    v50 -= 0.76564914 * v48;
-    v50 -= 0.76564914 * v49;
-    [0.0, 0.0, v50]
+    let v0: f32 = 0.37847933 - 1.8249956 * t;
+    let v1: f32 = 0.18843806 + 1.980446 * gamma[1];
+    let v2: f32 = v0 * v1;
+    let mut v3: f32 = 3.0625541 + 1.2220362 * gamma[1];
+    v3 -= 3.5069509 * t;
+    v3 -= 1.6303427 * v2;
+    let v4: f32 = v3 * v3;
+    let v5: f32 = -v4;
+    let v6: f32 = eqln_exp(v5);
+    let v7: f32 = -0.02790993 - 3.6819544 * gamma[0];
+    let v8: f32 = -2.9462783 + 5.8925567 * gamma[1];
+    let v9: f32 = v6 * v8 * v8;
+    let v10: f32 = v3 * v3 * v6 * v8 * v8;
+    let v11: f32 = v6 * v7 * v8 * v8;
+    let v12: f32 = v3 * v3 * v6 * v7 * v8 * v8;
+    let mut v13: f32 = 0.050401 * v9 - 0.100802 * v10;
+    v13 += 1.8058447 * v11;
+    v13 -= 3.6116893 * v12;
+    [0.0, 0.0, v13]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f32; 20],
+    state: [f32; 15],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -284,61 +128,35 @@ impl Traj {
     pub fn new(gamma: &[f32; 2]) -> Self {
         let v0: f32 = -0.21933612 + 0.43867224 * gamma[1];
         let v1: f32 = 0.38170385 - 0.7634077 * gamma[1];
-        let v2: f32 = 1.423338 * gamma[0];
-        let v3: f32 = eqln_exp(v2);
-        let v4: f32 = gamma[0] * gamma[0];
-        let v5: f32 = -0.79009205 * v4;
-        let v6: f32 = eqln_exp(v5);
-        let v7: f32 = -2.4982271 + 0.2645199 * v3 - 0.83256155 * v6;
-        let v8: f32 = 0.7353068 * v3;
-        let v9: f32 = eqln_exp(v8);
-        let v10: f32 = -0.08682409 + 0.17364818 * gamma[1];
-        let v11: f32 = 0.49240386 - 0.9848077 * gamma[1];
-        let mut v12: f32 = 0.1836849 + 2.506202e-11 * gamma[0];
-        v12 -= 0.6448679 * gamma[1];
-        let mut v13: f32 = -0.3793914 + 2.0527057e-11 * gamma[0];
-        v13 += 0.5311465 * gamma[1];
-        let v14: f32 = -0.40419066 + 0.80908626 * gamma[1];
-        let v15: f32 = 0.91200703 * v3 + 0.03639704 * v6;
-        let v16: f32 = -0.29086956 - 0.6053975 * v3 - 1.0532837 * v6;
-        let mut v17: f32 = 2.9080164 + 1.1014832e-11 * v3;
-        v17 += 2.1887563e-11 * v6;
-        let v18: f32 = 0.22853069 * v9;
-        let v19: f32 = -0.19867782 - 0.03463584 * v9;
-        let v20: f32 = 0.2997953 + 0.10563463 * v9;
-        let mut v21: f32 = 5.3705147e-13 - 5.2262645e-26 * gamma[0];
-        v21 -= 1.0731678e-12 * gamma[1];
-        let mut v22: f32 = 3.1721967e-13 - 3.0869927e-26 * gamma[0];
-        v22 -= 6.3388704e-13 * gamma[1];
-        let mut v23: f32 = -2.9462783 + 1.4348262e-13 * gamma[0];
-        v23 += 5.8925567 * gamma[1];
-        let mut v24: f32 = -2.1750924e-12 + 1.1642503e-12 * v3;
-        v24 += 6.790604e-13 * v6;
-        let mut v25: f32 = 3.3515944e-13 - 1.8588272e-13 * v3;
-        v25 -= 1.1438269e-13 * v6;
-        let mut v26: f32 = -1.0146979e-12 + 5.528064e-13 * v3;
-        v26 += 3.313298e-13 * v6;
-        let mut state = [0.0; 20];
+        let v2: f32 = 0.18843806 + 1.980446 * gamma[1];
+        let v3: f32 = -0.02790993 - 3.6819544 * gamma[0];
+        let v4: f32 = -0.08682409 + 0.17364818 * gamma[1];
+        let v5: f32 = 0.49240386 - 0.9848077 * gamma[1];
+        let v6: f32 = -2.9462783 + 5.8925567 * gamma[1];
+        let v7: f32 = 3.0625541 + 1.2220362 * gamma[1];
+        let v8: f32 = -0.10566551 - 2.7755576e-16 * gamma[0];
+        let v9: f32 = 0.0038407962 + 0.50668836 * gamma[0];
+        let v10: f32 = v3 * v6;
+        let v11: f32 = v6 * v6;
+        let v12: f32 = v6 * v6;
+        let v13: f32 = v3 * v6 * v6;
+        let v14: f32 = v3 * v6 * v6;
+        let mut state = [0.0; 15];
         state[0] = v0;
         state[1] = v1;
-        state[2] = v12;
-        state[3] = v13;
-        state[4] = v14;
-        state[5] = v15;
-        state[6] = v7;
-        state[7] = v16;
-        state[8] = v17;
-        state[9] = v18;
-        state[10] = v19;
-        state[11] = v20;
-        state[12] = v10;
-        state[13] = v11;
-        state[14] = v21;
-        state[15] = v22;
-        state[16] = v23;
-        state[17] = v24;
-        state[18] = v25;
-        state[19] = v26;
+        state[2] = v2;
+        state[3] = v7;
+        state[4] = v8;
+        state[5] = v3;
+        state[6] = v9;
+        state[7] = v4;
+        state[8] = v5;
+        state[9] = v6;
+        state[10] = v10;
+        state[11] = v11;
+        state[12] = v12;
+        state[13] = v13;
+        state[14] = v14;
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
@@ -349,149 +167,50 @@ impl Traj {
         let v1: f32 = 0.57 + 0.39584947 * v0;
         let v2: f32 = t * self.state[1];
         let v3: f32 = -0.41 + 1.2900155 * v2;
-        let v4: f32 = self.state[2] + 1.1493884 * t;
-        let v5: f32 = self.state[3] - 0.939044 * t;
-        let v6: f32 = self.state[4] + 1.4362453 * t;
-        let v7: f32 = v4 * v5;
-        let v8: f32 = v6 * v6;
-        let v9: f32 = self.state[5] - 8.825009e-13 * v7;
-        let v10: f32 = self.state[7] - 5.21266e-13 * v7;
-        let v11: f32 = self.state[8] + 2.4228306 * v7 + 1.267706 * v8;
-        let v12: f32 = v9 * self.state[6];
-        let v13: f32 = v10 * v10;
-        let v14: f32 = v11 * v11;
-        let v15: f32 = -v14;
-        let v16: f32 = eqln_exp(v15);
-        let mut v17: f32 = self.state[9] + 0.5467554 * v12;
-        v17 -= 0.6523167 * v13;
-        let mut v18: f32 = self.state[10] - 0.08487227 * v12;
-        v18 += 0.10504385 * v13;
-        v18 += 1.6715124 * v16;
-        let v19: f32 = -0.01771654 * v13;
-        let mut v20: f32 = self.state[11] + 0.25599512 * v12;
-        v20 -= 0.311068 * v13;
-        let v21: f32 = v17 * v18;
-        let v22: f32 = eqln_exp(v19);
-        let v23: f32 = v20 * v20;
-        let mut v24: f32 = -0.043020207 - 3.245317 * v16 - 0.540472 * v21;
-        v24 += 0.07707092 * v22;
-        v24 -= 0.38282457 * v23;
-        [v1, v3, v24]
+        let v4: f32 = 0.37847933 - 1.8249956 * t;
+        let v5: f32 = v4 * self.state[2];
+        let v6: f32 = self.state[3] - 3.5069509 * t - 1.6303427 * v5;
+        let v7: f32 = v6 * v6;
+        let v8: f32 = -v7;
+        let v9: f32 = eqln_exp(v8);
+        let v10: f32 = self.state[4] + 0.69329995 * v9;
+        let v11: f32 = v10 * self.state[5];
+        let mut v12: f32 = self.state[6] - 0.0252005 * v9;
+        v12 -= 1.3023546 * v11;
+        [v1, v3, v12]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = self.state[2] + 1.1493884 * t;
-        let v1: f32 = self.state[3] - 0.939044 * t;
-        let v2: f32 = self.state[4] + 1.4362453 * t;
-        let v3: f32 = v0 * v1;
-        let v4: f32 = v2 * v2;
-        let v5: f32 = self.state[5] - 8.825009e-13 * v3;
-        let v6: f32 = self.state[7] - 5.21266e-13 * v3;
-        let v7: f32 = self.state[8] + 2.4228306 * v3 + 1.267706 * v4;
-        let v8: f32 = v5 * self.state[6];
-        let v9: f32 = v6 * v6;
-        let v10: f32 = v7 * v7;
-        let v11: f32 = -v10;
-        let v12: f32 = eqln_exp(v11);
-        let mut v13: f32 = self.state[9] + 0.5467554 * v8;
-        v13 -= 0.6523167 * v9;
-        let mut v14: f32 = self.state[10] - 0.08487227 * v8;
-        v14 += 0.10504385 * v9;
-        v14 += 1.6715124 * v12;
-        let v15: f32 = -0.01771654 * v9;
-        let mut v16: f32 = self.state[11] + 0.25599512 * v8;
-        v16 -= 0.311068 * v9;
-        let v17: f32 = eqln_exp(v15);
-        let v18: f32 = self.state[14] + 1.9050128e-12 * t;
-        let v19: f32 = self.state[15] + 1.1252321e-12 * t;
-        let v20: f32 = self.state[16] - 8.881784e-16 * t;
-        let v21: f32 = self.state[6] * v18;
-        let v22: f32 = v6 * v19;
-        let v23: f32 = v7 * v12 * v20;
-        let v24: f32 = 0.5467554 * v21 - 1.3046334 * v22;
-        let mut v25: f32 = -0.08487227 * v21 + 0.2100877 * v22;
-        v25 -= 3.3430247 * v23;
-        let v26: f32 = 0.25599512 * v21 - 0.622136 * v22;
-        let v27: f32 = v14 * v24;
-        let v28: f32 = v13 * v25;
-        let v29: f32 = v6 * v17 * v19;
-        let v30: f32 = v16 * v26;
-        let mut v31: f32 = 6.490634 * v23 - 0.540472 * v27;
-        v31 -= 0.540472 * v28;
-        v31 -= 0.0027308601 * v29;
-        v31 -= 0.76564914 * v30;
-        [self.state[12], self.state[13], v31]
+        let v0: f32 = 0.37847933 - 1.8249956 * t;
+        let v1: f32 = v0 * self.state[2];
+        let v2: f32 = self.state[3] - 3.5069509 * t - 1.6303427 * v1;
+        let v3: f32 = v2 * v2;
+        let v4: f32 = -v3;
+        let v5: f32 = eqln_exp(v4);
+        let v6: f32 = v2 * v5 * self.state[9];
+        let v7: f32 = self.state[10] * v2 * v5;
+        let v8: f32 = 0.050401 * v6 + 1.8058447 * v7;
+        [self.state[7], self.state[8], v8]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = self.state[2] + 1.1493884 * t;
-        let v1: f32 = self.state[3] - 0.939044 * t;
-        let v2: f32 = self.state[4] + 1.4362453 * t;
-        let v3: f32 = v0 * v1;
-        let v4: f32 = v2 * v2;
-        let v5: f32 = self.state[5] - 8.825009e-13 * v3;
-        let v6: f32 = self.state[7] - 5.21266e-13 * v3;
-        let v7: f32 = self.state[8] + 2.4228306 * v3 + 1.267706 * v4;
-        let v8: f32 = v5 * self.state[6];
-        let v9: f32 = v6 * v6;
-        let v10: f32 = v7 * v7;
-        let v11: f32 = -v10;
-        let v12: f32 = eqln_exp(v11);
-        let mut v13: f32 = self.state[9] + 0.5467554 * v8;
-        v13 -= 0.6523167 * v9;
-        let mut v14: f32 = self.state[10] - 0.08487227 * v8;
-        v14 += 0.10504385 * v9;
-        v14 += 1.6715124 * v12;
-        let v15: f32 = -0.01771654 * v9;
-        let mut v16: f32 = self.state[11] + 0.25599512 * v8;
-        v16 -= 0.311068 * v9;
-        let v17: f32 = eqln_exp(v15);
-        let v18: f32 = self.state[14] + 1.9050128e-12 * t;
-        let v19: f32 = self.state[15] + 1.1252321e-12 * t;
-        let v20: f32 = self.state[16] - 8.881784e-16 * t;
-        let v21: f32 = self.state[6] * v18;
-        let v22: f32 = v6 * v19;
-        let v23: f32 = v7 * v12 * v20;
-        let v24: f32 = 0.5467554 * v21 - 1.3046334 * v22;
-        let mut v25: f32 = -0.08487227 * v21 + 0.2100877 * v22;
-        v25 -= 3.3430247 * v23;
-        let v26: f32 = 0.25599512 * v21 - 0.622136 * v22;
-        let v27: f32 = v19 * v19;
-        let v28: f32 = v12 * v20 * v20;
-        let v29: f32 = v7 * v7 * v12 * v20 * v20;
-        let v30: f32 = v7 * v12;
-        let mut v31: f32 = self.state[17] + 7.652264e-25 * v3;
-        v31 -= 1.3046334 * v27;
-        let mut v32: f32 = self.state[18] - 1.2322593e-25 * v3;
-        v32 += 0.2100877 * v27;
-        v32 -= 3.3430247 * v28;
-        v32 += 6.6860495 * v29;
-        v32 += 2.9692024e-15 * v30;
-        let mut v33: f32 = self.state[19] + 3.6491083e-25 * v3;
-        v33 -= 0.622136 * v27;
-        let v34: f32 = v24 * v25;
-        let v35: f32 = v14 * v31;
-        let v36: f32 = v13 * v32;
-        let v37: f32 = v17 * v19 * v19;
-        let v38: f32 = v6 * v6 * v17 * v19 * v19;
-        let v39: f32 = v6 * v17;
-        let v40: f32 = v26 * v26;
-        let v41: f32 = v16 * v33;
-        let mut v42: f32 = 6.490634 * v28 - 12.981268 * v29;
-        v42 -= 5.764841e-15 * v30;
-        v42 -= 1.080944 * v34;
-        v42 -= 0.540472 * v35;
-        v42 -= 0.540472 * v36;
-        v42 -= 0.0027308601 * v37;
-        v42 += 9.676279e-5 * v38;
-        v42 -= 3.0728513e-15 * v39;
-        v42 -= 0.76564914 * v40;
-        v42 -= 0.76564914 * v41;
-        [0.0, 0.0, v42]
+        let v0: f32 = 0.37847933 - 1.8249956 * t;
+        let v1: f32 = v0 * self.state[2];
+        let v2: f32 = self.state[3] - 3.5069509 * t - 1.6303427 * v1;
+        let v3: f32 = v2 * v2;
+        let v4: f32 = -v3;
+        let v5: f32 = eqln_exp(v4);
+        let v6: f32 = self.state[11] * v5;
+        let v7: f32 = self.state[12] * v2 * v2 * v5;
+        let v8: f32 = self.state[13] * v5;
+        let v9: f32 = self.state[14] * v2 * v2 * v5;
+        let mut v10: f32 = 0.050401 * v6 - 0.100802 * v7 + 1.8058447 * v8;
+        v10 -= 3.6116893 * v9;
+        [0.0, 0.0, v10]
     }
 }
 

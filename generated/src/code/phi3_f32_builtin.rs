@@ -14,21 +14,21 @@
 /// ```text
 /// x = 0.1736·γ₂·s − 0.08682·s + 0.57
 /// y = −0.9848·γ₂·s + 0.4924·s − 0.41
-/// z = 0.3537·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 4.887·γ₂·s − 8.681·s² + 2.443·s − 0.1719 − 37.81·γ₂·s·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) + 3.341·γ₁·exp(−1.844·γ₁ + 0.8499) + 18.91·s·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) − 0.1728·exp(−1.844·γ₁ + 0.8499)² − 2.661·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) − 10.3·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428)²)
+/// z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 1.56·γ₂³·s − 0.01753·γ₂⁴ − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 1.56·γ₂²·γ₃ + 4.059·γ₂²·s + 0.07368·γ₂³ + 3.279·γ₂·γ₃ − 18.01·γ₂·s − 0.4453·γ₂² + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² + 0.773·γ₂ − 16.37·γ₃ + 8.186·s − 1.93 − 19.16·γ₂·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 0.4306·γ₂²·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 0.9049·γ₂·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 19.16·γ₃·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 9.582·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 4.518·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 2.644·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657)²)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 5.7e-7, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 6.1e-7, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 31 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 29 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 31 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 26 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj: 35 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 38 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 43 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 17 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
@@ -39,72 +39,87 @@ pub fn traj(gamma: &[f32; 3], t: f32) -> [f32; 3] {
     let v3: f32 = 0.38158268 - 0.76316535 * gamma[1];
     let v4: f32 = t * v3;
     let v5: f32 = -0.41 + 1.2904252 * v4;
-    let v6: f32 = -0.6810917 + 1.3621835 * gamma[1];
-    let v7: f32 = 0.84992707 - 1.8435138 * gamma[0];
-    let v8: f32 = -0.4927171 + 2.1576207 * gamma[2];
-    let v9: f32 = t * v6;
-    let v10: f32 = eqln_exp(v7);
-    let v11: f32 = v8 * v8;
-    let v12: f32 = -v11;
-    let v13: f32 = eqln_exp(v12);
-    let v14: f32 = -2.0378854 * gamma[0] + 0.10541924 * v10;
-    let v15: f32 = 0.22731487 + 2.37154 * v9 + 1.759095 * v13;
-    let v16: f32 = v10 * v14;
-    let v17: f32 = v15 * v15;
-    let v18: f32 = -1.6395262 * v16 - 3.3271728 * v17;
-    let v19: f32 = eqln_exp(v18);
-    let v20: f32 = 0.3537117 * v19;
-    [v2, v5, v20]
+    let mut v6: f32 = -0.055337563 + 0.033555355 * gamma[1];
+    v6 += 1.4933462 * t;
+    let v7: f32 = 0.9291524 - 2.054772 * gamma[1];
+    let v8: f32 = -0.21579215 + 0.37000632 * gamma[1];
+    let v9: f32 = v6 * v7;
+    let v10: f32 = v8 * v8;
+    let v11: f32 = -v10;
+    let v12: f32 = eqln_exp(v11);
+    let mut v13: f32 = -1.290481 - 5.8925567 * gamma[2];
+    v13 += 0.28170857 * t;
+    v13 += 1.9203466 * v9;
+    v13 -= 1.6261595 * v12;
+    let v14: f32 = v13 * v13;
+    let v15: f32 = -v14;
+    let v16: f32 = eqln_exp(v15);
+    let mut v17: f32 = -1.3877788e-16 - 5.1992044 * gamma[0];
+    v17 += 2.220446e-16 * v9;
+    let v18: f32 = v16 * v17;
+    let v19: f32 = -0.6394284 * v18;
+    [v2, v5, v19]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 3], t: f32) -> [f32; 3] {
-    let v0: f32 = -0.6810917 + 1.3621835 * gamma[1];
-    let v1: f32 = 0.84992707 - 1.8435138 * gamma[0];
-    let v2: f32 = -0.4927171 + 2.1576207 * gamma[2];
-    let v3: f32 = t * v0;
-    let v4: f32 = eqln_exp(v1);
-    let v5: f32 = v2 * v2;
-    let v6: f32 = -v5;
-    let v7: f32 = eqln_exp(v6);
-    let v8: f32 = -2.0378854 * gamma[0] + 0.10541924 * v4;
-    let v9: f32 = 0.22731487 + 2.37154 * v3 + 1.759095 * v7;
-    let v10: f32 = v4 * v8;
-    let v11: f32 = v9 * v9;
-    let v12: f32 = -1.6395262 * v10 - 3.3271728 * v11;
-    let v13: f32 = eqln_exp(v12);
-    let v14: f32 = -0.08682409 + 0.17364818 * gamma[1];
-    let v15: f32 = 0.49240386 - 0.9848077 * gamma[1];
-    let v16: f32 = -1.6152364 + 3.2304728 * gamma[1];
-    let v17: f32 = v9 * v13 * v16;
-    let v18: f32 = -2.35372 * v17;
-    [v14, v15, v18]
+    let mut v0: f32 = -0.055337563 + 0.033555355 * gamma[1];
+    v0 += 1.4933462 * t;
+    let v1: f32 = 0.9291524 - 2.054772 * gamma[1];
+    let v2: f32 = -0.21579215 + 0.37000632 * gamma[1];
+    let v3: f32 = v0 * v1;
+    let v4: f32 = v2 * v2;
+    let v5: f32 = -v4;
+    let v6: f32 = eqln_exp(v5);
+    let mut v7: f32 = -1.290481 - 5.8925567 * gamma[2];
+    v7 += 0.28170857 * t;
+    v7 += 1.9203466 * v3;
+    v7 -= 1.6261595 * v6;
+    let v8: f32 = v7 * v7;
+    let v9: f32 = -v8;
+    let v10: f32 = eqln_exp(v9);
+    let mut v11: f32 = -1.3877788e-16 - 5.1992044 * gamma[0];
+    v11 += 2.220446e-16 * v3;
+    let v12: f32 = -0.08682409 + 0.17364818 * gamma[1];
+    let v13: f32 = 0.49240386 - 0.9848077 * gamma[1];
+    let v14: f32 = 2.9462783 - 5.8925567 * gamma[1];
+    let v15: f32 = 3.0809714e-16 - 6.8134076e-16 * gamma[1];
+    let v16: f32 = v7 * v10 * v11 * v14;
+    let v17: f32 = v10 * v15;
+    let v18: f32 = 1.2788568 * v16 - 0.6394284 * v17;
+    [v12, v13, v18]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f32; 3], t: f32) -> [f32; 3] {
-    let v0: f32 = -0.6810917 + 1.3621835 * gamma[1];
-    let v1: f32 = 0.84992707 - 1.8435138 * gamma[0];
-    let v2: f32 = -0.4927171 + 2.1576207 * gamma[2];
-    let v3: f32 = t * v0;
-    let v4: f32 = eqln_exp(v1);
-    let v5: f32 = v2 * v2;
-    let v6: f32 = -v5;
-    let v7: f32 = eqln_exp(v6);
-    let v8: f32 = -2.0378854 * gamma[0] + 0.10541924 * v4;
-    let v9: f32 = 0.22731487 + 2.37154 * v3 + 1.759095 * v7;
-    let v10: f32 = v4 * v8;
-    let v11: f32 = v9 * v9;
-    let v12: f32 = -1.6395262 * v10 - 3.3271728 * v11;
-    let v13: f32 = eqln_exp(v12);
-    let v14: f32 = -1.6152364 + 3.2304728 * gamma[1];
-    let v15: f32 = v13 * v14 * v14;
-    let v16: f32 = v9 * v9 * v13 * v14 * v14;
-    let v17: f32 = -2.35372 * v15 + 15.662465 * v16;
+    let mut v0: f32 = -0.055337563 + 0.033555355 * gamma[1];
+    v0 += 1.4933462 * t;
+    let v1: f32 = 0.9291524 - 2.054772 * gamma[1];
+    let v2: f32 = -0.21579215 + 0.37000632 * gamma[1];
+    let v3: f32 = v0 * v1;
+    let v4: f32 = v2 * v2;
+    let v5: f32 = -v4;
+    let v6: f32 = eqln_exp(v5);
+    let mut v7: f32 = -1.290481 - 5.8925567 * gamma[2];
+    v7 += 0.28170857 * t;
+    v7 += 1.9203466 * v3;
+    v7 -= 1.6261595 * v6;
+    let v8: f32 = v7 * v7;
+    let v9: f32 = -v8;
+    let v10: f32 = eqln_exp(v9);
+    let mut v11: f32 = -1.3877788e-16 - 5.1992044 * gamma[0];
+    v11 += 2.220446e-16 * v3;
+    let v12: f32 = 2.9462783 - 5.8925567 * gamma[1];
+    let v13: f32 = 3.0809714e-16 - 6.8134076e-16 * gamma[1];
+    let v14: f32 = v10 * v11 * v12 * v12;
+    let v15: f32 = v7 * v7 * v10 * v11 * v12 * v12;
+    let v16: f32 = v7 * v10 * v12 * v13;
+    let mut v17: f32 = 1.2788568 * v14 - 2.5577135 * v15;
+    v17 += 2.5577135 * v16;
     [0.0, 0.0, v17]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -112,7 +127,7 @@ pub fn traj_dt2(gamma: &[f32; 3], t: f32) -> [f32; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f32; 10],
+    state: [f32; 13],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -132,33 +147,36 @@ impl Traj {
     pub fn new(gamma: &[f32; 3]) -> Self {
         let v0: f32 = 0.21940365 - 0.4388073 * gamma[1];
         let v1: f32 = 0.38158268 - 0.76316535 * gamma[1];
-        let v2: f32 = -0.6810917 + 1.3621835 * gamma[1];
-        let v3: f32 = 0.84992707 - 1.8435138 * gamma[0];
-        let v4: f32 = -0.4927171 + 2.1576207 * gamma[2];
-        let v5: f32 = eqln_exp(v3);
-        let v6: f32 = v4 * v4;
-        let v7: f32 = -v6;
-        let v8: f32 = eqln_exp(v7);
-        let v9: f32 = -2.0378854 * gamma[0] + 0.10541924 * v5;
-        let v10: f32 = v5 * v9;
-        let v11: f32 = -0.08682409 + 0.17364818 * gamma[1];
-        let v12: f32 = 0.49240386 - 0.9848077 * gamma[1];
-        let v13: f32 = -1.6152364 + 3.2304728 * gamma[1];
-        let v14: f32 = 0.22731487 + 1.759095 * v8;
-        let v15: f32 = -1.6395262 * v10;
-        let v16: f32 = v13 * v13;
-        let v17: f32 = v13 * v13;
-        let mut state = [0.0; 10];
+        let v2: f32 = 0.9291524 - 2.054772 * gamma[1];
+        let v3: f32 = -0.21579215 + 0.37000632 * gamma[1];
+        let v4: f32 = v3 * v3;
+        let v5: f32 = -v4;
+        let v6: f32 = eqln_exp(v5);
+        let v7: f32 = -0.08682409 + 0.17364818 * gamma[1];
+        let v8: f32 = 0.49240386 - 0.9848077 * gamma[1];
+        let v9: f32 = 2.9462783 - 5.8925567 * gamma[1];
+        let v10: f32 = 3.0809714e-16 - 6.8134076e-16 * gamma[1];
+        let v11: f32 = -0.055337563 + 0.033555355 * gamma[1];
+        let mut v12: f32 = -1.290481 - 5.8925567 * gamma[2];
+        v12 -= 1.6261595 * v6;
+        let v13: f32 = -1.3877788e-16 - 5.1992044 * gamma[0];
+        let v14: f32 = v9 * v9;
+        let v15: f32 = v9 * v9;
+        let v16: f32 = v9 * v10;
+        let mut state = [0.0; 13];
         state[0] = v0;
         state[1] = v1;
-        state[2] = v2;
-        state[3] = v14;
-        state[4] = v15;
-        state[5] = v11;
-        state[6] = v12;
-        state[7] = v13;
-        state[8] = v16;
-        state[9] = v17;
+        state[2] = v11;
+        state[3] = v2;
+        state[4] = v12;
+        state[5] = v13;
+        state[6] = v7;
+        state[7] = v8;
+        state[8] = v9;
+        state[9] = v10;
+        state[10] = v14;
+        state[11] = v15;
+        state[12] = v16;
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
@@ -169,40 +187,50 @@ impl Traj {
         let v1: f32 = 0.57 - 0.39572763 * v0;
         let v2: f32 = t * self.state[1];
         let v3: f32 = -0.41 + 1.2904252 * v2;
-        let v4: f32 = t * self.state[2];
-        let v5: f32 = self.state[3] + 2.37154 * v4;
-        let v6: f32 = v5 * v5;
-        let v7: f32 = self.state[4] - 3.3271728 * v6;
-        let v8: f32 = eqln_exp(v7);
-        let v9: f32 = 0.3537117 * v8;
-        [v1, v3, v9]
+        let v4: f32 = self.state[2] + 1.4933462 * t;
+        let v5: f32 = v4 * self.state[3];
+        let v6: f32 = self.state[4] + 0.28170857 * t + 1.9203466 * v5;
+        let v7: f32 = v6 * v6;
+        let v8: f32 = -v7;
+        let v9: f32 = eqln_exp(v8);
+        let v10: f32 = self.state[5] + 2.220446e-16 * v5;
+        let v11: f32 = v9 * v10;
+        let v12: f32 = -0.6394284 * v11;
+        [v1, v3, v12]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = t * self.state[2];
-        let v1: f32 = self.state[3] + 2.37154 * v0;
-        let v2: f32 = v1 * v1;
-        let v3: f32 = self.state[4] - 3.3271728 * v2;
-        let v4: f32 = eqln_exp(v3);
-        let v5: f32 = v1 * v4 * self.state[7];
-        let v6: f32 = -2.35372 * v5;
-        [self.state[5], self.state[6], v6]
+        let v0: f32 = self.state[2] + 1.4933462 * t;
+        let v1: f32 = v0 * self.state[3];
+        let v2: f32 = self.state[4] + 0.28170857 * t + 1.9203466 * v1;
+        let v3: f32 = v2 * v2;
+        let v4: f32 = -v3;
+        let v5: f32 = eqln_exp(v4);
+        let v6: f32 = self.state[5] + 2.220446e-16 * v1;
+        let v7: f32 = v2 * v5 * v6 * self.state[8];
+        let v8: f32 = v5 * self.state[9];
+        let v9: f32 = 1.2788568 * v7 - 0.6394284 * v8;
+        [self.state[6], self.state[7], v9]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = t * self.state[2];
-        let v1: f32 = self.state[3] + 2.37154 * v0;
-        let v2: f32 = v1 * v1;
-        let v3: f32 = self.state[4] - 3.3271728 * v2;
-        let v4: f32 = eqln_exp(v3);
-        let v5: f32 = self.state[8] * v4;
-        let v6: f32 = self.state[9] * v1 * v1 * v4;
-        let v7: f32 = -2.35372 * v5 + 15.662465 * v6;
-        [0.0, 0.0, v7]
+        let v0: f32 = self.state[2] + 1.4933462 * t;
+        let v1: f32 = v0 * self.state[3];
+        let v2: f32 = self.state[4] + 0.28170857 * t + 1.9203466 * v1;
+        let v3: f32 = v2 * v2;
+        let v4: f32 = -v3;
+        let v5: f32 = eqln_exp(v4);
+        let v6: f32 = self.state[5] + 2.220446e-16 * v1;
+        let v7: f32 = self.state[10] * v5 * v6;
+        let v8: f32 = self.state[11] * v2 * v2 * v5 * v6;
+        let v9: f32 = self.state[12] * v2 * v5;
+        let mut v10: f32 = 1.2788568 * v7 - 2.5577135 * v8;
+        v10 += 2.5577135 * v9;
+        [0.0, 0.0, v10]
     }
 }
 

@@ -14,7 +14,7 @@
 /// ```text
 /// x = 0.1736·γ₂·s − 0.08682·s + 0.57
 /// y = −0.9848·γ₂·s + 0.4924·s − 0.41
-/// z = 0.3537·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 4.887·γ₂·s − 8.681·s² + 2.443·s − 0.1719 − 37.81·γ₂·s·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) + 3.341·γ₁·exp(−1.844·γ₁ + 0.8499) + 18.91·s·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) − 0.1728·exp(−1.844·γ₁ + 0.8499)² − 2.661·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428) − 10.3·exp(−4.655·γ₃² + 2.126·γ₃ − 0.2428)²)
+/// z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 1.56·γ₂³·s − 0.01753·γ₂⁴ − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 1.56·γ₂²·γ₃ + 4.059·γ₂²·s + 0.07368·γ₂³ + 3.279·γ₂·γ₃ − 18.01·γ₂·s − 0.4453·γ₂² + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² + 0.773·γ₂ − 16.37·γ₃ + 8.186·s − 1.93 − 19.16·γ₂·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 0.4306·γ₂²·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 0.9049·γ₂·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 19.16·γ₃·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 9.582·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 4.518·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 2.644·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657)²)
 /// ```
 ///
 /// Max |traj - network| / max(1, |network|) = 1.0e-15, measured at export over 10000 grid points of the feature range x time.
@@ -22,13 +22,13 @@
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 31 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 29 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 31 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 26 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj: 35 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 38 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 43 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 17 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
@@ -41,95 +41,110 @@ pub fn traj(gamma: &[f64; 3], t: f64) -> [f64; 3] {
     v3 -= 0.7631653309509401 * gamma[1];
     let v4: f64 = t * v3;
     let v5: f64 = -0.41 + 1.2904251714174335 * v4;
-    let mut v6: f64 = -0.6810917375788271;
-    v6 += 1.3621834751576556 * gamma[1];
-    let mut v7: f64 = 0.849927050068862;
-    v7 -= 1.8435138687036667 * gamma[0];
-    let mut v8: f64 = -0.49271709686941845;
-    v8 += 2.1576206801753046 * gamma[2];
-    let v9: f64 = t * v6;
-    let v10: f64 = v7.exp();
-    let v11: f64 = v8 * v8;
-    let v12: f64 = -v11;
-    let v13: f64 = v12.exp();
-    let mut v14: f64 = -2.0378855381016616 * gamma[0];
-    v14 += 0.10541923983985392 * v10;
-    let mut v15: f64 = 0.22731487517542398 + 2.3715400966981415 * v9;
-    v15 += 1.7590948960196082 * v13;
-    let v16: f64 = v10 * v14;
-    let v17: f64 = v15 * v15;
-    let mut v18: f64 = -1.6395262034066194 * v16;
-    v18 -= 3.327172773710574 * v17;
-    let v19: f64 = v18.exp();
-    let v20: f64 = 0.35371169580854833 * v19;
-    [v2, v5, v20]
+    let mut v6: f64 = -0.05533756487118451;
+    v6 += 0.03355535606323006 * gamma[1];
+    v6 += 1.493346209998576 * t;
+    let mut v7: f64 = 0.9291524014211786;
+    v7 -= 2.0547719475929846 * gamma[1];
+    let mut v8: f64 = -0.21579214451836784;
+    v8 += 0.37000632318738463 * gamma[1];
+    let v9: f64 = v6 * v7;
+    let v10: f64 = v8 * v8;
+    let v11: f64 = -v10;
+    let v12: f64 = v11.exp();
+    let mut v13: f64 = -1.290480928954334;
+    v13 -= 5.892556509887896 * gamma[2];
+    v13 += 0.2817085745538643 * t;
+    v13 += 1.9203466143406358 * v9;
+    v13 -= 1.6261596049704725 * v12;
+    let v14: f64 = v13 * v13;
+    let v15: f64 = -v14;
+    let v16: f64 = v15.exp();
+    let mut v17: f64 = -1.3877787807814457e-16;
+    v17 -= 5.199204441648352 * gamma[0];
+    v17 += 2.220446049250313e-16 * v9;
+    let v18: f64 = v16 * v17;
+    let v19: f64 = -0.6394284049909893 * v18;
+    [v2, v5, v19]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 3], t: f64) -> [f64; 3] {
-    let mut v0: f64 = -0.6810917375788271;
-    v0 += 1.3621834751576556 * gamma[1];
-    let mut v1: f64 = 0.849927050068862;
-    v1 -= 1.8435138687036667 * gamma[0];
-    let mut v2: f64 = -0.49271709686941845;
-    v2 += 2.1576206801753046 * gamma[2];
-    let v3: f64 = t * v0;
-    let v4: f64 = v1.exp();
-    let v5: f64 = v2 * v2;
-    let v6: f64 = -v5;
-    let v7: f64 = v6.exp();
-    let mut v8: f64 = -2.0378855381016616 * gamma[0];
-    v8 += 0.10541923983985392 * v4;
-    let mut v9: f64 = 0.22731487517542398 + 2.3715400966981415 * v3;
-    v9 += 1.7590948960196082 * v7;
-    let v10: f64 = v4 * v8;
-    let v11: f64 = v9 * v9;
-    let mut v12: f64 = -1.6395262034066194 * v10;
-    v12 -= 3.327172773710574 * v11;
-    let v13: f64 = v12.exp();
-    let mut v14: f64 = -0.08682408883346507;
-    v14 += 0.17364817766693041 * gamma[1];
-    let mut v15: f64 = 0.49240387650610346;
-    v15 -= 0.9848077530122092 * gamma[1];
-    let mut v16: f64 = -1.6152363651979968;
-    v16 += 3.230472730395997 * gamma[1];
-    let v17: f64 = v9 * v13 * v16;
-    let v18: f64 = -2.353719848074397 * v17;
-    [v14, v15, v18]
+    let mut v0: f64 = -0.05533756487118451;
+    v0 += 0.03355535606323006 * gamma[1];
+    v0 += 1.493346209998576 * t;
+    let mut v1: f64 = 0.9291524014211786;
+    v1 -= 2.0547719475929846 * gamma[1];
+    let mut v2: f64 = -0.21579214451836784;
+    v2 += 0.37000632318738463 * gamma[1];
+    let v3: f64 = v0 * v1;
+    let v4: f64 = v2 * v2;
+    let v5: f64 = -v4;
+    let v6: f64 = v5.exp();
+    let mut v7: f64 = -1.290480928954334;
+    v7 -= 5.892556509887896 * gamma[2];
+    v7 += 0.2817085745538643 * t;
+    v7 += 1.9203466143406358 * v3;
+    v7 -= 1.6261596049704725 * v6;
+    let v8: f64 = v7 * v7;
+    let v9: f64 = -v8;
+    let v10: f64 = v9.exp();
+    let mut v11: f64 = -1.3877787807814457e-16;
+    v11 -= 5.199204441648352 * gamma[0];
+    v11 += 2.220446049250313e-16 * v3;
+    let mut v12: f64 = -0.08682408883346507;
+    v12 += 0.17364817766693041 * gamma[1];
+    let mut v13: f64 = 0.49240387650610346;
+    v13 -= 0.9848077530122092 * gamma[1];
+    let mut v14: f64 = 2.946278254943945;
+    v14 -= 5.8925565098879025 * gamma[1];
+    let mut v15: f64 = 3.0809715160748764e-16;
+    v15 -= 6.813407394611062e-16 * gamma[1];
+    let v16: f64 = v7 * v10 * v11 * v14;
+    let v17: f64 = v10 * v15;
+    let mut v18: f64 = 1.2788568099819786 * v16;
+    v18 -= 0.6394284049909893 * v17;
+    [v12, v13, v18]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 3], t: f64) -> [f64; 3] {
-    let mut v0: f64 = -0.6810917375788271;
-    v0 += 1.3621834751576556 * gamma[1];
-    let mut v1: f64 = 0.849927050068862;
-    v1 -= 1.8435138687036667 * gamma[0];
-    let mut v2: f64 = -0.49271709686941845;
-    v2 += 2.1576206801753046 * gamma[2];
-    let v3: f64 = t * v0;
-    let v4: f64 = v1.exp();
-    let v5: f64 = v2 * v2;
-    let v6: f64 = -v5;
-    let v7: f64 = v6.exp();
-    let mut v8: f64 = -2.0378855381016616 * gamma[0];
-    v8 += 0.10541923983985392 * v4;
-    let mut v9: f64 = 0.22731487517542398 + 2.3715400966981415 * v3;
-    v9 += 1.7590948960196082 * v7;
-    let v10: f64 = v4 * v8;
-    let v11: f64 = v9 * v9;
-    let mut v12: f64 = -1.6395262034066194 * v10;
-    v12 -= 3.327172773710574 * v11;
-    let v13: f64 = v12.exp();
-    let mut v14: f64 = -1.6152363651979968;
-    v14 += 3.230472730395997 * gamma[1];
-    let v15: f64 = v13 * v14 * v14;
-    let v16: f64 = v9 * v9 * v13 * v14 * v14;
-    let mut v17: f64 = -2.353719848074397 * v15;
-    v17 += 15.662465190910643 * v16;
+    let mut v0: f64 = -0.05533756487118451;
+    v0 += 0.03355535606323006 * gamma[1];
+    v0 += 1.493346209998576 * t;
+    let mut v1: f64 = 0.9291524014211786;
+    v1 -= 2.0547719475929846 * gamma[1];
+    let mut v2: f64 = -0.21579214451836784;
+    v2 += 0.37000632318738463 * gamma[1];
+    let v3: f64 = v0 * v1;
+    let v4: f64 = v2 * v2;
+    let v5: f64 = -v4;
+    let v6: f64 = v5.exp();
+    let mut v7: f64 = -1.290480928954334;
+    v7 -= 5.892556509887896 * gamma[2];
+    v7 += 0.2817085745538643 * t;
+    v7 += 1.9203466143406358 * v3;
+    v7 -= 1.6261596049704725 * v6;
+    let v8: f64 = v7 * v7;
+    let v9: f64 = -v8;
+    let v10: f64 = v9.exp();
+    let mut v11: f64 = -1.3877787807814457e-16;
+    v11 -= 5.199204441648352 * gamma[0];
+    v11 += 2.220446049250313e-16 * v3;
+    let mut v12: f64 = 2.946278254943945;
+    v12 -= 5.8925565098879025 * gamma[1];
+    let mut v13: f64 = 3.0809715160748764e-16;
+    v13 -= 6.813407394611062e-16 * gamma[1];
+    let v14: f64 = v10 * v11 * v12 * v12;
+    let v15: f64 = v7 * v7 * v10 * v11 * v12 * v12;
+    let v16: f64 = v7 * v10 * v12 * v13;
+    let mut v17: f64 = 1.2788568099819786 * v14;
+    v17 -= 2.557713619963957 * v15;
+    v17 += 2.557713619963957 * v16;
     [0.0, 0.0, v17]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -137,7 +152,7 @@ pub fn traj_dt2(gamma: &[f64; 3], t: f64) -> [f64; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 10],
+    state: [f64; 13],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -159,40 +174,45 @@ impl Traj {
         v0 -= 0.4388073040580435 * gamma[1];
         let mut v1: f64 = 0.38158266547546915;
         v1 -= 0.7631653309509401 * gamma[1];
-        let mut v2: f64 = -0.6810917375788271;
-        v2 += 1.3621834751576556 * gamma[1];
-        let mut v3: f64 = 0.849927050068862;
-        v3 -= 1.8435138687036667 * gamma[0];
-        let mut v4: f64 = -0.49271709686941845;
-        v4 += 2.1576206801753046 * gamma[2];
-        let v5: f64 = v3.exp();
-        let v6: f64 = v4 * v4;
-        let v7: f64 = -v6;
-        let v8: f64 = v7.exp();
-        let mut v9: f64 = -2.0378855381016616 * gamma[0];
-        v9 += 0.10541923983985392 * v5;
-        let v10: f64 = v5 * v9;
-        let mut v11: f64 = -0.08682408883346507;
-        v11 += 0.17364817766693041 * gamma[1];
-        let mut v12: f64 = 0.49240387650610346;
-        v12 -= 0.9848077530122092 * gamma[1];
-        let mut v13: f64 = -1.6152363651979968;
-        v13 += 3.230472730395997 * gamma[1];
-        let v14: f64 = 0.22731487517542398 + 1.7590948960196082 * v8;
-        let v15: f64 = -1.6395262034066194 * v10;
-        let v16: f64 = v13 * v13;
-        let v17: f64 = v13 * v13;
-        let mut state = [0.0; 10];
+        let mut v2: f64 = 0.9291524014211786;
+        v2 -= 2.0547719475929846 * gamma[1];
+        let mut v3: f64 = -0.21579214451836784;
+        v3 += 0.37000632318738463 * gamma[1];
+        let v4: f64 = v3 * v3;
+        let v5: f64 = -v4;
+        let v6: f64 = v5.exp();
+        let mut v7: f64 = -0.08682408883346507;
+        v7 += 0.17364817766693041 * gamma[1];
+        let mut v8: f64 = 0.49240387650610346;
+        v8 -= 0.9848077530122092 * gamma[1];
+        let mut v9: f64 = 2.946278254943945;
+        v9 -= 5.8925565098879025 * gamma[1];
+        let mut v10: f64 = 3.0809715160748764e-16;
+        v10 -= 6.813407394611062e-16 * gamma[1];
+        let mut v11: f64 = -0.05533756487118451;
+        v11 += 0.03355535606323006 * gamma[1];
+        let mut v12: f64 = -1.290480928954334;
+        v12 -= 5.892556509887896 * gamma[2];
+        v12 -= 1.6261596049704725 * v6;
+        let mut v13: f64 = -1.3877787807814457e-16;
+        v13 -= 5.199204441648352 * gamma[0];
+        let v14: f64 = v9 * v9;
+        let v15: f64 = v9 * v9;
+        let v16: f64 = v9 * v10;
+        let mut state = [0.0; 13];
         state[0] = v0;
         state[1] = v1;
-        state[2] = v2;
-        state[3] = v14;
-        state[4] = v15;
-        state[5] = v11;
-        state[6] = v12;
-        state[7] = v13;
-        state[8] = v16;
-        state[9] = v17;
+        state[2] = v11;
+        state[3] = v2;
+        state[4] = v12;
+        state[5] = v13;
+        state[6] = v7;
+        state[7] = v8;
+        state[8] = v9;
+        state[9] = v10;
+        state[10] = v14;
+        state[11] = v15;
+        state[12] = v16;
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
@@ -203,41 +223,55 @@ impl Traj {
         let v1: f64 = 0.57 - 0.39572763730469035 * v0;
         let v2: f64 = t * self.state[1];
         let v3: f64 = -0.41 + 1.2904251714174335 * v2;
-        let v4: f64 = t * self.state[2];
-        let v5: f64 = self.state[3] + 2.3715400966981415 * v4;
-        let v6: f64 = v5 * v5;
-        let v7: f64 = self.state[4] - 3.327172773710574 * v6;
-        let v8: f64 = v7.exp();
-        let v9: f64 = 0.35371169580854833 * v8;
-        [v1, v3, v9]
+        let v4: f64 = self.state[2] + 1.493346209998576 * t;
+        let v5: f64 = v4 * self.state[3];
+        let mut v6: f64 = self.state[4] + 0.2817085745538643 * t;
+        v6 += 1.9203466143406358 * v5;
+        let v7: f64 = v6 * v6;
+        let v8: f64 = -v7;
+        let v9: f64 = v8.exp();
+        let v10: f64 = self.state[5] + 2.220446049250313e-16 * v5;
+        let v11: f64 = v9 * v10;
+        let v12: f64 = -0.6394284049909893 * v11;
+        [v1, v3, v12]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = t * self.state[2];
-        let v1: f64 = self.state[3] + 2.3715400966981415 * v0;
-        let v2: f64 = v1 * v1;
-        let v3: f64 = self.state[4] - 3.327172773710574 * v2;
-        let v4: f64 = v3.exp();
-        let v5: f64 = v1 * v4 * self.state[7];
-        let v6: f64 = -2.353719848074397 * v5;
-        [self.state[5], self.state[6], v6]
+        let v0: f64 = self.state[2] + 1.493346209998576 * t;
+        let v1: f64 = v0 * self.state[3];
+        let mut v2: f64 = self.state[4] + 0.2817085745538643 * t;
+        v2 += 1.9203466143406358 * v1;
+        let v3: f64 = v2 * v2;
+        let v4: f64 = -v3;
+        let v5: f64 = v4.exp();
+        let v6: f64 = self.state[5] + 2.220446049250313e-16 * v1;
+        let v7: f64 = v2 * v5 * v6 * self.state[8];
+        let v8: f64 = v5 * self.state[9];
+        let mut v9: f64 = 1.2788568099819786 * v7;
+        v9 -= 0.6394284049909893 * v8;
+        [self.state[6], self.state[7], v9]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = t * self.state[2];
-        let v1: f64 = self.state[3] + 2.3715400966981415 * v0;
-        let v2: f64 = v1 * v1;
-        let v3: f64 = self.state[4] - 3.327172773710574 * v2;
-        let v4: f64 = v3.exp();
-        let v5: f64 = self.state[8] * v4;
-        let v6: f64 = self.state[9] * v1 * v1 * v4;
-        let mut v7: f64 = -2.353719848074397 * v5;
-        v7 += 15.662465190910643 * v6;
-        [0.0, 0.0, v7]
+        let v0: f64 = self.state[2] + 1.493346209998576 * t;
+        let v1: f64 = v0 * self.state[3];
+        let mut v2: f64 = self.state[4] + 0.2817085745538643 * t;
+        v2 += 1.9203466143406358 * v1;
+        let v3: f64 = v2 * v2;
+        let v4: f64 = -v3;
+        let v5: f64 = v4.exp();
+        let v6: f64 = self.state[5] + 2.220446049250313e-16 * v1;
+        let v7: f64 = self.state[10] * v5 * v6;
+        let v8: f64 = self.state[11] * v2 * v2 * v5 * v6;
+        let v9: f64 = self.state[12] * v2 * v5;
+        let mut v10: f64 = 1.2788568099819786 * v7;
+        v10 -= 2.557713619963957 * v8;
+        v10 += 2.557713619963957 * v9;
+        [0.0, 0.0, v10]
     }
 }
 
