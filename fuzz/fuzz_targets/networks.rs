@@ -1,7 +1,7 @@
 //! The `--networks x,y,z;qw,qx` parser: an error or valid output indices; never a panic.
 #![no_main]
 
-use eqln_core::train::parse_groups;
+use eqln_core::syntax::parse_groups;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

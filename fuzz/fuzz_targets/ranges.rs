@@ -2,7 +2,7 @@
 //! an error or finite, ordered ranges for known names; never a panic.
 #![no_main]
 
-use eqln_core::domain::parse_ranges;
+use eqln_core::syntax::parse_ranges;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
