@@ -130,6 +130,12 @@ fn score_of(net: &Network, data: &SearchData) -> f64 {
     }
 }
 
+/// The restart index of candidate `index` of a bracket: unique per network, since brackets
+/// hold fewer than 2¹⁶ candidates; it keys every random stream of the candidate.
+fn restart_of(place: &BracketPlace<'_>, index: usize) -> usize {
+    (place.family_index << 16) + index
+}
+
 /// The level score of candidate `restart` of a bracket, where the level check applies.
 fn level_of(
     net: &Network,
@@ -177,8 +183,7 @@ pub(super) fn run_bracket(
             let (li, start) = (index / starts, index % starts);
             let l1 = config.space.l1[li];
             let tc = train_config_for(config, place.family, l1, data.fit.inputs);
-            // Unique per network: brackets hold fewer than 2¹⁶ candidates.
-            let restart = (place.family_index << 16) + index;
+            let restart = restart_of(place, index);
             let run = crate::train::run_start(&train_data, &tc, restart, tally.training);
             if run.outcome != Outcome::Completed {
                 tally.decided(1, f64::INFINITY);
@@ -227,10 +232,9 @@ pub(super) fn run_bracket(
                 );
                 // From the second rung on, where the candidates have nearly converged, the
                 // level check joins the ranking (rung 0's fits are too rough for it).
-                let restart = (place.family_index << 16) + c.index;
                 let score = ranked(
                     score_of(&p.network, data),
-                    level_of(&p.network, data, config, restart),
+                    level_of(&p.network, data, config, restart_of(place, c.index)),
                 );
                 Live {
                     network: p.network,
@@ -264,8 +268,7 @@ pub(super) fn run_bracket(
                 &polish_for(last),
             );
             let net = final_fit.network;
-            let restart = (place.family_index << 16) + c.index;
-            let level_mse = level_of(&net, data, config, restart);
+            let level_mse = level_of(&net, data, config, restart_of(place, c.index));
             let score = ranked(score_of(&net, data), level_mse);
             let edge_mse = (!data.edge.is_empty()).then(|| mse_on(&net, &data.edge));
             let steps_mse = mse_on(&net, &data.steps);

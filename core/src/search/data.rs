@@ -83,28 +83,28 @@ impl SearchData {
         let fitted = |i: usize| !held_out(i, holdout_every);
         let held = |i: usize| held_out(i, holdout_every);
         let every = |_: usize| true;
-        let sized = |demos: &[usize], keep: &dyn Fn(usize) -> bool| {
-            let stride = stride_for(count(demos, keep), max_samples);
+        let capped = |demos: &[usize], keep: &dyn Fn(usize) -> bool, cap: usize| {
+            let stride = stride_for(count(demos, keep), cap);
             collect(task, demos, columns, stride, keep)
         };
+        let sized =
+            |demos: &[usize], keep: &dyn Fn(usize) -> bool| capped(demos, keep, max_samples);
         let faces = face_demos(task, split)
             .into_iter()
-            .map(|(param, high, face)| {
+            .map(|(param, level, face)| {
                 let rest: Vec<usize> = training
                     .iter()
                     .copied()
                     .filter(|k| !face.contains(k))
                     .collect();
                 // A quarter of the cap: the check refits every face of every ranked candidate.
-                let small = |demos: &[usize]| {
-                    let stride = stride_for(count(demos, &every), (max_samples / 4).max(10));
-                    collect(task, demos, columns, stride, every)
-                };
+                let small = (max_samples / 4).max(10);
                 Face {
                     param,
-                    high,
-                    rest: small(&rest),
-                    face: small(&face),
+                    level,
+                    demos: face.len(),
+                    rest: capped(&rest, &every, small),
+                    face: capped(&face, &every, small),
                 }
             })
             .collect();

@@ -39,19 +39,21 @@ const SAME_LEVEL: f64 = 1e-9;
 /// One face: the demonstrations at an outer level of a parameter, and the rest.
 #[derive(Clone, Debug)]
 pub struct Face {
-    /// Which parameter, and which end (`false` the lowest level, `true` the highest).
+    /// Which parameter.
     pub param: usize,
-    /// Whether this is the highest level.
-    pub high: bool,
+    /// Its level on this face (the lowest or the highest of its training levels).
+    pub level: f64,
+    /// Demonstrations on the face.
+    pub demos: usize,
     /// The other training demonstrations (what the perturbed candidate is refitted to).
     pub rest: Samples,
     /// The face's demonstrations (what it is scored on).
     pub face: Samples,
 }
 
-/// The faces' demonstration indices: `(param, high, face demos)` for every parameter the edge
-/// cannot see.
-pub fn face_demos(task: &Task, split: Option<&EdgeSplit>) -> Vec<(usize, bool, Vec<usize>)> {
+/// The faces' demonstration indices: `(param, level, face demos)` for every parameter the edge
+/// cannot see, its lowest level first. The level is the first face demonstration's value.
+pub fn face_demos(task: &Task, split: Option<&EdgeSplit>) -> Vec<(usize, f64, Vec<usize>)> {
     let Some(split) = split else {
         return Vec::new();
     };
@@ -82,13 +84,13 @@ pub fn face_demos(task: &Task, split: Option<&EdgeSplit>) -> Vec<(usize, bool, V
         if !shared {
             continue;
         }
-        for (high, level) in [(false, lo), (true, hi)] {
+        for end in [lo, hi] {
             let face: Vec<usize> = training
                 .iter()
                 .copied()
-                .filter(|&k| same(task.demos[k].gamma[j], level))
+                .filter(|&k| same(task.demos[k].gamma[j], end))
                 .collect();
-            out.push((j, high, face));
+            out.push((j, task.demos[face[0]].gamma[j], face));
         }
     }
     out
@@ -201,11 +203,11 @@ mod tests {
         let task = BuiltinTask::Phi3.task();
         let faces = face_demos(&task, edge_split(&task).as_ref());
         assert_eq!(faces.len(), 6);
-        for (j, high, demos) in &faces {
+        for (f, (j, level, demos)) in faces.iter().enumerate() {
             assert_eq!(demos.len(), 9);
-            let level = task.demos[demos[0]].gamma[*j];
+            assert_eq!(*level, task.demos[demos[0]].gamma[*j]);
             let [lo, hi] = task.domain.training_box[*j];
-            let want = if *high { hi } else { lo };
+            let want = if f % 2 == 1 { hi } else { lo };
             assert!((level - want).abs() < 1e-12, "{level} {want}");
         }
         // Φ2's 4 × 4 grid: faces of 4.

@@ -182,6 +182,7 @@ impl SearchConfig {
         }
         // The Adam part is checked as the trainer's configuration.
         if let Some(family) = self.space.families().first() {
+            // The input count only sets pass-through identity units, which check() ignores.
             bracket::train_config_for(&self, family, 0.0, 1).check()?;
         }
         if self.polish_iterations.is_empty() || self.polish_iterations.len() > 8 {
@@ -468,18 +469,18 @@ pub fn run_shard(
                 .collect()
         })
         .unwrap_or_default();
-    // Recorded only where the check runs.
-    let levels = if config.level_iterations == 0 {
-        Vec::new()
-    } else {
-        levels::face_demos(task, split.as_ref())
-            .into_iter()
-            .map(|(param, _, demos)| LevelFace {
-                param,
-                level: task.demos[demos[0]].gamma[param],
-                demos: demos.len(),
+    // Recorded only where the check runs; every network has the same faces.
+    let levels = match data.first() {
+        Some(d) if config.level_iterations > 0 => d
+            .faces
+            .iter()
+            .map(|f| LevelFace {
+                param: f.param,
+                level: f.level,
+                demos: f.demos,
             })
-            .collect()
+            .collect(),
+        _ => Vec::new(),
     };
     let mut result = ShardResult {
         format: SHARD_FORMAT.into(),
