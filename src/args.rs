@@ -3,7 +3,10 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use eqln_codegen::equations::Format;
+use eqln_core::data::BuiltinTask;
+use eqln_core::train::Preset;
 
 /// Learn robot skills as equations (TP-EQLN) from a few demonstrations.
 #[derive(Parser, Debug)]
@@ -37,9 +40,9 @@ pub enum Command {
 pub struct ShowArgs {
     /// The model file.
     pub model: PathBuf,
-    /// Output format: text, latex or sympy.
-    #[arg(long, default_value = "text")]
-    pub format: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: FormatArg,
     /// Round every constant to this many significant digits (and report what it costs).
     #[arg(long)]
     pub digits: Option<usize>,
@@ -71,9 +74,9 @@ pub struct SelectArgs {
 /// Where demonstrations come from.
 #[derive(Args, Debug, Clone)]
 pub struct DataArgs {
-    /// Built-in task: toy, phi1, phi2, phi3, phi4.
-    #[arg(long, conflicts_with = "csv")]
-    pub task: Option<String>,
+    /// Built-in task.
+    #[arg(long, value_enum, conflicts_with = "csv")]
+    pub task: Option<TaskArg>,
     /// CSV file of demonstrations, one row per time sample.
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -87,15 +90,8 @@ pub struct DataArgs {
 pub struct TrainArgs {
     #[command(flatten)]
     pub data: DataArgs,
-    /// CSV: task-parameter columns, comma-separated, in network input order.
-    #[arg(long, value_delimiter = ',', requires = "csv")]
-    pub params: Vec<String>,
-    /// CSV: the time column.
-    #[arg(long, requires = "csv")]
-    pub time: Option<String>,
-    /// CSV: output columns, comma-separated.
-    #[arg(long, value_delimiter = ',', requires = "csv")]
-    pub outputs: Vec<String>,
+    #[command(flatten)]
+    pub columns: ColumnArgs,
     /// CSV: the training box, e.g. `g1=0.155:0.33,g2=-0.5:-0.4` (default: every demonstration).
     #[arg(long, requires = "csv")]
     pub train_box: Option<String>,
@@ -117,9 +113,9 @@ pub struct TrainArgs {
     /// network per output; paper preset: one network).
     #[arg(long)]
     pub networks: Option<String>,
-    /// Training preset: `default` (eqln's measured best) or `paper` (the paper's numbers).
-    #[arg(long, default_value = "default")]
-    pub preset: String,
+    /// Training preset.
+    #[arg(long, value_enum, default_value = "default")]
+    pub preset: PresetArg,
     #[command(flatten)]
     pub overrides: ConfigOverrides,
     /// Where to write the model.
@@ -178,6 +174,10 @@ pub struct EvalArgs {
     pub pick: Option<String>,
     #[command(flatten)]
     pub data: DataArgs,
+    /// CSV columns, if they are named differently from the model's inputs and outputs
+    /// (default: the model's names).
+    #[command(flatten)]
+    pub columns: ColumnArgs,
     /// Print machine-readable JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -197,9 +197,9 @@ pub struct DemoArgs {
 
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
-    /// Built-in task (toy, phi1, phi2, phi3, phi4) or `all`.
-    #[arg(long, default_value = "all")]
-    pub task: String,
+    /// Built-in task, or `all`.
+    #[arg(long, value_enum, default_value = "all")]
+    pub task: ReproduceTaskArg,
     /// A short schedule (300 epochs, 2 starts): a smoke test, not the paper's numbers.
     #[arg(long)]
     pub quick: bool,
@@ -229,13 +229,128 @@ pub enum SplitArg {
 
 #[derive(Args, Debug)]
 pub struct DatasetArgs {
-    /// Built-in task: toy, phi1, phi2, phi3, phi4.
-    #[arg(long)]
-    pub task: String,
+    /// Built-in task.
+    #[arg(long, value_enum)]
+    pub task: TaskArg,
     /// Write only this split (default: every demonstration).
     #[arg(long, value_enum)]
     pub split: Option<SplitArg>,
     /// Where to write the CSV.
     #[arg(short = 'o', long)]
     pub output: PathBuf,
+}
+
+/// The CSV columns that hold the task parameters, the time and the outputs.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ColumnArgs {
+    /// CSV: task-parameter columns, comma-separated, in network input order.
+    #[arg(long, value_delimiter = ',', requires = "csv")]
+    pub params: Vec<String>,
+    /// CSV: the time column.
+    #[arg(long, requires = "csv")]
+    pub time: Option<String>,
+    /// CSV: output columns, comma-separated.
+    #[arg(long, value_delimiter = ',', requires = "csv")]
+    pub outputs: Vec<String>,
+}
+
+/// A built-in task (§3.5 and §4 of the paper).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TaskArg {
+    /// The toy function of §3.5.
+    Toy,
+    /// Φ1: obstacle height (§4.1).
+    Phi1,
+    /// Φ2: obstacle height and path length (§4.2).
+    Phi2,
+    /// Φ3: obstacle height, path length and position (§4.3).
+    Phi3,
+    /// Φ4: the lid's radius (§4.4).
+    Phi4,
+}
+
+impl TaskArg {
+    /// The task it names.
+    pub fn kind(self) -> BuiltinTask {
+        match self {
+            TaskArg::Toy => BuiltinTask::Toy,
+            TaskArg::Phi1 => BuiltinTask::Phi1,
+            TaskArg::Phi2 => BuiltinTask::Phi2,
+            TaskArg::Phi3 => BuiltinTask::Phi3,
+            TaskArg::Phi4 => BuiltinTask::Phi4,
+        }
+    }
+}
+
+/// The tasks `eqln reproduce` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ReproduceTaskArg {
+    /// Every built-in task.
+    All,
+    /// The toy function of §3.5.
+    Toy,
+    /// Φ1 (§4.1).
+    Phi1,
+    /// Φ2 (§4.2).
+    Phi2,
+    /// Φ3 (§4.3).
+    Phi3,
+    /// Φ4 (§4.4).
+    Phi4,
+}
+
+impl ReproduceTaskArg {
+    /// The tasks it names.
+    pub fn kinds(self) -> Vec<BuiltinTask> {
+        let one = |t: TaskArg| vec![t.kind()];
+        match self {
+            ReproduceTaskArg::All => BuiltinTask::ALL.to_vec(),
+            ReproduceTaskArg::Toy => one(TaskArg::Toy),
+            ReproduceTaskArg::Phi1 => one(TaskArg::Phi1),
+            ReproduceTaskArg::Phi2 => one(TaskArg::Phi2),
+            ReproduceTaskArg::Phi3 => one(TaskArg::Phi3),
+            ReproduceTaskArg::Phi4 => one(TaskArg::Phi4),
+        }
+    }
+}
+
+/// A training preset.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PresetArg {
+    /// eqln's structure search (docs/training.md).
+    Default,
+    /// The paper's numbers (Table 2, §3.3–3.4).
+    Paper,
+}
+
+impl PresetArg {
+    /// The preset it names.
+    pub fn preset(self) -> Preset {
+        match self {
+            PresetArg::Default => Preset::Default,
+            PresetArg::Paper => Preset::Paper,
+        }
+    }
+}
+
+/// How `eqln show` prints equations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    /// Plain text with Unicode subscripts.
+    Text,
+    /// LaTeX.
+    Latex,
+    /// A SymPy script.
+    Sympy,
+}
+
+impl FormatArg {
+    /// The printer's format.
+    pub fn format(self) -> Format {
+        match self {
+            FormatArg::Text => Format::Text,
+            FormatArg::Latex => Format::Latex,
+            FormatArg::Sympy => Format::Sympy,
+        }
+    }
 }

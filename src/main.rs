@@ -3,7 +3,7 @@
 //! The binary is thin: argument parsing and printing. The work lives in `eqln-core`.
 
 /// `println!` that hands a write error back to the caller instead of panicking, so that
-/// `eqln … | head` closing the pipe ends the command quietly (`is_broken_pipe`). Use it in
+/// `eqln … | head` closing the pipe ends the command quietly (`exit::is_broken_pipe`). Use it in
 /// functions returning `anyhow::Result`.
 macro_rules! say {
     ($($arg:tt)*) => {{
@@ -14,34 +14,17 @@ macro_rules! say {
 
 mod args;
 mod commands;
-mod export;
 mod progress;
 mod source;
 
 use std::process::ExitCode;
 
 use clap::Parser;
-
-/// Exit status after Ctrl-C (128 + SIGINT), as shells report it.
-const INTERRUPTED: i32 = 130;
+use eqln_cli::{exit, export};
 
 fn main() -> ExitCode {
-    // Every output is written to a temporary file and renamed into place, so stopping at any
-    // moment leaves the old file or the complete new one; Ctrl-C stops at once.
-    let _ = ctrlc::set_handler(|| {
-        eprintln!("\neqln: interrupted");
-        std::process::exit(INTERRUPTED);
-    });
-    match run() {
-        Ok(code) => code,
-        Err(err) => {
-            if is_broken_pipe(&err) {
-                return ExitCode::SUCCESS;
-            }
-            eprintln!("eqln: error: {err:#}");
-            ExitCode::FAILURE
-        }
-    }
+    exit::stop_on_interrupt("eqln");
+    exit::status("eqln", run())
 }
 
 fn run() -> anyhow::Result<ExitCode> {
@@ -56,13 +39,4 @@ fn run() -> anyhow::Result<ExitCode> {
         args::Command::Select(a) => commands::select::run(a),
         args::Command::Export(a) => export::run(&a).map(|_| ExitCode::SUCCESS),
     }
-}
-
-/// Writing to a closed pipe (`eqln eval … | head`) is not an error.
-fn is_broken_pipe(err: &anyhow::Error) -> bool {
-    err.chain().any(|cause| {
-        cause
-            .downcast_ref::<std::io::Error>()
-            .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
-    })
 }

@@ -8,7 +8,7 @@ use eqln_core::data::{BuiltinTask, Task};
 use eqln_core::domain::{bounding_box, Domain, Interval, Workspace};
 use eqln_core::model::Model;
 
-use crate::args::DataArgs;
+use crate::args::{ColumnArgs, DataArgs, TaskArg};
 
 /// Parses `name=lo:hi,name=lo:hi` against a list of known names (see
 /// [`eqln_core::syntax::parse_ranges`]).
@@ -16,10 +16,10 @@ pub fn parse_ranges(flag: &str, text: &str, names: &[String]) -> Result<Vec<Opti
     Ok(eqln_core::syntax::parse_ranges(flag, text, names)?)
 }
 
-/// A built-in task by name.
-pub fn builtin(name: &str) -> Result<(BuiltinTask, Task)> {
-    let kind = BuiltinTask::from_name(name)?;
-    Ok((kind, kind.task()))
+/// A built-in task and its demonstrations.
+pub fn builtin(name: TaskArg) -> (BuiltinTask, Task) {
+    let kind = name.kind();
+    (kind, kind.task())
 }
 
 /// What `eqln train --csv` needs to build a task.
@@ -112,16 +112,17 @@ pub fn csv_task(spec: &CsvTaskSpec<'_>) -> Result<Task> {
     Ok(task)
 }
 
-/// The task to evaluate `model` on: a built-in task with the same names, or a CSV read with the
-/// model's column names and split by the model's training box.
-pub fn task_for_model(model: &Model, data: &DataArgs) -> Result<Task> {
-    if let Some(name) = &data.task {
-        let (_, task) = builtin(name)?;
+/// The task to evaluate `model` on: a built-in task with the same names, or a CSV split by the
+/// model's training box, read from the columns `columns` names (default: the model's names).
+pub fn task_for_model(model: &Model, data: &DataArgs, columns: &ColumnArgs) -> Result<Task> {
+    if let Some(name) = data.task {
+        let (_, task) = builtin(name);
         if task.params != model.params || task.outputs != model.outputs {
             bail!(
-                "the model has parameters [{}] and outputs [{}], task `{name}` has [{}] and [{}]",
+                "the model has parameters [{}] and outputs [{}], task `{}` has [{}] and [{}]",
                 model.params.join(", "),
                 model.outputs.join(", "),
+                task.name,
                 task.params.join(", "),
                 task.outputs.join(", ")
             );
@@ -132,9 +133,9 @@ pub fn task_for_model(model: &Model, data: &DataArgs) -> Result<Task> {
         bail!("give the demonstrations with --task NAME or --csv FILE");
     };
     let columns = CsvColumns {
-        params: model.params.clone(),
-        time: model.time.clone(),
-        outputs: model.outputs.clone(),
+        params: mapped("--params", &columns.params, &model.params)?,
+        time: columns.time.clone().unwrap_or_else(|| model.time.clone()),
+        outputs: mapped("--outputs", &columns.outputs, &model.outputs)?,
         demo: data.demo_column.clone(),
     };
     let demos = read_demonstrations(path, &columns)?;
@@ -155,9 +156,41 @@ pub fn task_for_model(model: &Model, data: &DataArgs) -> Result<Task> {
     Ok(task)
 }
 
+/// The CSV columns `flag` names for the model's `names` (in the same order), or `names`
+/// themselves when the flag is absent.
+fn mapped(flag: &str, columns: &[String], names: &[String]) -> Result<Vec<String>> {
+    if columns.is_empty() {
+        return Ok(names.to_vec());
+    }
+    if columns.len() != names.len() {
+        bail!(
+            "{flag} names {} columns, the model has {} ({})",
+            columns.len(),
+            names.len(),
+            names.join(", ")
+        );
+    }
+    Ok(columns.to_vec())
+}
+
 #[cfg(test)]
 mod tests {
-    use super::parse_ranges;
+    use super::{mapped, parse_ranges};
+
+    #[test]
+    fn csv_columns_map_onto_the_model_in_order() {
+        let model = vec!["g1".to_string(), "g2".to_string()];
+        assert_eq!(mapped("--params", &[], &model).unwrap(), model);
+        let cols = vec!["a".to_string(), "b".to_string()];
+        assert_eq!(mapped("--params", &cols, &model).unwrap(), cols);
+        let e = mapped("--params", &cols[..1], &model)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--params names 1 columns, the model has 2 (g1, g2)"),
+            "{e}"
+        );
+    }
 
     fn names() -> Vec<String> {
         vec!["g1".into(), "g2".into()]

@@ -23,6 +23,14 @@ fn ok(out: &Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// A value the command line itself refuses (clap: status 2, the flag and the allowed values).
+fn usage_err(out: &Output) -> String {
+    assert_eq!(out.status.code(), Some(2), "{out:?}");
+    let text = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(text.starts_with("error: "), "{text}");
+    text
+}
+
 fn err(out: &Output) -> String {
     assert!(!out.status.success(), "eqln succeeded unexpectedly");
     assert_eq!(out.status.code(), Some(1));
@@ -149,6 +157,54 @@ fn train_on_csv_written_by_dataset() {
     ));
     let eval: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(eval["extrapolation_demos"], 4);
+
+    // A CSV whose columns are named differently is read through --params/--time/--outputs.
+    let text = std::fs::read_to_string(d.join("phi1.csv")).unwrap();
+    let (header, rows) = text.split_once('\n').unwrap();
+    assert_eq!(header, "demo,g1,s,x,y,z");
+    std::fs::write(
+        d.join("renamed.csv"),
+        format!("run,height,time,px,py,pz\n{rows}"),
+    )
+    .unwrap();
+    let e = err(&eqln(&["eval", "csv.json", "--csv", "renamed.csv"], d));
+    assert!(e.contains("renamed.csv") && e.contains("g1"), "{e}");
+    let renamed = ok(&eqln(
+        &[
+            "eval",
+            "csv.json",
+            "--csv",
+            "renamed.csv",
+            "--demo-column",
+            "run",
+            "--params",
+            "height",
+            "--time",
+            "time",
+            "--outputs",
+            "px,py,pz",
+            "--json",
+        ],
+        d,
+    ));
+    let renamed: serde_json::Value = serde_json::from_str(&renamed).unwrap();
+    assert_eq!(renamed["demos"], eval["demos"]);
+    assert_eq!(renamed["outputs"], eval["outputs"]);
+    let e = err(&eqln(
+        &[
+            "eval",
+            "csv.json",
+            "--csv",
+            "renamed.csv",
+            "--params",
+            "height,time",
+        ],
+        d,
+    ));
+    assert!(
+        e.contains("--params names 2 columns, the model has 1 (g1)"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -183,8 +239,11 @@ fn bad_inputs_name_the_file_and_leave_no_output() {
     assert!(e.contains("bad.csv:line 3, column `x`"), "{e}");
     assert!(!d.join("out.json").exists());
 
-    let e = err(&eqln(&["train", "--task", "phi9", "-o", "out.json"], d));
-    assert!(e.contains("unknown task `phi9`"), "{e}");
+    let e = usage_err(&eqln(&["train", "--task", "phi9", "-o", "out.json"], d));
+    assert!(
+        e.contains("invalid value 'phi9'") && e.contains("possible values: toy, phi1"),
+        "{e}"
+    );
 
     let e = err(&eqln(
         &["train", "--task", "toy", "--epochs", "0", "-o", "out.json"],
@@ -409,11 +468,14 @@ fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
     ));
     let toy = std::fs::read_to_string(d.join("t/report.md")).unwrap();
     assert!(toy.contains("Ground truth"), "{toy}");
-    let err = err(&eqln(
+    let err = usage_err(&eqln(
         &["reproduce", "--task", "phi9", "--quick", "--out", "r2"],
         d,
     ));
-    assert!(err.contains("phi9"), "{err}");
+    assert!(
+        err.contains("phi9") && err.contains("possible values: all, toy"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -531,13 +593,18 @@ fn a_closed_pipe_is_not_an_error() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("toy.csv");
     let csv = csv.to_str().unwrap();
-    for args in [
-        vec!["show", model],
-        vec!["show", model, "--pareto"],
-        vec!["eval", model, "--task", "phi2"],
-        vec!["dataset", "--task", "toy", "-o", csv],
+    let eqln = env!("CARGO_BIN_EXE_eqln");
+    let export = env!("CARGO_BIN_EXE_eqln-export");
+    for (program, args) in [
+        (eqln, vec!["show", model]),
+        (eqln, vec!["show", model, "--pareto"]),
+        (eqln, vec!["eval", model, "--task", "phi2"]),
+        (eqln, vec!["dataset", "--task", "toy", "-o", csv]),
+        (eqln, vec!["export", model, "--lang", "c"]),
+        (export, vec![model, "--lang", "rust"]),
+        (export, vec![model, "--lang", "c"]),
     ] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_eqln"))
+        let mut child = Command::new(program)
             .args(&args)
             .stdout(std::process::Stdio::piped())
             .stderr(std::process::Stdio::piped())
@@ -549,4 +616,18 @@ fn a_closed_pipe_is_not_an_error() {
         assert!(out.status.success(), "{args:?}: {:?}\n{stderr}", out.status);
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
     }
+}
+
+#[test]
+fn an_io_error_names_its_cause_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_eqln"))
+        .args(["show", dir.path().to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains(dir.path().to_str().unwrap()), "{stderr}");
+    assert!(stderr.contains("reading"), "{stderr}");
+    assert_eq!(stderr.matches("os error").count(), 1, "{stderr}");
 }

@@ -239,7 +239,7 @@ fn check(lang: &str, cases: &[Case], output: &str) -> std::collections::BTreeMap
         let (exact, total) = (&mut exact, &mut total);
         for p in &c.points {
             let v = parse(lines.next().expect("one line per point"));
-            let want = c.model.evaluate(&p[..n], p[n]);
+            let want = c.model.predict(&p[..n], p[n]);
             let ctx = || format!("{lang} {} {} at {p:?}", c.label, c.variant.tag());
             for (a, b) in want.iter().zip(&v[0]) {
                 let err = (a - b).abs() / a.abs().max(1.0);

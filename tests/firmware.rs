@@ -123,7 +123,7 @@ fn firmware_under_qemu_matches_the_host_network() {
         };
         let v: Vec<f64> = f[3..].iter().map(|x| x.parse().unwrap()).collect();
         let (gamma, t, y) = (&v[..n], v[n], &v[n + 1..]);
-        let want = model.evaluate(gamma, t);
+        let want = model.predict(gamma, t);
         let tol = if f[2].starts_with("f32") { 1e-5 } else { 1e-12 };
         let w = worst.entry(format!("{} {}", f[1], f[2])).or_insert(0.0);
         for (a, b) in want.iter().zip(y) {

@@ -235,7 +235,7 @@ fn checkpoint_keeps_a_usable_model_through_an_interrupted_run() {
     );
     let best = Model::load(&d.join("best.json")).unwrap();
     assert_eq!(best.training["checkpoint"], true);
-    let y = best.evaluate(&[0.3], 0.5);
+    let y = best.predict(&[0.3], 0.5);
     assert!(y.iter().all(|v| v.is_finite()));
     // A finished run with a checkpoint leaves both files.
     let mut args = train_args("5", "40", "done.json");

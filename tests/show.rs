@@ -88,7 +88,7 @@ fn check_sympy(model_path: &Path) {
     }
     let got = sympy_values(&script, &points);
     for (p, g) in points.iter().zip(&got) {
-        let want = model.evaluate(&p[..n], p[n]);
+        let want = model.predict(&p[..n], p[n]);
         for (a, b) in want.iter().zip(g) {
             let err = (a - b).abs() / a.abs().max(1.0);
             assert!(err <= 1e-9, "at {p:?}: network {a}, sympy {b} ({err:e})");

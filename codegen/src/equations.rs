@@ -369,7 +369,7 @@ mod tests {
             "f = 0.2·sin(1.4·γ + 0.8) + 0.5·cos(0.15·γ − 1.2·t − 1.34)\n"
         );
         for (x0, x1) in [(0.3, 2.0), (-4.0, 7.5), (2.2, -1.0)] {
-            let (a, b) = (e.evaluate(&[x0, x1])[0], d.evaluate(&[x0, x1])[0]);
+            let (a, b) = (e.output_values(&[x0, x1])[0], d.root_values(&[x0, x1])[0]);
             assert!((a - b).abs() < 1e-14, "{a} vs {b}");
         }
     }

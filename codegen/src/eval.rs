@@ -269,7 +269,7 @@ fn run<R: Real>(f: &Function, gamma: &[R], t: R, state: &[R], m: MathLib) -> Vec
 
 /// Runs `f` on f64 inputs in the given precision and math library, returning f64 results.
 /// `state` is the output of the plan's `init` (empty for functions that read no state).
-pub fn evaluate(
+pub fn run_function(
     f: &Function,
     precision: Precision,
     math: MathLib,

@@ -13,7 +13,7 @@ use eqln_core::model::Model;
 use crate::c;
 use crate::equations::{print, Format, Names};
 use crate::error::CodegenError;
-use crate::eval::{evaluate, MathLib, Precision};
+use crate::eval::{run_function, MathLib, Precision};
 use crate::rust::{self, CodeOptions, Domains};
 use crate::schedule::{Cost, Plan};
 
@@ -91,8 +91,8 @@ pub fn measured_deviation(
     let n = model.params.len();
     let mut worst = 0.0f64;
     for x in &points {
-        let want = model.evaluate(&x[..n], x[n]);
-        let got = evaluate(&plan.direct[0], precision, math, &x[..n], x[n], &[]);
+        let want = model.predict(&x[..n], x[n]);
+        let got = run_function(&plan.direct[0], precision, math, &x[..n], x[n], &[]);
         for (a, b) in want.iter().zip(got) {
             let e = (a - b).abs() / a.abs().max(1.0);
             // A NaN deviation is the worst there is.

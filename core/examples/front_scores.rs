@@ -21,7 +21,7 @@ fn mse(model: &Model, demos: &[&Demonstration], outs: &[usize]) -> f64 {
     let per_demo = demos.iter().map(|demo| {
         let mut sum = 0.0;
         for (i, &t) in demo.time.iter().enumerate() {
-            let y = model.evaluate(&demo.gamma, t);
+            let y = model.predict(&demo.gamma, t);
             for &o in outs {
                 let e = y[o] - demo.values[i * d + o];
                 sum += e * e;

@@ -11,10 +11,10 @@ pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<()> {
-    let io = |action, source| Error::Io {
+    let io = |action, cause| Error::Io {
         path: path.to_path_buf(),
         action,
-        source,
+        cause,
     };
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
@@ -37,10 +37,10 @@ pub fn write_atomically(
 /// Renames a finished temporary file onto `path`, first giving it the permissions the file it
 /// replaces had, or `rw-r--r--` for a new file (a temporary file is created private).
 pub fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> Result<()> {
-    let io = |action, source| Error::Io {
+    let io = |action, cause| Error::Io {
         path: path.to_path_buf(),
         action,
-        source,
+        cause,
     };
     let permissions = match std::fs::metadata(path) {
         Ok(m) => Some(m.permissions()),

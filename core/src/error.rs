@@ -9,14 +9,15 @@ pub type Result<T> = std::result::Result<T, Error>;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A file could not be read, created, written or renamed into place.
-    #[error("{}: {action}: {source}", path.display())]
+    #[error("{}: {action}: {cause}", path.display())]
     Io {
         /// The file concerned.
         path: PathBuf,
         /// What was being done (`reading`, `writing`, ...).
         action: &'static str,
-        /// The operating system's reason.
-        source: std::io::Error,
+        /// The operating system's reason. Part of the message, and deliberately not the
+        /// error's `source()`, so that a printed chain names it once.
+        cause: std::io::Error,
     },
     /// A model file is not well-formed JSON, or a value has the wrong JSON type.
     #[error("{}:{line}:{column}: {reason}", path.display())]

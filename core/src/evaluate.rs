@@ -40,7 +40,7 @@ impl Evaluation {
 }
 
 /// Evaluates `model` on every demonstration of `task` (whose outputs must be the model's).
-pub fn evaluate(model: &Model, task: &Task) -> Evaluation {
+pub fn mse_per_demonstration(model: &Model, task: &Task) -> Evaluation {
     let d = model.outputs.len();
     let mut scratch = model.scratch();
     let mut out = vec![0.0; d];
@@ -51,7 +51,7 @@ pub fn evaluate(model: &Model, task: &Task) -> Evaluation {
         .map(|(index, demo)| {
             let mut pred = Vec::with_capacity(demo.values.len());
             for &t in &demo.time {
-                model.evaluate_with(&demo.gamma, t, &mut scratch, &mut out);
+                model.predict_with(&demo.gamma, t, &mut scratch, &mut out);
                 pred.extend_from_slice(&out);
             }
             let max_abs_error = pred

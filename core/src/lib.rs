@@ -11,7 +11,7 @@
 //! config.epochs = 20; // a real run uses the preset's schedule
 //! config.restarts = 2;
 //! let report = train(&task, &config, &[], &|_| {}).unwrap();
-//! let y = report.model.evaluate(&[1.0], 2.5);
+//! let y = report.model.predict(&[1.0], 2.5);
 //! assert_eq!(y.len(), 1);
 //! ```
 

@@ -23,8 +23,8 @@ fn simplified_dag_equals_the_network_on_500_random_networks() {
         let n = model.params.len();
         for _ in 0..20 {
             let x = random_point(&mut rng, n + 1);
-            let want = model.evaluate(&x[..n], x[n]);
-            let got = dag.evaluate(&x);
+            let want = model.predict(&x[..n], x[n]);
+            let got = dag.root_values(&x);
             for (o, (a, b)) in want.iter().zip(&got).enumerate() {
                 let err = (a - b).abs() / a.abs().max(1.0);
                 worst = worst.max(err);
@@ -123,8 +123,8 @@ fn expanded_readable_form_equals_the_network_within_1e_9() {
         let n = model.params.len();
         for _ in 0..20 {
             let x = random_point(&mut rng, n + 1);
-            let want = model.evaluate(&x[..n], x[n]);
-            for (o, (a, b)) in want.iter().zip(e.evaluate(&x)).enumerate() {
+            let want = model.predict(&x[..n], x[n]);
+            for (o, (a, b)) in want.iter().zip(e.output_values(&x)).enumerate() {
                 let err = (a - b).abs() / a.abs().max(1.0);
                 assert!(
                     err <= 1e-9,
@@ -163,7 +163,7 @@ fn interval_bounds_enclose_dense_samples() {
         let pieces = if case % 2 == 0 { 1 } else { 3 };
         let bounds = dag.bounds_subdivided(&region, pieces);
         for x in grid_points(&region, per_dim) {
-            for (o, (v, b)) in dag.evaluate(&x).iter().zip(&bounds).enumerate() {
+            for (o, (v, b)) in dag.root_values(&x).iter().zip(&bounds).enumerate() {
                 assert!(
                     b[0] <= *v && *v <= b[1],
                     "case {case}, output {o} at {x:?}: {v} outside [{}, {}]",
@@ -192,12 +192,7 @@ fn interval_bounds_enclose_every_built_in_task_model() {
         let per_dim = if region.len() <= 2 { 80 } else { 9 };
         for x in grid_points(&region, per_dim) {
             let n = model.params.len();
-            for (o, (v, b)) in model
-                .evaluate(&x[..n], x[n])
-                .iter()
-                .zip(&bounds)
-                .enumerate()
-            {
+            for (o, (v, b)) in model.predict(&x[..n], x[n]).iter().zip(&bounds).enumerate() {
                 assert!(
                     b[0] <= *v && *v <= b[1],
                     "{}: output {o} at {x:?}: {v} outside [{}, {}]",
@@ -229,7 +224,7 @@ fn symbolic_derivatives_match_finite_differences() {
                 let at = |dx: f64| {
                     let mut y = x.clone();
                     y[input] += dx;
-                    dag.evaluate(&y)
+                    dag.root_values(&y)
                 };
                 // Fourth-order central differences at steps h and h/2; their difference
                 // estimates the truncation error, which is large where higher derivatives are.
@@ -247,7 +242,7 @@ fn symbolic_derivatives_match_finite_differences() {
                         y0,
                     )
                 };
-                let all = dag.evaluate_all(&x);
+                let all = dag.node_values(&x);
                 for o in 0..roots.len() {
                     let (a1, a2, y0) = fd(h, o);
                     let (b1, b2, _) = fd(0.5 * h, o);

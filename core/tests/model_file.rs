@@ -91,7 +91,7 @@ fn trained_model_predicts_the_same_after_reload() {
     let model = small_model();
     let back = Model::from_json(&model.to_json(), Path::new("mem.json")).unwrap();
     for &(g, t) in &[(0.1, 0.0), (0.3, 0.5), (0.4, 1.0)] {
-        assert_eq!(model.evaluate(&[g], t), back.evaluate(&[g], t));
+        assert_eq!(model.predict(&[g], t), back.predict(&[g], t));
     }
 }
 

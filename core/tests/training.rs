@@ -3,7 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use eqln_core::data::{BuiltinTask, Samples, Split};
-use eqln_core::evaluate::evaluate;
+use eqln_core::evaluate::mse_per_demonstration;
 use eqln_core::train::{train, Preset, TrainConfig, TrainData, Trainer};
 use eqln_core::Error;
 
@@ -107,7 +107,7 @@ fn short_training_fits_phi4_much_better_than_a_constant() {
     // Phi4 is a quarter circle: one layer of 2x units fits it quickly.
     let task = BuiltinTask::Phi4.task();
     let report = train(&task, &short(BuiltinTask::Phi4, 300, 2), &[], &|_| {}).unwrap();
-    let eval = evaluate(&report.model, &task);
+    let eval = mse_per_demonstration(&report.model, &task);
     let fit = eval.mean(Split::Training).unwrap();
     // Variance of the training targets: what predicting their mean would score.
     let (fitset, _) = Samples::training_split(&task, &[0, 1, 2], 0);
@@ -139,7 +139,7 @@ fn several_networks_split_the_outputs() {
     assert_eq!(m.networks.len(), 2);
     assert_eq!(m.networks[0].outputs, vec![2]);
     assert_eq!(m.networks[1].network.outputs(), 2);
-    assert_eq!(m.evaluate(&[0.2], 0.3).len(), 3);
+    assert_eq!(m.predict(&[0.2], 0.3).len(), 3);
     assert!(train(
         &task,
         &short(BuiltinTask::Phi1, 10, 1),

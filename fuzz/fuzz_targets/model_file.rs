@@ -23,7 +23,7 @@ fuzz_target!(|data: &[u8]| {
         .iter()
         .map(|[lo, _]| *lo)
         .collect();
-    let _ = model.evaluate(&gamma, model.domain.time[0]);
+    let _ = model.predict(&gamma, model.domain.time[0]);
     let dag = model_dag(&model);
     if let Ok(plan) = Plan::new(&dag, true) {
         let opts = CodeOptions {

@@ -3,7 +3,7 @@
 #![no_main]
 
 use eqln_codegen::equations::{print, Format, Names};
-use eqln_codegen::eval::{evaluate, MathLib, Precision};
+use eqln_codegen::eval::{run_function, MathLib, Precision};
 use eqln_codegen::schedule::Plan;
 use eqln_core::expr::model_dag;
 use eqln_core::expr::poly::expand;
@@ -24,9 +24,9 @@ fuzz_target!(|data: &[u8]| {
     let plan = Plan::new(&dag, true).expect("networks have no negative powers");
     for _ in 0..4 {
         let x: Vec<f64> = (0..=n).map(|_| rng.random_range(-2.0..2.0)).collect();
-        let want = model.evaluate(&x[..n], x[n]);
-        let got = dag.evaluate(&x);
-        let code = evaluate(
+        let want = model.predict(&x[..n], x[n]);
+        let got = dag.root_values(&x);
+        let code = run_function(
             &plan.direct[0],
             Precision::F64,
             MathLib::Std,
@@ -34,8 +34,8 @@ fuzz_target!(|data: &[u8]| {
             x[n],
             &[],
         );
-        let state = evaluate(&plan.init, Precision::F64, MathLib::Std, &x[..n], x[n], &[]);
-        let staged = evaluate(
+        let state = run_function(&plan.init, Precision::F64, MathLib::Std, &x[..n], x[n], &[]);
+        let staged = run_function(
             &plan.staged[0],
             Precision::F64,
             MathLib::Std,

@@ -70,7 +70,7 @@ macro_rules! task {
         // Each closure times one batch of its own call, so the call is inlined into the loop.
         let mut network = || {
             batch(&mut || {
-                m.evaluate_with(black_box(&g), black_box(t), &mut scratch, &mut out);
+                m.predict_with(black_box(&g), black_box(t), &mut scratch, &mut out);
                 out[0]
             })
         };

@@ -38,7 +38,7 @@ macro_rules! bench_task {
         let mut out = vec![0.0; m.outputs.len()];
         group.bench_function("network_forward", |b| {
             b.iter(|| {
-                m.evaluate_with(black_box(&g), black_box(t), &mut scratch, &mut out);
+                m.predict_with(black_box(&g), black_box(t), &mut scratch, &mut out);
                 black_box(out[0])
             })
         });
@@ -46,7 +46,7 @@ macro_rules! bench_task {
         let mut inputs = g.to_vec();
         inputs.push(t);
         group.bench_function("dag_interpreter", |b| {
-            b.iter(|| dag.evaluate(black_box(&inputs)))
+            b.iter(|| dag.root_values(black_box(&inputs)))
         });
         group.bench_function("rust_f64_std", |b| {
             b.iter(|| code::f64_std::traj(black_box(&g), black_box(t)))

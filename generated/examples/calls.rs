@@ -48,7 +48,7 @@ macro_rules! run {
                     ))[0],
                 ),
                 "network_forward" => {
-                    model.evaluate_with(black_box(&g), black_box(t), &mut scratch, &mut out);
+                    model.predict_with(black_box(&g), black_box(t), &mut scratch, &mut out);
                     black_box(&out)[0]
                 }
                 "traj_eval_f64_std" => black_box(black_box(&s).eval(black_box(t)))[0],

@@ -20,13 +20,16 @@
 //! | `derivatives` | also `traj_dt` and `traj_dt2` |
 //! | `clamp` | saturate outputs to the model's workspace bounds |
 //!
-//! The path is relative to the calling crate's `CARGO_MANIFEST_DIR`; the expansion
-//! `include_bytes!`s the file, so the crate rebuilds when the model changes. Every problem is a
-//! compile error at the path or at the offending option.
+//! A relative path starts at the calling crate's folder (`CARGO_MANIFEST_DIR`), not at the
+//! source file, so that moving a module does not break it. An absolute path is allowed and
+//! used as written (a model generated into `OUT_DIR` by a build script, say), though it ties the
+//! crate to one machine. The expansion `include_bytes!`s the file, so the crate rebuilds when the
+//! model changes. Every problem is a compile error at the path or at the offending option, and a
+//! missing file's error names the path it looked at.
 
 #![deny(missing_docs)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use eqln_codegen::export::rust_tokens;
 use eqln_codegen::macro_input::MacroInput;
@@ -47,15 +50,26 @@ fn expand(input: MacroInput) -> syn::Result<TokenStream> {
         .or_else(|| std::env::var_os("CARGO_MANIFEST_DIR"))
         .map(PathBuf::from)
         .ok_or_else(|| error("CARGO_MANIFEST_DIR is not set: build with cargo".into()))?;
-    let full = base.join(&relative);
+    let full = resolve(&base, &relative);
     let text = match std::fs::read_to_string(&full) {
         Ok(text) => text,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
             return Err(error(format!(
-                "model file `{relative}` not found (paths are relative to the crate's folder, CARGO_MANIFEST_DIR)"
+                "model file `{relative}` not found: looked for `{}` ({})",
+                full.display(),
+                if Path::new(&relative).is_absolute() {
+                    "an absolute path is used as written"
+                } else {
+                    "a relative path starts at the crate's folder, CARGO_MANIFEST_DIR"
+                }
             )))
         }
-        Err(e) => return Err(error(format!("cannot read model file `{relative}`: {e}"))),
+        Err(e) => {
+            return Err(error(format!(
+                "cannot read model file `{}`: {e}",
+                full.display()
+            )))
+        }
     };
     let model = Model::from_json(&text, relative.as_ref()).map_err(|e| error(e.to_string()))?;
     options.model_name = full
@@ -71,11 +85,57 @@ fn expand(input: MacroInput) -> syn::Result<TokenStream> {
     })
 }
 
+/// The file a `traj!` path names: a relative path joined to the crate's folder `base`, an
+/// absolute one as written.
+fn resolve(base: &Path, written: &str) -> PathBuf {
+    let path = Path::new(written);
+    if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        base.join(path)
+    }
+}
+
 /// Expands to the generated code of an eqln model file: see the crate documentation.
 #[proc_macro]
 pub fn traj(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     match syn::parse::<MacroInput>(input).and_then(expand) {
         Ok(tokens) => tokens.into(),
         Err(e) => e.to_compile_error().into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::resolve;
+    use std::path::{Path, PathBuf};
+
+    #[test]
+    fn relative_paths_start_at_the_crate_folder() {
+        let base = Path::new("/work/robot");
+        assert_eq!(
+            resolve(base, "models/phi1.json"),
+            PathBuf::from("/work/robot/models/phi1.json")
+        );
+        // `..` is kept, not resolved against the file system: the error names what was tried.
+        assert_eq!(
+            resolve(base, "../shared/m.json"),
+            PathBuf::from("/work/robot/../shared/m.json")
+        );
+    }
+
+    #[test]
+    fn absolute_paths_are_used_as_written() {
+        let base = Path::new("/work/robot");
+        assert_eq!(
+            resolve(base, "/opt/models/m.json"),
+            PathBuf::from("/opt/models/m.json")
+        );
+    }
+
+    #[test]
+    fn an_empty_path_names_the_crate_folder() {
+        // Reading it then fails as a directory, which the caller reports.
+        assert_eq!(resolve(Path::new("/c"), ""), PathBuf::from("/c"));
     }
 }

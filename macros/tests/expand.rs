@@ -63,7 +63,7 @@ fn macro_expanded_f64_code_equals_the_network() {
     let m = model("phi1");
     for x in points(&m) {
         let y = phi1::traj(&[x[0]], x[1]);
-        assert_close(&m.evaluate(&x[..1], x[1]), &y, 1e-12, &x);
+        assert_close(&m.predict(&x[..1], x[1]), &y, 1e-12, &x);
         assert_eq!(phi1::Traj::new(&[x[0]]).eval(x[1]), y);
     }
     // Derivatives are there and agree with a central difference.
@@ -79,7 +79,7 @@ fn macro_expanded_f32_builtin_code_equals_the_network() {
         let g = [x[0] as f32, x[1] as f32, x[2] as f32];
         let y = phi3_f32::phi3(&g, x[3] as f32);
         let got: Vec<f64> = y.iter().map(|&v| f64::from(v)).collect();
-        assert_close(&m.evaluate(&x[..3], x[3]), &got, 1e-5, &x);
+        assert_close(&m.predict(&x[..3], x[3]), &got, 1e-5, &x);
     }
     assert_eq!(phi3_f32::Phi3::PARAMS, ["g1", "g2", "g3"]);
 }
@@ -90,7 +90,7 @@ fn macro_clamp_saturates_to_the_workspace() {
     let ws = m.workspace.clone().unwrap();
     for x in points(&m) {
         let y = phi2_clamped::traj(&[x[0], x[1]], x[2]);
-        let raw = m.evaluate(&x[..2], x[2]);
+        let raw = m.predict(&x[..2], x[2]);
         for (i, (&v, &r)) in y.iter().zip(&raw).enumerate() {
             let want = r.clamp(ws.min[i], ws.max[i]);
             assert!(

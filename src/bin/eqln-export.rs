@@ -1,11 +1,9 @@
 //! `eqln-export MODEL --lang rust|c [-o FILE]`: a model as one dependency-free function.
 
-#[path = "../export.rs"]
-mod export;
-
 use std::process::ExitCode;
 
 use clap::Parser;
+use eqln_cli::{exit, export};
 
 /// Export an eqln model as dependency-free Rust or C.
 #[derive(Parser, Debug)]
@@ -16,12 +14,10 @@ struct Cli {
 }
 
 fn main() -> ExitCode {
+    exit::stop_on_interrupt("eqln-export");
     let cli = Cli::parse();
-    match export::run(&cli.args) {
-        Ok(_) => ExitCode::SUCCESS,
-        Err(err) => {
-            eprintln!("eqln-export: error: {err:#}");
-            ExitCode::FAILURE
-        }
-    }
+    exit::status(
+        "eqln-export",
+        export::run(&cli.args).map(|_| ExitCode::SUCCESS),
+    )
 }

@@ -10,7 +10,7 @@ use crate::args::{DatasetArgs, SplitArg};
 use crate::source::builtin;
 
 pub fn run(args: DatasetArgs) -> Result<ExitCode> {
-    let (_, mut task) = builtin(&args.task)?;
+    let (_, mut task) = builtin(args.task);
     if let Some(split) = args.split {
         let keep = match split {
             SplitArg::Training => Split::Training,

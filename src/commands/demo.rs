@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use eqln_codegen::equations::{print, Format, Names};
 use eqln_core::data::{BuiltinTask, Split};
-use eqln_core::evaluate::evaluate;
+use eqln_core::evaluate::mse_per_demonstration;
 use eqln_core::expr::model_dag;
 use eqln_core::expr::poly::expand;
 use eqln_core::search::{search, shard_candidates, Observer, SearchConfig, Shard};
@@ -53,7 +53,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
     model.save(&model_path)?;
     say!("searched in {seconds:.1} s");
     print_picks(&model)?;
-    print_means(&evaluate(&model, &task))?;
+    print_means(&mse_per_demonstration(&model, &task))?;
     let far = kind.far();
     let (pred, truth): (Vec<f64>, Vec<f64>) = far
         .iter()
@@ -61,7 +61,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
             d.time
                 .iter()
                 .zip(&d.values)
-                .map(|(&t, &y)| (model.evaluate(&d.gamma, t)[0], y))
+                .map(|(&t, &y)| (model.predict(&d.gamma, t)[0], y))
         })
         .unzip();
     say!(

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use eqln_core::data::Split;
-use eqln_core::evaluate::evaluate;
+use eqln_core::evaluate::mse_per_demonstration;
 use serde_json::json;
 
 use super::train::print_means;
@@ -14,8 +14,8 @@ use crate::source::task_for_model;
 
 pub fn run(args: EvalArgs) -> Result<ExitCode> {
     let model = crate::export::load_model(&args.model, args.pick.as_deref())?;
-    let task = task_for_model(&model, &args.data)?;
-    let eval = evaluate(&model, &task);
+    let task = task_for_model(&model, &args.data, &args.columns)?;
+    let eval = mse_per_demonstration(&model, &task);
     let mut out = std::io::stdout().lock();
     if args.json {
         let doc = json!({

@@ -21,8 +21,7 @@ const CHECK_POINTS: usize = 20_000;
 const BOUND_CELLS: usize = 4_096;
 
 pub fn run(args: ShowArgs) -> Result<ExitCode> {
-    let format = Format::from_name(&args.format)
-        .ok_or_else(|| anyhow!("--format `{}`: expected text, latex or sympy", args.format))?;
+    let format = args.format.format();
     if args.digits == Some(0) || args.digits.is_some_and(|d| d > 17) {
         bail!("--digits must be between 1 and 17");
     }
@@ -222,8 +221,8 @@ fn max_deviation(model: &Model, e: &Expansion, region: &[Interval]) -> (f64, usi
     let points = grid_points(region, per_dim(region.len()));
     let mut worst = 0.0f64;
     for x in &points {
-        let want = model.evaluate(&x[..n], x[n]);
-        for (a, b) in want.iter().zip(e.evaluate(x)) {
+        let want = model.predict(&x[..n], x[n]);
+        for (a, b) in want.iter().zip(e.output_values(x)) {
             worst = worst.max((a - b).abs());
         }
     }
@@ -236,7 +235,7 @@ fn bounds_report(model: &Model, dag: &Dag, names: &[String], region: &[Interval]
     let n = model.params.len();
     let mut sampled = vec![[f64::INFINITY, f64::NEG_INFINITY]; model.outputs.len()];
     for x in grid_points(region, per_dim(region.len())) {
-        for (s, v) in sampled.iter_mut().zip(model.evaluate(&x[..n], x[n])) {
+        for (s, v) in sampled.iter_mut().zip(model.predict(&x[..n], x[n])) {
             s[0] = s[0].min(v);
             s[1] = s[1].max(v);
         }

@@ -9,7 +9,7 @@ use std::time::Instant;
 use anyhow::{anyhow, bail, Context, Result};
 use eqln_core::data::csv_file::CsvColumns;
 use eqln_core::data::{NetworkPreset, Split, Task};
-use eqln_core::evaluate::evaluate;
+use eqln_core::evaluate::mse_per_demonstration;
 use eqln_core::model::Model;
 use eqln_core::search::{
     network_groups, run_shard, search, shard_candidates, Observer, SearchConfig, Shard,
@@ -36,25 +36,26 @@ fn csv_network(layers: Option<usize>, units: Option<usize>) -> NetworkPreset {
 
 /// The task and, for the paper preset, its network and schedule.
 fn task_of(args: &TrainArgs) -> Result<(Task, NetworkPreset)> {
-    match (&args.data.task, &args.data.csv) {
+    match (args.data.task, &args.data.csv) {
         (Some(name), _) => {
-            let (kind, task) = builtin(name)?;
+            let (kind, task) = builtin(name);
             Ok((task, kind.network_preset()))
         }
         (None, Some(path)) => {
             let time = args
+                .columns
                 .time
                 .clone()
                 .ok_or_else(|| anyhow!("--csv needs --time COLUMN"))?;
-            if args.outputs.is_empty() {
+            if args.columns.outputs.is_empty() {
                 bail!("--csv needs --outputs COLUMN,...");
             }
             let spec = CsvTaskSpec {
                 path,
                 columns: CsvColumns {
-                    params: args.params.clone(),
+                    params: args.columns.params.clone(),
                     time,
-                    outputs: args.outputs.clone(),
+                    outputs: args.columns.outputs.clone(),
                     demo: args.data.demo_column.clone(),
                 },
                 train_box: args.train_box.as_deref(),
@@ -68,7 +69,7 @@ fn task_of(args: &TrainArgs) -> Result<(Task, NetworkPreset)> {
 }
 
 pub fn run(args: TrainArgs) -> Result<ExitCode> {
-    let preset = Preset::from_name(&args.preset)?;
+    let preset = args.preset.preset();
     let (task, net) = task_of(&args)?;
     let groups = match &args.networks {
         None => Vec::new(),
@@ -129,7 +130,7 @@ fn train_paper(
         config.restarts,
         report.selected
     );
-    print_means(&evaluate(&report.model, task))?;
+    print_means(&mse_per_demonstration(&report.model, task))?;
     say!("non-zero parameters: {}", report.model.nonzero_count());
     say!("model written to {}", path.display());
     Ok(ExitCode::SUCCESS)
@@ -204,7 +205,7 @@ fn train_search(
         config.epochs
     );
     print_picks(&model)?;
-    print_means(&evaluate(&model, task))?;
+    print_means(&mse_per_demonstration(&model, task))?;
     say!("non-zero parameters: {}", model.nonzero_count());
     say!("model written to {}", path.display());
     Ok(ExitCode::SUCCESS)

@@ -270,7 +270,7 @@ impl BuiltinTask {
     fn demonstration_at(self, gamma: Vec<f64>, time: Vec<f64>) -> Demonstration {
         let values = time
             .iter()
-            .flat_map(|&s| self.evaluate(&gamma, s))
+            .flat_map(|&s| self.ground_truth(&gamma, s))
             .collect();
         Demonstration {
             gamma,
@@ -280,7 +280,7 @@ impl BuiltinTask {
     }
 
     /// The task's ground truth at task parameters `gamma` and network time `s`.
-    pub fn evaluate(self, gamma: &[f64], s: f64) -> Vec<f64> {
+    pub fn ground_truth(self, gamma: &[f64], s: f64) -> Vec<f64> {
         match self {
             BuiltinTask::Toy => vec![toy(s, gamma[0])],
             BuiltinTask::Phi1 => path(s, gamma[0], 0.5, 0.21),
@@ -396,11 +396,11 @@ mod tests {
         let expect = -0.5 * (-1.8f64).cos() - 0.2 * (-0.8f64).sin() + 0.65;
         assert!((v - expect).abs() < 1e-15);
         // Φ1 at the bump's centre: z = g1 / (sqrt(2 pi) 0.21).
-        let p = BuiltinTask::Phi1.evaluate(&[0.4], 0.5);
+        let p = BuiltinTask::Phi1.ground_truth(&[0.4], 0.5);
         assert!((p[2] - 0.4 / ((2.0 * PI).sqrt() * 0.21)).abs() < 1e-12);
         assert!((p[0] - (0.57 + 0.5 * 100f64.to_radians().cos())).abs() < 1e-15);
         // Φ4 at s = 1: quarter turn, y = z = 0.15 + g.
-        let q = BuiltinTask::Phi4.evaluate(&[0.6], 1.0);
+        let q = BuiltinTask::Phi4.ground_truth(&[0.6], 1.0);
         assert!((q[1] - 0.75).abs() < 1e-12 && (q[2] - 0.75).abs() < 1e-12);
         // Φ3's ground truth peaks just above dmax_z = 1.2 at g1 = 0.365 (SPEC §4 note).
         let peak = BuiltinTask::Phi3

@@ -32,10 +32,10 @@ pub struct CsvColumns {
 /// demonstration must share their task parameters and have strictly increasing time; every
 /// demonstration needs at least two time steps.
 pub fn read_demonstrations(path: &Path, columns: &CsvColumns) -> Result<Vec<Demonstration>> {
-    let file = std::fs::File::open(path).map_err(|source| Error::Io {
+    let file = std::fs::File::open(path).map_err(|cause| Error::Io {
         path: path.to_path_buf(),
         action: "reading",
-        source,
+        cause,
     })?;
     read_demonstrations_from(file, path, columns)
 }

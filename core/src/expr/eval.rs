@@ -4,7 +4,7 @@ use super::{Dag, Node};
 
 impl Dag {
     /// Value of every node at `inputs` (`[params..., t]`), in node order.
-    pub fn evaluate_all(&self, inputs: &[f64]) -> Vec<f64> {
+    pub fn node_values(&self, inputs: &[f64]) -> Vec<f64> {
         let mut v = Vec::with_capacity(self.len());
         for node in self.nodes() {
             let x = match node {
@@ -24,8 +24,8 @@ impl Dag {
     }
 
     /// Value of every root at `inputs`.
-    pub fn evaluate(&self, inputs: &[f64]) -> Vec<f64> {
-        let v = self.evaluate_all(inputs);
+    pub fn root_values(&self, inputs: &[f64]) -> Vec<f64> {
+        let v = self.node_values(inputs);
         self.roots.iter().map(|r| v[r.0 as usize]).collect()
     }
 }

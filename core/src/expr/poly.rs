@@ -100,7 +100,7 @@ impl Poly {
     }
 
     /// Value given the value of every atom it uses.
-    pub fn evaluate_with(&self, atom_values: &[f64]) -> f64 {
+    pub fn value_at_atoms(&self, atom_values: &[f64]) -> f64 {
         self.terms
             .iter()
             .map(|(m, c)| {
@@ -128,7 +128,7 @@ fn atom_values(atoms: &[Atom], inputs: &[f64]) -> Vec<f64> {
     for a in atoms {
         let v = match a {
             Atom::Input(i) => inputs[*i],
-            Atom::Apply(f, arg) => f.eval(arg.evaluate_with(&values)),
+            Atom::Apply(f, arg) => f.eval(arg.value_at_atoms(&values)),
         };
         values.push(v);
     }
@@ -295,11 +295,11 @@ impl Expansion {
     }
 
     /// Value of every output at `inputs`.
-    pub fn evaluate(&self, inputs: &[f64]) -> Vec<f64> {
+    pub fn output_values(&self, inputs: &[f64]) -> Vec<f64> {
         let values = atom_values(&self.atoms, inputs);
         self.outputs
             .iter()
-            .map(|p| p.evaluate_with(&values))
+            .map(|p| p.value_at_atoms(&values))
             .collect()
     }
 

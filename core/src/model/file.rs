@@ -85,10 +85,10 @@ struct Probe {
 impl Model {
     /// Reads and validates a model file.
     pub fn load(path: &Path) -> Result<Model> {
-        let io = |source| Error::Io {
+        let io = |cause| Error::Io {
             path: path.to_path_buf(),
             action: "reading",
-            source,
+            cause,
         };
         let len = std::fs::metadata(path).map_err(io)?.len();
         if len > MAX_FILE_BYTES {

@@ -43,7 +43,7 @@ pub struct Model {
     pub meta: serde_json::Value,
 }
 
-/// Reusable buffers for [`Model::evaluate_with`].
+/// Reusable buffers for [`Model::predict_with`].
 #[derive(Clone, Debug)]
 pub struct ModelScratch {
     input: Vec<f64>,
@@ -75,13 +75,7 @@ impl Model {
     ///
     /// `gamma` must have one entry per parameter and `out` one per output (checked by slice
     /// bounds: a mismatch is a programming error and panics).
-    pub fn evaluate_with(
-        &self,
-        gamma: &[f64],
-        t: f64,
-        scratch: &mut ModelScratch,
-        out: &mut [f64],
-    ) {
+    pub fn predict_with(&self, gamma: &[f64], t: f64, scratch: &mut ModelScratch, out: &mut [f64]) {
         let n = self.params.len();
         scratch.input[..n].copy_from_slice(gamma);
         scratch.input[n] = t;
@@ -96,9 +90,9 @@ impl Model {
     }
 
     /// Evaluates every output at `(gamma, t)`.
-    pub fn evaluate(&self, gamma: &[f64], t: f64) -> Vec<f64> {
+    pub fn predict(&self, gamma: &[f64], t: f64) -> Vec<f64> {
         let mut out = vec![0.0; self.outputs.len()];
-        self.evaluate_with(gamma, t, &mut self.scratch(), &mut out);
+        self.predict_with(gamma, t, &mut self.scratch(), &mut out);
         out
     }
 

@@ -34,7 +34,7 @@ fn moderate(m: &Model) -> bool {
     let dag = crate::expr::model_dag(m);
     let region = vec![[-3.0, 3.0]; m.params.len() + 1];
     crate::domain::grid_points(&region, 7).iter().all(|x| {
-        dag.evaluate_all(x)
+        dag.node_values(x)
             .iter()
             .all(|v| v.is_finite() && v.abs() <= RANDOM_MODEL_BOUND)
     })

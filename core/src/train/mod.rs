@@ -20,7 +20,7 @@ use serde_json::json;
 use crate::data::{Samples, Split, Task};
 use crate::domain::Workspace;
 use crate::error::{Error, Result};
-use crate::evaluate::evaluate;
+use crate::evaluate::mse_per_demonstration;
 use crate::model::{Model, SubNetwork};
 pub(crate) use config::merge_json;
 pub(crate) use run::predict;
@@ -301,7 +301,7 @@ fn training_record(
     restarts: &[Vec<RestartSummary>],
     selected: &[usize],
 ) -> serde_json::Value {
-    let eval = evaluate(model, task);
+    let eval = mse_per_demonstration(model, task);
     let nets: Vec<_> = restarts
         .iter()
         .zip(selected)

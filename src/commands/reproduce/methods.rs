@@ -112,8 +112,8 @@ impl Fitted {
             q
         };
         match self {
-            Fitted::Network(m) => m.evaluate(gamma, t),
-            Fitted::TimeOnly(m) => m.evaluate(&[], t),
+            Fitted::Network(m) => m.predict(gamma, t),
+            Fitted::TimeOnly(m) => m.predict(&[], t),
             Fitted::Gp(gp) => gp.predict(&joined()),
             Fitted::Gmr(gmr) => gmr.predict(&joined()),
         }

@@ -130,10 +130,7 @@ const NOISE_SEED: u64 = 0x006e_015e;
 
 /// Runs the comparison on the chosen tasks and writes the report.
 pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
-    let kinds: Vec<BuiltinTask> = match args.task.as_str() {
-        "all" => BuiltinTask::ALL.to_vec(),
-        name => vec![BuiltinTask::from_name(name)?],
-    };
+    let kinds: Vec<BuiltinTask> = args.task.kinds();
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     let start = Instant::now();
