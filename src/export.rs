@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use eqln_codegen::eval::{MathLib, Precision};
 use eqln_codegen::export::{export, ExportOptions, Exported, Lang};
+use eqln_codegen::options::{MathLib, Precision};
 use eqln_core::atomic_file::write_atomically;
 use eqln_core::model::{Model, Pick};
 

@@ -6,8 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use eqln_codegen::eval::{MathLib, Precision};
 use eqln_codegen::export::{export, ExportOptions, Lang};
+use eqln_codegen::options::{MathLib, Precision};
 use eqln_core::model::random::random_model;
 use eqln_core::model::Model;
 use rand::{RngExt, SeedableRng};
@@ -440,4 +440,27 @@ fn generated_rust_and_c_equal_the_network() {
         .collect();
     let worst = check("c", &cases, &out);
     eprintln!("c: max relative deviation from the network per variant: {worst:?}");
+}
+
+/// A header-only file is its own translation unit's every definition: it must compile with
+/// every warning an error, included twice (from two functions' files it would be), with each
+/// math library. (A `static inline` once leaked onto a table inside the built-in `exp`.)
+#[test]
+fn header_only_c_compiles_with_every_warning_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (label, model) in builtin_models() {
+        for v in [F64_STD, F64_BUILTIN, F32_STD, F32_BUILTIN] {
+            let mut o = v.options(Lang::C, "traj");
+            o.header_only = true;
+            let header = export(&model, &o).unwrap().main;
+            let file = format!("{label}_{}.h", v.tag());
+            std::fs::write(d.join(&file), header).unwrap();
+            let unit = format!(
+                "#include \"{file}\"\n#include \"{file}\"\nint main(void) {{ return 0; }}\n"
+            );
+            std::fs::write(d.join("unit.c"), unit).unwrap();
+            compile(strict_cc(d).args(["-c", "unit.c", "-o", "unit.o"]));
+        }
+    }
 }

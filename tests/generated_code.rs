@@ -6,8 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use eqln_codegen::eval::{MathLib, Precision};
 use eqln_codegen::export::{export, ExportOptions, Lang};
+use eqln_codegen::options::{MathLib, Precision};
 use eqln_core::model::Model;
 
 use crate::export::{builtin_models, compile, strict_cc, Variant};

@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use eqln_codegen::eval::{MathLib, Precision};
 use eqln_codegen::export::{export, ExportOptions, Lang};
+use eqln_codegen::options::{MathLib, Precision};
 use eqln_core::model::Model;
 
 /// The built-in tasks whose models `generated/models/` holds.

@@ -5,25 +5,9 @@
 
 use eqln_core::expr::Func;
 
-use crate::schedule::{Function, Op, Operand};
-
-/// Floating-point precision of generated code.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Precision {
-    /// `f64` / `double`.
-    F64,
-    /// `f32` / `float`.
-    F32,
-}
-
-/// Where generated code takes sin, cos, exp and sqrt from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum MathLib {
-    /// The platform's: Rust `std` methods, C `<math.h>`.
-    Std,
-    /// Self-contained functions emitted into the generated file (no dependency at all).
-    Builtin,
-}
+use crate::lower::{lower, Join, Lowered, Term};
+use crate::options::{MathLib, Precision};
+use crate::schedule::{Function, Operand};
 
 #[allow(clippy::excessive_precision)]
 mod builtin_f64 {
@@ -234,33 +218,29 @@ fn run<R: Real>(f: &Function, gamma: &[R], t: R, state: &[R], m: MathLib) -> Vec
         Operand::Local(k) => locals[*k],
     };
     for op in &f.stmts {
-        let v = match op {
-            Op::Sum(k, terms) => {
-                let mut acc: Option<R> = (*k != 0.0).then(|| R::lit(*k));
-                for (c, o) in terms {
-                    let a = read(&locals, o);
-                    let mag = c.abs();
-                    let term = if mag == 1.0 { a } else { R::lit(mag) * a };
-                    acc = Some(match (acc, *c < 0.0) {
-                        (None, false) => term,
-                        (None, true) => -term,
-                        (Some(acc), false) => acc + term,
-                        (Some(acc), true) => acc - term,
-                    });
-                }
-                acc.unwrap_or_else(|| R::lit(0.0))
-            }
-            Op::Product(fs) => {
-                let mut acc: Option<R> = None;
-                for (o, p) in fs {
-                    let a = read(&locals, o);
-                    for _ in 0..*p {
-                        acc = Some(acc.map_or(a, |acc| acc * a));
+        let v = match lower(op) {
+            Lowered::Chain { first, rest } => {
+                let term = |locals: &[R], t: Term| {
+                    let a = read(locals, &t.operand);
+                    let v = t.coefficient.map_or(a, |c| R::lit(c) * a);
+                    if t.negated {
+                        -v
+                    } else {
+                        v
                     }
+                };
+                let mut acc = term(&locals, first);
+                for (join, t) in rest {
+                    let b = term(&locals, t);
+                    acc = match join {
+                        Join::Add => acc + b,
+                        Join::Sub => acc - b,
+                        Join::Mul => acc * b,
+                    };
                 }
-                acc.unwrap_or_else(|| R::lit(1.0))
+                acc
             }
-            Op::Call(func, o) => call(*func, read(&locals, o), m),
+            Lowered::Call(func, o) => call(func, read(&locals, &o), m),
         };
         locals.push(v);
     }

@@ -13,8 +13,9 @@ use eqln_core::model::Model;
 use crate::c;
 use crate::equations::{print, Format, Names};
 use crate::error::CodegenError;
-use crate::eval::{run_function, MathLib, Precision};
-use crate::rust::{self, CodeOptions, Domains};
+use crate::eval::run_function;
+use crate::options::{CodeOptions, Domains, MathLib, Precision, ValidOptions};
+use crate::rust;
 use crate::schedule::{Cost, Plan};
 
 /// Target language.
@@ -229,11 +230,7 @@ fn check_finite(model: &Model, derivatives: bool) -> Result<(), CodegenError> {
 }
 
 /// The plan and backend options for `model`.
-fn prepare(model: &Model, opts: &ExportOptions) -> Result<(Plan, CodeOptions), CodegenError> {
-    rust::check_name(&opts.name)?;
-    if opts.clamp && model.workspace.is_none() {
-        return Err(CodegenError::NoWorkspace);
-    }
+fn prepare(model: &Model, opts: &ExportOptions) -> Result<(Plan, ValidOptions), CodegenError> {
     let plan = Plan::new(&model_dag(model), opts.derivatives)
         .map_err(|e| CodegenError::Unsupported(e.0))?;
     if !opts.clamp {
@@ -260,7 +257,8 @@ fn prepare(model: &Model, opts: &ExportOptions) -> Result<(Plan, CodeOptions), C
         clamp: opts.clamp,
         doc: doc_lines(model, &plan, opts),
         domains,
-    };
+    }
+    .validate()?;
     Ok((plan, code))
 }
 

@@ -4,6 +4,10 @@
 //!   expanded canonical form that `eqln-core` computes;
 //! * [`schedule`]: the simplified DAG lowered to straight-line code (with time derivatives and
 //!   partial evaluation on gamma), the one form every code backend prints;
+//! * [`lower`]: a statement as the operations printed code performs, shared by every printer
+//!   and the evaluator;
+//! * [`options`]: what a backend prints, validated once; [`literal`]: float literals;
+//!   [`runtime`]: the helpers and built-in math a plan calls;
 //! * [`rust`] and [`c`]: the code backends; [`eval`]: the same code run in-process;
 //! * [`export`]: a model to finished, documented source files;
 //! * [`escape`]: model-supplied text made inert for each context of the generated source.
@@ -16,7 +20,11 @@ mod error;
 pub mod escape;
 pub mod eval;
 pub mod export;
+pub mod literal;
+pub mod lower;
 pub mod macro_input;
+pub mod options;
+pub mod runtime;
 pub mod rust;
 pub mod schedule;
 

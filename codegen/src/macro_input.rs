@@ -4,8 +4,8 @@
 use syn::parse::{Parse, ParseStream};
 use syn::{Ident, LitStr, Token};
 
-use crate::eval::{MathLib, Precision};
 use crate::export::{ExportOptions, Lang};
+use crate::options::{MathLib, Precision};
 
 /// `"path", option, option = value, …`: the input of `eqln_macros::traj!`.
 pub struct MacroInput {

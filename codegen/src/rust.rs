@@ -14,7 +14,9 @@ use quote::quote;
 
 use crate::error::CodegenError;
 use crate::escape::{rust_doc, rust_string};
-use crate::eval::{MathLib, Precision};
+use crate::literal::literal_text;
+use crate::options::{struct_name, MathLib, Precision, ValidOptions};
+use crate::runtime::{builtin_sections, needed, Needs};
 use crate::schedule::{Function, Op, Operand, Plan};
 
 /// Longest statement (without indentation) printed on one line.
@@ -23,91 +25,8 @@ const LINE: usize = 68;
 /// Widest array literal printed on one line (`rustfmt` breaks arrays wider than 60).
 const ARRAY: usize = 56;
 
-/// Axis-aligned bounds and names written into the generated code.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Domains {
-    /// Task parameter names.
-    pub params: Vec<String>,
-    /// Output names.
-    pub outputs: Vec<String>,
-    /// `[lo, hi]` per task parameter where the training demonstrations lie.
-    pub training_box: Vec<[f64; 2]>,
-    /// `[lo, hi]` per task parameter: the whole feature space.
-    pub feature_box: Vec<[f64; 2]>,
-    /// `[lo, hi]` of time.
-    pub time: [f64; 2],
-    /// `[lo, hi]` per output, if the model has workspace bounds.
-    pub workspace: Option<Vec<[f64; 2]>>,
-}
-
-/// Options shared by the code backends.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CodeOptions {
-    /// Function name (`traj`); the struct is its UpperCamelCase (`Traj`), derivatives append
-    /// `_dt` and `_dt2`.
-    pub name: String,
-    /// Precision of all arithmetic.
-    pub precision: Precision,
-    /// Where sin, cos and exp come from.
-    pub math: MathLib,
-    /// Saturate outputs to the workspace bounds (NaN → the middle of the bounds), and replace
-    /// non-finite derivatives by 0.
-    pub clamp: bool,
-    /// Comment lines placed above the main function.
-    pub doc: Vec<String>,
-    /// Names and bounds.
-    pub domains: Domains,
-}
-
-/// The struct name for a function name: `traj` → `Traj`, `phi1_traj` → `Phi1Traj`.
-pub fn struct_name(name: &str) -> String {
-    name.split('_')
-        .filter(|p| !p.is_empty())
-        .map(|p| {
-            let mut c = p.chars();
-            c.next()
-                .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
-                .unwrap_or_default()
-        })
-        .collect()
-}
-
-/// Checks that `name` is a lower-case identifier valid in Rust and C.
-pub fn check_name(name: &str) -> Result<(), CodegenError> {
-    let ok = !name.is_empty()
-        && name.starts_with(|c: char| c.is_ascii_lowercase() || c == '_')
-        && name
-            .chars()
-            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
-        && !struct_name(name).is_empty()
-        && syn::parse_str::<Ident>(name).is_ok();
-    if ok {
-        Ok(())
-    } else {
-        Err(CodegenError::BadName(name.to_string()))
-    }
-}
-
-/// A literal as text: shortest round trip in the target precision, exponent form for very small
-/// or large magnitudes (Rust's `{:?}`).
-pub(crate) fn literal_text(v: f64, precision: Precision) -> Result<String, CodegenError> {
-    let text = match precision {
-        Precision::F64 => format!("{v:?}"),
-        Precision::F32 => format!("{:?}", v as f32),
-    };
-    let back = match precision {
-        Precision::F64 => v,
-        Precision::F32 => f64::from(v as f32),
-    };
-    if back.is_finite() {
-        Ok(text)
-    } else {
-        Err(CodegenError::NonFinite(v))
-    }
-}
-
 struct Printer<'a> {
-    opts: &'a CodeOptions,
+    opts: &'a ValidOptions,
     ty: TokenStream,
 }
 
@@ -328,74 +247,6 @@ fn local(k: usize) -> Ident {
     Ident::new(&format!("v{k}"), Span::call_site())
 }
 
-/// The private helpers and built-in math the functions call, as source text in emission
-/// order (shared by both backends: `lang` selects the text).
-pub(crate) fn needed(plan: &Plan, math: MathLib) -> Needs {
-    let mut n = Needs::default();
-    for f in plan.direct.iter().chain(&plan.staged).chain([&plan.init]) {
-        for c in f.calls() {
-            match c {
-                Func::Sin => n.sin = true,
-                Func::Cos => n.cos = true,
-                Func::Sigmoid => n.sigmoid = true,
-                Func::Sech => n.sech = true,
-                Func::Tanh => n.tanh = true,
-                Func::Exp => n.exp = true,
-                Func::InvSqrt => n.sqrt = true,
-            }
-        }
-    }
-    n.exp |= n.sigmoid || n.sech || (n.tanh && math == MathLib::Builtin);
-    n
-}
-
-/// Which helpers generated code calls.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Needs {
-    pub sin: bool,
-    pub cos: bool,
-    pub exp: bool,
-    pub sigmoid: bool,
-    pub sech: bool,
-    pub tanh: bool,
-    pub sqrt: bool,
-}
-
-/// Sections of a built-in math source (`// eqln:section NAME` markers) that `needs` calls.
-pub(crate) fn builtin_sections(text: &str, marker: &str, needs: &Needs) -> String {
-    let mut sections: Vec<String> = Vec::new();
-    let mut keep = false;
-    for line in text.lines() {
-        if let Some(name) = line.strip_prefix(marker) {
-            let name = name.trim().trim_end_matches("*/").trim();
-            keep = match name {
-                "bits" => needs.exp || needs.sin || needs.cos || needs.sqrt,
-                "exp" => needs.exp,
-                "sqrt" => needs.sqrt,
-                "trig" => needs.sin || needs.cos,
-                "sin" => needs.sin,
-                "cos" => needs.cos,
-                _ => false,
-            };
-            if keep {
-                sections.push(String::new());
-            }
-            continue;
-        }
-        if let (true, Some(s)) = (keep, sections.last_mut()) {
-            s.push_str(line);
-            s.push('\n');
-        }
-    }
-    // One blank line between sections, none at the ends.
-    let trimmed: Vec<&str> = sections.iter().map(|s| s.trim_matches('\n')).collect();
-    if trimmed.is_empty() {
-        String::new()
-    } else {
-        trimmed.join("\n\n") + "\n"
-    }
-}
-
 const BUILTIN_F64: &str = include_str!("math/builtin_f64.rs");
 const BUILTIN_F32: &str = include_str!("math/builtin_f32.rs");
 
@@ -485,18 +336,13 @@ fn helpers(p: &Printer<'_>, needs: &Needs) -> TokenStream {
 }
 
 /// Items and trailing built-in math text of the generated file.
-fn items(plan: &Plan, opts: &CodeOptions) -> Result<Parts, CodegenError> {
-    check_name(&opts.name)?;
+fn items(plan: &Plan, opts: &ValidOptions) -> Result<Parts, CodegenError> {
     let ty = match opts.precision {
         Precision::F64 => quote!(f64),
         Precision::F32 => quote!(f32),
     };
     let p = Printer { opts, ty };
     let ty = &p.ty;
-    let d = &opts.domains;
-    if opts.clamp && d.workspace.is_none() {
-        return Err(CodegenError::NoWorkspace);
-    }
     let n = Literal::usize_unsuffixed(plan.params);
     let dim = Literal::usize_unsuffixed(plan.outputs());
     let k = Literal::usize_unsuffixed(plan.state_len());
@@ -784,7 +630,7 @@ fn constants_text(p: &Printer<'_>, plan: &Plan, strukt: &str) -> Result<String, 
 }
 
 /// The file's tokens (also what a proc-macro expands to).
-pub fn tokens(plan: &Plan, opts: &CodeOptions) -> Result<TokenStream, CodegenError> {
+pub fn tokens(plan: &Plan, opts: &ValidOptions) -> Result<TokenStream, CodegenError> {
     let parts = items(plan, opts)?;
     let parse = |s: &str| TokenStream::from_str(s).map_err(|e| CodegenError::Parse(e.to_string()));
     let mut t = parts.items;
@@ -796,7 +642,7 @@ pub fn tokens(plan: &Plan, opts: &CodeOptions) -> Result<TokenStream, CodegenErr
 
 /// The file as formatted Rust source (`prettyplease`, with the built-in math appended as
 /// written, comments included).
-pub fn source(plan: &Plan, opts: &CodeOptions) -> Result<String, CodegenError> {
+pub fn source(plan: &Plan, opts: &ValidOptions) -> Result<String, CodegenError> {
     let parts = items(plan, opts)?;
     let pretty = |t: TokenStream| -> Result<String, CodegenError> {
         let file: syn::File = syn::parse2(t).map_err(|e| CodegenError::Parse(e.to_string()))?;

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use eqln_codegen::rust::{CodeOptions, Domains};
+use eqln_codegen::options::{CodeOptions, Domains};
 use eqln_codegen::schedule::Plan;
 use eqln_core::expr::model_dag;
 use eqln_core::model::Model;
@@ -28,8 +28,8 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(plan) = Plan::new(&dag, true) {
         let opts = CodeOptions {
             name: "traj".into(),
-            precision: eqln_codegen::eval::Precision::F64,
-            math: eqln_codegen::eval::MathLib::Builtin,
+            precision: eqln_codegen::options::Precision::F64,
+            math: eqln_codegen::options::MathLib::Builtin,
             clamp: false,
             doc: Vec::new(),
             domains: Domains {
@@ -40,7 +40,9 @@ fuzz_target!(|data: &[u8]| {
                 time: model.domain.time,
                 workspace: None,
             },
-        };
+        }
+        .validate()
+        .expect("the function name is fixed and valid");
         let _ = eqln_codegen::rust::source(&plan, &opts);
         let _ = eqln_codegen::c::generate(&plan, &opts, false, "traj.h");
     }

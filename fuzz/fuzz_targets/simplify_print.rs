@@ -3,7 +3,8 @@
 #![no_main]
 
 use eqln_codegen::equations::{print, Format, Names};
-use eqln_codegen::eval::{run_function, MathLib, Precision};
+use eqln_codegen::eval::run_function;
+use eqln_codegen::options::{MathLib, Precision};
 use eqln_codegen::schedule::Plan;
 use eqln_core::expr::model_dag;
 use eqln_core::expr::poly::expand;

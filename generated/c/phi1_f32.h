@@ -105,7 +105,7 @@ static inline float eqln_exp(float x) {
     const float ln2_32_hi = 0.02166748f;
     const float ln2_32_lo = -6.6310763e-06f;
     /* 2^(j/32) as hi * (1 + tail). */
-    static inline const float exp2_32[32][2] = {
+    static const float exp2_32[32][2] = {
         {1.0f, 0.0f},
         {1.0218972f, -4.7084576e-08f},
         {1.0442737f, 4.628547e-08f},

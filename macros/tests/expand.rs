@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
-use eqln_codegen::eval::{MathLib, Precision};
 use eqln_codegen::export::{export, rust_tokens, ExportOptions, Lang};
+use eqln_codegen::options::{MathLib, Precision};
 use eqln_core::model::Model;
 
 mod phi1 {

@@ -1,0 +1,184 @@
+//! C spelling of literals, operands, calls and lowered statements, and the private helpers
+//! (`eqln_sigmoid`, `eqln_sech`, `eqln_tanh`, `eqln_saturate`) generated code calls.
+
+use eqln_core::expr::Func;
+
+use super::writer::{CWriter, Storage};
+use crate::error::CodegenError;
+use crate::literal::literal_text;
+use crate::lower::{lower, Join, Lowered, Term};
+use crate::options::{MathLib, Precision, ValidOptions};
+use crate::runtime::Needs;
+use crate::schedule::{Op, Operand};
+
+/// How the C backend spells values in one precision and math library.
+pub struct CSyntax<'a> {
+    /// The options being printed.
+    pub opts: &'a ValidOptions,
+    /// `double` or `float`.
+    pub ty: &'static str,
+    suffix: &'static str,
+}
+
+impl<'a> CSyntax<'a> {
+    /// The spelling for `opts`.
+    pub fn new(opts: &'a ValidOptions) -> CSyntax<'a> {
+        let (ty, suffix) = match opts.precision {
+            Precision::F64 => ("double", ""),
+            Precision::F32 => ("float", "f"),
+        };
+        CSyntax { opts, ty, suffix }
+    }
+
+    /// A literal with the precision's suffix.
+    pub fn lit(&self, v: f64) -> Result<String, CodegenError> {
+        Ok(format!(
+            "{}{}",
+            literal_text(v, self.opts.precision)?,
+            self.suffix
+        ))
+    }
+
+    /// What a statement reads.
+    pub fn operand(&self, o: &Operand) -> Result<String, CodegenError> {
+        Ok(match o {
+            Operand::Const(c) => self.lit(*c)?,
+            Operand::Param(i) => format!("gamma[{i}]"),
+            Operand::Time => "t".into(),
+            Operand::State(k) => format!("state->s[{k}]"),
+            Operand::Local(k) => format!("v{k}"),
+        })
+    }
+
+    /// The math library's name for `name` (`sin`, `sinf` or `eqln_sin`).
+    pub fn math(&self, name: &str) -> String {
+        match (self.opts.math, self.opts.precision) {
+            (MathLib::Builtin, _) => format!("eqln_{name}"),
+            (MathLib::Std, Precision::F64) => name.to_string(),
+            (MathLib::Std, Precision::F32) => format!("{name}f"),
+        }
+    }
+
+    fn term(&self, t: &Term) -> Result<String, CodegenError> {
+        let a = self.operand(&t.operand)?;
+        let v = match t.coefficient {
+            Some(c) => format!("{} * {a}", self.lit(c)?),
+            None => a,
+        };
+        Ok(if t.negated { format!("-{v}") } else { v })
+    }
+
+    /// The expression of `op` as the parts [`CWriter::statement`] lays out: each term with
+    /// the operator that joins it.
+    pub fn parts(&self, op: &Op) -> Result<Vec<String>, CodegenError> {
+        match lower(op) {
+            Lowered::Chain { first, rest } => {
+                let mut parts = vec![self.term(&first)?];
+                for (join, t) in &rest {
+                    let sign = match join {
+                        Join::Add => '+',
+                        Join::Sub => '-',
+                        Join::Mul => '*',
+                    };
+                    parts.push(format!("{sign} {}", self.term(t)?));
+                }
+                Ok(parts)
+            }
+            Lowered::Call(f, o) => {
+                let a = self.operand(&o)?;
+                Ok(vec![match f {
+                    Func::Sin => format!("{}({a})", self.math("sin")),
+                    Func::Cos => format!("{}({a})", self.math("cos")),
+                    Func::Tanh => format!("{}({a})", self.math("tanh")),
+                    Func::Exp => format!("{}({a})", self.math("exp")),
+                    Func::InvSqrt => format!("{} / {}({a})", self.lit(1.0)?, self.math("sqrt")),
+                    Func::Sigmoid => format!("eqln_sigmoid({a})"),
+                    Func::Sech => format!("eqln_sech({a})"),
+                }])
+            }
+        }
+    }
+
+    /// `{{lo, hi}, …}` for a constant table.
+    pub fn rows(&self, rows: &[[f64; 2]]) -> Result<String, CodegenError> {
+        let items = rows
+            .iter()
+            .map(|r| self.pair(*r))
+            .collect::<Result<Vec<_>, CodegenError>>()?;
+        Ok(format!("{{{}}}", items.join(", ")))
+    }
+
+    /// `{lo, hi}`.
+    pub fn pair(&self, [lo, hi]: [f64; 2]) -> Result<String, CodegenError> {
+        Ok(format!("{{{}, {}}}", self.lit(lo)?, self.lit(hi)?))
+    }
+
+    /// The private helpers `needs` calls (and the clamp helpers with `clamp`), each followed
+    /// by an empty line.
+    pub fn helpers(
+        &self,
+        w: &mut CWriter,
+        needs: &Needs,
+        storage: Storage,
+    ) -> Result<(), CodegenError> {
+        let ty = self.ty;
+        let (one, two, half, zero) = (
+            self.lit(1.0)?,
+            self.lit(2.0)?,
+            self.lit(0.5)?,
+            self.lit(0.0)?,
+        );
+        let exp = self.math("exp");
+        if needs.sigmoid {
+            w.comment("1 / (1 + e^-z), evaluated so that e^... never overflows.");
+            w.open_definition(storage, &format!("{ty} eqln_sigmoid({ty} z)"));
+            w.open(&format!("if (z >= {zero})"));
+            w.line(&format!("return {one} / ({one} + {exp}(-z));"));
+            w.close();
+            w.open_scope();
+            w.line(&format!("const {ty} e = {exp}(z);"));
+            w.line(&format!("return e / ({one} + e);"));
+            w.close();
+            w.close();
+            w.blank();
+        }
+        if needs.sech {
+            w.comment("2 / (e^z + e^-z), evaluated so that e^... never overflows.");
+            w.open_definition(storage, &format!("{ty} eqln_sech({ty} z)"));
+            w.line(&format!("const {ty} e = {exp}(z < {zero} ? z : -z);"));
+            w.line(&format!("return {two} * e / ({one} + e * e);"));
+            w.close();
+            w.blank();
+        }
+        if needs.tanh && self.opts.math == MathLib::Builtin {
+            w.comment("tanh z from one e^(-2|z|).");
+            w.open_definition(storage, &format!("{ty} eqln_tanh({ty} z)"));
+            w.line(&format!(
+                "const {ty} e = eqln_exp(-({two} * (z < {zero} ? -z : z)));"
+            ));
+            w.line(&format!("const {ty} r = ({one} - e) / ({one} + e);"));
+            w.line(&format!("return z < {zero} ? -r : r;"));
+            w.close();
+            w.blank();
+        }
+        if self.opts.clamp {
+            w.comment("y limited to [lo, hi]; NaN becomes the middle of the range.");
+            w.open_definition(
+                storage,
+                &format!("{ty} eqln_saturate({ty} y, {ty} lo, {ty} hi)"),
+            );
+            w.open("if (y != y)");
+            w.line(&format!("return {half} * (lo + hi);"));
+            w.close();
+            w.line("return y < lo ? lo : (y > hi ? hi : y);");
+            w.close();
+            w.blank();
+            w.comment("y if finite, else 0.");
+            w.open_definition(storage, &format!("{ty} eqln_finite_or_zero({ty} y)"));
+            w.line(&format!("return y - y == {zero} ? y : {zero};"));
+            w.close();
+            w.blank();
+        }
+        Ok(())
+    }
+}
