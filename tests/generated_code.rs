@@ -1,5 +1,5 @@
-//! Generated code as firmware engineers receive it: `rustfmt --check` and `clippy -D warnings`
-//! clean, C that compiles with `-Werror`, no panic path in a `no_std` link, byte-identical
+//! Generated code as firmware engineers receive it: `rustfmt` changes only its layout,
+//! `clippy -D warnings` clean, C that compiles with `-Werror`, no panic path in a `no_std` link, byte-identical
 //! output run to run, the committed `eqln-generated` files reproduced exactly, and the
 //! `eqln-export` command line.
 
@@ -41,7 +41,7 @@ fn tool(name: &str) -> Command {
 }
 
 #[test]
-fn generated_rust_passes_rustfmt_check_and_clippy() {
+fn generated_rust_is_unchanged_by_rustfmt_but_layout_and_passes_clippy() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let mut lib = String::from("//! Generated code under clippy.\n");
@@ -66,17 +66,52 @@ fn generated_rust_passes_rustfmt_check_and_clippy() {
             }
         }
     }
+    // The layout is prettyplease's, not an imitation of rustfmt's: rustfmt may re-lay it out
+    // (and add the trailing comma of a vertical list) but must change nothing else: the same
+    // tokens, doc comments included.
+    let formatted = tempfile::tempdir().unwrap();
+    for file in &files {
+        std::fs::copy(d.join(file), formatted.path().join(file)).unwrap();
+    }
     let out = tool("rustfmt")
-        .args(["--check", "--edition", "2021"])
+        .args(["--edition", "2021"])
         .args(&files)
-        .current_dir(d)
+        .current_dir(formatted.path())
         .output()
         .unwrap();
     assert!(
         out.status.success(),
-        "generated Rust is not rustfmt-clean:\n{}",
-        String::from_utf8_lossy(&out.stdout)
+        "rustfmt refuses generated Rust:\n{}",
+        String::from_utf8_lossy(&out.stderr)
     );
+    let tokens = |path: &Path| {
+        let text = std::fs::read_to_string(path).unwrap();
+        let file: syn::File = syn::parse_str(&text).unwrap();
+        quote::ToTokens::to_token_stream(&file)
+            .to_string()
+            .replace(" ,]", "]")
+            .replace(" ,}", "}")
+            .replace(" ,)", ")")
+    };
+    for file in &files {
+        let (ours, theirs) = (tokens(&d.join(file)), tokens(&formatted.path().join(file)));
+        let at = ours
+            .bytes()
+            .zip(theirs.bytes())
+            .position(|(a, b)| a != b)
+            .unwrap_or(ours.len().min(theirs.len()));
+        let near = |s: &str| {
+            s.get(at.saturating_sub(60)..(at + 60).min(s.len()))
+                .unwrap_or("")
+                .to_string()
+        };
+        assert!(
+            ours == theirs,
+            "rustfmt changed more than the layout of {file}:\n ours: …{}…\n rustfmt: …{}…",
+            near(&ours),
+            near(&theirs)
+        );
+    }
     std::fs::write(d.join("lib.rs"), lib).unwrap();
     let out = tool("clippy-driver")
         .args(["--edition", "2021", "--crate-type", "lib", "-D", "warnings"])

@@ -69,9 +69,9 @@ pub fn rust_doc(text: &str) -> String {
     comment_text(text)
 }
 
-/// A Rust string literal (quotes included) whose value is exactly `text`.
-pub fn rust_string(text: &str) -> String {
-    proc_macro2::Literal::string(text).to_string()
+/// A Rust string literal token whose value is exactly `text`.
+pub fn rust_string(text: &str) -> proc_macro2::Literal {
+    proc_macro2::Literal::string(text)
 }
 
 /// Checks that `name` can stand between the quotes of `#include "…"`: C has no escapes there,
@@ -134,7 +134,7 @@ mod tests {
             "\0",
             "'",
         ] {
-            let lit = rust_string(text);
+            let lit = rust_string(text).to_string();
             let parsed: syn::LitStr = syn::parse_str(&lit).expect("a literal");
             assert_eq!(parsed.value(), text, "{lit}");
         }

@@ -9,74 +9,43 @@ use crate::lower::{lower, Join, Lowered, Term};
 use crate::options::{MathLib, Precision};
 use crate::schedule::{Function, Operand};
 
-#[allow(clippy::excessive_precision)]
-mod builtin_f64 {
-    include!("math/builtin_f64.rs");
-    pub(crate) fn sin(x: f64) -> f64 {
-        eqln_sin(x)
-    }
-    pub(crate) fn cos(x: f64) -> f64 {
-        eqln_cos(x)
-    }
-    pub(crate) fn exp(x: f64) -> f64 {
-        eqln_exp(x)
-    }
-    pub(crate) fn sqrt(x: f64) -> f64 {
-        eqln_sqrt(x)
-    }
+/// The built-in math of one precision, compiled from the very source text the backends emit.
+macro_rules! builtin_math {
+    ($module:ident, $file:literal, $ty:ident) => {
+        #[allow(clippy::excessive_precision)]
+        mod $module {
+            include!($file);
+            #[doc = concat!("Built-in `sin` (", stringify!($ty), ").")]
+            pub fn sin(x: $ty) -> $ty {
+                eqln_sin(x)
+            }
+            #[doc = concat!("Built-in `cos` (", stringify!($ty), ").")]
+            pub fn cos(x: $ty) -> $ty {
+                eqln_cos(x)
+            }
+            #[doc = concat!("Built-in `exp` (", stringify!($ty), ").")]
+            pub fn exp(x: $ty) -> $ty {
+                eqln_exp(x)
+            }
+            #[doc = concat!("Built-in `sqrt` (", stringify!($ty), ").")]
+            pub fn sqrt(x: $ty) -> $ty {
+                eqln_sqrt(x)
+            }
+        }
+    };
 }
 
-#[allow(clippy::excessive_precision)]
-mod builtin_f32 {
-    include!("math/builtin_f32.rs");
-    pub(crate) fn sin(x: f32) -> f32 {
-        eqln_sin(x)
-    }
-    pub(crate) fn cos(x: f32) -> f32 {
-        eqln_cos(x)
-    }
-    pub(crate) fn exp(x: f32) -> f32 {
-        eqln_exp(x)
-    }
-    pub(crate) fn sqrt(x: f32) -> f32 {
-        eqln_sqrt(x)
-    }
-}
+builtin_math!(builtin_f64, "math/builtin_f64.rs", f64);
+builtin_math!(builtin_f32, "math/builtin_f32.rs", f32);
 
 /// The built-in math functions as compiled from the emitted source, for tests and benchmarks.
 pub mod builtin {
-    /// Built-in `sin` (f64).
-    pub fn sin_f64(x: f64) -> f64 {
-        super::builtin_f64::sin(x)
-    }
-    /// Built-in `cos` (f64).
-    pub fn cos_f64(x: f64) -> f64 {
-        super::builtin_f64::cos(x)
-    }
-    /// Built-in `exp` (f64).
-    pub fn exp_f64(x: f64) -> f64 {
-        super::builtin_f64::exp(x)
-    }
-    /// Built-in `sqrt` (f64).
-    pub fn sqrt_f64(x: f64) -> f64 {
-        super::builtin_f64::sqrt(x)
-    }
-    /// Built-in `sin` (f32).
-    pub fn sin_f32(x: f32) -> f32 {
-        super::builtin_f32::sin(x)
-    }
-    /// Built-in `cos` (f32).
-    pub fn cos_f32(x: f32) -> f32 {
-        super::builtin_f32::cos(x)
-    }
-    /// Built-in `exp` (f32).
-    pub fn exp_f32(x: f32) -> f32 {
-        super::builtin_f32::exp(x)
-    }
-    /// Built-in `sqrt` (f32).
-    pub fn sqrt_f32(x: f32) -> f32 {
-        super::builtin_f32::sqrt(x)
-    }
+    pub use super::builtin_f32::{
+        cos as cos_f32, exp as exp_f32, sin as sin_f32, sqrt as sqrt_f32,
+    };
+    pub use super::builtin_f64::{
+        cos as cos_f64, exp as exp_f64, sin as sin_f64, sqrt as sqrt_f64,
+    };
 }
 
 /// The scalar arithmetic of generated code.
@@ -92,111 +61,79 @@ trait Real:
     /// A literal as printed (rounded to the precision).
     fn lit(v: f64) -> Self;
     fn to_f64(self) -> f64;
-    fn sin(self, m: MathLib) -> Self;
-    fn cos(self, m: MathLib) -> Self;
-    fn exp(self, m: MathLib) -> Self;
-    fn sqrt(self, m: MathLib) -> Self;
+    /// `f(self)` from the math library `m`.
+    fn math(self, f: Basic, m: MathLib) -> Self;
     fn std_tanh(self) -> Self;
 }
 
-impl Real for f64 {
-    fn lit(v: f64) -> f64 {
-        v
-    }
-    fn to_f64(self) -> f64 {
-        self
-    }
-    fn sin(self, m: MathLib) -> f64 {
-        match m {
-            MathLib::Std => f64::sin(self),
-            MathLib::Builtin => builtin_f64::sin(self),
-        }
-    }
-    fn cos(self, m: MathLib) -> f64 {
-        match m {
-            MathLib::Std => f64::cos(self),
-            MathLib::Builtin => builtin_f64::cos(self),
-        }
-    }
-    fn exp(self, m: MathLib) -> f64 {
-        match m {
-            MathLib::Std => f64::exp(self),
-            MathLib::Builtin => builtin_f64::exp(self),
-        }
-    }
-    fn sqrt(self, m: MathLib) -> f64 {
-        match m {
-            MathLib::Std => f64::sqrt(self),
-            MathLib::Builtin => builtin_f64::sqrt(self),
-        }
-    }
-    fn std_tanh(self) -> f64 {
-        f64::tanh(self)
-    }
+/// The functions a math library provides.
+#[derive(Clone, Copy)]
+enum Basic {
+    Sin,
+    Cos,
+    Exp,
+    Sqrt,
 }
 
-impl Real for f32 {
-    fn lit(v: f64) -> f32 {
-        v as f32
-    }
-    fn to_f64(self) -> f64 {
-        f64::from(self)
-    }
-    fn sin(self, m: MathLib) -> f32 {
-        match m {
-            MathLib::Std => f32::sin(self),
-            MathLib::Builtin => builtin_f32::sin(self),
+/// [`Real`] for one precision: literals rounded to it, math from the platform or built in.
+macro_rules! real {
+    ($ty:ident, $module:ident, $lit:expr, $wide:expr) => {
+        impl Real for $ty {
+            fn lit(v: f64) -> $ty {
+                $lit(v)
+            }
+            fn to_f64(self) -> f64 {
+                $wide(self)
+            }
+            fn math(self, f: Basic, m: MathLib) -> $ty {
+                type Unary = fn($ty) -> $ty;
+                let (std, builtin): (Unary, Unary) = match f {
+                    Basic::Sin => ($ty::sin, $module::sin),
+                    Basic::Cos => ($ty::cos, $module::cos),
+                    Basic::Exp => ($ty::exp, $module::exp),
+                    Basic::Sqrt => ($ty::sqrt, $module::sqrt),
+                };
+                match m {
+                    MathLib::Std => std(self),
+                    MathLib::Builtin => builtin(self),
+                }
+            }
+            fn std_tanh(self) -> $ty {
+                $ty::tanh(self)
+            }
         }
-    }
-    fn cos(self, m: MathLib) -> f32 {
-        match m {
-            MathLib::Std => f32::cos(self),
-            MathLib::Builtin => builtin_f32::cos(self),
-        }
-    }
-    fn exp(self, m: MathLib) -> f32 {
-        match m {
-            MathLib::Std => f32::exp(self),
-            MathLib::Builtin => builtin_f32::exp(self),
-        }
-    }
-    fn sqrt(self, m: MathLib) -> f32 {
-        match m {
-            MathLib::Std => f32::sqrt(self),
-            MathLib::Builtin => builtin_f32::sqrt(self),
-        }
-    }
-    fn std_tanh(self) -> f32 {
-        f32::tanh(self)
-    }
+    };
 }
+
+real!(f64, builtin_f64, |v: f64| v, |v: f64| v);
+real!(f32, builtin_f32, |v: f64| v as f32, f64::from);
 
 /// The unit functions exactly as the backends print their helpers.
 fn call<R: Real>(f: Func, z: R, m: MathLib) -> R {
     let (zero, one, two) = (R::lit(0.0), R::lit(1.0), R::lit(2.0));
     match f {
-        Func::Sin => z.sin(m),
-        Func::Cos => z.cos(m),
+        Func::Sin => z.math(Basic::Sin, m),
+        Func::Cos => z.math(Basic::Cos, m),
         Func::Sigmoid => {
             if z >= zero {
-                one / (one + (-z).exp(m))
+                one / (one + (-z).math(Basic::Exp, m))
             } else {
-                let e = z.exp(m);
+                let e = z.math(Basic::Exp, m);
                 e / (one + e)
             }
         }
         Func::Sech => {
             let a = if z < zero { -z } else { z };
-            let e = (-a).exp(m);
+            let e = (-a).math(Basic::Exp, m);
             two * e / (one + e * e)
         }
-        Func::Exp => z.exp(m),
-        Func::InvSqrt => one / z.sqrt(m),
+        Func::Exp => z.math(Basic::Exp, m),
+        Func::InvSqrt => one / z.math(Basic::Sqrt, m),
         Func::Tanh => match m {
             MathLib::Std => z.std_tanh(),
             MathLib::Builtin => {
                 let a = if z < zero { -z } else { z };
-                let e = (-(two * a)).exp(m);
+                let e = (-(two * a)).math(Basic::Exp, m);
                 let r = (one - e) / (one + e);
                 if z < zero {
                     -r

@@ -10,12 +10,14 @@ use eqln_core::expr::poly::expand;
 use eqln_core::expr::{model_dag, Node};
 use eqln_core::model::Model;
 
-use crate::c;
+use crate::backend::Backend;
+pub use crate::backend::Exported;
+use crate::c::CBackend;
 use crate::equations::{print, Format, Names};
 use crate::error::CodegenError;
 use crate::eval::run_function;
 use crate::options::{CodeOptions, Domains, MathLib, Precision, ValidOptions};
-use crate::rust;
+use crate::rust::{self, RustBackend};
 use crate::schedule::{Cost, Plan};
 
 /// Target language.
@@ -65,15 +67,6 @@ impl ExportOptions {
             header_name: "traj.h".into(),
         }
     }
-}
-
-/// The generated text: for Rust one file; for C a header and (unless header-only) a source.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Exported {
-    /// The Rust file, or the C source file (the header for header-only C).
-    pub main: String,
-    /// The C header when a separate source exists.
-    pub header: Option<String>,
 }
 
 /// Largest `|generated − network| / max(1, |network|)` over a grid of about 10 000 points of
@@ -275,25 +268,14 @@ pub fn rust_tokens(
 /// Generates the code for `model`.
 pub fn export(model: &Model, opts: &ExportOptions) -> Result<Exported, CodegenError> {
     let (plan, code) = prepare(model, opts)?;
-    Ok(match opts.lang {
-        Lang::Rust => Exported {
-            main: rust::source(&plan, &code)?,
-            header: None,
-        },
-        Lang::C => {
-            let files = c::generate(&plan, &code, opts.header_only, &opts.header_name)?;
-            match files.source {
-                Some(source) => Exported {
-                    main: source,
-                    header: Some(files.header),
-                },
-                None => Exported {
-                    main: files.header,
-                    header: None,
-                },
-            }
-        }
-    })
+    let backend: Box<dyn Backend> = match opts.lang {
+        Lang::Rust => Box::new(RustBackend),
+        Lang::C => Box::new(CBackend {
+            header_only: opts.header_only,
+            header_name: opts.header_name.clone(),
+        }),
+    };
+    backend.emit(&plan, &code)
 }
 
 #[cfg(test)]

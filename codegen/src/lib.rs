@@ -8,12 +8,14 @@
 //!   and the evaluator;
 //! * [`options`]: what a backend prints, validated once; [`literal`]: float literals;
 //!   [`runtime`]: the helpers and built-in math a plan calls;
-//! * [`rust`] and [`c`]: the code backends; [`eval`]: the same code run in-process;
+//! * [`backend`]: the interface of a code backend; [`rust`] and [`c`]: its two
+//!   implementations; [`eval`]: the same code run in-process;
 //! * [`export`]: a model to finished, documented source files;
 //! * [`escape`]: model-supplied text made inert for each context of the generated source.
 
 #![deny(missing_docs)]
 
+pub mod backend;
 pub mod c;
 pub mod equations;
 mod error;

@@ -41,30 +41,12 @@ impl Parse for MacroInput {
             match name.as_str() {
                 "name" => options.name = value(input)?.to_string(),
                 "precision" => {
-                    let v = value(input)?;
-                    options.precision = match v.to_string().as_str() {
-                        "f64" => Precision::F64,
-                        "f32" => Precision::F32,
-                        other => {
-                            return Err(syn::Error::new(
-                                v.span(),
-                                format!("precision `{other}`: expected f64 or f32"),
-                            ))
-                        }
-                    };
+                    let choices = [("f64", Precision::F64), ("f32", Precision::F32)];
+                    options.precision = choice("precision", &value(input)?, &choices)?;
                 }
                 "math" => {
-                    let v = value(input)?;
-                    options.math = match v.to_string().as_str() {
-                        "std" => MathLib::Std,
-                        "builtin" => MathLib::Builtin,
-                        other => {
-                            return Err(syn::Error::new(
-                                v.span(),
-                                format!("math `{other}`: expected std or builtin"),
-                            ))
-                        }
-                    };
+                    let choices = [("std", MathLib::Std), ("builtin", MathLib::Builtin)];
+                    options.math = choice("math", &value(input)?, &choices)?;
                 }
                 "derivatives" => options.derivatives = true,
                 "clamp" => options.clamp = true,
@@ -79,5 +61,20 @@ impl Parse for MacroInput {
             }
         }
         Ok(MacroInput { path, options })
+    }
+}
+
+/// The value `v` names among `choices`, or an error at `v` that lists them.
+fn choice<T: Copy>(option: &str, v: &Ident, choices: &[(&str, T)]) -> syn::Result<T> {
+    let text = v.to_string();
+    match choices.iter().find(|(name, _)| *name == text) {
+        Some((_, value)) => Ok(*value),
+        None => {
+            let names: Vec<&str> = choices.iter().map(|c| c.0).collect();
+            Err(syn::Error::new(
+                v.span(),
+                format!("{option} `{text}`: expected {}", names.join(" or ")),
+            ))
+        }
     }
 }

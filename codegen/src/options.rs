@@ -167,9 +167,13 @@ mod tests {
 
     #[test]
     fn struct_names_are_upper_camel_case() {
-        assert_eq!(struct_name("traj"), "Traj");
-        assert_eq!(struct_name("phi1_traj"), "Phi1Traj");
-        assert_eq!(struct_name("a__b_"), "AB");
-        assert_eq!(struct_name("_"), "");
+        for (name, strukt) in [
+            ("traj", "Traj"),
+            ("phi1_traj", "Phi1Traj"),
+            ("a__b_", "AB"),
+            ("_", ""),
+        ] {
+            assert_eq!(struct_name(name), strukt);
+        }
     }
 }

@@ -123,35 +123,43 @@ mod tests {
 
     #[test]
     fn sections_are_kept_for_what_is_called_and_separated_by_one_blank_line() {
-        let sin = Needs {
-            sin: true,
-            ..Needs::default()
-        };
-        assert_eq!(
-            builtin_sections(SOURCE, "// eqln:section", &sin),
-            "B\n\nT\n\nS\n"
-        );
-        let exp = Needs {
-            exp: true,
-            ..Needs::default()
-        };
-        assert_eq!(
-            builtin_sections(SOURCE, "// eqln:section", &exp),
-            "B\n\nE1\nE2\n"
-        );
-        assert_eq!(
-            builtin_sections(SOURCE, "// eqln:section", &Needs::default()),
-            ""
-        );
+        let marker = "// eqln:section";
+        for (needs, kept) in [
+            (
+                Needs {
+                    sin: true,
+                    ..Needs::default()
+                },
+                "B\n\nT\n\nS\n",
+            ),
+            (
+                Needs {
+                    exp: true,
+                    ..Needs::default()
+                },
+                "B\n\nE1\nE2\n",
+            ),
+            (
+                Needs {
+                    sqrt: true,
+                    cos: true,
+                    ..Needs::default()
+                },
+                "B\n\nT\n\nC\n\nQ\n",
+            ),
+            (Needs::default(), ""),
+        ] {
+            assert_eq!(builtin_sections(SOURCE, marker, &needs), kept, "{needs:?}");
+        }
     }
 
     #[test]
     fn c_style_markers_lose_their_comment_end() {
         let text = "/* eqln:section sqrt */\nQ\n/* eqln:section exp */\nE\n";
-        let sqrt = Needs {
+        let needs = Needs {
             sqrt: true,
             ..Needs::default()
         };
-        assert_eq!(builtin_sections(text, "/* eqln:section", &sqrt), "Q\n");
+        assert_eq!(builtin_sections(text, "/* eqln:section", &needs), "Q\n");
     }
 }

@@ -9,6 +9,7 @@
 pub mod syntax;
 pub mod writer;
 
+use crate::backend::{Backend, Exported};
 use crate::error::CodegenError;
 use crate::escape::{c_comment, c_header_name};
 use crate::options::{MathLib, Precision, ValidOptions};
@@ -147,25 +148,22 @@ fn body(
 }
 
 /// One function definition: `(void)` for the inputs it does not read (`first` is the gamma
-/// or state argument), the statements, an empty line.
+/// or state argument), the statements.
 fn function(
     w: &mut CWriter,
     p: &CSyntax<'_>,
-    storage: Storage,
-    proto: &str,
+    (comment, storage, proto): (&str, Storage, &str),
     (f, first, order): (&Function, &str, usize),
 ) -> Result<(), CodegenError> {
-    w.open_definition(storage, proto);
-    if !f.reads(|o| matches!(o, Operand::Param(_) | Operand::State(_))) {
-        w.line(&format!("(void){first};"));
-    }
-    if !f.reads(|o| matches!(o, Operand::Time)) {
-        w.line("(void)t;");
-    }
-    body(w, p, f, &|i, v| store(p, order, i, v))?;
-    w.close();
-    w.blank();
-    Ok(())
+    w.definition(comment, storage, proto, |w| {
+        if !f.reads(|o| matches!(o, Operand::Param(_) | Operand::State(_))) {
+            w.line(&format!("(void){first};"));
+        }
+        if !f.reads(|o| matches!(o, Operand::Time)) {
+            w.line("(void)t;");
+        }
+        body(w, p, f, &|i, v| store(p, order, i, v))
+    })
 }
 
 /// Every definition: helpers excluded, functions in prototype order.
@@ -183,33 +181,35 @@ fn definitions(
         "Second time derivative of ",
     ];
     for (order, f) in plan.direct.iter().enumerate() {
-        if order > 0 {
-            w.comment(&format!(
+        let comment = match order {
+            0 => String::new(),
+            _ => format!(
                 "{}{name} (exact, by symbolic differentiation).",
                 what[order]
-            ));
+            ),
+        };
+        let head = (comment.as_str(), storage, protos.direct[order].as_str());
+        function(w, p, head, (f, "gamma", order))?;
+    }
+    let comment = "Computes the time-independent part of every output for gamma.";
+    w.definition(comment, storage, &protos.init, |w| {
+        if !plan.init.reads(|o| matches!(o, Operand::Param(_))) {
+            w.line("(void)gamma;");
         }
-        function(w, p, storage, &protos.direct[order], (f, "gamma", order))?;
-    }
-    w.comment("Computes the time-independent part of every output for gamma.");
-    w.open_definition(storage, &protos.init);
-    if !plan.init.reads(|o| matches!(o, Operand::Param(_))) {
-        w.line("(void)gamma;");
-    }
-    if plan.state_len() == 0 {
-        w.line(&format!("state->s[0] = {};", p.lit(0.0)?));
-    }
-    body(w, p, &plan.init, &|i, v| {
-        Ok(format!("state->s[{i}] = {v};"))
+        if plan.state_len() == 0 {
+            w.line(&format!("state->s[0] = {};", p.lit(0.0)?));
+        }
+        body(w, p, &plan.init, &|i, v| {
+            Ok(format!("state->s[{i}] = {v};"))
+        })
     })?;
-    w.close();
-    w.blank();
     for (order, f) in plan.staged.iter().enumerate() {
-        w.comment(&format!(
+        let comment = format!(
             "{name}{} at time t for the gamma given to {name}_init.",
             ORDERS[order]
-        ));
-        function(w, p, storage, &protos.staged[order], (f, "state", order))?;
+        );
+        let head = (comment.as_str(), storage, protos.staged[order].as_str());
+        function(w, p, head, (f, "state", order))?;
     }
     w.comment("Whether gamma lies in the training box (outside it the model extrapolates).");
     w.open_definition(storage, &protos.domain);
@@ -267,6 +267,31 @@ fn includes(math: MathLib) -> &'static str {
     match math {
         MathLib::Std => "#include <math.h>",
         MathLib::Builtin => "#include <stdint.h>",
+    }
+}
+
+/// The C backend: a header and a source file, or one header.
+#[derive(Clone, Debug)]
+pub struct CBackend {
+    /// One header of `static inline` definitions instead of a header and a source.
+    pub header_only: bool,
+    /// The header's file name, which the source `#include`s.
+    pub header_name: String,
+}
+
+impl Backend for CBackend {
+    fn emit(&self, plan: &Plan, opts: &ValidOptions) -> Result<Exported, CodegenError> {
+        let files = generate(plan, opts, self.header_only, &self.header_name)?;
+        Ok(match files.source {
+            Some(source) => Exported {
+                main: source,
+                header: Some(files.header),
+            },
+            None => Exported {
+                main: files.header,
+                header: None,
+            },
+        })
     }
 }
 

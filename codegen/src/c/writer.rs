@@ -90,6 +90,25 @@ impl CWriter {
         self.open(&format!("{}{head}", storage.prefix()));
     }
 
+    /// A top-level definition: its comment, `storage head {`, what `body` writes, `}` and an
+    /// empty line.
+    pub fn definition<E>(
+        &mut self,
+        comment: &str,
+        storage: Storage,
+        head: &str,
+        body: impl FnOnce(&mut CWriter) -> Result<(), E>,
+    ) -> Result<(), E> {
+        if !comment.is_empty() {
+            self.comment(comment);
+        }
+        self.open_definition(storage, head);
+        body(self)?;
+        self.close();
+        self.blank();
+        Ok(())
+    }
+
     /// `head part₀ part₁ …;` with the parts separated by spaces; a part that would pass
     /// column [`LINE`] starts a continuation line, indented one level past the end of `head`.
     /// The parts are the terms of an expression with their operators (`"+ 2.0 * v3"`), so a

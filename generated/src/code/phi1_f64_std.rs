@@ -65,8 +65,7 @@ pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
     let v4: f64 = gamma[0] * v3;
     let v5: f64 = 11.337868480725627 - 22.675736961451253 * t;
     let v6: f64 = gamma[0] * v3 * v5 * v5;
-    let mut v7: f64 = -43.07766768183056 * v4;
-    v7 += 1.8997251447687273 * v6;
+    let v7: f64 = -43.07766768183056 * v4 + 1.8997251447687273 * v6;
     [0.0, 0.0, v7]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -133,8 +132,7 @@ impl Traj {
         let v4: f64 = self.state[0] * v3;
         let v5: f64 = 11.337868480725627 - 22.675736961451253 * t;
         let v6: f64 = self.state[0] * v3 * v5 * v5;
-        let mut v7: f64 = -43.07766768183056 * v4;
-        v7 += 1.8997251447687273 * v6;
+        let v7: f64 = -43.07766768183056 * v4 + 1.8997251447687273 * v6;
         [0.0, 0.0, v7]
     }
 }

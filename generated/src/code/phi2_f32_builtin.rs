@@ -40,19 +40,15 @@ pub fn traj(gamma: &[f32; 2], t: f32) -> [f32; 3] {
     let v6: f32 = 0.37847933 - 1.8249956 * t;
     let v7: f32 = 0.18843806 + 1.980446 * gamma[1];
     let v8: f32 = v6 * v7;
-    let mut v9: f32 = 3.0625541 + 1.2220362 * gamma[1];
-    v9 -= 3.5069509 * t;
-    v9 -= 1.6303427 * v8;
+    let v9: f32 = 3.0625541 + 1.2220362 * gamma[1] - 3.5069509 * t - 1.6303427 * v8;
     let v10: f32 = v9 * v9;
     let v11: f32 = -v10;
     let v12: f32 = eqln_exp(v11);
-    let mut v13: f32 = -0.10566551 - 2.7755576e-16 * gamma[0];
-    v13 += 0.69329995 * v12;
+    let v13: f32 = -0.10566551 - 2.7755576e-16 * gamma[0] + 0.69329995 * v12;
     let v14: f32 = -0.02790993 - 3.6819544 * gamma[0];
     let v15: f32 = v13 * v14;
-    let mut v16: f32 = 0.0038407962 + 0.50668836 * gamma[0];
-    v16 -= 0.0252005 * v12;
-    v16 -= 1.3023546 * v15;
+    let v16: f32 = 0.0038407962 + 0.50668836 * gamma[0] - 0.0252005 * v12
+        - 1.3023546 * v15;
     [v2, v5, v16]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -63,9 +59,7 @@ pub fn traj_dt(gamma: &[f32; 2], t: f32) -> [f32; 3] {
     let v0: f32 = 0.37847933 - 1.8249956 * t;
     let v1: f32 = 0.18843806 + 1.980446 * gamma[1];
     let v2: f32 = v0 * v1;
-    let mut v3: f32 = 3.0625541 + 1.2220362 * gamma[1];
-    v3 -= 3.5069509 * t;
-    v3 -= 1.6303427 * v2;
+    let v3: f32 = 3.0625541 + 1.2220362 * gamma[1] - 3.5069509 * t - 1.6303427 * v2;
     let v4: f32 = v3 * v3;
     let v5: f32 = -v4;
     let v6: f32 = eqln_exp(v5);
@@ -86,9 +80,7 @@ pub fn traj_dt2(gamma: &[f32; 2], t: f32) -> [f32; 3] {
     let v0: f32 = 0.37847933 - 1.8249956 * t;
     let v1: f32 = 0.18843806 + 1.980446 * gamma[1];
     let v2: f32 = v0 * v1;
-    let mut v3: f32 = 3.0625541 + 1.2220362 * gamma[1];
-    v3 -= 3.5069509 * t;
-    v3 -= 1.6303427 * v2;
+    let v3: f32 = 3.0625541 + 1.2220362 * gamma[1] - 3.5069509 * t - 1.6303427 * v2;
     let v4: f32 = v3 * v3;
     let v5: f32 = -v4;
     let v6: f32 = eqln_exp(v5);
@@ -98,9 +90,7 @@ pub fn traj_dt2(gamma: &[f32; 2], t: f32) -> [f32; 3] {
     let v10: f32 = v3 * v3 * v6 * v8 * v8;
     let v11: f32 = v6 * v7 * v8 * v8;
     let v12: f32 = v3 * v3 * v6 * v7 * v8 * v8;
-    let mut v13: f32 = 0.050401 * v9 - 0.100802 * v10;
-    v13 += 1.8058447 * v11;
-    v13 -= 3.6116893 * v12;
+    let v13: f32 = 0.050401 * v9 - 0.100802 * v10 + 1.8058447 * v11 - 3.6116893 * v12;
     [0.0, 0.0, v13]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -141,22 +131,7 @@ impl Traj {
         let v12: f32 = v6 * v6;
         let v13: f32 = v3 * v6 * v6;
         let v14: f32 = v3 * v6 * v6;
-        let mut state = [0.0; 15];
-        state[0] = v0;
-        state[1] = v1;
-        state[2] = v2;
-        state[3] = v7;
-        state[4] = v8;
-        state[5] = v3;
-        state[6] = v9;
-        state[7] = v4;
-        state[8] = v5;
-        state[9] = v6;
-        state[10] = v10;
-        state[11] = v11;
-        state[12] = v12;
-        state[13] = v13;
-        state[14] = v14;
+        let state = [v0, v1, v2, v7, v8, v3, v9, v4, v5, v6, v10, v11, v12, v13, v14];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
@@ -175,8 +150,7 @@ impl Traj {
         let v9: f32 = eqln_exp(v8);
         let v10: f32 = self.state[4] + 0.69329995 * v9;
         let v11: f32 = v10 * self.state[5];
-        let mut v12: f32 = self.state[6] - 0.0252005 * v9;
-        v12 -= 1.3023546 * v11;
+        let v12: f32 = self.state[6] - 0.0252005 * v9 - 1.3023546 * v11;
         [v1, v3, v12]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
@@ -208,8 +182,7 @@ impl Traj {
         let v7: f32 = self.state[12] * v2 * v2 * v5;
         let v8: f32 = self.state[13] * v5;
         let v9: f32 = self.state[14] * v2 * v2 * v5;
-        let mut v10: f32 = 0.050401 * v6 - 0.100802 * v7 + 1.8058447 * v8;
-        v10 -= 3.6116893 * v9;
+        let v10: f32 = 0.050401 * v6 - 0.100802 * v7 + 1.8058447 * v8 - 3.6116893 * v9;
         [0.0, 0.0, v10]
     }
 }

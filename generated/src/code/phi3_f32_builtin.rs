@@ -39,23 +39,19 @@ pub fn traj(gamma: &[f32; 3], t: f32) -> [f32; 3] {
     let v3: f32 = 0.38158268 - 0.76316535 * gamma[1];
     let v4: f32 = t * v3;
     let v5: f32 = -0.41 + 1.2904252 * v4;
-    let mut v6: f32 = -0.055337563 + 0.033555355 * gamma[1];
-    v6 += 1.4933462 * t;
+    let v6: f32 = -0.055337563 + 0.033555355 * gamma[1] + 1.4933462 * t;
     let v7: f32 = 0.9291524 - 2.054772 * gamma[1];
     let v8: f32 = -0.21579215 + 0.37000632 * gamma[1];
     let v9: f32 = v6 * v7;
     let v10: f32 = v8 * v8;
     let v11: f32 = -v10;
     let v12: f32 = eqln_exp(v11);
-    let mut v13: f32 = -1.290481 - 5.8925567 * gamma[2];
-    v13 += 0.28170857 * t;
-    v13 += 1.9203466 * v9;
-    v13 -= 1.6261595 * v12;
+    let v13: f32 = -1.290481 - 5.8925567 * gamma[2] + 0.28170857 * t + 1.9203466 * v9
+        - 1.6261595 * v12;
     let v14: f32 = v13 * v13;
     let v15: f32 = -v14;
     let v16: f32 = eqln_exp(v15);
-    let mut v17: f32 = -1.3877788e-16 - 5.1992044 * gamma[0];
-    v17 += 2.220446e-16 * v9;
+    let v17: f32 = -1.3877788e-16 - 5.1992044 * gamma[0] + 2.220446e-16 * v9;
     let v18: f32 = v16 * v17;
     let v19: f32 = -0.6394284 * v18;
     [v2, v5, v19]
@@ -65,23 +61,19 @@ pub fn traj(gamma: &[f32; 3], t: f32) -> [f32; 3] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 3], t: f32) -> [f32; 3] {
-    let mut v0: f32 = -0.055337563 + 0.033555355 * gamma[1];
-    v0 += 1.4933462 * t;
+    let v0: f32 = -0.055337563 + 0.033555355 * gamma[1] + 1.4933462 * t;
     let v1: f32 = 0.9291524 - 2.054772 * gamma[1];
     let v2: f32 = -0.21579215 + 0.37000632 * gamma[1];
     let v3: f32 = v0 * v1;
     let v4: f32 = v2 * v2;
     let v5: f32 = -v4;
     let v6: f32 = eqln_exp(v5);
-    let mut v7: f32 = -1.290481 - 5.8925567 * gamma[2];
-    v7 += 0.28170857 * t;
-    v7 += 1.9203466 * v3;
-    v7 -= 1.6261595 * v6;
+    let v7: f32 = -1.290481 - 5.8925567 * gamma[2] + 0.28170857 * t + 1.9203466 * v3
+        - 1.6261595 * v6;
     let v8: f32 = v7 * v7;
     let v9: f32 = -v8;
     let v10: f32 = eqln_exp(v9);
-    let mut v11: f32 = -1.3877788e-16 - 5.1992044 * gamma[0];
-    v11 += 2.220446e-16 * v3;
+    let v11: f32 = -1.3877788e-16 - 5.1992044 * gamma[0] + 2.220446e-16 * v3;
     let v12: f32 = -0.08682409 + 0.17364818 * gamma[1];
     let v13: f32 = 0.49240386 - 0.9848077 * gamma[1];
     let v14: f32 = 2.9462783 - 5.8925567 * gamma[1];
@@ -96,30 +88,25 @@ pub fn traj_dt(gamma: &[f32; 3], t: f32) -> [f32; 3] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f32; 3], t: f32) -> [f32; 3] {
-    let mut v0: f32 = -0.055337563 + 0.033555355 * gamma[1];
-    v0 += 1.4933462 * t;
+    let v0: f32 = -0.055337563 + 0.033555355 * gamma[1] + 1.4933462 * t;
     let v1: f32 = 0.9291524 - 2.054772 * gamma[1];
     let v2: f32 = -0.21579215 + 0.37000632 * gamma[1];
     let v3: f32 = v0 * v1;
     let v4: f32 = v2 * v2;
     let v5: f32 = -v4;
     let v6: f32 = eqln_exp(v5);
-    let mut v7: f32 = -1.290481 - 5.8925567 * gamma[2];
-    v7 += 0.28170857 * t;
-    v7 += 1.9203466 * v3;
-    v7 -= 1.6261595 * v6;
+    let v7: f32 = -1.290481 - 5.8925567 * gamma[2] + 0.28170857 * t + 1.9203466 * v3
+        - 1.6261595 * v6;
     let v8: f32 = v7 * v7;
     let v9: f32 = -v8;
     let v10: f32 = eqln_exp(v9);
-    let mut v11: f32 = -1.3877788e-16 - 5.1992044 * gamma[0];
-    v11 += 2.220446e-16 * v3;
+    let v11: f32 = -1.3877788e-16 - 5.1992044 * gamma[0] + 2.220446e-16 * v3;
     let v12: f32 = 2.9462783 - 5.8925567 * gamma[1];
     let v13: f32 = 3.0809714e-16 - 6.8134076e-16 * gamma[1];
     let v14: f32 = v10 * v11 * v12 * v12;
     let v15: f32 = v7 * v7 * v10 * v11 * v12 * v12;
     let v16: f32 = v7 * v10 * v12 * v13;
-    let mut v17: f32 = 1.2788568 * v14 - 2.5577135 * v15;
-    v17 += 2.5577135 * v16;
+    let v17: f32 = 1.2788568 * v14 - 2.5577135 * v15 + 2.5577135 * v16;
     [0.0, 0.0, v17]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -157,26 +144,12 @@ impl Traj {
         let v9: f32 = 2.9462783 - 5.8925567 * gamma[1];
         let v10: f32 = 3.0809714e-16 - 6.8134076e-16 * gamma[1];
         let v11: f32 = -0.055337563 + 0.033555355 * gamma[1];
-        let mut v12: f32 = -1.290481 - 5.8925567 * gamma[2];
-        v12 -= 1.6261595 * v6;
+        let v12: f32 = -1.290481 - 5.8925567 * gamma[2] - 1.6261595 * v6;
         let v13: f32 = -1.3877788e-16 - 5.1992044 * gamma[0];
         let v14: f32 = v9 * v9;
         let v15: f32 = v9 * v9;
         let v16: f32 = v9 * v10;
-        let mut state = [0.0; 13];
-        state[0] = v0;
-        state[1] = v1;
-        state[2] = v11;
-        state[3] = v2;
-        state[4] = v12;
-        state[5] = v13;
-        state[6] = v7;
-        state[7] = v8;
-        state[8] = v9;
-        state[9] = v10;
-        state[10] = v14;
-        state[11] = v15;
-        state[12] = v16;
+        let state = [v0, v1, v11, v2, v12, v13, v7, v8, v9, v10, v14, v15, v16];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
@@ -228,8 +201,7 @@ impl Traj {
         let v7: f32 = self.state[10] * v5 * v6;
         let v8: f32 = self.state[11] * v2 * v2 * v5 * v6;
         let v9: f32 = self.state[12] * v2 * v5;
-        let mut v10: f32 = 1.2788568 * v7 - 2.5577135 * v8;
-        v10 += 2.5577135 * v9;
+        let v10: f32 = 1.2788568 * v7 - 2.5577135 * v8 + 2.5577135 * v9;
         [0.0, 0.0, v10]
     }
 }
@@ -241,7 +213,11 @@ impl Traj {
     /// Output names, in output order.
     pub const OUTPUTS: [&str; 3] = ["x", "y", "z"];
     /// `[lo, hi]` per task parameter: where the training demonstrations lie.
-    pub const TRAINING_BOX: [[f32; 2]; 3] = [[0.155, 0.295], [-0.5375, -0.4125], [-0.15, -0.05]];
+    pub const TRAINING_BOX: [[f32; 2]; 3] = [
+        [0.155, 0.295],
+        [-0.5375, -0.4125],
+        [-0.15, -0.05],
+    ];
     /// `[lo, hi]` per task parameter: the whole feature space of the task.
     pub const FEATURE_BOX: [[f32; 2]; 3] = [[0.085, 0.365], [-0.6, -0.35], [-0.2, 0.0]];
     /// `[lo, hi]` of time.

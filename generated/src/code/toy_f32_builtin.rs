@@ -30,20 +30,14 @@ pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 1] {
     let v0: f32 = -3.3707964 - 0.15 * gamma[0] + 1.2 * t;
     let v1: f32 = 0.7707963 - 1.4 * gamma[0];
     let v2: f32 = 0.5 * gamma[0] + 1.4 * t;
-    let mut v3: f32 = 0.6523045 - 0.3743467 * gamma[0];
-    v3 -= 0.56152004 * t;
-    let mut v4: f32 = 0.5511304 - 0.4851074 * gamma[0];
-    v4 -= 0.12127685 * t;
+    let v3: f32 = 0.6523045 - 0.3743467 * gamma[0] - 0.56152004 * t;
+    let v4: f32 = 0.5511304 - 0.4851074 * gamma[0] - 0.12127685 * t;
     let v5: f32 = eqln_sin(v0);
     let v6: f32 = eqln_cos(v1);
     let v7: f32 = eqln_sigmoid(v2);
     let v8: f32 = v3 * v4;
-    let mut v9: f32 = 0.12669888 + 0.07176869 * gamma[0];
-    v9 -= 0.0729458 * t;
-    v9 += 0.5 * v5;
-    v9 += 0.2 * v6;
-    v9 += 1.3 * v7;
-    v9 -= 0.3524261 * v8;
+    let v9: f32 = 0.12669888 + 0.07176869 * gamma[0] - 0.0729458 * t + 0.5 * v5
+        + 0.2 * v6 + 1.3 * v7 - 0.3524261 * v8;
     [v9]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -56,10 +50,8 @@ pub fn traj_dt(gamma: &[f32; 1], t: f32) -> [f32; 1] {
     let v2: f32 = eqln_sigmoid(v1);
     let v3: f32 = eqln_cos(v0);
     let v4: f32 = v2 * v2;
-    let mut v5: f32 = 0.064 - 0.112 * gamma[0] - 0.048 * t;
-    v5 += 1.82 * v2;
-    v5 += 0.6 * v3;
-    v5 -= 1.82 * v4;
+    let v5: f32 = 0.064 - 0.112 * gamma[0] - 0.048 * t + 1.82 * v2 + 0.6 * v3
+        - 1.82 * v4;
     [v5]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -74,8 +66,7 @@ pub fn traj_dt2(gamma: &[f32; 1], t: f32) -> [f32; 1] {
     let v4: f32 = v3 * v3;
     let v5: f32 = 1.4 * v3 - 1.4 * v4;
     let v6: f32 = v3 * v5;
-    let mut v7: f32 = -0.048 - 0.72 * v2 + 2.548 * v3 - 2.548 * v4;
-    v7 -= 3.64 * v6;
+    let v7: f32 = -0.048 - 0.72 * v2 + 2.548 * v3 - 2.548 * v4 - 3.64 * v6;
     [v7]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -123,9 +114,8 @@ impl Traj {
         let v4: f32 = eqln_sin(v0);
         let v5: f32 = eqln_sigmoid(v1);
         let v6: f32 = v2 * v3;
-        let mut v7: f32 = self.state[4] - 0.0729458 * t + 0.5 * v4;
-        v7 += 1.3 * v5;
-        v7 -= 0.3524261 * v6;
+        let v7: f32 = self.state[4] - 0.0729458 * t + 0.5 * v4 + 1.3 * v5
+            - 0.3524261 * v6;
         [v7]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
@@ -137,9 +127,7 @@ impl Traj {
         let v2: f32 = eqln_sigmoid(v1);
         let v3: f32 = eqln_cos(v0);
         let v4: f32 = v2 * v2;
-        let mut v5: f32 = self.state[5] - 0.048 * t + 1.82 * v2;
-        v5 += 0.6 * v3;
-        v5 -= 1.82 * v4;
+        let v5: f32 = self.state[5] - 0.048 * t + 1.82 * v2 + 0.6 * v3 - 1.82 * v4;
         [v5]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
@@ -153,8 +141,7 @@ impl Traj {
         let v4: f32 = v3 * v3;
         let v5: f32 = 1.4 * v3 - 1.4 * v4;
         let v6: f32 = v3 * v5;
-        let mut v7: f32 = -0.048 - 0.72 * v2 + 2.548 * v3 - 2.548 * v4;
-        v7 -= 3.64 * v6;
+        let v7: f32 = -0.048 - 0.72 * v2 + 2.548 * v3 - 2.548 * v4 - 3.64 * v6;
         [v7]
     }
 }

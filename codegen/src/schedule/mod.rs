@@ -10,7 +10,12 @@
 //! time-independent terms do not all come first, so `eval` equals `traj` to rounding, and bit
 //! for bit whenever they do.
 
+mod staging;
+#[cfg(test)]
+mod tests;
+
 use eqln_core::expr::{Dag, Func, Id, Node};
+use staging::{depends_on, init_function, straight_line, Slot, Staging};
 
 /// A value a statement reads.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,7 +98,7 @@ impl Plan {
         let none = Staging::none(dag.len());
         let direct = root_sets
             .iter()
-            .map(|roots| lower(&dag, roots, &none, &timed, params))
+            .map(|roots| straight_line(&dag, roots, &none, &timed, params))
             .collect::<Result<Vec<_>, _>>()?;
 
         // State: every time-independent, non-constant node that a time-dependent node (or an
@@ -117,12 +122,7 @@ impl Plan {
                     if terms.iter().any(|(c, _)| !timed[c.0 as usize]) {
                         pending.push(Slot::SumPart(id));
                     }
-                    stack.extend(
-                        terms
-                            .iter()
-                            .filter(|(c, _)| timed[c.0 as usize])
-                            .map(|t| t.0),
-                    );
+                    stack.extend(timed_ids(terms.iter().map(|t| t.0), &timed));
                 }
                 Node::Product(factors) => {
                     let fixed: i32 = factors
@@ -133,12 +133,7 @@ impl Plan {
                     // One fixed factor is a state read either way.
                     if fixed >= 2 {
                         pending.push(Slot::ProductPart(id));
-                        stack.extend(
-                            factors
-                                .iter()
-                                .filter(|(c, _)| timed[c.0 as usize])
-                                .map(|f| f.0),
-                        );
+                        stack.extend(timed_ids(factors.iter().map(|f| f.0), &timed));
                     } else {
                         stack.extend(factors.iter().map(|f| f.0));
                     }
@@ -159,7 +154,7 @@ impl Plan {
         let init = init_function(&dag, &slots, &timed, params)?;
         let staged = root_sets
             .iter()
-            .map(|roots| lower(&dag, roots, &staging, &timed, params))
+            .map(|roots| straight_line(&dag, roots, &staging, &timed, params))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Plan {
             params,
@@ -180,192 +175,12 @@ impl Plan {
     }
 }
 
-/// Whether each node depends on input `time`.
-fn depends_on(dag: &Dag, time: usize) -> Vec<bool> {
-    let mut timed: Vec<bool> = Vec::with_capacity(dag.len());
-    for node in dag.nodes() {
-        let t = match node {
-            Node::Input(i) => *i as usize == time,
-            other => other.children().iter().any(|c| timed[c.0 as usize]),
-        };
-        timed.push(t);
-    }
-    timed
-}
-
-/// A value the partially evaluated form keeps in its state.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Slot {
-    /// A time-independent node.
-    Node(Id),
-    /// Constant plus time-independent terms of a time-dependent sum.
-    SumPart(Id),
-    /// Product of the time-independent factors of a time-dependent product.
-    ProductPart(Id),
-}
-
-impl Slot {
-    fn id(&self) -> Id {
-        match self {
-            Slot::Node(id) | Slot::SumPart(id) | Slot::ProductPart(id) => *id,
-        }
-    }
-}
-
-/// Which nodes (and node parts) come from the state.
-struct Staging {
-    node: Vec<Option<usize>>,
-    part: Vec<Option<usize>>,
-}
-
-impl Staging {
-    fn none(len: usize) -> Staging {
-        Staging {
-            node: vec![None; len],
-            part: vec![None; len],
-        }
-    }
-}
-
-fn power(p: i32) -> Result<u32, Unsupported> {
-    u32::try_from(p).map_err(|_| Unsupported(format!("negative power {p}")))
-}
-
-/// Straight-line code for `roots`, reading state slots instead of computing them.
-fn lower(
-    dag: &Dag,
-    roots: &[Id],
-    staging: &Staging,
-    timed: &[bool],
-    params: usize,
-) -> Result<Function, Unsupported> {
-    let mut reached = vec![false; dag.len()];
-    let mut stack: Vec<Id> = roots.to_vec();
-    while let Some(id) = stack.pop() {
-        let i = id.0 as usize;
-        if std::mem::replace(&mut reached[i], true) || staging.node[i].is_some() {
-            continue;
-        }
-        let children = dag.node(id).children();
-        if staging.part[i].is_some() {
-            stack.extend(children.into_iter().filter(|c| timed[c.0 as usize]));
-        } else {
-            stack.extend(children);
-        }
-    }
-    let mut operand: Vec<Operand> = vec![Operand::Const(0.0); dag.len()];
-    let mut stmts = Vec::new();
-    for (i, node) in dag.nodes().iter().enumerate() {
-        if !reached[i] {
-            continue;
-        }
-        if let Some(k) = staging.node[i] {
-            operand[i] = Operand::State(k);
-            continue;
-        }
-        let of = |id: &Id| operand[id.0 as usize];
-        let part = staging.part[i];
-        let op = match node {
-            Node::Const(c) => {
-                operand[i] = Operand::Const(c.0);
-                continue;
-            }
-            Node::Input(j) => {
-                let j = *j as usize;
-                operand[i] = if j < params {
-                    Operand::Param(j)
-                } else {
-                    Operand::Time
-                };
-                continue;
-            }
-            Node::Sum(terms, k) => match part {
-                None => Op::Sum(k.0, terms.iter().map(|(id, c)| (c.0, of(id))).collect()),
-                Some(slot) => {
-                    let mut ts = vec![(1.0, Operand::State(slot))];
-                    ts.extend(
-                        terms
-                            .iter()
-                            .filter(|(id, _)| timed[id.0 as usize])
-                            .map(|(id, c)| (c.0, of(id))),
-                    );
-                    Op::Sum(0.0, ts)
-                }
-            },
-            Node::Product(factors) => {
-                let mut fs = Vec::with_capacity(factors.len());
-                if let Some(slot) = part {
-                    fs.push((Operand::State(slot), 1));
-                }
-                for (id, p) in factors {
-                    if part.is_none() || timed[id.0 as usize] {
-                        fs.push((of(id), power(*p)?));
-                    }
-                }
-                Op::Product(fs)
-            }
-            Node::Apply(f, c) => Op::Call(*f, of(c)),
-        };
-        stmts.push(op);
-        operand[i] = Operand::Local(stmts.len() - 1);
-    }
-    let outputs = roots.iter().map(|r| operand[r.0 as usize]).collect();
-    Ok(Function { stmts, outputs })
-}
-
-/// `init(gamma)`: computes every state slot.
-fn init_function(
-    dag: &Dag,
-    slots: &[Slot],
-    timed: &[bool],
-    params: usize,
-) -> Result<Function, Unsupported> {
-    // Everything the slots read, computed as ordinary time-independent code.
-    let mut needed: Vec<Id> = Vec::new();
-    for slot in slots {
-        match slot {
-            Slot::Node(id) => needed.push(*id),
-            Slot::SumPart(id) | Slot::ProductPart(id) => needed.extend(
-                dag.node(*id)
-                    .children()
-                    .into_iter()
-                    .filter(|c| !timed[c.0 as usize]),
-            ),
-        }
-    }
-    let mut f = lower(dag, &needed, &Staging::none(dag.len()), timed, params)?;
-    let value: std::collections::HashMap<Id, Operand> = needed
-        .iter()
-        .copied()
-        .zip(f.outputs.iter().copied())
-        .collect();
-    let mut outputs = Vec::with_capacity(slots.len());
-    for slot in slots {
-        let operand = match (slot, dag.node(slot.id())) {
-            (Slot::Node(id), _) => value[id],
-            (Slot::SumPart(_), Node::Sum(terms, k)) => {
-                let ts = terms
-                    .iter()
-                    .filter(|(c, _)| !timed[c.0 as usize])
-                    .map(|(c, v)| (v.0, value[c]))
-                    .collect();
-                f.stmts.push(Op::Sum(k.0, ts));
-                Operand::Local(f.stmts.len() - 1)
-            }
-            (Slot::ProductPart(_), Node::Product(factors)) => {
-                let mut fs = Vec::new();
-                for (c, p) in factors.iter().filter(|(c, _)| !timed[c.0 as usize]) {
-                    fs.push((value[c], power(*p)?));
-                }
-                f.stmts.push(Op::Product(fs));
-                Operand::Local(f.stmts.len() - 1)
-            }
-            _ => return Err(Unsupported("inconsistent state slot".into())),
-        };
-        outputs.push(operand);
-    }
-    f.outputs = outputs;
-    Ok(f)
+/// The ids among `ids` that depend on time.
+fn timed_ids<'a>(
+    ids: impl Iterator<Item = Id> + 'a,
+    timed: &'a [bool],
+) -> impl Iterator<Item = Id> + 'a {
+    ids.filter(|id| timed[id.0 as usize])
 }
 
 impl Function {

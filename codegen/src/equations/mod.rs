@@ -136,24 +136,10 @@ impl Printer<'_> {
                 match (self.format, f) {
                     (Format::Text, Func::InvSqrt) => format!("1/√({inner})"),
                     (Format::Text, _) => format!("{}({inner})", f.name()),
-                    (Format::Latex, Func::Sin) => format!("\\sin\\left({inner}\\right)"),
-                    (Format::Latex, Func::Cos) => format!("\\cos\\left({inner}\\right)"),
-                    (Format::Latex, Func::Sigmoid) => format!("\\sigma\\left({inner}\\right)"),
-                    (Format::Latex, Func::Sech) => {
-                        format!("\\operatorname{{sech}}\\left({inner}\\right)")
-                    }
-                    (Format::Sympy, Func::Sin) => format!("sin({inner})"),
-                    (Format::Sympy, Func::Cos) => format!("cos({inner})"),
-                    (Format::Sympy, Func::Sigmoid) => format!("1/(1 + exp(-({inner})))"),
-                    (Format::Sympy, Func::Sech) => format!("sech({inner})"),
-                    (Format::Latex, Func::Tanh) => format!("\\tanh\\left({inner}\\right)"),
-                    (Format::Sympy, Func::Tanh) => format!("tanh({inner})"),
-                    (Format::Latex, Func::Exp) => format!("\\exp\\left({inner}\\right)"),
-                    (Format::Sympy, Func::Exp) => format!("exp({inner})"),
-                    (Format::Latex, Func::InvSqrt) => {
-                        format!("\\frac{{1}}{{\\sqrt{{{inner}}}}}")
-                    }
+                    (Format::Latex, _) => latex_call(*f, &inner),
                     (Format::Sympy, Func::InvSqrt) => format!("(1/sqrt({inner}))"),
+                    (Format::Sympy, Func::Sigmoid) => format!("1/(1 + exp(-({inner})))"),
+                    (Format::Sympy, _) => format!("{}({inner})", f.name()),
                 }
             }
         }
@@ -302,140 +288,19 @@ pub fn print(e: &Expansion, names: &Names, format: Format) -> String {
     out
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use eqln_core::expr::poly::expand;
-    use eqln_core::expr::{Dag, Func};
-
-    /// f = 2 − γ₁·t² + 1e-7·t + sin(γ₁ − 0.5)
-    fn example() -> (Expansion, Names) {
-        let mut d = Dag::new(2);
-        let (g, t) = (d.input(0), d.input(1));
-        let t2 = d.product(&[(t, 2)]);
-        let gt2 = d.product(&[(g, 1), (t2, 1)]);
-        let arg = d.sum(&[(g, 1.0)], -0.5);
-        let s = d.apply(Func::Sin, arg);
-        let root = d.sum(&[(gt2, -1.0), (t, 1e-7), (s, 1.0)], 2.0);
-        d.roots = vec![root];
-        let names = Names {
-            inputs: vec!["g1".into(), "t".into()],
-            outputs: vec!["f".into()],
-        };
-        (expand(&d).unwrap(), names)
-    }
-
-    #[test]
-    fn text_orders_terms_and_names_inputs() {
-        let (e, n) = example();
-        assert_eq!(
-            print(&e, &n, Format::Text),
-            "f = −γ₁·t² + 1e-7·t + 2 + sin(γ₁ − 0.5)\n"
-        );
-    }
-
-    #[test]
-    fn latex_and_sympy_forms() {
-        let (e, n) = example();
-        assert_eq!(
-            print(&e, &n, Format::Latex),
-            "f(\\gamma_{1}, t) &= -\\gamma_{1} t^{2} + 1 \\cdot 10^{-7} t + 2 + \\sin\\left(\\gamma_{1} - 0.5\\right)\n"
-        );
-        let py = print(&e, &n, Format::Sympy);
-        assert!(py.contains("g1, t = symbols(\"g1 t\")"), "{py}");
-        assert!(
-            py.contains("f = -g1*t**2 + 1e-7*t + 2 + sin(g1 - 0.5)"),
-            "{py}"
-        );
-    }
-
-    #[test]
-    fn sines_and_cosines_print_in_one_phase_convention() {
-        // −0.2·sin(−1.4·g − 0.8) + 0.5·cos(0.15·g − 1.2·t + 4.94): what training found.
-        let mut d = Dag::new(2);
-        let (g, t) = (d.input(0), d.input(1));
-        let a1 = d.sum(&[(g, -1.4)], -0.8);
-        let a2 = d.sum(&[(g, 0.15), (t, -1.2)], 4.94);
-        let (s, c) = (d.apply(Func::Sin, a1), d.apply(Func::Cos, a2));
-        let root = d.sum(&[(s, -0.2), (c, 0.5)], 0.0);
-        d.roots = vec![root];
-        let e = expand(&d).unwrap();
-        let names = Names {
-            inputs: vec!["g".into(), "t".into()],
-            outputs: vec!["f".into()],
-        };
-        assert_eq!(
-            print(&e.rounded(3), &names, Format::Text),
-            "f = 0.2·sin(1.4·γ + 0.8) + 0.5·cos(0.15·γ − 1.2·t − 1.34)\n"
-        );
-        for (x0, x1) in [(0.3, 2.0), (-4.0, 7.5), (2.2, -1.0)] {
-            let (a, b) = (e.output_values(&[x0, x1])[0], d.root_values(&[x0, x1])[0]);
-            assert!((a - b).abs() < 1e-14, "{a} vs {b}");
-        }
-    }
-
-    #[test]
-    fn the_wider_library_prints_in_every_format() {
-        // 1.9·g·exp(−11.3·t² + 11.3·t) + g/√(1 + t²)
-        let mut d = Dag::new(2);
-        let (g, t) = (d.input(0), d.input(1));
-        let t2 = d.product(&[(t, 2)]);
-        let q = d.sum(&[(t2, -11.3), (t, 11.3)], 0.0);
-        let e = d.apply(Func::Exp, q);
-        let bump = d.product(&[(g, 1), (e, 1)]);
-        let under = d.sum(&[(t2, 1.0)], 1.0);
-        let r = d.apply(Func::InvSqrt, under);
-        let quotient = d.product(&[(g, 1), (r, 1)]);
-        let root = d.sum(&[(bump, 1.9), (quotient, 1.0)], 0.0);
-        d.roots = vec![root];
-        let x = expand(&d).unwrap();
-        let names = Names {
-            inputs: vec!["g".into(), "t".into()],
-            outputs: vec!["f".into()],
-        };
-        assert_eq!(
-            print(&x, &names, Format::Text),
-            "f = 1.9·γ·exp(−11.3·t² + 11.3·t) + γ·1/√(t² + 1)\n"
-        );
-        assert_eq!(
-            print(&x, &names, Format::Latex),
-            "f(\\gamma, t) &= 1.9 \\gamma \\exp\\left(-11.3 t^{2} + 11.3 t\\right) + \\gamma \\frac{1}{\\sqrt{t^{2} + 1}}\n"
-        );
-        let py = print(&x, &names, Format::Sympy);
-        assert!(
-            py.contains("f = 1.9*g*exp(-11.3*t**2 + 11.3*t) + g*(1/sqrt(t**2 + 1))"),
-            "{py}"
-        );
-        assert!(
-            py.contains("import symbols, sin, cos, exp, sech, tanh, sqrt"),
-            "{py}"
-        );
-    }
-
-    #[test]
-    fn rounding_keeps_significant_digits() {
-        use eqln_core::expr::poly::round_significant;
-        assert_eq!(round_significant(0.123456, 3), 0.123);
-        assert_eq!(round_significant(-1234.5, 2), -1200.0);
-        assert_eq!(round_significant(0.0, 3), 0.0);
-    }
-
-    #[test]
-    fn names_for_each_format() {
-        assert_eq!(greek("g"), "γ");
-        assert_eq!(greek("g12"), "γ₁₂");
-        assert_eq!(greek("gain"), "gain");
-        assert_eq!(latex_name("g3"), "\\gamma_{3}");
-        assert_eq!(latex_name("qw"), "\\mathrm{qw}");
-        assert_eq!(identifier("2nd-x"), "_2nd_x");
-        assert_eq!(identifier("lambda"), "lambda_");
-        assert_eq!(identifier("exp"), "exp_");
-        assert_eq!(latex_name("a_b"), "\\mathrm{a\\_b}");
-        assert_eq!(
-            latex_name("x}\\input{y"),
-            "\\mathrm{x\\}\\textbackslash{}input\\{y}"
-        );
-        assert_eq!(latex_name("é"), "\\mathrm{é}");
-        assert_eq!(superscript(12), "¹²");
-    }
+/// `f(inner)` in LaTeX.
+fn latex_call(f: Func, inner: &str) -> String {
+    let command = match f {
+        Func::InvSqrt => return format!("\\frac{{1}}{{\\sqrt{{{inner}}}}}"),
+        Func::Sin => "\\sin",
+        Func::Cos => "\\cos",
+        Func::Sigmoid => "\\sigma",
+        Func::Sech => "\\operatorname{sech}",
+        Func::Tanh => "\\tanh",
+        Func::Exp => "\\exp",
+    };
+    format!("{command}\\left({inner}\\right)")
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,246 @@
+//! The Rust backend: `pub fn traj(gamma: &[f64; N], t: f64) -> [f64; D]`, its time derivatives,
+//! the partially evaluated `Traj` and the model's domains, built as tokens with `quote` (the
+//! same tokens a proc-macro expands) and laid out by `prettyplease` alone: the layout is
+//! prettyplease's, which `rustfmt` may change but only in whitespace (tested).
+//!
+//! [`syntax`] spells statements, [`support`] the helpers and constants; this file assembles the
+//! items.
+
+pub mod support;
+pub mod syntax;
+
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::quote;
+
+use crate::backend::{Backend, Exported};
+use crate::error::CodegenError;
+use crate::escape::rust_doc;
+use crate::options::{struct_name, MathLib, Precision, ValidOptions};
+use crate::runtime::{builtin_sections, needed};
+use crate::schedule::{Operand, Plan};
+use syntax::RustSyntax;
+
+const BUILTIN_F64: &str = include_str!("../math/builtin_f64.rs");
+const BUILTIN_F32: &str = include_str!("../math/builtin_f32.rs");
+
+/// Items and trailing built-in math text of the generated file.
+fn items(plan: &Plan, opts: &ValidOptions) -> Result<Parts, CodegenError> {
+    let p = RustSyntax::new(opts);
+    let ty = &p.ty;
+    let n = Literal::usize_unsuffixed(plan.params);
+    let dim = Literal::usize_unsuffixed(plan.outputs());
+    let k = Literal::usize_unsuffixed(plan.state_len());
+    let strukt = Ident::new(&struct_name(&opts.name), Span::call_site());
+    let suffixes = ["", "_dt", "_dt2"];
+    let what = ["", "First time derivative of", "Second time derivative of"];
+
+    let saturate = |i: usize, e: TokenStream| {
+        let i = Literal::usize_unsuffixed(i);
+        quote!(eqln_saturate(#e, #strukt::WORKSPACE[#i]))
+    };
+    let finite = |_: usize, e: TokenStream| quote!(eqln_finite_or_zero(#e));
+    // Outputs pass through a clamp helper with `clamp`: saturated values, finite derivatives.
+    let wrap_for = |order: usize| -> Option<&dyn Fn(usize, TokenStream) -> TokenStream> {
+        match (opts.clamp, order) {
+            (false, _) => None,
+            (true, 0) => Some(&saturate),
+            (true, _) => Some(&finite),
+        }
+    };
+
+    let mut out = TokenStream::new();
+    for (order, f) in plan.direct.iter().enumerate() {
+        let fname = Ident::new(
+            &format!("{}{}", opts.name, suffixes[order]),
+            Span::call_site(),
+        );
+        let body = p.body(f, wrap_for(order))?;
+        let unused_gamma =
+            (!f.reads(|o| matches!(o, Operand::Param(_)))).then(|| quote!(let _ = gamma;));
+        let unused_t = (!f.reads(|o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
+        let doc: Vec<String> = if order == 0 {
+            // The doc lines hold the model's names and file name: untrusted text.
+            opts.doc
+                .iter()
+                .map(|l| {
+                    if l.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" {}", rust_doc(l))
+                    }
+                })
+                .collect()
+        } else {
+            vec![format!(
+                " {} [`{}`] (exact, by symbolic differentiation).",
+                what[order], opts.name
+            )]
+        };
+        out.extend(quote! {
+            #(#[doc = #doc])*
+            #[inline]
+            #[must_use]
+            #[allow(clippy::approx_constant)]
+            pub fn #fname(gamma: &[#ty; #n], t: #ty) -> [#ty; #dim] {
+                #unused_gamma
+                #unused_t
+                #body
+            }
+        });
+    }
+
+    // The partially evaluated form.
+    let init_body = {
+        let lines = p.statements(&plan.init)?;
+        let outs = plan
+            .init
+            .outputs
+            .iter()
+            .map(|o| p.operand(o))
+            .collect::<Result<Vec<_>, CodegenError>>()?;
+        let unused =
+            (!plan.init.reads(|o| matches!(o, Operand::Param(_)))).then(|| quote!(let _ = gamma;));
+        quote!(#unused #(#lines)* let state = [#(#outs),*]; Self { state })
+    };
+    let mut methods = Vec::new();
+    let eval_names = ["eval", "eval_dt", "eval_dt2"];
+    let eval_docs = [
+        format!(" [`{}`] at time `t` for this struct's `gamma`.", opts.name),
+        format!(
+            " [`{}_dt`] at time `t` for this struct's `gamma`.",
+            opts.name
+        ),
+        format!(
+            " [`{}_dt2`] at time `t` for this struct's `gamma`.",
+            opts.name
+        ),
+    ];
+    for (order, f) in plan.staged.iter().enumerate() {
+        let m = Ident::new(eval_names[order], Span::call_site());
+        let body = p.body(f, wrap_for(order))?;
+        let unused_t = (!f.reads(|o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
+        let doc = &eval_docs[order];
+        methods.push(quote! {
+            #[doc = #doc]
+            #[inline]
+            #[must_use]
+            pub fn #m(&self, t: #ty) -> [#ty; #dim] {
+                #unused_t
+                #body
+            }
+        });
+    }
+    let consts = support::constants(&p, plan, &strukt)?;
+    let struct_doc = [
+        format!(
+            " [`{}`] partially evaluated on a fixed `gamma`: [`{}::new`] computes every",
+            opts.name,
+            struct_name(&opts.name)
+        ),
+        " sub-expression that does not depend on time once, so that `eval` computes only".into(),
+        " what does (the 1 kHz loop where gamma is fixed for a whole motion).".into(),
+    ];
+    out.extend(quote! {
+        #(#[doc = #struct_doc])*
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct #strukt {
+            state: [#ty; #k],
+        }
+
+        // A learned constant can equal π/2 or e to every printed digit (Φ4's lid turns by
+        // π/2): it is a fitted number, not a misspelt `std` constant.
+        #[allow(clippy::approx_constant)]
+        impl #strukt {
+            /// Whether `gamma` lies in the training box (outside it the model extrapolates).
+            #[inline]
+            #[must_use]
+            pub fn in_training_domain(gamma: &[#ty; #n]) -> bool {
+                let mut inside = true;
+                for (g, [lo, hi]) in gamma.iter().zip(Self::TRAINING_BOX) {
+                    inside &= (lo..=hi).contains(g);
+                }
+                inside
+            }
+
+            /// Computes the time-independent part of every output for `gamma`.
+            #[inline]
+            #[must_use]
+            pub fn new(gamma: &[#ty; #n]) -> Self {
+                #init_body
+            }
+
+            #(#methods)*
+        }
+    });
+    let needs = needed(plan, opts.math);
+    let helpers = support::helpers(&p, &needs);
+    let math = match (opts.math, opts.precision) {
+        (MathLib::Std, _) => String::new(),
+        (MathLib::Builtin, Precision::F64) => {
+            builtin_sections(BUILTIN_F64, "// eqln:section", &needs)
+        }
+        (MathLib::Builtin, Precision::F32) => {
+            builtin_sections(BUILTIN_F32, "// eqln:section", &needs)
+        }
+    };
+    Ok(Parts {
+        items: out,
+        consts,
+        helpers,
+        math,
+    })
+}
+
+/// The generated file in the order it is written.
+struct Parts {
+    /// Functions, the struct and its methods.
+    items: TokenStream,
+    /// The names and domains.
+    consts: TokenStream,
+    /// Private helpers.
+    helpers: TokenStream,
+    /// Built-in math, as written in `math/`.
+    math: String,
+}
+
+/// The file's tokens (also what a proc-macro expands to).
+pub fn tokens(plan: &Plan, opts: &ValidOptions) -> Result<TokenStream, CodegenError> {
+    let parts = items(plan, opts)?;
+    let math: TokenStream = parts
+        .math
+        .parse()
+        .map_err(|e: proc_macro2::LexError| CodegenError::Parse(e.to_string()))?;
+    let mut t = parts.items;
+    t.extend(parts.consts);
+    t.extend(parts.helpers);
+    t.extend(math);
+    Ok(t)
+}
+
+/// The Rust backend: one file for `include!`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RustBackend;
+
+impl Backend for RustBackend {
+    fn emit(&self, plan: &Plan, opts: &ValidOptions) -> Result<Exported, CodegenError> {
+        Ok(Exported {
+            main: source(plan, opts)?,
+            header: None,
+        })
+    }
+}
+
+/// The file as Rust source: each part laid out by `prettyplease`, one empty line between
+/// parts, and the built-in math appended as written (comments included).
+pub fn source(plan: &Plan, opts: &ValidOptions) -> Result<String, CodegenError> {
+    let parts = items(plan, opts)?;
+    let pretty = |t: TokenStream| -> Result<String, CodegenError> {
+        let file: syn::File = syn::parse2(t).map_err(|e| CodegenError::Parse(e.to_string()))?;
+        Ok(prettyplease::unparse(&file))
+    };
+    let mut sections = vec![pretty(parts.items)?, pretty(parts.consts)?];
+    sections.push(pretty(parts.helpers)?);
+    sections.push(parts.math);
+    sections.retain(|s| !s.is_empty());
+    Ok(sections.join("\n"))
+}
