@@ -8,11 +8,27 @@
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::linalg::{backward, cholesky, forward, log_det};
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 
 /// Added to every covariance diagonal, relative to the data's variance in that dimension, so
 /// that no component collapses onto a few samples.
 const REGULARISATION: f64 = 1e-6;
+
+/// Cholesky factorisation (nalgebra's) of the symmetric `d × d` row-major matrix `a`, or
+/// `None` if it is not finite and positive definite.
+fn factor(a: &[f64], d: usize) -> Option<Cholesky<f64, Dyn>> {
+    if !a.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    Cholesky::new(DMatrix::from_row_slice(d, d, a))
+}
+
+/// `vᵀ Σ⁻¹ v = |L⁻¹ v|²` for `Σ = L Lᵀ`.
+fn mahalanobis(chol: &Cholesky<f64, Dyn>, v: &[f64]) -> f64 {
+    chol.l_dirty()
+        .solve_lower_triangular(&DVector::from_column_slice(v))
+        .map_or(f64::INFINITY, |z| z.norm_squared())
+}
 
 /// A fitted mixture, ready to predict.
 #[derive(Clone, Debug)]
@@ -20,8 +36,8 @@ pub struct Gmr {
     inputs: usize,
     weights: Vec<f64>,
     means: Vec<Vec<f64>>,
-    /// Per component: Cholesky factor of the input block `Σ_xx` (row-major, lower).
-    chol_xx: Vec<Vec<f64>>,
+    /// Per component: Cholesky factor of the input block `Σ_xx`.
+    chol_xx: Vec<Cholesky<f64, Dyn>>,
     /// Per component: `Σ_yx Σ_xx⁻¹` (outputs × inputs, row-major).
     gain: Vec<Vec<f64>>,
     /// Per component: `log(π_k) − ½ log det Σ_xx`.
@@ -81,12 +97,12 @@ impl Gmr {
         let mut resp = vec![0.0; n * k];
         for _ in 0..iterations {
             // E step: responsibilities in log space.
-            let factors: Vec<Option<(Vec<f64>, f64)>> = covs
+            let factors: Vec<Option<(Cholesky<f64, Dyn>, f64)>> = covs
                 .iter()
                 .map(|c| {
-                    cholesky(c, d).map(|l| {
-                        let ld = log_det(&l, d);
-                        (l, ld)
+                    factor(c, d).map(|chol| {
+                        let ld = chol.ln_determinant();
+                        (chol, ld)
                     })
                 })
                 .collect();
@@ -94,11 +110,10 @@ impl Gmr {
                 let mut best = f64::NEG_INFINITY;
                 for c in 0..k {
                     let lp = match &factors[c] {
-                        Some((l, ld)) => {
+                        Some((chol, ld)) => {
                             let diff: Vec<f64> =
                                 r.iter().zip(&means[c]).map(|(a, b)| a - b).collect();
-                            let z = forward(l, d, &diff);
-                            weights[c].ln() - 0.5 * ld - 0.5 * z.iter().map(|v| v * v).sum::<f64>()
+                            weights[c].ln() - 0.5 * ld - 0.5 * mahalanobis(chol, &diff)
                         }
                         None => f64::NEG_INFINITY,
                     };
@@ -152,22 +167,23 @@ impl Gmr {
             let sxx: Vec<f64> = (0..dx * dx)
                 .map(|i| covs[c][(i / dx) * d + i % dx])
                 .collect();
-            let l = cholesky(&sxx, dx).unwrap_or_else(|| {
-                let mut id = vec![0.0; dx * dx];
-                for j in 0..dx {
-                    id[j * dx + j] = var[j].sqrt();
-                }
-                id
-            });
+            // A collapsed block falls back to the data's own variances.
+            let chol = factor(&sxx, dx)
+                .or_else(|| {
+                    Cholesky::new(DMatrix::from_diagonal(&DVector::from_column_slice(
+                        &var[..dx],
+                    )))
+                })
+                .unwrap_or_else(|| Cholesky::new_unchecked(DMatrix::identity(dx, dx)));
             // gain row o = Σ_yx[o] Σ_xx⁻¹ = solve(Σ_xx, Σ_xy[:, o])ᵀ
             let mut g = vec![0.0; dy * dx];
             for o in 0..dy {
-                let col: Vec<f64> = (0..dx).map(|a| covs[c][(dx + o) * d + a]).collect();
-                let x = backward(&l, dx, &forward(&l, dx, &col));
-                g[o * dx..(o + 1) * dx].copy_from_slice(&x);
+                let col = DVector::from_iterator(dx, (0..dx).map(|a| covs[c][(dx + o) * d + a]));
+                let x = chol.solve(&col);
+                g[o * dx..(o + 1) * dx].copy_from_slice(x.as_slice());
             }
-            log_norm.push(weights[c].max(1e-300).ln() - 0.5 * log_det(&l, dx));
-            chol_xx.push(l);
+            log_norm.push(weights[c].max(1e-300).ln() - 0.5 * chol.ln_determinant());
+            chol_xx.push(chol);
             gain.push(g);
         }
         Gmr {
@@ -188,8 +204,7 @@ impl Gmr {
         let mut logs = Vec::with_capacity(k);
         for c in 0..k {
             let diff: Vec<f64> = x.iter().zip(&self.means[c]).map(|(a, b)| a - b).collect();
-            let z = forward(&self.chol_xx[c], dx, &diff);
-            logs.push(self.log_norm[c] - 0.5 * z.iter().map(|v| v * v).sum::<f64>());
+            logs.push(self.log_norm[c] - 0.5 * mahalanobis(&self.chol_xx[c], &diff));
         }
         let best = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let h: Vec<f64> = logs.iter().map(|l| (l - best).exp()).collect();

@@ -10,8 +10,10 @@
 // Index loops address several parallel row-major arrays at once; iterators would hide that.
 #![allow(clippy::needless_range_loop)]
 
-use super::linalg::{backward, cholesky, forward, inverse_from_cholesky};
+use nalgebra::{Cholesky, DMatrix, Dyn};
+
 use crate::error::{Error, Result};
+use crate::train::Adam;
 
 /// How a [`Gp`] is fitted.
 #[derive(Clone, Debug, PartialEq)]
@@ -119,9 +121,9 @@ fn kernel(a: &[f64], b: &[f64], inv_l2: &[f64], signal: f64) -> f64 {
 }
 
 /// The noise-free kernel matrix of the rows of `x` (`n × p`).
-fn kernel_matrix(x: &[f64], n: usize, p: usize, hyper: &Hyper) -> Vec<f64> {
+fn kernel_matrix(x: &[f64], n: usize, p: usize, hyper: &Hyper) -> DMatrix<f64> {
     let inv_l2: Vec<f64> = hyper.length_scales.iter().map(|l| 1.0 / (l * l)).collect();
-    let mut k = vec![0.0; n * n];
+    let mut k = DMatrix::zeros(n, n);
     for i in 0..n {
         for j in 0..=i {
             let v = kernel(
@@ -130,24 +132,27 @@ fn kernel_matrix(x: &[f64], n: usize, p: usize, hyper: &Hyper) -> Vec<f64> {
                 &inv_l2,
                 hyper.signal,
             );
-            k[i * n + j] = v;
-            k[j * n + i] = v;
+            k[(i, j)] = v;
+            k[(j, i)] = v;
         }
     }
     k
 }
 
-/// Cholesky factor of `k + noise·I`, adding jitter tenfold (up to 1e-4 of the signal) when
-/// rounding makes the matrix indefinite. Returns the factor and the noise actually used.
-fn factor(k: &[f64], n: usize, noise: f64, signal: f64) -> Option<(Vec<f64>, f64)> {
+/// Cholesky factorisation (nalgebra's) of `k + noise·I`, adding jitter tenfold (up to 1e-4 of
+/// the signal) when rounding makes the matrix indefinite. Returns it and the noise used.
+fn factor(k: &DMatrix<f64>, noise: f64, signal: f64) -> Option<(Cholesky<f64, Dyn>, f64)> {
+    if !k.iter().all(|v| v.is_finite()) || !noise.is_finite() {
+        return None;
+    }
     let mut extra = 0.0;
     loop {
-        let mut a = k.to_vec();
-        for i in 0..n {
-            a[i * n + i] += noise + extra;
+        let mut a = k.clone();
+        for i in 0..a.nrows() {
+            a[(i, i)] += noise + extra;
         }
-        if let Some(l) = cholesky(&a, n) {
-            return Some((l, noise + extra));
+        if let Some(c) = Cholesky::new(a) {
+            return Some((c, noise + extra));
         }
         extra = if extra == 0.0 {
             1e-10 * signal
@@ -160,17 +165,13 @@ fn factor(k: &[f64], n: usize, noise: f64, signal: f64) -> Option<(Vec<f64>, f64
     }
 }
 
-/// `K⁻¹ y` for each column of `y` (`n × d` row-major).
-fn solve_columns(l: &[f64], n: usize, y: &[f64], d: usize) -> Vec<f64> {
-    let mut alpha = vec![0.0; n * d];
-    for o in 0..d {
-        let col: Vec<f64> = (0..n).map(|i| y[i * d + o]).collect();
-        let a = backward(l, n, &forward(l, n, &col));
-        for i in 0..n {
-            alpha[i * d + o] = a[i];
-        }
-    }
-    alpha
+/// `K⁻¹ y` for each column of `y` (`n × d` row-major), row-major again.
+fn solve_columns(chol: &Cholesky<f64, Dyn>, n: usize, y: &[f64], d: usize) -> Vec<f64> {
+    let alpha = chol.solve(&DMatrix::from_row_slice(n, d, y));
+    (0..n)
+        .flat_map(|i| (0..d).map(move |o| (i, o)))
+        .map(|ij| alpha[ij])
+        .collect()
 }
 
 /// Log marginal likelihood summed over the `d` outputs and its gradient with respect to
@@ -184,25 +185,25 @@ fn likelihood_and_gradient(
     hyper: &Hyper,
 ) -> Option<(f64, Vec<f64>)> {
     let kf = kernel_matrix(x, n, p, hyper);
-    let (l, noise) = factor(&kf, n, hyper.noise, hyper.signal)?;
-    let alpha = solve_columns(&l, n, y, d);
+    let (chol, noise) = factor(&kf, hyper.noise, hyper.signal)?;
+    let alpha = solve_columns(&chol, n, y, d);
     let fit: f64 = alpha.iter().zip(y).map(|(a, b)| a * b).sum();
-    let log_det: f64 = (0..n).map(|i| 2.0 * l[i * n + i].ln()).sum();
+    let log_det = chol.ln_determinant();
     let value = -0.5 * fit
         - 0.5 * d as f64 * log_det
         - 0.5 * (n * d) as f64 * (2.0 * std::f64::consts::PI).ln();
     // dL/dθ = ½ tr(W ∂K/∂θ) with W = Σ_o α_o α_oᵀ − d K⁻¹.
-    let inv = inverse_from_cholesky(&l, n);
+    let inv = chol.inverse();
     let inv_l2: Vec<f64> = hyper.length_scales.iter().map(|v| 1.0 / (v * v)).collect();
     let mut grad = vec![0.0; p + 2];
     let mut trace_w = 0.0;
     for i in 0..n {
         for j in 0..=i {
             let aa: f64 = (0..d).map(|o| alpha[i * d + o] * alpha[j * d + o]).sum();
-            let w = aa - d as f64 * inv[i * n + j];
+            let w = aa - d as f64 * inv[(i, j)];
             // Off-diagonal pairs appear twice in the trace.
             let m = if i == j { 1.0 } else { 2.0 };
-            let wk = m * w * kf[i * n + j];
+            let wk = m * w * kf[(i, j)];
             grad[p] += 0.5 * wk;
             for k in 0..p {
                 let diff = x[i * p + k] - x[j * p + k];
@@ -250,10 +251,10 @@ impl Gp {
         // Start: unit length-scales (the inputs are standardised), unit signal, 1 % noise.
         let mut theta = vec![0.0; p + 2];
         theta[p + 1] = (1e-2f64).ln();
-        let (mut m, mut v) = (vec![0.0; p + 2], vec![0.0; p + 2]);
-        let (b1, b2) = (0.9f64, 0.999f64);
+        // The trainer's Adam, descending the negative log likelihood.
+        let mut adam = Adam::new(p + 2);
         let mut best: Option<(f64, Vec<f64>)> = None;
-        for step in 1..=config.iterations {
+        for _ in 0..config.iterations {
             let hyper = Hyper::from_log(&theta, p, config.min_noise);
             let Some((value, grad)) = likelihood_and_gradient(&fx, &fy, nf, p, d, &hyper) else {
                 break;
@@ -261,13 +262,8 @@ impl Gp {
             if best.as_ref().is_none_or(|(b, _)| value > *b) {
                 best = Some((value, theta.clone()));
             }
-            for k in 0..p + 2 {
-                m[k] = b1 * m[k] + (1.0 - b1) * grad[k];
-                v[k] = b2 * v[k] + (1.0 - b2) * grad[k] * grad[k];
-                let mh = m[k] / (1.0 - b1.powi(step as i32));
-                let vh = v[k] / (1.0 - b2.powi(step as i32));
-                theta[k] += config.learning_rate * mh / (vh.sqrt() + 1e-12);
-            }
+            let descent: Vec<f64> = grad.iter().map(|g| -g).collect();
+            adam.step(&mut theta, &descent, config.learning_rate);
             // Keep the noise at its floor instead of letting log σ_n² run off.
             theta[p + 1] = theta[p + 1].max(config.min_noise.ln());
         }
@@ -279,13 +275,13 @@ impl Gp {
         let (x, y) = rows(&idx);
         let n = idx.len();
         let kf = kernel_matrix(&x, n, p, &hyper);
-        let (l, noise) = factor(&kf, n, hyper.noise, hyper.signal).ok_or_else(|| {
+        let (chol, noise) = factor(&kf, hyper.noise, hyper.signal).ok_or_else(|| {
             bad(format!(
                 "the kernel matrix of {n} samples is not positive definite at the fitted \
                  hyper-parameters"
             ))
         })?;
-        let alpha = solve_columns(&l, n, &y, d);
+        let alpha = solve_columns(&chol, n, &y, d);
         Ok(Gp {
             x,
             alpha,

@@ -4,5 +4,4 @@
 
 pub mod gmr;
 pub mod gp;
-mod linalg;
 pub mod mlp;

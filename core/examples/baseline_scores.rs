@@ -1,0 +1,75 @@
+//! The GP and GMR baselines of `eqln reproduce` (full schedules) on every built-in task: the
+//! training and extrapolation MSE of each, printed to full precision so that two versions of
+//! the baselines' numerics can be compared digit by digit.
+//!
+//! `cargo run --release -p eqln-core --example baseline_scores`
+
+use eqln_core::baselines::gmr::Gmr;
+use eqln_core::baselines::gp::{Gp, GpConfig};
+use eqln_core::data::{BuiltinTask, Split, Task};
+
+/// `[gamma…, t] → outputs` rows of the training demonstrations.
+fn training_rows(task: &Task) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let d = task.outputs.len();
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for (_, demo) in task.demos_in(Split::Training) {
+        for (i, &t) in demo.time.iter().enumerate() {
+            let mut row = demo.gamma.clone();
+            row.push(t);
+            x.push(row);
+            y.push(demo.values[i * d..(i + 1) * d].to_vec());
+        }
+    }
+    (x, y)
+}
+
+/// The mean over `split`'s demonstrations of each one's MSE under `predict`.
+fn mse(task: &Task, split: Split, predict: &dyn Fn(&[f64]) -> Vec<f64>) -> f64 {
+    let d = task.outputs.len();
+    let per_demo: Vec<f64> = task
+        .demos_in(split)
+        .map(|(_, demo)| {
+            let mut sum = 0.0;
+            for (i, &t) in demo.time.iter().enumerate() {
+                let mut x = demo.gamma.clone();
+                x.push(t);
+                let want = &demo.values[i * d..(i + 1) * d];
+                sum += predict(&x)
+                    .iter()
+                    .zip(want)
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>();
+            }
+            sum / (demo.len() * d) as f64
+        })
+        .collect();
+    per_demo.iter().sum::<f64>() / per_demo.len().max(1) as f64
+}
+
+fn main() {
+    for kind in BuiltinTask::ALL {
+        let task = kind.task();
+        let (x, y) = training_rows(&task);
+        match Gp::fit(&x, &y, &GpConfig::default()) {
+            Ok(gp) => {
+                let f = |q: &[f64]| gp.predict(q);
+                println!(
+                    "{:5} GP  training {:.15e}  extrapolation {:.15e}  log likelihood {:.15e}",
+                    kind.name(),
+                    mse(&task, Split::Training, &f),
+                    mse(&task, Split::Extrapolation, &f),
+                    gp.log_likelihood()
+                );
+            }
+            Err(e) => println!("{:5} GP  failed: {e}", kind.name()),
+        }
+        let gmr = Gmr::fit(&x, &y, 30, 100, 0);
+        let f = |q: &[f64]| gmr.predict(q);
+        println!(
+            "{:5} GMR training {:.15e}  extrapolation {:.15e}",
+            kind.name(),
+            mse(&task, Split::Training, &f),
+            mse(&task, Split::Extrapolation, &f)
+        );
+    }
+}
