@@ -1,7 +1,7 @@
 //! The Rust backend: `pub fn traj(gamma: &[f64; N], t: f64) -> [f64; D]`, its time derivatives,
 //! the partially evaluated `Traj` and the model's domains, built as tokens with `quote` (the
 //! same tokens a proc-macro expands) and laid out by `prettyplease` alone: the layout is
-//! prettyplease's, which `rustfmt` may change but only in whitespace (tested).
+//! prettyplease's, which `rustfmt` may re-lay out but not otherwise change (tested).
 //!
 //! [`syntax`] spells statements, [`support`] the helpers and constants; this file assembles the
 //! items.
