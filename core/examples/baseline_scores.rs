@@ -8,21 +8,6 @@ use eqln_core::baselines::gmr::Gmr;
 use eqln_core::baselines::gp::{Gp, GpConfig};
 use eqln_core::data::{BuiltinTask, Split, Task};
 
-/// `[gamma…, t] → outputs` rows of the training demonstrations.
-fn training_rows(task: &Task) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-    let d = task.outputs.len();
-    let (mut x, mut y) = (Vec::new(), Vec::new());
-    for (_, demo) in task.demos_in(Split::Training) {
-        for (i, &t) in demo.time.iter().enumerate() {
-            let mut row = demo.gamma.clone();
-            row.push(t);
-            x.push(row);
-            y.push(demo.values[i * d..(i + 1) * d].to_vec());
-        }
-    }
-    (x, y)
-}
-
 /// The mean over `split`'s demonstrations of each one's MSE under `predict`.
 fn mse(task: &Task, split: Split, predict: &dyn Fn(&[f64]) -> Vec<f64>) -> f64 {
     let d = task.outputs.len();
@@ -49,7 +34,7 @@ fn mse(task: &Task, split: Split, predict: &dyn Fn(&[f64]) -> Vec<f64>) -> f64 {
 fn main() {
     for kind in BuiltinTask::ALL {
         let task = kind.task();
-        let (x, y) = training_rows(&task);
+        let (x, y) = task.rows(Split::Training);
         match Gp::fit(&x, &y, &GpConfig::default()) {
             Ok(gp) => {
                 let f = |q: &[f64]| gp.predict(q);

@@ -171,4 +171,20 @@ impl Task {
     pub fn count(&self, split: Split) -> usize {
         self.splits.iter().filter(|&&s| s == split).count()
     }
+
+    /// Every sample of one split as a regression row: inputs `[gamma…, t]` and the outputs
+    /// (what the baselines fit).
+    pub fn rows(&self, split: Split) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let d = self.outputs.len();
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        for (_, demo) in self.demos_in(split) {
+            for (i, &t) in demo.time.iter().enumerate() {
+                let mut row = demo.gamma.clone();
+                row.push(t);
+                x.push(row);
+                y.push(demo.values[i * d..(i + 1) * d].to_vec());
+            }
+        }
+        (x, y)
+    }
 }

@@ -196,20 +196,6 @@ fn without_gamma(task: &Task) -> Task {
 }
 
 /// `[γ, t] → outputs` rows of the training demonstrations.
-fn training_rows(task: &Task) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-    let d = task.outputs.len();
-    let (mut x, mut y) = (Vec::new(), Vec::new());
-    for (_, demo) in task.demos_in(Split::Training) {
-        for (i, &t) in demo.time.iter().enumerate() {
-            let mut row = demo.gamma.clone();
-            row.push(t);
-            x.push(row);
-            y.push(demo.values[i * d..(i + 1) * d].to_vec());
-        }
-    }
-    (x, y)
-}
-
 fn train(task: &Task, config: &TrainConfig, ctx: &FitContext) -> Result<Model> {
     let (report, _) = super::super::train_in(ctx.bars, task, config, ctx.quiet)?;
     Ok(report.model)
@@ -261,13 +247,13 @@ pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64
         }
         Method::Mlp => Fitted::Network(train(task, &mlp_config(&default()), ctx)?),
         Method::Gp => {
-            let (x, y) = training_rows(task);
+            let (x, y) = task.rows(Split::Training);
             let gp = Gp::fit(&x, &y, &gp_config(ctx.quick))
                 .with_context(|| format!("fitting the Gaussian process on {}", task.name))?;
             Fitted::Gp(Box::new(gp))
         }
         Method::Gmr => {
-            let (x, y) = training_rows(task);
+            let (x, y) = task.rows(Split::Training);
             let (k, iterations) = gmr_schedule(ctx.quick);
             Fitted::Gmr(Gmr::fit(&x, &y, k, iterations, ctx.seed.unwrap_or(0)))
         }
