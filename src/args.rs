@@ -302,14 +302,13 @@ pub enum ReproduceTaskArg {
 impl ReproduceTaskArg {
     /// The tasks it names.
     pub fn kinds(self) -> Vec<BuiltinTask> {
-        let one = |t: TaskArg| vec![t.kind()];
         match self {
             ReproduceTaskArg::All => BuiltinTask::ALL.to_vec(),
-            ReproduceTaskArg::Toy => one(TaskArg::Toy),
-            ReproduceTaskArg::Phi1 => one(TaskArg::Phi1),
-            ReproduceTaskArg::Phi2 => one(TaskArg::Phi2),
-            ReproduceTaskArg::Phi3 => one(TaskArg::Phi3),
-            ReproduceTaskArg::Phi4 => one(TaskArg::Phi4),
+            ReproduceTaskArg::Toy => vec![BuiltinTask::Toy],
+            ReproduceTaskArg::Phi1 => vec![BuiltinTask::Phi1],
+            ReproduceTaskArg::Phi2 => vec![BuiltinTask::Phi2],
+            ReproduceTaskArg::Phi3 => vec![BuiltinTask::Phi3],
+            ReproduceTaskArg::Phi4 => vec![BuiltinTask::Phi4],
         }
     }
 }

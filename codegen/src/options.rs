@@ -100,7 +100,7 @@ pub fn struct_name(name: &str) -> String {
 }
 
 /// Checks that `name` is a lower-case identifier valid in Rust and C.
-pub fn check_name(name: &str) -> Result<(), CodegenError> {
+fn check_name(name: &str) -> Result<(), CodegenError> {
     let ok = !name.is_empty()
         && name.starts_with(|c: char| c.is_ascii_lowercase() || c == '_')
         && name

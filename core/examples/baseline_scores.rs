@@ -7,25 +7,23 @@
 use eqln_core::baselines::gmr::Gmr;
 use eqln_core::baselines::gp::{Gp, GpConfig};
 use eqln_core::data::{BuiltinTask, Split, Task};
+use eqln_core::train::loss;
 
 /// The mean over `split`'s demonstrations of each one's MSE under `predict`.
 fn mse(task: &Task, split: Split, predict: &dyn Fn(&[f64]) -> Vec<f64>) -> f64 {
-    let d = task.outputs.len();
     let per_demo: Vec<f64> = task
         .demos_in(split)
         .map(|(_, demo)| {
-            let mut sum = 0.0;
-            for (i, &t) in demo.time.iter().enumerate() {
-                let mut x = demo.gamma.clone();
-                x.push(t);
-                let want = &demo.values[i * d..(i + 1) * d];
-                sum += predict(&x)
-                    .iter()
-                    .zip(want)
-                    .map(|(a, b)| (a - b).powi(2))
-                    .sum::<f64>();
-            }
-            sum / (demo.len() * d) as f64
+            let pred: Vec<f64> = demo
+                .time
+                .iter()
+                .flat_map(|&t| {
+                    let mut x = demo.gamma.clone();
+                    x.push(t);
+                    predict(&x)
+                })
+                .collect();
+            loss::mse(&pred, &demo.values)
         })
         .collect();
     per_demo.iter().sum::<f64>() / per_demo.len().max(1) as f64

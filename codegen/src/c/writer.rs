@@ -135,11 +135,6 @@ impl CWriter {
         self.line(&text);
     }
 
-    /// Text written as it is (already laid out, e.g. the built-in math source).
-    pub fn verbatim(&mut self, text: &str) {
-        self.out.push_str(text);
-    }
-
     /// The built-in math source with `storage` on its top-level functions: the source is
     /// written with `static` on each of them, the only top-level lines that begin with it.
     pub fn builtin_math(&mut self, text: &str, storage: Storage) {

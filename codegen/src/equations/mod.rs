@@ -16,18 +16,6 @@ pub enum Format {
     Sympy,
 }
 
-impl Format {
-    /// Parses `text`, `latex` or `sympy`.
-    pub fn from_name(name: &str) -> Option<Format> {
-        match name {
-            "text" => Some(Format::Text),
-            "latex" => Some(Format::Latex),
-            "sympy" => Some(Format::Sympy),
-            _ => None,
-        }
-    }
-}
-
 /// Input and output names for printing.
 #[derive(Clone, Debug)]
 pub struct Names {

@@ -134,8 +134,7 @@ fn items(plan: &Plan, opts: &ValidOptions) -> Result<Parts, CodegenError> {
     let struct_doc = [
         format!(
             " [`{}`] partially evaluated on a fixed `gamma`: [`{}::new`] computes every",
-            opts.name,
-            struct_name(&opts.name)
+            opts.name, strukt
         ),
         " sub-expression that does not depend on time once, so that `eval` computes only".into(),
         " what does (the 1 kHz loop where gamma is fixed for a whole motion).".into(),

@@ -50,19 +50,6 @@ pub enum Preset {
 }
 
 impl Preset {
-    /// Parses `paper` or `default`.
-    pub fn from_name(name: &str) -> Result<Preset> {
-        match name {
-            "paper" => Ok(Preset::Paper),
-            "default" => Ok(Preset::Default),
-            _ => Err(Error::Unknown {
-                what: "preset",
-                name: name.into(),
-                known: "default, paper".into(),
-            }),
-        }
-    }
-
     /// The preset's name.
     pub fn name(self) -> &'static str {
         match self {
