@@ -103,6 +103,10 @@ fn train_on_csv_written_by_dataset() {
     let d = dir.path();
     let hint = ok(&eqln(&["dataset", "--task", "phi1", "-o", "phi1.csv"], d));
     assert!(hint.contains("--train-box g1=0.155"), "{hint}");
+    // `-` is not taken for a file name.
+    let refused = err(&eqln(&["dataset", "--task", "phi1", "-o", "-"], d));
+    assert!(refused.contains("not standard output"), "{refused}");
+    assert!(!d.join("-").exists());
     ok(&eqln(
         &[
             "train",
@@ -393,6 +397,8 @@ fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
         "MLP (2×16 tanh)",
         "GP (RBF, ARD)",
         "GMR (5 components)",
+        "TP-GMM (5 components, given test frames)",
+        "CNMP (4×128, 300 steps)",
     ];
     // Every method has a row of finite scores: 4 MSEs, 4 highest-point errors (Φ1), seconds.
     for method in methods {
@@ -407,14 +413,19 @@ fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
             assert!(v.is_finite() && v >= 0.0, "{row}");
         }
     }
-    for rival in ["EQLN without γ", "MLP", "GP", "GMR"] {
+    for rival in ["EQLN without γ", "MLP", "GP", "GMR", "TP-GMM", "CNMP"] {
         assert!(
             report.lines().any(|l| l.starts_with(&format!("| {rival}"))
                 && (l.contains("| yes |") || l.contains("| **no** |"))),
             "no verdict for {rival}:\n{report}"
         );
     }
-    for figure in ["phi1-trajectories", "phi1-mse", "phi1-pareto"] {
+    for figure in [
+        "phi1-trajectories",
+        "phi1-mse",
+        "phi1-pareto",
+        "phi1-cnmp-loss",
+    ] {
         assert!(report.contains(&format!("({figure}.png)")), "{report}");
         let png = std::fs::read(d.join(format!("r/{figure}.png"))).unwrap();
         assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{figure}.png is not a PNG");
@@ -429,6 +440,13 @@ fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
                     "{figure}.svg: {output}"
                 );
             }
+            continue;
+        }
+        if figure.ends_with("cnmp-loss") {
+            assert!(
+                svg.contains("training steps"),
+                "{figure}.svg has no step axis"
+            );
             continue;
         }
         for method in methods
@@ -468,6 +486,9 @@ fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
     ));
     let toy = std::fs::read_to_string(d.join("t/report.md")).unwrap();
     assert!(toy.contains("Ground truth"), "{toy}");
+    // TP-GMM needs positions to put frames at; the 1-D toy function has none.
+    assert!(toy.contains("| CNMP (4×128, 300 steps) |"), "{toy}");
+    assert!(!toy.contains("| TP-GMM"), "{toy}");
     let err = usage_err(&eqln(
         &["reproduce", "--task", "phi9", "--quick", "--out", "r2"],
         d,

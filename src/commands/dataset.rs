@@ -10,6 +10,13 @@ use crate::args::{DatasetArgs, SplitArg};
 use crate::source::builtin;
 
 pub fn run(args: DatasetArgs) -> Result<ExitCode> {
+    // `-` reads as "standard output" elsewhere (eqln-export); here it would silently become a
+    // file named `-`.
+    if args.output.as_os_str() == "-" {
+        anyhow::bail!(
+            "--output -: eqln dataset writes a CSV file, not standard output; give a file name"
+        );
+    }
     let (_, mut task) = builtin(args.task);
     if let Some(split) = args.split {
         let keep = match split {

@@ -2,6 +2,8 @@
 //! Regression ([`gmr`]), Gaussian-process regression ([`gp`]) and a plain tanh MLP trained by
 //! eqln's own trainer ([`mlp`]).
 
+pub mod cnmp;
 pub mod gmr;
 pub mod gp;
 pub mod mlp;
+pub mod tpgmm;

@@ -10,6 +10,7 @@ use std::f64::consts::PI;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::frames::FramePoint;
 use super::task::{Demonstration, Task};
 use crate::domain::{Domain, Workspace};
 use crate::error::{Error, Result};
@@ -161,6 +162,22 @@ impl BuiltinTask {
             ],
             // Table 1: 0.06 ≤ g ≤ 0.6 (10), training 0.24 ≤ g ≤ 0.48 (5).
             BuiltinTask::Phi4 => vec![axis(0.06, 0.6, 10, 3, 7)],
+        }
+    }
+
+    /// The reference frames the paper gives TP-GMM: for Φ1–Φ3 three, at the beginning, the
+    /// middle (the highest point, the largest z) and the end of the motion (§4, §4.1, §4.3);
+    /// for Φ4 two, at the beginning and the end (§4.4). The toy
+    /// function has no positions to put a frame at, so `None`: TP-GMM is not run on it.
+    pub fn tp_gmm_frames(self) -> Option<Vec<FramePoint>> {
+        match self {
+            BuiltinTask::Toy => None,
+            BuiltinTask::Phi1 | BuiltinTask::Phi2 | BuiltinTask::Phi3 => Some(vec![
+                FramePoint::Begin,
+                FramePoint::Highest(2),
+                FramePoint::End,
+            ]),
+            BuiltinTask::Phi4 => Some(vec![FramePoint::Begin, FramePoint::End]),
         }
     }
 

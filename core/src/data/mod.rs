@@ -1,10 +1,13 @@
-//! Demonstrations: the task type, the paper's built-in tasks, CSV files, and training samples.
+//! Demonstrations: the task type, the paper's built-in tasks, CSV files, training samples, and
+//! the reference frames TP-GMM is given.
 
 pub mod builtin;
 pub mod csv_file;
+pub mod frames;
 mod samples;
 mod task;
 
 pub use builtin::{BuiltinTask, NetworkPreset};
+pub use frames::FramePoint;
 pub use samples::Samples;
 pub use task::{Demonstration, Split, Task};

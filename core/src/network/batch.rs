@@ -35,7 +35,9 @@ impl BatchWorkspace {
             .map(|c| c.outputs())
             .max()
             .unwrap_or(0)
-            .max(network.arch.outputs);
+            .max(network.arch.outputs)
+            // The input gradient of [`Network::backward_batch_to_input`] lands here too.
+            .max(network.arch.inputs);
         let widest_pre = hidden
             .iter()
             .map(|c| c.pre_activations())
@@ -125,6 +127,33 @@ impl Network {
         grad_result: &[f64],
         grad: &mut [f64],
     ) {
+        self.backward(x, n, ws, grad_result, grad, false);
+    }
+
+    /// [`Network::backward_batch`] that also returns dLoss/dInput (`[s][inputs]`), for a
+    /// network whose inputs are another network's outputs (the CNMP baseline's decoder reads
+    /// its encoder's latent).
+    pub fn backward_batch_to_input<'w>(
+        &self,
+        x: &[f64],
+        n: usize,
+        ws: &'w mut BatchWorkspace,
+        grad_result: &[f64],
+        grad: &mut [f64],
+    ) -> &'w [f64] {
+        self.backward(x, n, ws, grad_result, grad, true);
+        &ws.grad_out[..n * self.arch.inputs]
+    }
+
+    fn backward(
+        &self,
+        x: &[f64],
+        n: usize,
+        ws: &mut BatchWorkspace,
+        grad_result: &[f64],
+        grad: &mut [f64],
+        input_grad: bool,
+    ) {
         let layers = self.arch.hidden.len();
         for l in (0..=layers).rev() {
             let shape = self.shapes[l];
@@ -184,7 +213,7 @@ impl Network {
             let input: &[f64] = if l == 0 { x } else { &ws.out[l - 1] };
             let (gw, gb) = grad[shape.weights..shape.bias + rows].split_at_mut(rows * cols);
             let w = &self.params[shape.weight_range()];
-            let need_input_grad = l > 0;
+            let need_input_grad = l > 0 || input_grad;
             // The layer input's gradient goes to grad_out, which this layer no longer reads.
             let gx = &mut ws.grad_out[..if need_input_grad { n * cols } else { 0 }];
             gx.fill(0.0);

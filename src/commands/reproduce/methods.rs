@@ -4,30 +4,40 @@
 use std::time::Instant;
 
 use anyhow::{Context, Result};
+use eqln_core::baselines::cnmp::{Cnmp, CnmpConfig, LossPoint, PAPER_LAYERS, PAPER_WIDTH};
 use eqln_core::baselines::gmr::Gmr;
 use eqln_core::baselines::gp::{Gp, GpConfig};
-use eqln_core::baselines::mlp::{mlp_config, MLP_LAYERS, MLP_WIDTH};
-use eqln_core::data::{BuiltinTask, Demonstration, Split, Task};
+use eqln_core::baselines::mlp::{mlp_config, MLP_LAYERS, MLP_MAX_RESTARTS, MLP_WIDTH};
+use eqln_core::baselines::tpgmm::{FramedDemonstration, TpGmm, TpGmmConfig};
+use eqln_core::data::frames::origins;
+use eqln_core::data::{BuiltinTask, Demonstration, FramePoint, Split, Task};
 use eqln_core::model::Model;
 use eqln_core::search::{SearchConfig, SearchSpace, UnitSet};
 use eqln_core::train::{Preset, TrainConfig};
 use eqln_core::units::UnitKind;
-use indicatif::MultiProgress;
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
 /// The paper's TP-GMM uses 30 components (§4).
 pub const GMR_COMPONENTS: usize = 30;
 /// EM steps of the GMR baseline (ours).
 pub const GMR_ITERATIONS: usize = 100;
+/// CNMP's training steps here (ours; the paper's 3·10⁶ would take hours on this machine):
+/// the budget at which its training loss has flattened on every Φ task (the loss-curve
+/// figures of docs/results.md).
+pub const CNMP_STEPS: usize = 40_000;
+/// CNMP's steps under `--quick`.
+const CNMP_QUICK_STEPS: usize = 300;
 
 /// One method of the comparison.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
     /// TP-EQLN with a preset's configuration.
     TpEqln(Preset),
-    /// The paper's network (Table 2) on eqln's single-architecture schedule, with the task
-    /// parameters removed (Fig. 5).
+    /// The paper's network (Table 2) on eqln's single-architecture schedule (at most
+    /// [`MLP_MAX_RESTARTS`] starts), with the task parameters removed (Fig. 5).
     WithoutGamma,
-    /// The paper's network (Table 2) on eqln's single-architecture schedule with one unit type
+    /// The paper's network (Table 2) on eqln's single-architecture schedule (at most
+    /// [`MLP_MAX_RESTARTS`] starts) with one unit type
     /// removed from every hidden layer (§3.6).
     Ablation(UnitKind),
     /// Two tanh layers trained by the same trainer.
@@ -36,6 +46,10 @@ pub enum Method {
     Gp,
     /// Gaussian Mixture Regression.
     Gmr,
+    /// The paper's TP-GMM, given the frames of every demonstration it is scored on.
+    TpGmm,
+    /// The paper's CNMP, conditioned on the start point.
+    Cnmp,
 }
 
 /// The unit types the activation ablation removes, with the label the report uses.
@@ -55,8 +69,23 @@ impl Method {
             Method::WithoutGamma,
         ];
         v.extend(ABLATED.iter().map(|(k, _)| Method::Ablation(*k)));
-        v.extend([Method::Mlp, Method::Gp, Method::Gmr]);
+        v.extend([
+            Method::Mlp,
+            Method::Gp,
+            Method::Gmr,
+            Method::TpGmm,
+            Method::Cnmp,
+        ]);
         v
+    }
+
+    /// The methods run on `kind`: every one, but TP-GMM only where the task has frames
+    /// ([`BuiltinTask::tp_gmm_frames`]; the toy function has none).
+    pub fn all_for(kind: BuiltinTask) -> Vec<Method> {
+        Method::all()
+            .into_iter()
+            .filter(|m| *m != Method::TpGmm || kind.tp_gmm_frames().is_some())
+            .collect()
     }
 
     /// Whether the plots show this method (the ablations appear in the tables only).
@@ -68,7 +97,12 @@ impl Method {
     pub fn is_rival(self) -> bool {
         matches!(
             self,
-            Method::WithoutGamma | Method::Mlp | Method::Gp | Method::Gmr
+            Method::WithoutGamma
+                | Method::Mlp
+                | Method::Gp
+                | Method::Gmr
+                | Method::TpGmm
+                | Method::Cnmp
         )
     }
 
@@ -87,6 +121,14 @@ impl Method {
             Method::Mlp => format!("MLP ({MLP_LAYERS}×{MLP_WIDTH} tanh)"),
             Method::Gp => "GP (RBF, ARD)".into(),
             Method::Gmr => format!("GMR ({} components)", gmr_schedule(quick).0),
+            Method::TpGmm => format!(
+                "TP-GMM ({} components, given test frames)",
+                gmr_schedule(quick).0
+            ),
+            Method::Cnmp => format!(
+                "CNMP ({PAPER_LAYERS}×{PAPER_WIDTH}, {} steps)",
+                cnmp_steps(quick)
+            ),
         }
     }
 }
@@ -101,11 +143,16 @@ pub enum Fitted {
     Gp(Box<Gp>),
     /// A Gaussian mixture on `[γ, t, outputs]`.
     Gmr(Gmr),
+    /// A TP-GMM with the frames it reads from each demonstration.
+    TpGmm(Box<TpGmm>, Vec<FramePoint>),
+    /// A CNMP, which reads the start point of each demonstration.
+    Cnmp(Box<Cnmp>),
 }
 
 impl Fitted {
-    /// The prediction at task parameters `gamma` and time `t`.
-    pub fn predict(&self, gamma: &[f64], t: f64) -> Vec<f64> {
+    /// The prediction at task parameters `gamma` and time `t`, for the methods that need
+    /// nothing but those.
+    fn predict(&self, gamma: &[f64], t: f64, outputs: usize) -> Vec<f64> {
         let joined = || {
             let mut q = gamma.to_vec();
             q.push(t);
@@ -116,15 +163,42 @@ impl Fitted {
             Fitted::TimeOnly(m) => m.predict(&[], t),
             Fitted::Gp(gp) => gp.predict(&joined()),
             Fitted::Gmr(gmr) => gmr.predict(&joined()),
+            Fitted::TpGmm(..) | Fitted::Cnmp(_) => vec![f64::NAN; outputs],
         }
     }
 
-    /// Predictions for every time step of `demo`, flattened like its values.
-    pub fn predict_demo(&self, demo: &Demonstration) -> Vec<f64> {
-        demo.time
-            .iter()
-            .flat_map(|&t| self.predict(&demo.gamma, t))
-            .collect()
+    /// Predictions for every time step of `demo` (`outputs` values each), flattened like its
+    /// values. TP-GMM reads the demonstration's frames and CNMP its start point, as in the
+    /// paper; a demonstration without them gets NaN.
+    pub fn predict_demo(&self, demo: &Demonstration, outputs: usize) -> Vec<f64> {
+        let missing = || vec![f64::NAN; demo.len() * outputs];
+        match self {
+            Fitted::TpGmm(model, points) => origins(points, demo, outputs)
+                .and_then(|o| model.reproduce(&o, &demo.time))
+                .unwrap_or_else(missing),
+            Fitted::Cnmp(model) => {
+                if demo.is_empty() {
+                    return missing();
+                }
+                let start = [(demo.time[0], demo.value(0, outputs))];
+                model
+                    .predict(&start, &demo.gamma, &demo.time)
+                    .unwrap_or_else(missing)
+            }
+            _ => demo
+                .time
+                .iter()
+                .flat_map(|&t| self.predict(&demo.gamma, t, outputs))
+                .collect(),
+        }
+    }
+
+    /// CNMP's training-loss curve.
+    pub fn loss_curve(&self) -> Option<&[LossPoint]> {
+        match self {
+            Fitted::Cnmp(model) => Some(model.loss_curve()),
+            _ => None,
+        }
     }
 
     /// The trained model, for the methods that have one.
@@ -167,6 +241,14 @@ fn gmr_schedule(quick: bool) -> (usize, usize) {
         (5, 20)
     } else {
         (GMR_COMPONENTS, GMR_ITERATIONS)
+    }
+}
+
+fn cnmp_steps(quick: bool) -> usize {
+    if quick {
+        CNMP_QUICK_STEPS
+    } else {
+        CNMP_STEPS
     }
 }
 
@@ -227,6 +309,13 @@ pub fn search_config(ctx: &FitContext) -> SearchConfig {
 pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64)> {
     let start = Instant::now();
     let default = || schedule(TrainConfig::for_task(Preset::Default, ctx.kind), ctx);
+    // The ablation and the network without γ get the MLP's cap on starts: they are measured
+    // against the search, not tuned, and it keeps `--task all` inside its time budget.
+    let capped = || {
+        let mut c = default();
+        c.restarts = c.restarts.min(MLP_MAX_RESTARTS);
+        c
+    };
     let fitted = match method {
         Method::TpEqln(Preset::Default) => {
             let (model, _) =
@@ -237,9 +326,9 @@ pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64
             let config = schedule(TrainConfig::for_task(preset, ctx.kind), ctx);
             Fitted::Network(train(task, &config, ctx)?)
         }
-        Method::WithoutGamma => Fitted::TimeOnly(train(&without_gamma(task), &default(), ctx)?),
+        Method::WithoutGamma => Fitted::TimeOnly(train(&without_gamma(task), &capped(), ctx)?),
         Method::Ablation(kind) => {
-            let mut config = default();
+            let mut config = capped();
             for layer in &mut config.hidden {
                 *layer.get_mut(kind) = 0;
             }
@@ -256,6 +345,48 @@ pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64
             let (x, y) = task.rows(Split::Training);
             let (k, iterations) = gmr_schedule(ctx.quick);
             Fitted::Gmr(Gmr::fit(&x, &y, k, iterations, ctx.seed.unwrap_or(0)))
+        }
+        Method::TpGmm => {
+            let points = ctx.kind.tp_gmm_frames().unwrap_or_default();
+            let outputs = task.outputs.len();
+            let framed: Vec<FramedDemonstration> = task
+                .demos_in(Split::Training)
+                .filter_map(|(_, demo)| {
+                    origins(&points, demo, outputs)
+                        .map(|o| FramedDemonstration { demo, origins: o })
+                })
+                .collect();
+            let config = TpGmmConfig {
+                components: gmr_schedule(ctx.quick).0,
+                ..TpGmmConfig::default()
+            };
+            let model = TpGmm::fit(&framed, outputs, config)
+                .with_context(|| format!("fitting TP-GMM on {}", task.name))?;
+            Fitted::TpGmm(Box::new(model), points)
+        }
+        Method::Cnmp => {
+            let demos: Vec<&Demonstration> =
+                task.demos_in(Split::Training).map(|(_, d)| d).collect();
+            let config = CnmpConfig {
+                seed: ctx.seed.unwrap_or(0),
+                ..CnmpConfig::paper_network(cnmp_steps(ctx.quick))
+            };
+            let bar = ctx.bars.add(if ctx.quiet {
+                ProgressBar::hidden()
+            } else {
+                ProgressBar::new(config.steps as u64)
+            });
+            bar.set_style(
+                ProgressStyle::with_template("  CNMP {bar:30} {pos}/{len} steps {eta}")
+                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            );
+            let model = Cnmp::fit_with_progress(&demos, task.outputs.len(), &config, &mut |s| {
+                bar.set_position(s as u64)
+            })
+            .with_context(|| format!("training CNMP on {}", task.name));
+            bar.finish_and_clear();
+            ctx.bars.remove(&bar);
+            Fitted::Cnmp(Box::new(model?))
         }
     };
     Ok((fitted, start.elapsed().as_secs_f64()))

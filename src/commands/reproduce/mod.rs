@@ -1,10 +1,9 @@
 //! `eqln reproduce`: the paper's comparison on the built-in tasks, on the same splits — TP-EQLN
 //! with both presets, EQLN without the task parameter (the paper's Fig. 5), the activation
-//! ablation of §3.6, and three baselines (GMR, a tanh MLP, a Gaussian process) — scored on the
-//! training and extrapolation demonstrations and on demonstrations further out than the
-//! paper's range, written as a Markdown report with plots and a CSV of every score.
-//!
-//! CNMP, the paper's fourth comparison, is not implemented.
+//! ablation of §3.6, the paper's two rivals (TP-GMM and CNMP) and three baselines of ours (GMR,
+//! a tanh MLP, a Gaussian process) — scored on the training and extrapolation demonstrations
+//! and on demonstrations further out than the paper's range, written as a Markdown report with
+//! plots and a CSV of every score.
 
 mod methods;
 mod plots;
@@ -41,7 +40,8 @@ fn run_task(
     };
     let mut scored = Vec::new();
     let mut default_model = None;
-    for method in Method::all() {
+    let mut cnmp_curve = None;
+    for method in Method::all_for(kind) {
         let label = method.label(args.quick);
         overall.set_message(format!("{}: {label}", kind.name()));
         let (fitted, seconds) = methods::fit(method, &task, &ctx)
@@ -54,6 +54,9 @@ fn run_task(
             &cases,
             task.outputs.len(),
         ));
+        if let Some(curve) = fitted.loss_curve() {
+            cnmp_curve = Some(curve.to_vec());
+        }
         if method == Method::TpEqln(eqln_core::train::Preset::Default) {
             if let Some(model) = fitted.model() {
                 let path = args.out.join(format!("{}-tp-eqln.json", kind.name()));
@@ -65,7 +68,14 @@ fn run_task(
         }
         overall.inc(1);
     }
-    let figures = plots::draw(&args.out, &task, &cases, &scored, default_model.as_ref())?;
+    let figures = plots::draw(
+        &args.out,
+        &task,
+        &cases,
+        &scored,
+        default_model.as_ref(),
+        cnmp_curve.as_deref(),
+    )?;
     report::write_scores_csv(&args.out, &task, &cases, &scored)?;
     let structure = default_model
         .as_ref()
@@ -78,6 +88,7 @@ fn run_task(
         figures,
         default_model,
         structure,
+        cnmp_curve,
     })
 }
 
@@ -139,7 +150,8 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     } else {
         ProgressDrawTarget::stderr()
     });
-    let overall = bars.add(ProgressBar::new((kinds.len() * Method::all().len()) as u64));
+    let methods: usize = kinds.iter().map(|k| Method::all_for(*k).len()).sum();
+    let overall = bars.add(ProgressBar::new(methods as u64));
     overall.set_style(
         ProgressStyle::with_template("{elapsed_precise} method {pos}/{len} {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),

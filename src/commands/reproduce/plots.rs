@@ -1,6 +1,7 @@
 //! The report's figures, drawn with plotters as SVG and PNG: demonstrations against each
 //! method's prediction for one training and three extrapolation γ (the paper's Figs. 6–9),
-//! MSE per γ with the extrapolation region shaded, and the default model's Pareto fronts.
+//! MSE per γ with the extrapolation region shaded, the default model's Pareto fronts, and
+//! CNMP's training-loss curve.
 //!
 //! PNG text is rendered with the DejaVu Sans font compiled into the binary, so no system font
 //! is needed; both files of a figure are written atomically.
@@ -9,6 +10,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 use anyhow::{anyhow, Context, Result};
+use eqln_core::baselines::cnmp::LossPoint;
 use eqln_core::data::Task;
 use eqln_core::model::{Model, SearchRecord};
 use plotters::coord::Shift;
@@ -38,6 +40,8 @@ fn colour(method: Method) -> RGBColor {
         Method::Mlp => RGBColor(31, 119, 180),
         Method::Gp => RGBColor(44, 160, 44),
         Method::Gmr => RGBColor(140, 86, 75),
+        Method::TpGmm => RGBColor(23, 190, 207),
+        Method::Cnmp => RGBColor(188, 189, 34),
         Method::Ablation(_) => RGBColor(127, 127, 127),
     }
 }
@@ -490,15 +494,72 @@ impl Figure for ParetoFronts<'_> {
     }
 }
 
-/// Draws the task's figures into `dir`; returns the PNG file names for the report (the
-/// Pareto-front figure's is empty when `default` has no front).
+/// CNMP's training loss against steps.
+struct LossCurve<'a> {
+    task: &'a Task,
+    curve: &'a [LossPoint],
+}
+
+impl Figure for LossCurve<'_> {
+    fn size(&self) -> (u32, u32) {
+        (640, 380)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        root.fill(&WHITE)?;
+        let points: Vec<(f64, f64)> = self.curve.iter().map(|p| (p.step as f64, p.loss)).collect();
+        let (x0, x1) = range_of(points.iter().map(|p| p.0));
+        let (y0, y1) = range_of(points.iter().map(|p| p.1));
+        let pad = 0.05 * (y1 - y0);
+        let mut chart = ChartBuilder::on(root)
+            .caption(
+                format!("{}: CNMP training loss", self.task.name),
+                (FAMILY, 18),
+            )
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(56)
+            .build_cartesian_2d(x0.min(0.0)..x1, (y0 - pad)..(y1 + pad))?;
+        chart
+            .configure_mesh()
+            .x_desc("training steps")
+            .y_desc("mean negative log-likelihood per target output")
+            .label_style((FAMILY, 12))
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .draw()?;
+        chart.draw_series(LineSeries::new(
+            points,
+            colour(Method::Cnmp).stroke_width(2),
+        ))?;
+        Ok(())
+    }
+}
+
+/// The task's figures: PNG file names for the report, the Pareto-front figure's empty when the
+/// default model has no front and the loss curve's when CNMP was not run.
+pub struct Figures {
+    /// Demonstrations against predictions.
+    pub trajectories: String,
+    /// MSE per γ.
+    pub mse: String,
+    /// The default model's Pareto fronts.
+    pub pareto: String,
+    /// CNMP's training loss.
+    pub cnmp_loss: String,
+}
+
+/// Draws the task's figures into `dir`.
 pub fn draw(
     dir: &Path,
     task: &Task,
     cases: &[Case],
     scored: &[Scored],
     default: Option<&Model>,
-) -> Result<[String; 3]> {
+    cnmp_curve: Option<&[LossPoint]>,
+) -> Result<Figures> {
     let shown: Vec<&Scored> = scored.iter().filter(|s| s.method.plotted()).collect();
     let trajectories = Trajectories {
         task,
@@ -529,5 +590,18 @@ pub fn draw(
         }
         None => String::new(),
     };
-    Ok([name(&a), name(&b), pareto])
+    let cnmp_loss = match cnmp_curve {
+        Some(curve) if !curve.is_empty() => {
+            let figure = LossCurve { task, curve };
+            let [_, d] = save(&figure, &dir.join(format!("{}-cnmp-loss", task.name)))?;
+            name(&d)
+        }
+        _ => String::new(),
+    };
+    Ok(Figures {
+        trajectories: name(&a),
+        mse: name(&b),
+        pareto,
+        cnmp_loss,
+    })
 }

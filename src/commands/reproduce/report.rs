@@ -5,13 +5,15 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use eqln_codegen::equations::{print, Format, Names};
+use eqln_core::baselines::cnmp::LossPoint;
 use eqln_core::data::{BuiltinTask, Task};
 use eqln_core::expr::model_dag;
 use eqln_core::expr::poly::expand;
 use eqln_core::model::Model;
 use eqln_core::train::Preset;
 
-use super::methods::Method;
+use super::methods::{Method, CNMP_STEPS};
+use super::plots::Figures;
 use super::score::{distance_outside, Case, Region, Scored, BEYOND_MARGIN};
 use super::structure::Finding;
 
@@ -23,13 +25,25 @@ pub struct TaskResult {
     pub cases: Vec<Case>,
     /// Every method's scores, in [`Method::all`] order.
     pub scored: Vec<Scored>,
-    /// File names of the trajectory, MSE and Pareto-front figures (PNG; the last is empty
-    /// when the default model has no front).
-    pub figures: [String; 3],
+    /// The figures' file names.
+    pub figures: Figures,
     /// The TP-EQLN (default preset) model.
     pub default_model: Option<Model>,
     /// Whether its equations have the generating structure.
     pub structure: Vec<Finding>,
+    /// CNMP's training-loss curve.
+    pub cnmp_curve: Option<Vec<LossPoint>>,
+}
+
+/// The mean loss over the second-to-last and the last fifth of a curve's points.
+fn last_fifths(curve: &[LossPoint]) -> Option<[f64; 2]> {
+    let k = curve.len() / 5;
+    if k == 0 {
+        return None;
+    }
+    let mean = |p: &[LossPoint]| p.iter().map(|p| p.loss).sum::<f64>() / p.len() as f64;
+    let n = curve.len();
+    Some([mean(&curve[n - 2 * k..n - k]), mean(&curve[n - k..])])
 }
 
 fn region_name(r: Region) -> &'static str {
@@ -166,13 +180,24 @@ pub fn render(results: &[TaskResult], quick: bool, noise: &str, wall_seconds: f6
          demonstrations. `fit s` is the fit's wall time.\n",
         if quick {
             "`--quick` (a two-family search of 300 epochs, the trainers at 300 epochs and 2 \
-             starts; GMR with 5 components and 20 EM steps; the GP fitted on 150 samples in 30 \
-             steps): a smoke test, not the paper's numbers"
+             starts; GMR and TP-GMM with 5 components, GMR in 20 EM steps; the GP fitted on 150 \
+             samples in 30 steps; CNMP 300 steps): a smoke test, not the paper's numbers"
+                .to_string()
         } else {
-            "full (TP-EQLN default: the structure search of docs/training.md; the paper preset, \
-             the ablation and the network without γ: the Table 2 network and epochs; MLP 2×16 \
-             tanh on the same schedule with at most 4 starts; GP hyper-parameters by 120 Adam \
-             steps on 500 samples, conditioned on 2 000; GMR 30 components, 100 EM steps)"
+            format!(
+                "full (TP-EQLN default: the structure search of docs/training.md; the paper \
+                 preset: the Table 2 network and epochs; the ablation and the network without \
+                 γ: the Table 2 network and epochs with eqln's schedule and at most {starts} \
+                 starts; MLP 2×16 tanh on the same schedule with at most {starts} starts; GP \
+                 hyper-parameters by 120 Adam steps on 500 samples, conditioned on 2 000; GMR 30 \
+                 components, 100 EM steps; TP-GMM (§4) 30 components by EM from a time-based \
+                 start, frames at the beginning, the highest point and the end of Φ1–Φ3 and at \
+                 the beginning and end of Φ4, not run on the toy task, which has no positions to \
+                 put a frame at; CNMP (§4) 4×128 encoder and decoder, Adam at 1e-4, {CNMP_STEPS} \
+                 steps instead of the paper's 3·10⁶, each reproduction conditioned on the \
+                 demonstration's start point)",
+                starts = eqln_core::baselines::mlp::MLP_MAX_RESTARTS
+            )
         },
         BEYOND_MARGIN * 100.0
     );
@@ -200,15 +225,31 @@ pub fn render(results: &[TaskResult], quick: bool, noise: &str, wall_seconds: f6
             body,
             "\n![{0} trajectories]({1})\n\n![{0} MSE per γ]({2})\n",
             r.kind.name(),
-            r.figures[0],
-            r.figures[1]
+            r.figures.trajectories,
+            r.figures.mse
         );
-        if !r.figures[2].is_empty() {
+        if !r.figures.pareto.is_empty() {
             let _ = writeln!(
                 body,
                 "![{0} Pareto fronts of TP-EQLN default]({1})\n",
                 r.kind.name(),
-                r.figures[2]
+                r.figures.pareto
+            );
+        }
+        if !r.figures.cnmp_loss.is_empty() {
+            if let Some([before, last]) = r.cnmp_curve.as_deref().and_then(last_fifths) {
+                let _ = writeln!(
+                    body,
+                    "CNMP's training loss (mean negative log-likelihood per target output, \
+                     standardised units): {last:.3} over the last fifth of its steps, {before:.3} \
+                     over the fifth before.\n"
+                );
+            }
+            let _ = writeln!(
+                body,
+                "![{0} CNMP training loss]({1})\n",
+                r.kind.name(),
+                r.figures.cnmp_loss
             );
         }
         let ours = r
@@ -243,7 +284,11 @@ pub fn render(results: &[TaskResult], quick: bool, noise: &str, wall_seconds: f6
     let _ = writeln!(
         out,
         "\n\"Rivals beaten\" counts (rival, set) pairs, sets extrapolation, beyond and far, rivals \
-         EQLN without γ, MLP, GP and GMR.\n"
+         EQLN without γ, MLP, GP, GMR, TP-GMM (Φ1–Φ4) and CNMP.\n\n\
+         **TP-GMM sees more than the others.** As in the paper, it is given the frames of every \
+         demonstration it is scored on (the extrapolation, beyond and far ones too): the \
+         motion's highest point and end, which the other methods must infer from γ. Its label \
+         says so in every table.\n"
     );
     out.push_str(&body);
     let _ = writeln!(out, "Wall time: {wall_seconds:.0} s.");

@@ -1,0 +1,620 @@
+//! Conditional neural movement primitives (Seker et al., "Conditional Neural Movement
+//! Primitives", RSS 2019), the paper's second rival (§4).
+//!
+//! An encoder maps each observation `(t, ξ(t), γ)` to a latent vector; the latents are averaged;
+//! a decoder maps `(average, γ, query t)` to a mean and a standard deviation per output. Training
+//! maximises the Gaussian log-likelihood of random targets given random observations of the
+//! same training demonstration. Both networks are eqln's own [`Network`] (tanh hidden units, a
+//! linear output layer), trained with eqln's [`Adam`]; the gradient reaches the encoder through
+//! the decoder's input ([`Network::backward_batch_to_input`]).
+//!
+//! Inputs and outputs are standardised with the training data's mean and standard deviation, so
+//! that the paper's learning rate suits every task's units.
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::data::Demonstration;
+use crate::error::{Error, Result};
+use crate::network::{Architecture, BatchWorkspace, Network};
+use crate::train::Adam;
+use crate::units::UnitCounts;
+
+/// Units per layer of the encoder and the decoder (§4: "4 layers with 128 units per layer").
+pub const PAPER_WIDTH: usize = 128;
+/// Layers of the encoder and of the decoder (§4). The encoder's last layer is its linear
+/// latent output; the decoder has this many tanh layers before its linear output.
+pub const PAPER_LAYERS: usize = 4;
+/// Adam's learning rate (§4: "an Adam optimizer with l_r = 10⁻⁴").
+pub const PAPER_LEARNING_RATE: f64 = 1e-4;
+/// The paper's training steps (§4: "3×10⁶ training steps"); this machine affords far fewer
+/// (`eqln reproduce` states its budget).
+pub const PAPER_STEPS: usize = 3_000_000;
+/// Most observations per training step (ours; a step draws 1 to this many, as CNMP does).
+pub const MAX_OBSERVATIONS: usize = 5;
+/// Targets per training step (ours: CNMP's reference code draws one; more targets per step use
+/// each encoder pass better).
+pub const TARGETS: usize = 16;
+/// Floor of the predicted standard deviation, in standardised units (ours): keeps the
+/// log-likelihood bounded where the demonstrations agree exactly.
+pub const MIN_STD: f64 = 0.01;
+/// Points of the recorded training-loss curve.
+pub const CURVE_POINTS: usize = 200;
+
+/// How CNMP is built and trained.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CnmpConfig {
+    /// Units per layer.
+    pub width: usize,
+    /// Layers of each network.
+    pub layers: usize,
+    /// Adam's learning rate.
+    pub learning_rate: f64,
+    /// Training steps (one demonstration each).
+    pub steps: usize,
+    /// Seed of the initial weights and of the sampling.
+    pub seed: u64,
+}
+
+impl CnmpConfig {
+    /// The paper's network and optimiser with a step budget of `steps`.
+    pub fn paper_network(steps: usize) -> CnmpConfig {
+        CnmpConfig {
+            width: PAPER_WIDTH,
+            layers: PAPER_LAYERS,
+            learning_rate: PAPER_LEARNING_RATE,
+            steps,
+            seed: 0,
+        }
+    }
+}
+
+/// One point of the training-loss curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LossPoint {
+    /// Steps taken.
+    pub step: usize,
+    /// Mean negative log-likelihood per target output over the steps since the previous point
+    /// (standardised units, without the constant ½ log 2π).
+    pub loss: f64,
+}
+
+/// Mean and standard deviation of one standardised quantity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Scale {
+    mean: f64,
+    std: f64,
+}
+
+impl Scale {
+    /// The mean and standard deviation of `values`; a standard deviation of 0 where they are
+    /// constant (to round-off), which the caller replaces.
+    fn of(values: impl Iterator<Item = f64> + Clone) -> Scale {
+        let n = values.clone().count().max(1) as f64;
+        let mean = values.clone().sum::<f64>() / n;
+        let var = values.map(|v| (v - mean).powi(2)).sum::<f64>() / n;
+        let std = var.sqrt();
+        Scale {
+            mean,
+            std: if std > 1e-12 * mean.abs().max(1.0) {
+                std
+            } else {
+                0.0
+            },
+        }
+    }
+
+    /// Replaces the zero standard deviations of `scales` by their largest one (1 if all are
+    /// zero): a constant output (Φ4's x) is then measured in its siblings' units rather than in
+    /// units of 1, where its wiggles would cost nothing.
+    fn fill_constant(scales: &mut [Scale]) {
+        let widest = scales.iter().map(|s| s.std).fold(0.0, f64::max);
+        let fill = if widest > 0.0 { widest } else { 1.0 };
+        for s in scales.iter_mut().filter(|s| s.std == 0.0) {
+            s.std = fill;
+        }
+    }
+
+    fn to_unit(self, v: f64) -> f64 {
+        (v - self.mean) / self.std
+    }
+}
+
+/// A fitted CNMP.
+#[derive(Clone, Debug)]
+pub struct Cnmp {
+    encoder: Network,
+    decoder: Network,
+    outputs: usize,
+    time: Scale,
+    values: Vec<Scale>,
+    gamma: Vec<Scale>,
+    curve: Vec<LossPoint>,
+}
+
+/// One training step's data, standardised: encoder rows `[t, ξ, γ]` and decoder rows
+/// `[latent (filled in), γ, t]` with their targets.
+struct StepData {
+    observations: Vec<f64>,
+    observed: usize,
+    queries: Vec<f64>,
+    targets: Vec<f64>,
+    queried: usize,
+}
+
+/// Buffers of a training step.
+struct StepBuffers {
+    encoder: BatchWorkspace,
+    decoder: BatchWorkspace,
+    encoder_grad: Vec<f64>,
+    decoder_grad: Vec<f64>,
+    decoder_out_grad: Vec<f64>,
+    encoder_out_grad: Vec<f64>,
+}
+
+fn softplus(s: f64) -> f64 {
+    if s > 30.0 {
+        s
+    } else {
+        s.exp().ln_1p()
+    }
+}
+
+fn sigmoid(s: f64) -> f64 {
+    1.0 / (1.0 + (-s).exp())
+}
+
+fn tanh_layers(width: usize, layers: usize) -> Vec<UnitCounts> {
+    vec![
+        UnitCounts {
+            tanh: width,
+            ..UnitCounts::default()
+        };
+        layers
+    ]
+}
+
+/// LeCun-normal weights (the usual start for tanh units), zero biases.
+fn initialise(arch: Architecture, rng: &mut ChaCha8Rng) -> Network {
+    let mut net = Network::zeros(arch);
+    let shapes = net.shapes().to_vec();
+    let params = net.params_mut();
+    for s in shapes {
+        let std = 1.0 / (s.cols.max(1) as f64).sqrt();
+        for p in &mut params[s.weight_range()] {
+            // Box–Muller.
+            let u1: f64 = 1.0 - rng.random::<f64>();
+            let u2: f64 = rng.random::<f64>();
+            *p = std * (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+        }
+    }
+    net
+}
+
+impl Cnmp {
+    /// An untrained CNMP for `outputs` outputs and `params` task parameters, with input and
+    /// output scales from `demos`.
+    fn new(demos: &[&Demonstration], outputs: usize, config: &CnmpConfig) -> Result<Cnmp> {
+        let bad = |field, reason: String| Error::InvalidConfig { field, reason };
+        if config.width == 0 || config.layers < 2 {
+            return Err(bad(
+                "cnmp",
+                "needs at least two layers of at least one unit".into(),
+            ));
+        }
+        if !(config.learning_rate.is_finite() && config.learning_rate > 0.0) {
+            return Err(bad("cnmp", "the learning rate must be positive".into()));
+        }
+        let params = demos.first().map_or(0, |d| d.gamma.len());
+        if demos.is_empty()
+            || outputs == 0
+            || demos.iter().any(|d| {
+                d.is_empty() || d.gamma.len() != params || d.values.len() != d.len() * outputs
+            })
+        {
+            return Err(Error::Mismatch {
+                reason: "CNMP needs demonstrations with samples, the same task parameters and \
+                         one value per output and sample"
+                    .into(),
+            });
+        }
+        let all_finite = demos.iter().all(|d| {
+            d.gamma
+                .iter()
+                .chain(&d.time)
+                .chain(&d.values)
+                .all(|v| v.is_finite())
+        });
+        if !all_finite {
+            return Err(Error::Mismatch {
+                reason: "CNMP needs finite demonstrations".into(),
+            });
+        }
+        let mut time = Scale::of(demos.iter().flat_map(|d| d.time.iter().copied()));
+        Scale::fill_constant(std::slice::from_mut(&mut time));
+        let mut values: Vec<Scale> = (0..outputs)
+            .map(|o| {
+                Scale::of(
+                    demos
+                        .iter()
+                        .flat_map(move |d| d.values.iter().skip(o).step_by(outputs).copied()),
+                )
+            })
+            .collect();
+        Scale::fill_constant(&mut values);
+        let mut gamma: Vec<Scale> = (0..params)
+            .map(|g| Scale::of(demos.iter().map(move |d| d.gamma[g])))
+            .collect();
+        // Task parameters need not share units: each constant one gets a scale of 1.
+        for g in &mut gamma {
+            Scale::fill_constant(std::slice::from_mut(g));
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+        let encoder = initialise(
+            Architecture {
+                inputs: 1 + outputs + params,
+                hidden: tanh_layers(config.width, config.layers - 1),
+                outputs: config.width,
+            },
+            &mut rng,
+        );
+        let decoder = initialise(
+            Architecture {
+                inputs: config.width + params + 1,
+                hidden: tanh_layers(config.width, config.layers),
+                outputs: 2 * outputs,
+            },
+            &mut rng,
+        );
+        Ok(Cnmp {
+            encoder,
+            decoder,
+            outputs,
+            time,
+            values,
+            gamma,
+            curve: Vec::new(),
+        })
+    }
+
+    /// Trains a CNMP on `demos` (each with `outputs` outputs) for `config.steps` steps. Each
+    /// step takes one demonstration at random, 1 to [`MAX_OBSERVATIONS`] of its samples as
+    /// observations and [`TARGETS`] as targets. Deterministic for a seed.
+    pub fn fit(demos: &[&Demonstration], outputs: usize, config: &CnmpConfig) -> Result<Cnmp> {
+        Cnmp::fit_with_progress(demos, outputs, config, &mut |_| {})
+    }
+
+    /// [`Cnmp::fit`], calling `progress` with the steps taken at every loss-curve point.
+    pub fn fit_with_progress(
+        demos: &[&Demonstration],
+        outputs: usize,
+        config: &CnmpConfig,
+        progress: &mut dyn FnMut(usize),
+    ) -> Result<Cnmp> {
+        let mut model = Cnmp::new(demos, outputs, config)?;
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed ^ 0x636e_6d70);
+        let mut buffers = model.buffers(MAX_OBSERVATIONS, TARGETS);
+        let mut adam_encoder = Adam::new(model.encoder.params().len());
+        let mut adam_decoder = Adam::new(model.decoder.params().len());
+        let every = (config.steps / CURVE_POINTS).max(1);
+        let (mut window, mut window_steps) = (0.0, 0);
+        for step in 0..config.steps {
+            let demo = demos[rng.random_range(0..demos.len())];
+            let observed = rng.random_range(1..=MAX_OBSERVATIONS.min(demo.len()));
+            let obs: Vec<usize> = (0..observed)
+                .map(|_| rng.random_range(0..demo.len()))
+                .collect();
+            let tgt: Vec<usize> = (0..TARGETS)
+                .map(|_| rng.random_range(0..demo.len()))
+                .collect();
+            let data = model.step_data(demo, &obs, &tgt);
+            let loss = model.loss_and_gradient(&data, &mut buffers);
+            if !loss.is_finite() {
+                return Err(Error::Diverged {
+                    epoch: step,
+                    restart: 0,
+                    loss,
+                });
+            }
+            adam_encoder.step(
+                model.encoder.params_mut(),
+                &buffers.encoder_grad,
+                config.learning_rate,
+            );
+            adam_decoder.step(
+                model.decoder.params_mut(),
+                &buffers.decoder_grad,
+                config.learning_rate,
+            );
+            window += loss;
+            window_steps += 1;
+            if (step + 1) % every == 0 || step + 1 == config.steps {
+                model.curve.push(LossPoint {
+                    step: step + 1,
+                    loss: window / window_steps as f64,
+                });
+                (window, window_steps) = (0.0, 0);
+                progress(step + 1);
+            }
+        }
+        Ok(model)
+    }
+
+    fn buffers(&self, observed: usize, queried: usize) -> StepBuffers {
+        StepBuffers {
+            encoder: BatchWorkspace::new(&self.encoder, observed),
+            decoder: BatchWorkspace::new(&self.decoder, queried),
+            encoder_grad: vec![0.0; self.encoder.params().len()],
+            decoder_grad: vec![0.0; self.decoder.params().len()],
+            decoder_out_grad: vec![0.0; queried * self.decoder.outputs()],
+            encoder_out_grad: vec![0.0; observed * self.encoder.outputs()],
+        }
+    }
+
+    /// The encoder row of sample `i` of `demo`: standardised `[t, ξ, γ]`.
+    fn observation_row(&self, t: f64, values: &[f64], gamma: &[f64], row: &mut Vec<f64>) {
+        row.push(self.time.to_unit(t));
+        row.extend(values.iter().zip(&self.values).map(|(v, s)| s.to_unit(*v)));
+        row.extend(gamma.iter().zip(&self.gamma).map(|(v, s)| s.to_unit(*v)));
+    }
+
+    /// The decoder row for query time `t`, latent left zero: `[0…, γ, t]`.
+    fn query_row(&self, t: f64, gamma: &[f64], row: &mut Vec<f64>) {
+        row.extend(std::iter::repeat_n(0.0, self.encoder.outputs()));
+        row.extend(gamma.iter().zip(&self.gamma).map(|(v, s)| s.to_unit(*v)));
+        row.push(self.time.to_unit(t));
+    }
+
+    fn step_data(&self, demo: &Demonstration, obs: &[usize], tgt: &[usize]) -> StepData {
+        let d = self.outputs;
+        let mut observations = Vec::with_capacity(obs.len() * self.encoder.inputs());
+        for &i in obs {
+            self.observation_row(
+                demo.time[i],
+                demo.value(i, d),
+                &demo.gamma,
+                &mut observations,
+            );
+        }
+        let mut queries = Vec::with_capacity(tgt.len() * self.decoder.inputs());
+        let mut targets = Vec::with_capacity(tgt.len() * d);
+        for &i in tgt {
+            self.query_row(demo.time[i], &demo.gamma, &mut queries);
+            targets.extend(
+                demo.value(i, d)
+                    .iter()
+                    .zip(&self.values)
+                    .map(|(v, s)| s.to_unit(*v)),
+            );
+        }
+        StepData {
+            observations,
+            observed: obs.len(),
+            queries,
+            targets,
+            queried: tgt.len(),
+        }
+    }
+
+    /// Writes the observations' mean latent into every query row.
+    fn condition(
+        &self,
+        observations: &[f64],
+        observed: usize,
+        queries: &mut [f64],
+        ws: &mut BatchWorkspace,
+    ) {
+        let latent = self.encoder.outputs();
+        let encoded = self.encoder.forward_batch(observations, observed, ws);
+        let mut mean = vec![0.0; latent];
+        for row in encoded.chunks_exact(latent) {
+            for (m, v) in mean.iter_mut().zip(row) {
+                *m += v / observed as f64;
+            }
+        }
+        for row in queries.chunks_exact_mut(self.decoder.inputs()) {
+            row[..latent].copy_from_slice(&mean);
+        }
+    }
+
+    /// The step's mean negative log-likelihood per target output; the parameter gradients are
+    /// left in `buffers.encoder_grad` and `buffers.decoder_grad`.
+    fn loss_and_gradient(&self, data: &StepData, buffers: &mut StepBuffers) -> f64 {
+        let (d, latent) = (self.outputs, self.encoder.outputs());
+        let mut queries = data.queries.clone();
+        self.condition(
+            &data.observations,
+            data.observed,
+            &mut queries,
+            &mut buffers.encoder,
+        );
+        let out = self
+            .decoder
+            .forward_batch(&queries, data.queried, &mut buffers.decoder);
+        let scale = 1.0 / (data.queried * d) as f64;
+        let mut loss = 0.0;
+        let g = &mut buffers.decoder_out_grad;
+        for ((row, target), grow) in out
+            .chunks_exact(2 * d)
+            .zip(data.targets.chunks_exact(d))
+            .zip(g.chunks_exact_mut(2 * d))
+        {
+            for o in 0..d {
+                let (mu, s) = (row[o], row[d + o]);
+                let sigma = MIN_STD + softplus(s);
+                let r = (target[o] - mu) / sigma;
+                loss += scale * (sigma.ln() + 0.5 * r * r);
+                grow[o] = -scale * r / sigma;
+                grow[d + o] = scale * (1.0 - r * r) / sigma * sigmoid(s);
+            }
+        }
+        buffers.decoder_grad.fill(0.0);
+        let grad_in = self.decoder.backward_batch_to_input(
+            &queries,
+            data.queried,
+            &mut buffers.decoder,
+            &buffers.decoder_out_grad[..data.queried * 2 * d],
+            &mut buffers.decoder_grad,
+        );
+        // Each observation's latent enters the mean with weight 1/observed.
+        let mut latent_grad = vec![0.0; latent];
+        for row in grad_in.chunks_exact(self.decoder.inputs()) {
+            for (a, b) in latent_grad.iter_mut().zip(&row[..latent]) {
+                *a += b / data.observed as f64;
+            }
+        }
+        for row in buffers.encoder_out_grad[..data.observed * latent].chunks_exact_mut(latent) {
+            row.copy_from_slice(&latent_grad);
+        }
+        buffers.encoder_grad.fill(0.0);
+        // The encoder's forward pass from `condition` is still in its workspace.
+        self.encoder.backward_batch(
+            &data.observations,
+            data.observed,
+            &mut buffers.encoder,
+            &buffers.encoder_out_grad[..data.observed * latent],
+            &mut buffers.encoder_grad,
+        );
+        loss
+    }
+
+    /// The mean motion at task parameters `gamma` and times `time` given the observations
+    /// `(t, ξ(t))` (CNMP's reproduction conditions on the start point), flattened
+    /// `[sample][output]`. `None` if there is no observation or a length does not match.
+    pub fn predict(
+        &self,
+        observations: &[(f64, &[f64])],
+        gamma: &[f64],
+        time: &[f64],
+    ) -> Option<Vec<f64>> {
+        let d = self.outputs;
+        if observations.is_empty()
+            || gamma.len() != self.gamma.len()
+            || observations.iter().any(|(_, v)| v.len() != d)
+        {
+            return None;
+        }
+        let mut rows = Vec::with_capacity(observations.len() * self.encoder.inputs());
+        for (t, v) in observations {
+            self.observation_row(*t, v, gamma, &mut rows);
+        }
+        let mut ws_e = BatchWorkspace::new(&self.encoder, observations.len());
+        let chunk = 256;
+        let mut ws_d = BatchWorkspace::new(&self.decoder, chunk.min(time.len()).max(1));
+        let mut out = Vec::with_capacity(time.len() * d);
+        for times in time.chunks(chunk) {
+            let mut queries = Vec::with_capacity(times.len() * self.decoder.inputs());
+            for &t in times {
+                self.query_row(t, gamma, &mut queries);
+            }
+            self.condition(&rows, observations.len(), &mut queries, &mut ws_e);
+            let pred = self.decoder.forward_batch(&queries, times.len(), &mut ws_d);
+            for row in pred.chunks_exact(2 * d) {
+                out.extend(
+                    row[..d]
+                        .iter()
+                        .zip(&self.values)
+                        .map(|(m, s)| s.mean + s.std * m),
+                );
+            }
+        }
+        Some(out)
+    }
+
+    /// The training-loss curve.
+    pub fn loss_curve(&self) -> &[LossPoint] {
+        &self.curve
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn demo(g: f64) -> Demonstration {
+        let time: Vec<f64> = (0..40).map(|i| i as f64 / 39.0).collect();
+        let values = time
+            .iter()
+            .flat_map(|&t| [g * t, (3.0 * t).sin() + g])
+            .collect();
+        Demonstration {
+            gamma: vec![g],
+            time,
+            values,
+        }
+    }
+
+    #[test]
+    fn the_gradient_matches_central_differences() {
+        let demos = [demo(0.2), demo(0.5)];
+        let refs: Vec<&Demonstration> = demos.iter().collect();
+        let config = CnmpConfig {
+            width: 6,
+            layers: 3,
+            learning_rate: 1e-3,
+            steps: 0,
+            seed: 3,
+        };
+        let mut model = Cnmp::new(&refs, 2, &config).expect("valid");
+        let data = model.step_data(&demos[1], &[0, 7, 20], &[3, 11, 30, 39]);
+        let mut buffers = model.buffers(3, 4);
+        model.loss_and_gradient(&data, &mut buffers);
+        let (ge, gd) = (buffers.encoder_grad.clone(), buffers.decoder_grad.clone());
+        let h = 1e-6;
+        let mut worst: f64 = 0.0;
+        for which in 0..2 {
+            let n = if which == 0 { ge.len() } else { gd.len() };
+            for i in 0..n {
+                let at = |delta: f64, model: &mut Cnmp| {
+                    let p = if which == 0 {
+                        model.encoder.params_mut()
+                    } else {
+                        model.decoder.params_mut()
+                    };
+                    p[i] += delta;
+                };
+                at(h, &mut model);
+                let up = model.loss_and_gradient(&data, &mut buffers);
+                at(-2.0 * h, &mut model);
+                let down = model.loss_and_gradient(&data, &mut buffers);
+                at(h, &mut model);
+                let numeric = (up - down) / (2.0 * h);
+                let analytic = if which == 0 { ge[i] } else { gd[i] };
+                worst = worst.max((numeric - analytic).abs() / (1e-3 + analytic.abs()));
+            }
+        }
+        assert!(worst < 1e-5, "worst relative gradient error {worst}");
+    }
+
+    #[test]
+    fn training_lowers_the_loss_and_fits_the_demonstrations() {
+        let demos: Vec<Demonstration> = [0.1, 0.3, 0.5, 0.7].map(demo).to_vec();
+        let refs: Vec<&Demonstration> = demos.iter().collect();
+        let config = CnmpConfig {
+            width: 32,
+            layers: 3,
+            learning_rate: 1e-3,
+            steps: 3000,
+            seed: 1,
+        };
+        let model = Cnmp::fit(&refs, 2, &config).expect("trains");
+        let curve = model.loss_curve();
+        assert_eq!(curve.last().map(|p| p.step), Some(3000));
+        assert!(
+            curve[curve.len() - 1].loss < curve[0].loss - 1.0,
+            "{curve:?}"
+        );
+        let d = &demos[2];
+        let pred = model
+            .predict(&[(d.time[0], d.value(0, 2))], &d.gamma, &d.time)
+            .expect("lengths match");
+        let mse = pred
+            .iter()
+            .zip(&d.values)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            / pred.len() as f64;
+        assert!(mse < 1e-2, "MSE {mse}");
+        assert_eq!(model.predict(&[], &d.gamma, &d.time), None);
+    }
+}
