@@ -34,10 +34,12 @@ fn mse(task: &Task, split: Split, predict: &dyn Fn(&[f64]) -> Vec<f64>) -> f64 {
 }
 
 fn main() {
-    // `baseline_scores [CNMP steps [task]]`: CNMP is trained only when steps are given.
+    // `baseline_scores [CNMP steps [task [CNMP targets per step]]]`: CNMP is trained only when
+    // steps are given.
     let args: Vec<String> = std::env::args().collect();
     let cnmp_steps: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(0);
     let only = args.get(2).cloned();
+    let targets: Option<usize> = args.get(3).and_then(|a| a.parse().ok());
     for kind in BuiltinTask::ALL {
         if only.as_deref().is_some_and(|o| o != kind.name()) {
             continue;
@@ -104,7 +106,9 @@ fn main() {
             let outputs = task.outputs.len();
             let demos: Vec<_> = task.demos_in(Split::Training).map(|(_, d)| d).collect();
             let start = std::time::Instant::now();
-            match Cnmp::fit(&demos, outputs, &CnmpConfig::paper_network(cnmp_steps)) {
+            let mut config = CnmpConfig::paper_network(cnmp_steps);
+            config.targets = targets.unwrap_or(config.targets);
+            match Cnmp::fit(&demos, outputs, &config) {
                 Ok(model) => {
                     let score = |split| {
                         let per: Vec<f64> = task

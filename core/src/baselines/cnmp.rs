@@ -32,9 +32,10 @@ pub const PAPER_LEARNING_RATE: f64 = 1e-4;
 pub const PAPER_STEPS: usize = 3_000_000;
 /// Most observations per training step (ours; a step draws 1 to this many, as CNMP does).
 pub const MAX_OBSERVATIONS: usize = 5;
-/// Targets per training step (ours: CNMP's reference code draws one; more targets per step use
-/// each encoder pass better).
-pub const TARGETS: usize = 16;
+/// Targets per training step (ours). At the paper's small learning rate progress is bounded
+/// by the number of steps more than by each step's noise: 120 000 steps of 4 targets fit Φ3's
+/// training demonstrations to 1.2e-5 where 40 000 of 16, the same time, reached 3.1e-3.
+pub const TARGETS: usize = 4;
 /// Floor of the predicted standard deviation, in standardised units (ours): keeps the
 /// log-likelihood bounded where the demonstrations agree exactly.
 pub const MIN_STD: f64 = 0.01;
@@ -52,6 +53,8 @@ pub struct CnmpConfig {
     pub learning_rate: f64,
     /// Training steps (one demonstration each).
     pub steps: usize,
+    /// Targets per step.
+    pub targets: usize,
     /// Seed of the initial weights and of the sampling.
     pub seed: u64,
 }
@@ -64,6 +67,7 @@ impl CnmpConfig {
             layers: PAPER_LAYERS,
             learning_rate: PAPER_LEARNING_RATE,
             steps,
+            targets: TARGETS,
             seed: 0,
         }
     }
@@ -196,10 +200,10 @@ impl Cnmp {
     /// output scales from `demos`.
     fn new(demos: &[&Demonstration], outputs: usize, config: &CnmpConfig) -> Result<Cnmp> {
         let bad = |field, reason: String| Error::InvalidConfig { field, reason };
-        if config.width == 0 || config.layers < 2 {
+        if config.width == 0 || config.layers < 2 || config.targets == 0 {
             return Err(bad(
                 "cnmp",
-                "needs at least two layers of at least one unit".into(),
+                "needs at least two layers of at least one unit and one target per step".into(),
             ));
         }
         if !(config.learning_rate.is_finite() && config.learning_rate > 0.0) {
@@ -279,7 +283,7 @@ impl Cnmp {
 
     /// Trains a CNMP on `demos` (each with `outputs` outputs) for `config.steps` steps. Each
     /// step takes one demonstration at random, 1 to [`MAX_OBSERVATIONS`] of its samples as
-    /// observations and [`TARGETS`] as targets. Deterministic for a seed.
+    /// observations and `config.targets` as targets. Deterministic for a seed.
     pub fn fit(demos: &[&Demonstration], outputs: usize, config: &CnmpConfig) -> Result<Cnmp> {
         Cnmp::fit_with_progress(demos, outputs, config, &mut |_| {})
     }
@@ -293,7 +297,7 @@ impl Cnmp {
     ) -> Result<Cnmp> {
         let mut model = Cnmp::new(demos, outputs, config)?;
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed ^ 0x636e_6d70);
-        let mut buffers = model.buffers(MAX_OBSERVATIONS, TARGETS);
+        let mut buffers = model.buffers(MAX_OBSERVATIONS, config.targets);
         let mut adam_encoder = Adam::new(model.encoder.params().len());
         let mut adam_decoder = Adam::new(model.decoder.params().len());
         let every = (config.steps / CURVE_POINTS).max(1);
@@ -304,7 +308,7 @@ impl Cnmp {
             let obs: Vec<usize> = (0..observed)
                 .map(|_| rng.random_range(0..demo.len()))
                 .collect();
-            let tgt: Vec<usize> = (0..TARGETS)
+            let tgt: Vec<usize> = (0..config.targets)
                 .map(|_| rng.random_range(0..demo.len()))
                 .collect();
             let data = model.step_data(demo, &obs, &tgt);
@@ -553,6 +557,7 @@ mod tests {
             layers: 3,
             learning_rate: 1e-3,
             steps: 0,
+            targets: 4,
             seed: 3,
         };
         let mut model = Cnmp::new(&refs, 2, &config).expect("valid");
@@ -595,6 +600,7 @@ mod tests {
             layers: 3,
             learning_rate: 1e-3,
             steps: 3000,
+            targets: 16,
             seed: 1,
         };
         let model = Cnmp::fit(&refs, 2, &config).expect("trains");

@@ -21,10 +21,10 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 pub const GMR_COMPONENTS: usize = 30;
 /// EM steps of the GMR baseline (ours).
 pub const GMR_ITERATIONS: usize = 100;
-/// CNMP's training steps here (ours; the paper's 3·10⁶ would take hours on this machine):
-/// the budget at which its training loss has flattened on every Φ task (the loss-curve
-/// figures of docs/results.md).
-pub const CNMP_STEPS: usize = 40_000;
+/// CNMP's training steps here (ours; the paper's 3·10⁶ would take 33 minutes per task on this
+/// machine): what fits `--task all` in its 50-minute budget. The loss-curve figures of
+/// docs/results.md show how flat the loss is by then.
+pub const CNMP_STEPS: usize = 120_000;
 /// CNMP's steps under `--quick`.
 const CNMP_QUICK_STEPS: usize = 300;
 

@@ -41,33 +41,49 @@ fn run_task(
     let mut scored = Vec::new();
     let mut default_model = None;
     let mut cnmp_curve = None;
-    for method in Method::all_for(kind) {
-        let label = method.label(args.quick);
-        overall.set_message(format!("{}: {label}", kind.name()));
-        let (fitted, seconds) = methods::fit(method, &task, &ctx)
-            .with_context(|| format!("{}: {label}", kind.name()))?;
-        scored.push(score::score(
-            method,
-            label,
-            seconds,
-            &fitted,
-            &cases,
-            task.outputs.len(),
-        ));
-        if let Some(curve) = fitted.loss_curve() {
-            cnmp_curve = Some(curve.to_vec());
-        }
-        if method == Method::TpEqln(eqln_core::train::Preset::Default) {
-            if let Some(model) = fitted.model() {
-                let path = args.out.join(format!("{}-tp-eqln.json", kind.name()));
-                model
-                    .save(&path)
-                    .with_context(|| format!("writing {}", path.display()))?;
-                default_model = Some(model.clone());
+    std::thread::scope(|scope| -> Result<()> {
+        // CNMP trains on one core for about a minute; the trainers' restarts keep both cores
+        // busy, so CNMP runs beside them instead of after them.
+        let mut background = Method::all_for(kind)
+            .contains(&Method::Cnmp)
+            .then(|| scope.spawn(|| methods::fit(Method::Cnmp, &task, &ctx)));
+        for method in Method::all_for(kind) {
+            let label = method.label(args.quick);
+            overall.set_message(format!("{}: {label}", kind.name()));
+            let fit = match (method, background.take()) {
+                (Method::Cnmp, Some(handle)) => handle
+                    .join()
+                    .unwrap_or_else(|_| Err(anyhow::anyhow!("CNMP's training thread panicked"))),
+                (_, handle) => {
+                    background = handle;
+                    methods::fit(method, &task, &ctx)
+                }
+            };
+            let (fitted, seconds) = fit.with_context(|| format!("{}: {label}", kind.name()))?;
+            scored.push(score::score(
+                method,
+                label,
+                seconds,
+                &fitted,
+                &cases,
+                task.outputs.len(),
+            ));
+            if let Some(curve) = fitted.loss_curve() {
+                cnmp_curve = Some(curve.to_vec());
             }
+            if method == Method::TpEqln(eqln_core::train::Preset::Default) {
+                if let Some(model) = fitted.model() {
+                    let path = args.out.join(format!("{}-tp-eqln.json", kind.name()));
+                    model
+                        .save(&path)
+                        .with_context(|| format!("writing {}", path.display()))?;
+                    default_model = Some(model.clone());
+                }
+            }
+            overall.inc(1);
         }
-        overall.inc(1);
-    }
+        Ok(())
+    })?;
     let figures = plots::draw(
         &args.out,
         &task,
