@@ -9,7 +9,6 @@ use eqln_core::baselines::cnmp::{Cnmp, CnmpConfig};
 use eqln_core::baselines::gmr::Gmr;
 use eqln_core::baselines::gp::{Gp, GpConfig};
 use eqln_core::baselines::tpgmm::{FramedDemonstration, TpGmm, TpGmmConfig};
-use eqln_core::data::frames::origins;
 use eqln_core::data::{BuiltinTask, Split, Task};
 use eqln_core::train::loss;
 
@@ -71,10 +70,7 @@ fn main() {
             let outputs = task.outputs.len();
             let framed: Vec<FramedDemonstration> = task
                 .demos_in(Split::Training)
-                .filter_map(|(_, demo)| {
-                    origins(&points, demo, outputs)
-                        .map(|o| FramedDemonstration { demo, origins: o })
-                })
+                .filter_map(|(_, demo)| FramedDemonstration::new(demo, &points, outputs))
                 .collect();
             let start = std::time::Instant::now();
             match TpGmm::fit(&framed, outputs, TpGmmConfig::default()) {
@@ -83,8 +79,7 @@ fn main() {
                         let per: Vec<f64> = task
                             .demos_in(split)
                             .map(|(_, demo)| {
-                                let o = origins(&points, demo, outputs).unwrap_or_default();
-                                let pred = model.reproduce(&o, &demo.time).unwrap_or_default();
+                                let pred = model.reproduce_demo(&points, demo).unwrap_or_default();
                                 loss::mse(&pred, &demo.values)
                             })
                             .collect();

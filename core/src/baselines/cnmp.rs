@@ -311,8 +311,8 @@ impl Cnmp {
             let tgt: Vec<usize> = (0..config.targets)
                 .map(|_| rng.random_range(0..demo.len()))
                 .collect();
-            let data = model.step_data(demo, &obs, &tgt);
-            let loss = model.loss_and_gradient(&data, &mut buffers);
+            let mut data = model.step_data(demo, &obs, &tgt);
+            let loss = model.loss_and_gradient(&mut data, &mut buffers);
             if !loss.is_finite() {
                 return Err(Error::Diverged {
                     epoch: step,
@@ -423,18 +423,17 @@ impl Cnmp {
 
     /// The step's mean negative log-likelihood per target output; the parameter gradients are
     /// left in `buffers.encoder_grad` and `buffers.decoder_grad`.
-    fn loss_and_gradient(&self, data: &StepData, buffers: &mut StepBuffers) -> f64 {
+    fn loss_and_gradient(&self, data: &mut StepData, buffers: &mut StepBuffers) -> f64 {
         let (d, latent) = (self.outputs, self.encoder.outputs());
-        let mut queries = data.queries.clone();
         self.condition(
             &data.observations,
             data.observed,
-            &mut queries,
+            &mut data.queries,
             &mut buffers.encoder,
         );
         let out = self
             .decoder
-            .forward_batch(&queries, data.queried, &mut buffers.decoder);
+            .forward_batch(&data.queries, data.queried, &mut buffers.decoder);
         let scale = 1.0 / (data.queried * d) as f64;
         let mut loss = 0.0;
         let g = &mut buffers.decoder_out_grad;
@@ -454,7 +453,7 @@ impl Cnmp {
         }
         buffers.decoder_grad.fill(0.0);
         let grad_in = self.decoder.backward_batch_to_input(
-            &queries,
+            &data.queries,
             data.queried,
             &mut buffers.decoder,
             &buffers.decoder_out_grad[..data.queried * 2 * d],
@@ -561,9 +560,9 @@ mod tests {
             seed: 3,
         };
         let mut model = Cnmp::new(&refs, 2, &config).expect("valid");
-        let data = model.step_data(&demos[1], &[0, 7, 20], &[3, 11, 30, 39]);
+        let mut data = model.step_data(&demos[1], &[0, 7, 20], &[3, 11, 30, 39]);
         let mut buffers = model.buffers(3, 4);
-        model.loss_and_gradient(&data, &mut buffers);
+        model.loss_and_gradient(&mut data, &mut buffers);
         let (ge, gd) = (buffers.encoder_grad.clone(), buffers.decoder_grad.clone());
         let h = 1e-6;
         let mut worst: f64 = 0.0;
@@ -579,9 +578,9 @@ mod tests {
                     p[i] += delta;
                 };
                 at(h, &mut model);
-                let up = model.loss_and_gradient(&data, &mut buffers);
+                let up = model.loss_and_gradient(&mut data, &mut buffers);
                 at(-2.0 * h, &mut model);
-                let down = model.loss_and_gradient(&data, &mut buffers);
+                let down = model.loss_and_gradient(&mut data, &mut buffers);
                 at(h, &mut model);
                 let numeric = (up - down) / (2.0 * h);
                 let analytic = if which == 0 { ge[i] } else { gd[i] };

@@ -11,6 +11,7 @@
 
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 
+use crate::data::frames::{origins, FramePoint};
 use crate::data::Demonstration;
 use crate::error::{Error, Result};
 
@@ -34,6 +35,14 @@ pub struct FramedDemonstration<'a> {
     pub demo: &'a Demonstration,
     /// Origins of its frames.
     pub origins: Vec<Vec<f64>>,
+}
+
+impl<'a> FramedDemonstration<'a> {
+    /// `demo` with the origins of the frames at `points` (of its `outputs` outputs), or `None`
+    /// if a point is undefined in it.
+    pub fn new(demo: &'a Demonstration, points: &[FramePoint], outputs: usize) -> Option<Self> {
+        origins(points, demo, outputs).map(|origins| FramedDemonstration { demo, origins })
+    }
 }
 
 /// How TP-GMM is fitted.
@@ -254,6 +263,13 @@ impl TpGmm {
     /// EM steps the fit took.
     pub fn iterations(&self) -> usize {
         self.iterations
+    }
+
+    /// The motion for the frames at `points` read from `demo` (as the paper gives TP-GMM the
+    /// frames of the demonstrations it reproduces), sampled at `demo`'s times.
+    pub fn reproduce_demo(&self, points: &[FramePoint], demo: &Demonstration) -> Option<Vec<f64>> {
+        let o = origins(points, demo, self.outputs)?;
+        self.reproduce(&o, &demo.time)
     }
 
     /// The motion for frames at `origins` (as in training: one per frame, outputs' length),

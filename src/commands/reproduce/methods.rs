@@ -9,7 +9,6 @@ use eqln_core::baselines::gmr::Gmr;
 use eqln_core::baselines::gp::{Gp, GpConfig};
 use eqln_core::baselines::mlp::{mlp_config, MLP_LAYERS, MLP_MAX_RESTARTS, MLP_WIDTH};
 use eqln_core::baselines::tpgmm::{FramedDemonstration, TpGmm, TpGmmConfig};
-use eqln_core::data::frames::origins;
 use eqln_core::data::{BuiltinTask, Demonstration, FramePoint, Split, Task};
 use eqln_core::model::Model;
 use eqln_core::search::{SearchConfig, SearchSpace, UnitSet};
@@ -173,9 +172,9 @@ impl Fitted {
     pub fn predict_demo(&self, demo: &Demonstration, outputs: usize) -> Vec<f64> {
         let missing = || vec![f64::NAN; demo.len() * outputs];
         match self {
-            Fitted::TpGmm(model, points) => origins(points, demo, outputs)
-                .and_then(|o| model.reproduce(&o, &demo.time))
-                .unwrap_or_else(missing),
+            Fitted::TpGmm(model, points) => {
+                model.reproduce_demo(points, demo).unwrap_or_else(missing)
+            }
             Fitted::Cnmp(model) => {
                 if demo.is_empty() {
                     return missing();
@@ -351,10 +350,7 @@ pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64
             let outputs = task.outputs.len();
             let framed: Vec<FramedDemonstration> = task
                 .demos_in(Split::Training)
-                .filter_map(|(_, demo)| {
-                    origins(&points, demo, outputs)
-                        .map(|o| FramedDemonstration { demo, origins: o })
-                })
+                .filter_map(|(_, demo)| FramedDemonstration::new(demo, &points, outputs))
                 .collect();
             let config = TpGmmConfig {
                 components: gmr_schedule(ctx.quick).0,

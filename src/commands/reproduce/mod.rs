@@ -50,14 +50,11 @@ fn run_task(
         for method in Method::all_for(kind) {
             let label = method.label(args.quick);
             overall.set_message(format!("{}: {label}", kind.name()));
-            let fit = match (method, background.take()) {
-                (Method::Cnmp, Some(handle)) => handle
+            let fit = match background.take_if(|_| method == Method::Cnmp) {
+                Some(handle) => handle
                     .join()
                     .unwrap_or_else(|_| Err(anyhow::anyhow!("CNMP's training thread panicked"))),
-                (_, handle) => {
-                    background = handle;
-                    methods::fit(method, &task, &ctx)
-                }
+                None => methods::fit(method, &task, &ctx),
             };
             let (fitted, seconds) = fit.with_context(|| format!("{}: {label}", kind.name()))?;
             scored.push(score::score(
