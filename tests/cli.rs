@@ -559,6 +559,26 @@ fn sharded_search_merges_to_the_unsharded_model_bit_for_bit() {
     let e = err(&eqln(&["select", "shards", "-o", "m2.json"], d));
     assert!(e.contains("another search"), "{e}");
     assert!(!d.join("m2.json").exists());
+    // Shards are untrusted input: demonstrations that are not the fingerprinted ones and a
+    // finalist of the wrong shape are refused with the place, not merged or panicked on.
+    std::fs::rename(d.join("s1.json"), d.join("shards/shard-1-of-3.json")).unwrap();
+    let shard0 = d.join("shards/shard-0-of-3.json");
+    let pristine = std::fs::read_to_string(&shard0).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&pristine).unwrap();
+    let y = v["demos"][0]["values"][1].as_f64().unwrap();
+    v["demos"][0]["values"][1] = serde_json::json!(y + 1e-3);
+    std::fs::write(&shard0, v.to_string()).unwrap();
+    let e = err(&eqln(&["select", "shards", "-o", "m2.json"], d));
+    assert!(e.contains("do not match their fingerprint"), "{e}");
+    let mut v: serde_json::Value = serde_json::from_str(&pristine).unwrap();
+    v["brackets"][0]["finalists"][0]["network"]["output"]["bias"] = serde_json::json!([]);
+    std::fs::write(&shard0, v.to_string()).unwrap();
+    let e = err(&eqln(&["select", "shards", "-o", "m2.json"], d));
+    assert!(
+        e.contains("shard 0/3") && e.contains("brackets[0].finalists[0].network"),
+        "{e}"
+    );
+    assert!(!d.join("m2.json").exists());
 }
 
 #[test]

@@ -10,7 +10,7 @@
  *
  * ```text
  * x = 0
- * y = 0.8515·γ₁·s·sin(0.7172·s) + 0.4475·γ₁·s·cos(1.392·s − 1.571) + 0.1277·s·sin(0.7172·s) + 0.06712·s·cos(1.392·s − 1.571)
+ * y = γ₁ + 0.15 − γ₁·sin(1.571·s + 1.571) − 0.15·sin(1.571·s + 1.571)
  * z = γ₁·sin(1.571·s) + 0.15·sin(1.571·s)
  * ```
  *
@@ -19,13 +19,13 @@
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 17 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 13 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 9 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #include "phi4.h"
 
@@ -37,75 +37,59 @@ const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
 void traj(const double gamma[1], double t, double out[3]) {
-    const double v0 = -0.7171687383973283 * t;
-    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
-    const double v2 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
-    const double v3 = sin(v0);
-    const double v4 = cos(v1);
-    const double v5 = 0.8479077351829726 * v3 - 0.4456046716389979 * v4;
-    const double v6 = t * v2 * v5;
-    const double v7 = -5.748132247962445e-10 + 0.6504040802724036 * v6;
-    const double v8 = -1.5707963267948966 * t;
-    const double v9 = sin(v8);
-    const double v10 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
-    const double v11 = v9 * v10;
-    const double v12 = 1.1474091177012904 * v11;
+    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
+    const double v1 = sin(v0);
+    const double v2 = -0.317900399202337 - 2.119335994682245 * gamma[0];
+    const double v3 = 0.35971288166509874 - 0.35971288166509874 * v1;
+    const double v4 = v2 * v3;
+    const double v5 = -1.3117292266653444 * v4;
+    const double v6 = -1.5707963267948966 * t;
+    const double v7 = sin(v6);
+    const double v8 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    const double v9 = v7 * v8;
+    const double v10 = 1.1474091177012904 * v9;
     out[0] = 0.0;
-    out[1] = v7;
-    out[2] = v12;
+    out[1] = v5;
+    out[2] = v10;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[1], double t, double out[3]) {
-    const double v0 = -0.7171687383973283 * t;
-    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
-    const double v2 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
-    const double v3 = sin(v0);
-    const double v4 = cos(v1);
-    const double v5 = 0.8479077351829726 * v3 - 0.4456046716389979 * v4;
-    const double v6 = -1.5707963267948966 * t;
-    const double v7 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
-    const double v8 = cos(v0);
-    const double v9 = sin(v1);
-    const double v10 = -0.6080929207185084 * v8 + 0.620452787563861 * v9;
-    const double v11 = v2 * v5;
-    const double v12 = t * v2 * v10;
-    const double v13 = 0.6504040802724036 * v11 + 0.6504040802724036 * v12;
-    const double v14 = cos(v6);
-    const double v15 = v7 * v14;
-    const double v16 = -1.80234602741616 * v15;
+    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
+    const double v1 = -0.317900399202337 - 2.119335994682245 * gamma[0];
+    const double v2 = -1.5707963267948966 * t;
+    const double v3 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    const double v4 = cos(v0);
+    const double v5 = v1 * v4;
+    const double v6 = -0.7411738066716543 * v5;
+    const double v7 = cos(v2);
+    const double v8 = v3 * v7;
+    const double v9 = -1.80234602741616 * v8;
     out[0] = 0.0;
-    out[1] = v13;
-    out[2] = v16;
+    out[1] = v6;
+    out[2] = v9;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[1], double t, double out[3]) {
-    const double v0 = -0.7171687383973283 * t;
-    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
-    const double v2 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
-    const double v3 = sin(v0);
-    const double v4 = cos(v1);
-    const double v5 = -1.5707963267948966 * t;
-    const double v6 = sin(v5);
-    const double v7 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
-    const double v8 = v6 * v7;
-    const double v9 = cos(v0);
-    const double v10 = sin(v1);
-    const double v11 = -0.6080929207185084 * v9 + 0.620452787563861 * v10;
-    const double v12 = -0.43610523278003926 * v3 + 0.8639084957970063 * v4;
-    const double v13 = v2 * v11;
-    const double v14 = t * v2 * v12;
-    const double v15 = 1.3008081605448072 * v13 + 0.6504040802724036 * v14;
-    const double v16 = -2.831118519478678 * v8;
+    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
+    const double v1 = sin(v0);
+    const double v2 = -0.317900399202337 - 2.119335994682245 * gamma[0];
+    const double v3 = -1.5707963267948966 * t;
+    const double v4 = sin(v3);
+    const double v5 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    const double v6 = v4 * v5;
+    const double v7 = v1 * v2;
+    const double v8 = -1.1642330930364249 * v7;
+    const double v9 = -2.831118519478678 * v6;
     out[0] = 0.0;
-    out[1] = v15;
-    out[2] = v16;
+    out[1] = v8;
+    out[2] = v9;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[1]) {
-    const double v0 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
+    const double v0 = -0.317900399202337 - 2.119335994682245 * gamma[0];
     const double v1 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
     state->s[0] = v0;
     state->s[1] = v1;
@@ -113,64 +97,48 @@ void traj_init(traj_state *state, const double gamma[1]) {
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = -0.7171687383973283 * t;
-    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
-    const double v2 = sin(v0);
-    const double v3 = cos(v1);
-    const double v4 = 0.8479077351829726 * v2 - 0.4456046716389979 * v3;
-    const double v5 = t * state->s[0] * v4;
-    const double v6 = -5.748132247962445e-10 + 0.6504040802724036 * v5;
-    const double v7 = -1.5707963267948966 * t;
-    const double v8 = sin(v7);
-    const double v9 = v8 * state->s[1];
-    const double v10 = 1.1474091177012904 * v9;
+    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
+    const double v1 = sin(v0);
+    const double v2 = 0.35971288166509874 - 0.35971288166509874 * v1;
+    const double v3 = state->s[0] * v2;
+    const double v4 = -1.3117292266653444 * v3;
+    const double v5 = -1.5707963267948966 * t;
+    const double v6 = sin(v5);
+    const double v7 = v6 * state->s[1];
+    const double v8 = 1.1474091177012904 * v7;
     out[0] = 0.0;
-    out[1] = v6;
-    out[2] = v10;
+    out[1] = v4;
+    out[2] = v8;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = -0.7171687383973283 * t;
-    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
-    const double v2 = sin(v0);
-    const double v3 = cos(v1);
-    const double v4 = 0.8479077351829726 * v2 - 0.4456046716389979 * v3;
-    const double v5 = -1.5707963267948966 * t;
-    const double v6 = cos(v0);
-    const double v7 = sin(v1);
-    const double v8 = -0.6080929207185084 * v6 + 0.620452787563861 * v7;
-    const double v9 = state->s[0] * v4;
-    const double v10 = t * state->s[0] * v8;
-    const double v11 = 0.6504040802724036 * v9 + 0.6504040802724036 * v10;
-    const double v12 = cos(v5);
-    const double v13 = state->s[1] * v12;
-    const double v14 = -1.80234602741616 * v13;
+    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
+    const double v1 = -1.5707963267948966 * t;
+    const double v2 = cos(v0);
+    const double v3 = state->s[0] * v2;
+    const double v4 = -0.7411738066716543 * v3;
+    const double v5 = cos(v1);
+    const double v6 = state->s[1] * v5;
+    const double v7 = -1.80234602741616 * v6;
     out[0] = 0.0;
-    out[1] = v11;
-    out[2] = v14;
+    out[1] = v4;
+    out[2] = v7;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = -0.7171687383973283 * t;
-    const double v1 = -1.5707962560725808 + 1.3923839381704564 * t;
-    const double v2 = sin(v0);
-    const double v3 = cos(v1);
-    const double v4 = -1.5707963267948966 * t;
-    const double v5 = sin(v4);
-    const double v6 = v5 * state->s[1];
-    const double v7 = cos(v0);
-    const double v8 = sin(v1);
-    const double v9 = -0.6080929207185084 * v7 + 0.620452787563861 * v8;
-    const double v10 = -0.43610523278003926 * v2 + 0.8639084957970063 * v3;
-    const double v11 = state->s[0] * v9;
-    const double v12 = t * state->s[0] * v10;
-    const double v13 = 1.3008081605448072 * v11 + 0.6504040802724036 * v12;
-    const double v14 = -2.831118519478678 * v6;
+    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
+    const double v1 = sin(v0);
+    const double v2 = -1.5707963267948966 * t;
+    const double v3 = sin(v2);
+    const double v4 = v3 * state->s[1];
+    const double v5 = v1 * state->s[0];
+    const double v6 = -1.1642330930364249 * v5;
+    const double v7 = -2.831118519478678 * v4;
     out[0] = 0.0;
-    out[1] = v13;
-    out[2] = v14;
+    out[1] = v6;
+    out[2] = v7;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

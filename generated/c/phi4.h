@@ -10,7 +10,7 @@
  *
  * ```text
  * x = 0
- * y = 0.8515·γ₁·s·sin(0.7172·s) + 0.4475·γ₁·s·cos(1.392·s − 1.571) + 0.1277·s·sin(0.7172·s) + 0.06712·s·cos(1.392·s − 1.571)
+ * y = γ₁ + 0.15 − γ₁·sin(1.571·s + 1.571) − 0.15·sin(1.571·s + 1.571)
  * z = γ₁·sin(1.571·s) + 0.15·sin(1.571·s)
  * ```
  *
@@ -19,13 +19,13 @@
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 17 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 13 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 9 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H

@@ -10,22 +10,22 @@
  *
  * ```text
  * x = 0
- * y = 0.8515·γ₁·s·sin(0.7172·s) + 0.4475·γ₁·s·cos(1.392·s − 1.571) + 0.1277·s·sin(0.7172·s) + 0.06712·s·cos(1.392·s − 1.571)
+ * y = γ₁ + 0.15 − γ₁·sin(1.571·s + 1.571) − 0.15·sin(1.571·s + 1.571)
  * z = γ₁·sin(1.571·s) + 0.15·sin(1.571·s)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.6e-7, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 2.0e-7, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 17 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 13 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 9 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -178,75 +178,59 @@ static inline float eqln_cos(float x) {
 }
 
 static inline void traj(const float gamma[1], float t, float out[3]) {
-    const float v0 = -0.71716875f * t;
-    const float v1 = -1.5707963f + 1.3923839f * t;
-    const float v2 = -0.23159352f - 1.5439568f * gamma[0];
-    const float v3 = eqln_sin(v0);
-    const float v4 = eqln_cos(v1);
-    const float v5 = 0.8479077f * v3 - 0.44560468f * v4;
-    const float v6 = t * v2 * v5;
-    const float v7 = -5.748132e-10f + 0.6504041f * v6;
-    const float v8 = -1.5707964f * t;
-    const float v9 = eqln_sin(v8);
-    const float v10 = -0.1307293f - 0.87152874f * gamma[0];
-    const float v11 = v9 * v10;
-    const float v12 = 1.1474091f * v11;
+    const float v0 = 1.5707964f - 1.5707964f * t;
+    const float v1 = eqln_sin(v0);
+    const float v2 = -0.3179004f - 2.119336f * gamma[0];
+    const float v3 = 0.35971287f - 0.35971287f * v1;
+    const float v4 = v2 * v3;
+    const float v5 = -1.3117292f * v4;
+    const float v6 = -1.5707964f * t;
+    const float v7 = eqln_sin(v6);
+    const float v8 = -0.1307293f - 0.87152874f * gamma[0];
+    const float v9 = v7 * v8;
+    const float v10 = 1.1474091f * v9;
     out[0] = 0.0f;
-    out[1] = v7;
-    out[2] = v12;
+    out[1] = v5;
+    out[2] = v10;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt(const float gamma[1], float t, float out[3]) {
-    const float v0 = -0.71716875f * t;
-    const float v1 = -1.5707963f + 1.3923839f * t;
-    const float v2 = -0.23159352f - 1.5439568f * gamma[0];
-    const float v3 = eqln_sin(v0);
-    const float v4 = eqln_cos(v1);
-    const float v5 = 0.8479077f * v3 - 0.44560468f * v4;
-    const float v6 = -1.5707964f * t;
-    const float v7 = -0.1307293f - 0.87152874f * gamma[0];
-    const float v8 = eqln_cos(v0);
-    const float v9 = eqln_sin(v1);
-    const float v10 = -0.6080929f * v8 + 0.62045276f * v9;
-    const float v11 = v2 * v5;
-    const float v12 = t * v2 * v10;
-    const float v13 = 0.6504041f * v11 + 0.6504041f * v12;
-    const float v14 = eqln_cos(v6);
-    const float v15 = v7 * v14;
-    const float v16 = -1.802346f * v15;
+    const float v0 = 1.5707964f - 1.5707964f * t;
+    const float v1 = -0.3179004f - 2.119336f * gamma[0];
+    const float v2 = -1.5707964f * t;
+    const float v3 = -0.1307293f - 0.87152874f * gamma[0];
+    const float v4 = eqln_cos(v0);
+    const float v5 = v1 * v4;
+    const float v6 = -0.7411738f * v5;
+    const float v7 = eqln_cos(v2);
+    const float v8 = v3 * v7;
+    const float v9 = -1.802346f * v8;
     out[0] = 0.0f;
-    out[1] = v13;
-    out[2] = v16;
+    out[1] = v6;
+    out[2] = v9;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt2(const float gamma[1], float t, float out[3]) {
-    const float v0 = -0.71716875f * t;
-    const float v1 = -1.5707963f + 1.3923839f * t;
-    const float v2 = -0.23159352f - 1.5439568f * gamma[0];
-    const float v3 = eqln_sin(v0);
-    const float v4 = eqln_cos(v1);
-    const float v5 = -1.5707964f * t;
-    const float v6 = eqln_sin(v5);
-    const float v7 = -0.1307293f - 0.87152874f * gamma[0];
-    const float v8 = v6 * v7;
-    const float v9 = eqln_cos(v0);
-    const float v10 = eqln_sin(v1);
-    const float v11 = -0.6080929f * v9 + 0.62045276f * v10;
-    const float v12 = -0.43610522f * v3 + 0.86390847f * v4;
-    const float v13 = v2 * v11;
-    const float v14 = t * v2 * v12;
-    const float v15 = 1.3008082f * v13 + 0.6504041f * v14;
-    const float v16 = -2.8311186f * v8;
+    const float v0 = 1.5707964f - 1.5707964f * t;
+    const float v1 = eqln_sin(v0);
+    const float v2 = -0.3179004f - 2.119336f * gamma[0];
+    const float v3 = -1.5707964f * t;
+    const float v4 = eqln_sin(v3);
+    const float v5 = -0.1307293f - 0.87152874f * gamma[0];
+    const float v6 = v4 * v5;
+    const float v7 = v1 * v2;
+    const float v8 = -1.1642331f * v7;
+    const float v9 = -2.8311186f * v6;
     out[0] = 0.0f;
-    out[1] = v15;
-    out[2] = v16;
+    out[1] = v8;
+    out[2] = v9;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 static inline void traj_init(traj_state *state, const float gamma[1]) {
-    const float v0 = -0.23159352f - 1.5439568f * gamma[0];
+    const float v0 = -0.3179004f - 2.119336f * gamma[0];
     const float v1 = -0.1307293f - 0.87152874f * gamma[0];
     state->s[0] = v0;
     state->s[1] = v1;
@@ -254,64 +238,48 @@ static inline void traj_init(traj_state *state, const float gamma[1]) {
 
 /* traj at time t for the gamma given to traj_init. */
 static inline void traj_eval(const traj_state *state, float t, float out[3]) {
-    const float v0 = -0.71716875f * t;
-    const float v1 = -1.5707963f + 1.3923839f * t;
-    const float v2 = eqln_sin(v0);
-    const float v3 = eqln_cos(v1);
-    const float v4 = 0.8479077f * v2 - 0.44560468f * v3;
-    const float v5 = t * state->s[0] * v4;
-    const float v6 = -5.748132e-10f + 0.6504041f * v5;
-    const float v7 = -1.5707964f * t;
-    const float v8 = eqln_sin(v7);
-    const float v9 = v8 * state->s[1];
-    const float v10 = 1.1474091f * v9;
+    const float v0 = 1.5707964f - 1.5707964f * t;
+    const float v1 = eqln_sin(v0);
+    const float v2 = 0.35971287f - 0.35971287f * v1;
+    const float v3 = state->s[0] * v2;
+    const float v4 = -1.3117292f * v3;
+    const float v5 = -1.5707964f * t;
+    const float v6 = eqln_sin(v5);
+    const float v7 = v6 * state->s[1];
+    const float v8 = 1.1474091f * v7;
     out[0] = 0.0f;
-    out[1] = v6;
-    out[2] = v10;
+    out[1] = v4;
+    out[2] = v8;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) {
-    const float v0 = -0.71716875f * t;
-    const float v1 = -1.5707963f + 1.3923839f * t;
-    const float v2 = eqln_sin(v0);
-    const float v3 = eqln_cos(v1);
-    const float v4 = 0.8479077f * v2 - 0.44560468f * v3;
-    const float v5 = -1.5707964f * t;
-    const float v6 = eqln_cos(v0);
-    const float v7 = eqln_sin(v1);
-    const float v8 = -0.6080929f * v6 + 0.62045276f * v7;
-    const float v9 = state->s[0] * v4;
-    const float v10 = t * state->s[0] * v8;
-    const float v11 = 0.6504041f * v9 + 0.6504041f * v10;
-    const float v12 = eqln_cos(v5);
-    const float v13 = state->s[1] * v12;
-    const float v14 = -1.802346f * v13;
+    const float v0 = 1.5707964f - 1.5707964f * t;
+    const float v1 = -1.5707964f * t;
+    const float v2 = eqln_cos(v0);
+    const float v3 = state->s[0] * v2;
+    const float v4 = -0.7411738f * v3;
+    const float v5 = eqln_cos(v1);
+    const float v6 = state->s[1] * v5;
+    const float v7 = -1.802346f * v6;
     out[0] = 0.0f;
-    out[1] = v11;
-    out[2] = v14;
+    out[1] = v4;
+    out[2] = v7;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt2(const traj_state *state, float t, float out[3]) {
-    const float v0 = -0.71716875f * t;
-    const float v1 = -1.5707963f + 1.3923839f * t;
-    const float v2 = eqln_sin(v0);
-    const float v3 = eqln_cos(v1);
-    const float v4 = -1.5707964f * t;
-    const float v5 = eqln_sin(v4);
-    const float v6 = v5 * state->s[1];
-    const float v7 = eqln_cos(v0);
-    const float v8 = eqln_sin(v1);
-    const float v9 = -0.6080929f * v7 + 0.62045276f * v8;
-    const float v10 = -0.43610522f * v2 + 0.86390847f * v3;
-    const float v11 = state->s[0] * v9;
-    const float v12 = t * state->s[0] * v10;
-    const float v13 = 1.3008082f * v11 + 0.6504041f * v12;
-    const float v14 = -2.8311186f * v6;
+    const float v0 = 1.5707964f - 1.5707964f * t;
+    const float v1 = eqln_sin(v0);
+    const float v2 = -1.5707964f * t;
+    const float v3 = eqln_sin(v2);
+    const float v4 = v3 * state->s[1];
+    const float v5 = v1 * state->s[0];
+    const float v6 = -1.1642331f * v5;
+    const float v7 = -2.8311186f * v4;
     out[0] = 0.0f;
-    out[1] = v13;
-    out[2] = v14;
+    out[1] = v6;
+    out[2] = v7;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

@@ -199,19 +199,32 @@ impl SearchRecord {
                 ));
             }
             for (k, e) in f.front.iter().enumerate() {
-                let place = format!("{at}.front[{k}]");
-                if e.network.outputs != f.outputs {
-                    return Err((
-                        format!("{place}.network.outputs"),
-                        "differ from the front's outputs".into(),
-                    ));
-                }
-                network_shapes(&format!("{place}.network"), &e.network, inputs)?;
-                let numbers = [e.score, e.steps_mse, e.training_mse, e.l1];
-                if !numbers.iter().all(|&v| finite(v)) || !e.edge_mse.is_none_or(finite) {
-                    return Err((place, "scores must be finite and non-negative".into()));
-                }
+                e.check(&format!("{at}.front[{k}]"), &f.outputs, inputs)?;
             }
+        }
+        Ok(())
+    }
+}
+
+impl FrontEntry {
+    /// Checks the entry of a network producing `outputs` from `inputs` inputs; failures are
+    /// `(place, reason)` with `place` under `at`.
+    pub(crate) fn check(
+        &self,
+        at: &str,
+        outputs: &[usize],
+        inputs: usize,
+    ) -> std::result::Result<(), (String, String)> {
+        if self.network.outputs != outputs {
+            return Err((
+                format!("{at}.network.outputs"),
+                "differ from the front's outputs".into(),
+            ));
+        }
+        network_shapes(&format!("{at}.network"), &self.network, inputs)?;
+        let numbers = [self.score, self.steps_mse, self.training_mse, self.l1];
+        if !numbers.iter().all(|&v| finite(v)) || !self.edge_mse.is_none_or(finite) {
+            return Err((at.into(), "scores must be finite and non-negative".into()));
         }
         Ok(())
     }

@@ -249,6 +249,53 @@ pub(super) fn run_bracket(
     for gone in live.drain(keep..) {
         tally.decided(1, gone.score);
     }
+    live.retain(|c| c.score.is_finite());
+    live.into_par_iter()
+        .map(|c| {
+            let finalist = Finalist {
+                outputs: place.outputs,
+                floor: place.floor,
+                restart: restart_of(place, c.index),
+                family: place.family.label(),
+                l1: c.l1,
+                start: c.start,
+            };
+            let entry = finish(&c.network, data, config, &finalist);
+            tally.decided(1, entry.score);
+            entry
+        })
+        .collect()
+}
+
+/// What a finalist records about where it came from.
+pub(super) struct Finalist<'a> {
+    /// The model outputs of its network.
+    pub outputs: &'a [usize],
+    /// Scores up to this count as equal (round-off).
+    pub floor: f64,
+    /// The restart index that keys its level check's random stream.
+    pub restart: usize,
+    /// Its family label.
+    pub family: String,
+    /// Its L1 weight.
+    pub l1: f64,
+    /// Its start within the family and L1 weight.
+    pub start: usize,
+}
+
+/// A finalist fitted on the inner demonstrations, made into a front entry: its terms pruned,
+/// polished to convergence, scored (with the level check where it applies) and refitted on
+/// every training demonstration.
+pub(super) fn finish(
+    net: &Network,
+    data: &SearchData,
+    config: &SearchConfig,
+    finalist: &Finalist<'_>,
+) -> FrontEntry {
+    let polish_for = |iterations: usize| PolishConfig {
+        max_iterations: iterations,
+        ..PolishConfig::default()
+    };
     let last = config.polish_iterations.last().copied().unwrap_or(0);
     let prune_config = PruneConfig {
         tolerance: config.term_tolerance,
@@ -256,37 +303,31 @@ pub(super) fn run_bracket(
         max_attempts: config.term_attempts,
         polish: polish_for(last.min(300)),
     };
-    live.retain(|c| c.score.is_finite());
-    live.into_par_iter()
-        .map(|c| {
-            let score = |n: &Network| score_of(n, data);
-            let pruned = prune(&c.network, &data.fit, &score, place.floor, &prune_config);
-            let final_fit = polish(
-                &pruned.network,
-                &nonzero_mask(&pruned.network),
-                &data.fit,
-                &polish_for(last),
-            );
-            let net = final_fit.network;
-            let level_mse = level_of(&net, data, config, restart_of(place, c.index));
-            let score = ranked(score_of(&net, data), level_mse);
-            let edge_mse = (!data.edge.is_empty()).then(|| mse_on(&net, &data.edge));
-            let steps_mse = mse_on(&net, &data.steps);
-            let refit = polish(&net, &nonzero_mask(&net), &data.all, &polish_for(last));
-            let training_mse = mse_on(&refit.network, &data.all);
-            tally.decided(1, score);
-            FrontEntry::new(
-                place.outputs,
-                &refit.network,
-                score,
-                edge_mse,
-                level_mse,
-                steps_mse,
-                training_mse,
-                place.family.label(),
-                c.l1,
-                c.start,
-            )
-        })
-        .collect()
+    let score = |n: &Network| score_of(n, data);
+    let pruned = prune(net, &data.fit, &score, finalist.floor, &prune_config);
+    let final_fit = polish(
+        &pruned.network,
+        &nonzero_mask(&pruned.network),
+        &data.fit,
+        &polish_for(last),
+    );
+    let net = final_fit.network;
+    let level_mse = level_of(&net, data, config, finalist.restart);
+    let score = ranked(score_of(&net, data), level_mse);
+    let edge_mse = (!data.edge.is_empty()).then(|| mse_on(&net, &data.edge));
+    let steps_mse = mse_on(&net, &data.steps);
+    let refit = polish(&net, &nonzero_mask(&net), &data.all, &polish_for(last));
+    let training_mse = mse_on(&refit.network, &data.all);
+    FrontEntry::new(
+        finalist.outputs,
+        &refit.network,
+        score,
+        edge_mse,
+        level_mse,
+        steps_mse,
+        training_mse,
+        finalist.family.clone(),
+        finalist.l1,
+        finalist.start,
+    )
 }

@@ -16,6 +16,7 @@ pub mod front;
 pub mod levels;
 pub mod polish;
 pub mod prune;
+mod seeded;
 pub mod space;
 
 pub use space::{Family, SearchSpace, UnitSet};
@@ -35,11 +36,12 @@ use crate::train::{InitConfig, Progress, DEFAULT_INIT, PAPER_LEARNING_RATE, PAPE
 use crate::train::{DEFAULT_FINAL_LR_FRACTION, DEFAULT_HOLDOUT_EVERY, PAPER_PRUNE_THRESHOLD};
 use bracket::{run_bracket, BracketPlace, Tally};
 use data::SearchData;
+use edge::EdgeSplit;
 
 /// Value of `"format"` in a shard file.
 pub const SHARD_FORMAT: &str = "eqln-search-shard";
 /// The shard-file version this build reads and writes.
-pub const SHARD_VERSION: u64 = 1;
+pub const SHARD_VERSION: u64 = 2;
 
 /// The pick rule, as the model file states it.
 pub const PICK_RULE: &str = "per network: among the front candidates whose validation score \
@@ -92,6 +94,10 @@ pub struct SearchConfig {
     /// as).
     #[serde(default)]
     pub level_iterations: usize,
+    /// After the brackets, start every network once more from each other network's pick
+    /// ([`seeded`]); off in model files written before it.
+    #[serde(default)]
+    pub sibling_seeds: bool,
 }
 
 /// The paper's six units (§3.2, eq. 2).
@@ -139,6 +145,7 @@ impl SearchConfig {
             term_attempts: 24,
             pick_window: 1.5,
             level_iterations: 100,
+            sibling_seeds: true,
         }
     }
 
@@ -345,6 +352,45 @@ pub struct ShardResult {
     pub floors: Vec<f64>,
     /// Finalists of this shard's brackets, in bracket order.
     pub brackets: Vec<BracketResult>,
+    /// The training demonstrations, which the merge needs for the sibling seeds; checked
+    /// against the fingerprint. (Absent in version-1 shards, which the merge refuses by their
+    /// version.)
+    #[serde(default)]
+    pub demos: Vec<TrainingDemo>,
+}
+
+/// One training demonstration as a shard carries it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainingDemo {
+    /// Task parameters.
+    pub gamma: Vec<f64>,
+    /// Time of every sample.
+    pub time: Vec<f64>,
+    /// Outputs, `[sample][output]` row-major.
+    pub values: Vec<f64>,
+}
+
+/// The search's samples of every network, with the edge split they come from.
+fn search_data(
+    task: &Task,
+    config: &SearchConfig,
+    groups: &[Vec<usize>],
+) -> (Option<EdgeSplit>, Vec<SearchData>) {
+    let split = SearchData::edge_split(task);
+    let data = groups
+        .iter()
+        .map(|cols| {
+            SearchData::new(
+                task,
+                split.as_ref(),
+                cols,
+                config.holdout_every,
+                config.max_samples,
+            )
+        })
+        .collect();
+    (split, data)
 }
 
 /// The networks of a search: `groups`, or one network per output when it is empty.
@@ -420,19 +466,7 @@ pub fn run_shard(
             reason: "no training demonstrations".into(),
         });
     }
-    let split = SearchData::edge_split(task);
-    let data: Vec<SearchData> = groups
-        .iter()
-        .map(|cols| {
-            SearchData::new(
-                task,
-                split.as_ref(),
-                cols,
-                config.holdout_every,
-                config.max_samples,
-            )
-        })
-        .collect();
+    let (split, data) = search_data(task, &config, &groups);
     let floors: Vec<f64> = data
         .iter()
         .map(|d| {
@@ -500,6 +534,14 @@ pub fn run_shard(
         levels,
         floors: floors.clone(),
         brackets: Vec::new(),
+        demos: task
+            .demos_in(Split::Training)
+            .map(|(_, d)| TrainingDemo {
+                gamma: d.gamma.clone(),
+                time: d.time.clone(),
+                values: d.values.clone(),
+            })
+            .collect(),
     };
     let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
     let checkpoint = observer.checkpoint.filter(|_| shard == Shard::WHOLE);
@@ -530,7 +572,7 @@ pub fn run_shard(
                 for r in all.iter() {
                     slots[r.bracket] = Some(r);
                 }
-                if let Ok(mut model) = assemble(&result, &slots) {
+                if let Ok(mut model) = assemble(&result, bracket_finalists(&result, &slots)) {
                     model.training = json!({ "checkpoint": true, "finished_brackets": all.len() });
                     save(&model);
                 }
@@ -574,6 +616,7 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     if let Some(k) = seen.iter().position(|s| !s) {
         return Err(bad(format!("shard {k}/{count} is missing")));
     }
+    check_shard_contents(shards)?;
     let families = first.config.space.families().len();
     let mut by_bracket: Vec<Option<&BracketResult>> = vec![None; first.groups.len() * families];
     for s in shards {
@@ -586,34 +629,166 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     if let Some(b) = by_bracket.iter().position(Option::is_none) {
         return Err(bad(format!("bracket {b} is in no shard")));
     }
-    assemble(first, &by_bracket)
+    let mut finalists = bracket_finalists(first, &by_bracket);
+    if first.config.sibling_seeds && first.groups.len() > 1 {
+        let task = shard_task(first)?;
+        let (_, data) = search_data(&task, &first.config, &first.groups);
+        let inputs = first.header.params.len() + 1;
+        let mut siblings = Vec::with_capacity(first.groups.len());
+        for (g, outputs) in first.groups.iter().enumerate() {
+            let Some((_, picked)) = pick_among(&finalists[g], first.floors[g], &first.config)
+            else {
+                // No finite candidate: assemble says so.
+                return assemble(first, finalists);
+            };
+            let entry = &finalists[g][picked];
+            siblings.push(seeded::Sibling {
+                data: &data[g],
+                outputs,
+                names: outputs
+                    .iter()
+                    .map(|&o| first.header.outputs[o].as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                floor: first.floors[g],
+                picked: entry,
+                network: entry.network_for(inputs),
+            });
+        }
+        let seeds = seeded::seeded_finalists(&siblings, &first.config, families);
+        drop(siblings);
+        for (mine, more) in finalists.iter_mut().zip(seeds) {
+            mine.extend(more);
+        }
+    }
+    assemble(first, finalists)
 }
 
-/// The model of the brackets in `by_bracket` (indexed by bracket; missing ones are skipped),
-/// with the search's metadata from `meta`.
-fn assemble(meta: &ShardResult, by_bracket: &[Option<&BracketResult>]) -> Result<Model> {
+/// Checks what the merge reads of shard files, which may come from anywhere: network groups
+/// over the header's outputs, a floor per network, and finalists whose networks have the
+/// shape of their network and finite scores.
+fn check_shard_contents(shards: &[ShardResult]) -> Result<()> {
+    for s in shards {
+        let at = |place: String, reason: String| Error::InvalidShards {
+            reason: format!("shard {}/{}: at {place}: {reason}", s.shard[0], s.shard[1]),
+        };
+        let h = &s.header;
+        s.config
+            .clone()
+            .check()
+            .map_err(|e| at("config".into(), e.to_string()))?;
+        crate::train::check_groups(&s.groups, h.outputs.len())
+            .map_err(|e| at("groups".into(), e.to_string()))?;
+        if s.floors.len() != s.groups.len() || !s.floors.iter().all(|f| f.is_finite()) {
+            return Err(at(
+                "floors".into(),
+                format!("expected {} finite numbers", s.groups.len()),
+            ));
+        }
+        let families = s.config.space.families().len().max(1);
+        let inputs = h.params.len() + 1;
+        for (i, b) in s.brackets.iter().enumerate() {
+            let Some(outputs) = s.groups.get(b.bracket / families) else {
+                return Err(at(
+                    format!("brackets[{i}].bracket"),
+                    format!("{} is not a bracket of this search", b.bracket),
+                ));
+            };
+            for (k, e) in b.finalists.iter().enumerate() {
+                e.check(&format!("brackets[{i}].finalists[{k}]"), outputs, inputs)
+                    .map_err(|(place, reason)| at(place, reason))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The task a shard was run on, rebuilt from its header and training demonstrations and
+/// checked against its fingerprint.
+fn shard_task(meta: &ShardResult) -> Result<Task> {
+    let h = &meta.header;
+    let bad = |reason: String| Error::InvalidShards { reason };
+    let demos = meta
+        .demos
+        .iter()
+        .map(|d| crate::data::Demonstration {
+            gamma: d.gamma.clone(),
+            time: d.time.clone(),
+            values: d.values.clone(),
+        })
+        .collect();
+    let task = Task::new(
+        h.task.clone(),
+        h.params.clone(),
+        h.time.clone(),
+        h.outputs.clone(),
+        Domain {
+            feature_box: h.feature_box.clone(),
+            training_box: h.training_box.clone(),
+            time: h.time_range,
+        },
+        h.workspace.as_ref().map(|[min, max]| Workspace {
+            min: min.clone(),
+            max: max.clone(),
+        }),
+        demos,
+    )
+    .map_err(|e| bad(format!("the training demonstrations of the shards: {e}")))?;
+    if task.count(Split::Training) != task.demos.len()
+        || fingerprint(&task, &meta.config, &meta.groups) != meta.fingerprint
+    {
+        return Err(bad(
+            "the training demonstrations of the shards do not match their fingerprint".into(),
+        ));
+    }
+    Ok(task)
+}
+
+/// Per network, the finalists of its brackets in `by_bracket` (indexed by bracket; missing
+/// ones are skipped), in bracket order.
+fn bracket_finalists(
+    meta: &ShardResult,
+    by_bracket: &[Option<&BracketResult>],
+) -> Vec<Vec<crate::model::FrontEntry>> {
     let families = meta.config.space.families().len();
+    (0..meta.groups.len())
+        .map(|g| {
+            by_bracket[g * families..(g + 1) * families]
+                .iter()
+                .flatten()
+                .flat_map(|b| b.finalists.iter().cloned())
+                .collect()
+        })
+        .collect()
+}
+
+/// The Pareto front of `finalists` (indices) and the position of the pick in it.
+fn pick_among(
+    finalists: &[crate::model::FrontEntry],
+    floor: f64,
+    config: &SearchConfig,
+) -> Option<(Vec<usize>, usize)> {
+    let points: Vec<front::Point> = finalists
+        .iter()
+        .map(|e| front::Point {
+            complexity: e.complexity,
+            error: e.score,
+        })
+        .collect();
+    let on_front = front::front(&points, floor);
+    let picked = front::pick(&points, &on_front, floor, config.pick_window)?;
+    Some((on_front, picked))
+}
+
+/// The model of every network's `finalists`, with the search's metadata from `meta`.
+fn assemble(meta: &ShardResult, finalists: Vec<Vec<crate::model::FrontEntry>>) -> Result<Model> {
     let h = &meta.header;
     let inputs = h.params.len() + 1;
     let mut fronts = Vec::new();
     let mut networks = Vec::new();
-    for (g, outputs) in meta.groups.iter().enumerate() {
-        let finalists: Vec<&crate::model::FrontEntry> = by_bracket
-            [g * families..(g + 1) * families]
-            .iter()
-            .flatten()
-            .flat_map(|b| &b.finalists)
-            .collect();
-        let points: Vec<front::Point> = finalists
-            .iter()
-            .map(|e| front::Point {
-                complexity: e.complexity,
-                error: e.score,
-            })
-            .collect();
+    for (g, (outputs, finalists)) in meta.groups.iter().zip(finalists).enumerate() {
         let floor = meta.floors[g];
-        let on_front = front::front(&points, floor);
-        let Some(picked) = front::pick(&points, &on_front, floor, meta.config.pick_window) else {
+        let Some((on_front, picked)) = pick_among(&finalists, floor, &meta.config) else {
             return Err(Error::InvalidTask {
                 task: h.task.clone(),
                 reason: format!(

@@ -9,88 +9,72 @@
 ///
 /// ```text
 /// x = 0
-/// y = 0.8515·γ₁·s·sin(0.7172·s) + 0.4475·γ₁·s·cos(1.392·s − 1.571) + 0.1277·s·sin(0.7172·s) + 0.06712·s·cos(1.392·s − 1.571)
+/// y = γ₁ + 0.15 − γ₁·sin(1.571·s + 1.571) − 0.15·sin(1.571·s + 1.571)
 /// z = γ₁·sin(1.571·s) + 0.15·sin(1.571·s)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 1.6e-7, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 2.0e-7, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 17 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+/// - traj: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 13 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
-/// - eval_dt: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
-/// - eval_dt2: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 9 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 3] {
-    let v0: f32 = -0.71716875 * t;
-    let v1: f32 = -1.5707963 + 1.3923839 * t;
-    let v2: f32 = -0.23159352 - 1.5439568 * gamma[0];
-    let v3: f32 = eqln_sin(v0);
-    let v4: f32 = eqln_cos(v1);
-    let v5: f32 = 0.8479077 * v3 - 0.44560468 * v4;
-    let v6: f32 = t * v2 * v5;
-    let v7: f32 = -5.748132e-10 + 0.6504041 * v6;
-    let v8: f32 = -1.5707964 * t;
-    let v9: f32 = eqln_sin(v8);
-    let v10: f32 = -0.1307293 - 0.87152874 * gamma[0];
-    let v11: f32 = v9 * v10;
-    let v12: f32 = 1.1474091 * v11;
-    [0.0, v7, v12]
+    let v0: f32 = 1.5707964 - 1.5707964 * t;
+    let v1: f32 = eqln_sin(v0);
+    let v2: f32 = -0.3179004 - 2.119336 * gamma[0];
+    let v3: f32 = 0.35971287 - 0.35971287 * v1;
+    let v4: f32 = v2 * v3;
+    let v5: f32 = -1.3117292 * v4;
+    let v6: f32 = -1.5707964 * t;
+    let v7: f32 = eqln_sin(v6);
+    let v8: f32 = -0.1307293 - 0.87152874 * gamma[0];
+    let v9: f32 = v7 * v8;
+    let v10: f32 = 1.1474091 * v9;
+    [0.0, v5, v10]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 1], t: f32) -> [f32; 3] {
-    let v0: f32 = -0.71716875 * t;
-    let v1: f32 = -1.5707963 + 1.3923839 * t;
-    let v2: f32 = -0.23159352 - 1.5439568 * gamma[0];
-    let v3: f32 = eqln_sin(v0);
-    let v4: f32 = eqln_cos(v1);
-    let v5: f32 = 0.8479077 * v3 - 0.44560468 * v4;
-    let v6: f32 = -1.5707964 * t;
-    let v7: f32 = -0.1307293 - 0.87152874 * gamma[0];
-    let v8: f32 = eqln_cos(v0);
-    let v9: f32 = eqln_sin(v1);
-    let v10: f32 = -0.6080929 * v8 + 0.62045276 * v9;
-    let v11: f32 = v2 * v5;
-    let v12: f32 = t * v2 * v10;
-    let v13: f32 = 0.6504041 * v11 + 0.6504041 * v12;
-    let v14: f32 = eqln_cos(v6);
-    let v15: f32 = v7 * v14;
-    let v16: f32 = -1.802346 * v15;
-    [0.0, v13, v16]
+    let v0: f32 = 1.5707964 - 1.5707964 * t;
+    let v1: f32 = -0.3179004 - 2.119336 * gamma[0];
+    let v2: f32 = -1.5707964 * t;
+    let v3: f32 = -0.1307293 - 0.87152874 * gamma[0];
+    let v4: f32 = eqln_cos(v0);
+    let v5: f32 = v1 * v4;
+    let v6: f32 = -0.7411738 * v5;
+    let v7: f32 = eqln_cos(v2);
+    let v8: f32 = v3 * v7;
+    let v9: f32 = -1.802346 * v8;
+    [0.0, v6, v9]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f32; 1], t: f32) -> [f32; 3] {
-    let v0: f32 = -0.71716875 * t;
-    let v1: f32 = -1.5707963 + 1.3923839 * t;
-    let v2: f32 = -0.23159352 - 1.5439568 * gamma[0];
-    let v3: f32 = eqln_sin(v0);
-    let v4: f32 = eqln_cos(v1);
-    let v5: f32 = -1.5707964 * t;
-    let v6: f32 = eqln_sin(v5);
-    let v7: f32 = -0.1307293 - 0.87152874 * gamma[0];
-    let v8: f32 = v6 * v7;
-    let v9: f32 = eqln_cos(v0);
-    let v10: f32 = eqln_sin(v1);
-    let v11: f32 = -0.6080929 * v9 + 0.62045276 * v10;
-    let v12: f32 = -0.43610522 * v3 + 0.86390847 * v4;
-    let v13: f32 = v2 * v11;
-    let v14: f32 = t * v2 * v12;
-    let v15: f32 = 1.3008082 * v13 + 0.6504041 * v14;
-    let v16: f32 = -2.8311186 * v8;
-    [0.0, v15, v16]
+    let v0: f32 = 1.5707964 - 1.5707964 * t;
+    let v1: f32 = eqln_sin(v0);
+    let v2: f32 = -0.3179004 - 2.119336 * gamma[0];
+    let v3: f32 = -1.5707964 * t;
+    let v4: f32 = eqln_sin(v3);
+    let v5: f32 = -0.1307293 - 0.87152874 * gamma[0];
+    let v6: f32 = v4 * v5;
+    let v7: f32 = v1 * v2;
+    let v8: f32 = -1.1642331 * v7;
+    let v9: f32 = -2.8311186 * v6;
+    [0.0, v8, v9]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
@@ -115,7 +99,7 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f32; 1]) -> Self {
-        let v0: f32 = -0.23159352 - 1.5439568 * gamma[0];
+        let v0: f32 = -0.3179004 - 2.119336 * gamma[0];
         let v1: f32 = -0.1307293 - 0.87152874 * gamma[0];
         let state = [v0, v1];
         Self { state }
@@ -124,60 +108,44 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = -0.71716875 * t;
-        let v1: f32 = -1.5707963 + 1.3923839 * t;
-        let v2: f32 = eqln_sin(v0);
-        let v3: f32 = eqln_cos(v1);
-        let v4: f32 = 0.8479077 * v2 - 0.44560468 * v3;
-        let v5: f32 = t * self.state[0] * v4;
-        let v6: f32 = -5.748132e-10 + 0.6504041 * v5;
-        let v7: f32 = -1.5707964 * t;
-        let v8: f32 = eqln_sin(v7);
-        let v9: f32 = v8 * self.state[1];
-        let v10: f32 = 1.1474091 * v9;
-        [0.0, v6, v10]
+        let v0: f32 = 1.5707964 - 1.5707964 * t;
+        let v1: f32 = eqln_sin(v0);
+        let v2: f32 = 0.35971287 - 0.35971287 * v1;
+        let v3: f32 = self.state[0] * v2;
+        let v4: f32 = -1.3117292 * v3;
+        let v5: f32 = -1.5707964 * t;
+        let v6: f32 = eqln_sin(v5);
+        let v7: f32 = v6 * self.state[1];
+        let v8: f32 = 1.1474091 * v7;
+        [0.0, v4, v8]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = -0.71716875 * t;
-        let v1: f32 = -1.5707963 + 1.3923839 * t;
-        let v2: f32 = eqln_sin(v0);
-        let v3: f32 = eqln_cos(v1);
-        let v4: f32 = 0.8479077 * v2 - 0.44560468 * v3;
-        let v5: f32 = -1.5707964 * t;
-        let v6: f32 = eqln_cos(v0);
-        let v7: f32 = eqln_sin(v1);
-        let v8: f32 = -0.6080929 * v6 + 0.62045276 * v7;
-        let v9: f32 = self.state[0] * v4;
-        let v10: f32 = t * self.state[0] * v8;
-        let v11: f32 = 0.6504041 * v9 + 0.6504041 * v10;
-        let v12: f32 = eqln_cos(v5);
-        let v13: f32 = self.state[1] * v12;
-        let v14: f32 = -1.802346 * v13;
-        [0.0, v11, v14]
+        let v0: f32 = 1.5707964 - 1.5707964 * t;
+        let v1: f32 = -1.5707964 * t;
+        let v2: f32 = eqln_cos(v0);
+        let v3: f32 = self.state[0] * v2;
+        let v4: f32 = -0.7411738 * v3;
+        let v5: f32 = eqln_cos(v1);
+        let v6: f32 = self.state[1] * v5;
+        let v7: f32 = -1.802346 * v6;
+        [0.0, v4, v7]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = -0.71716875 * t;
-        let v1: f32 = -1.5707963 + 1.3923839 * t;
-        let v2: f32 = eqln_sin(v0);
-        let v3: f32 = eqln_cos(v1);
-        let v4: f32 = -1.5707964 * t;
-        let v5: f32 = eqln_sin(v4);
-        let v6: f32 = v5 * self.state[1];
-        let v7: f32 = eqln_cos(v0);
-        let v8: f32 = eqln_sin(v1);
-        let v9: f32 = -0.6080929 * v7 + 0.62045276 * v8;
-        let v10: f32 = -0.43610522 * v2 + 0.86390847 * v3;
-        let v11: f32 = self.state[0] * v9;
-        let v12: f32 = t * self.state[0] * v10;
-        let v13: f32 = 1.3008082 * v11 + 0.6504041 * v12;
-        let v14: f32 = -2.8311186 * v6;
-        [0.0, v13, v14]
+        let v0: f32 = 1.5707964 - 1.5707964 * t;
+        let v1: f32 = eqln_sin(v0);
+        let v2: f32 = -1.5707964 * t;
+        let v3: f32 = eqln_sin(v2);
+        let v4: f32 = v3 * self.state[1];
+        let v5: f32 = v1 * self.state[0];
+        let v6: f32 = -1.1642331 * v5;
+        let v7: f32 = -2.8311186 * v4;
+        [0.0, v6, v7]
     }
 }
 

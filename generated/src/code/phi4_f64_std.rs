@@ -9,7 +9,7 @@
 ///
 /// ```text
 /// x = 0
-/// y = 0.8515·γ₁·s·sin(0.7172·s) + 0.4475·γ₁·s·cos(1.392·s − 1.571) + 0.1277·s·sin(0.7172·s) + 0.06712·s·cos(1.392·s − 1.571)
+/// y = γ₁ + 0.15 − γ₁·sin(1.571·s + 1.571) − 0.15·sin(1.571·s + 1.571)
 /// z = γ₁·sin(1.571·s) + 0.15·sin(1.571·s)
 /// ```
 ///
@@ -18,79 +18,63 @@
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 17 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 22 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+/// - traj: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 13 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
-/// - eval_dt: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
-/// - eval_dt2: 18 arithmetic operations, 5 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 9 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = -0.7171687383973283 * t;
-    let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
-    let v2: f64 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
-    let v3: f64 = v0.sin();
-    let v4: f64 = v1.cos();
-    let v5: f64 = 0.8479077351829726 * v3 - 0.4456046716389979 * v4;
-    let v6: f64 = t * v2 * v5;
-    let v7: f64 = -5.748132247962445e-10 + 0.6504040802724036 * v6;
-    let v8: f64 = -1.5707963267948966 * t;
-    let v9: f64 = v8.sin();
-    let v10: f64 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
-    let v11: f64 = v9 * v10;
-    let v12: f64 = 1.1474091177012904 * v11;
-    [0.0, v7, v12]
+    let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
+    let v1: f64 = v0.sin();
+    let v2: f64 = -0.317900399202337 - 2.119335994682245 * gamma[0];
+    let v3: f64 = 0.35971288166509874 - 0.35971288166509874 * v1;
+    let v4: f64 = v2 * v3;
+    let v5: f64 = -1.3117292266653444 * v4;
+    let v6: f64 = -1.5707963267948966 * t;
+    let v7: f64 = v6.sin();
+    let v8: f64 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    let v9: f64 = v7 * v8;
+    let v10: f64 = 1.1474091177012904 * v9;
+    [0.0, v5, v10]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = -0.7171687383973283 * t;
-    let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
-    let v2: f64 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
-    let v3: f64 = v0.sin();
-    let v4: f64 = v1.cos();
-    let v5: f64 = 0.8479077351829726 * v3 - 0.4456046716389979 * v4;
-    let v6: f64 = -1.5707963267948966 * t;
-    let v7: f64 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
-    let v8: f64 = v0.cos();
-    let v9: f64 = v1.sin();
-    let v10: f64 = -0.6080929207185084 * v8 + 0.620452787563861 * v9;
-    let v11: f64 = v2 * v5;
-    let v12: f64 = t * v2 * v10;
-    let v13: f64 = 0.6504040802724036 * v11 + 0.6504040802724036 * v12;
-    let v14: f64 = v6.cos();
-    let v15: f64 = v7 * v14;
-    let v16: f64 = -1.80234602741616 * v15;
-    [0.0, v13, v16]
+    let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
+    let v1: f64 = -0.317900399202337 - 2.119335994682245 * gamma[0];
+    let v2: f64 = -1.5707963267948966 * t;
+    let v3: f64 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    let v4: f64 = v0.cos();
+    let v5: f64 = v1 * v4;
+    let v6: f64 = -0.7411738066716543 * v5;
+    let v7: f64 = v2.cos();
+    let v8: f64 = v3 * v7;
+    let v9: f64 = -1.80234602741616 * v8;
+    [0.0, v6, v9]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = -0.7171687383973283 * t;
-    let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
-    let v2: f64 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
-    let v3: f64 = v0.sin();
-    let v4: f64 = v1.cos();
-    let v5: f64 = -1.5707963267948966 * t;
-    let v6: f64 = v5.sin();
-    let v7: f64 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
-    let v8: f64 = v6 * v7;
-    let v9: f64 = v0.cos();
-    let v10: f64 = v1.sin();
-    let v11: f64 = -0.6080929207185084 * v9 + 0.620452787563861 * v10;
-    let v12: f64 = -0.43610523278003926 * v3 + 0.8639084957970063 * v4;
-    let v13: f64 = v2 * v11;
-    let v14: f64 = t * v2 * v12;
-    let v15: f64 = 1.3008081605448072 * v13 + 0.6504040802724036 * v14;
-    let v16: f64 = -2.831118519478678 * v8;
-    [0.0, v15, v16]
+    let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
+    let v1: f64 = v0.sin();
+    let v2: f64 = -0.317900399202337 - 2.119335994682245 * gamma[0];
+    let v3: f64 = -1.5707963267948966 * t;
+    let v4: f64 = v3.sin();
+    let v5: f64 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    let v6: f64 = v4 * v5;
+    let v7: f64 = v1 * v2;
+    let v8: f64 = -1.1642330930364249 * v7;
+    let v9: f64 = -2.831118519478678 * v6;
+    [0.0, v8, v9]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
@@ -115,7 +99,7 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 1]) -> Self {
-        let v0: f64 = -0.23159351416478852 - 1.5439567516566122 * gamma[0];
+        let v0: f64 = -0.317900399202337 - 2.119335994682245 * gamma[0];
         let v1: f64 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
         let state = [v0, v1];
         Self { state }
@@ -124,60 +108,44 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = -0.7171687383973283 * t;
-        let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
-        let v2: f64 = v0.sin();
-        let v3: f64 = v1.cos();
-        let v4: f64 = 0.8479077351829726 * v2 - 0.4456046716389979 * v3;
-        let v5: f64 = t * self.state[0] * v4;
-        let v6: f64 = -5.748132247962445e-10 + 0.6504040802724036 * v5;
-        let v7: f64 = -1.5707963267948966 * t;
-        let v8: f64 = v7.sin();
-        let v9: f64 = v8 * self.state[1];
-        let v10: f64 = 1.1474091177012904 * v9;
-        [0.0, v6, v10]
+        let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
+        let v1: f64 = v0.sin();
+        let v2: f64 = 0.35971288166509874 - 0.35971288166509874 * v1;
+        let v3: f64 = self.state[0] * v2;
+        let v4: f64 = -1.3117292266653444 * v3;
+        let v5: f64 = -1.5707963267948966 * t;
+        let v6: f64 = v5.sin();
+        let v7: f64 = v6 * self.state[1];
+        let v8: f64 = 1.1474091177012904 * v7;
+        [0.0, v4, v8]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = -0.7171687383973283 * t;
-        let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
-        let v2: f64 = v0.sin();
-        let v3: f64 = v1.cos();
-        let v4: f64 = 0.8479077351829726 * v2 - 0.4456046716389979 * v3;
-        let v5: f64 = -1.5707963267948966 * t;
-        let v6: f64 = v0.cos();
-        let v7: f64 = v1.sin();
-        let v8: f64 = -0.6080929207185084 * v6 + 0.620452787563861 * v7;
-        let v9: f64 = self.state[0] * v4;
-        let v10: f64 = t * self.state[0] * v8;
-        let v11: f64 = 0.6504040802724036 * v9 + 0.6504040802724036 * v10;
-        let v12: f64 = v5.cos();
-        let v13: f64 = self.state[1] * v12;
-        let v14: f64 = -1.80234602741616 * v13;
-        [0.0, v11, v14]
+        let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
+        let v1: f64 = -1.5707963267948966 * t;
+        let v2: f64 = v0.cos();
+        let v3: f64 = self.state[0] * v2;
+        let v4: f64 = -0.7411738066716543 * v3;
+        let v5: f64 = v1.cos();
+        let v6: f64 = self.state[1] * v5;
+        let v7: f64 = -1.80234602741616 * v6;
+        [0.0, v4, v7]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = -0.7171687383973283 * t;
-        let v1: f64 = -1.5707962560725808 + 1.3923839381704564 * t;
-        let v2: f64 = v0.sin();
-        let v3: f64 = v1.cos();
-        let v4: f64 = -1.5707963267948966 * t;
-        let v5: f64 = v4.sin();
-        let v6: f64 = v5 * self.state[1];
-        let v7: f64 = v0.cos();
-        let v8: f64 = v1.sin();
-        let v9: f64 = -0.6080929207185084 * v7 + 0.620452787563861 * v8;
-        let v10: f64 = -0.43610523278003926 * v2 + 0.8639084957970063 * v3;
-        let v11: f64 = self.state[0] * v9;
-        let v12: f64 = t * self.state[0] * v10;
-        let v13: f64 = 1.3008081605448072 * v11 + 0.6504040802724036 * v12;
-        let v14: f64 = -2.831118519478678 * v6;
-        [0.0, v13, v14]
+        let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
+        let v1: f64 = v0.sin();
+        let v2: f64 = -1.5707963267948966 * t;
+        let v3: f64 = v2.sin();
+        let v4: f64 = v3 * self.state[1];
+        let v5: f64 = v1 * self.state[0];
+        let v6: f64 = -1.1642330930364249 * v5;
+        let v7: f64 = -2.831118519478678 * v4;
+        [0.0, v6, v7]
     }
 }
 
