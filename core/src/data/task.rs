@@ -5,7 +5,8 @@ use crate::error::{Error, Result};
 use crate::names::{check_name, quoted};
 
 /// One demonstrated trajectory: a task-parameter vector and the trajectory sampled over time.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Demonstration {
     /// Task parameters gamma.
     pub gamma: Vec<f64>,

@@ -162,10 +162,6 @@ pub(super) fn run_bracket(
     config: &SearchConfig,
     tally: &Tally<'_>,
 ) -> Vec<FrontEntry> {
-    let polish_for = |iterations: usize| PolishConfig {
-        max_iterations: iterations,
-        ..PolishConfig::default()
-    };
     let per = config.space.per_bracket(place.family);
     let starts = place.family.starts;
     let train_data = TrainData {
@@ -190,7 +186,12 @@ pub(super) fn run_bracket(
                 return None;
             }
             let net = run.network;
-            let polished = polish(&net, &nonzero_mask(&net), &data.fit, &polish_for(first));
+            let polished = polish(
+                &net,
+                &nonzero_mask(&net),
+                &data.fit,
+                &PolishConfig::with_iterations(first),
+            );
             let score = score_of(&polished.network, data);
             Some(Live {
                 index,
@@ -228,7 +229,7 @@ pub(super) fn run_bracket(
                     &c.network,
                     &nonzero_mask(&c.network),
                     &data.fit,
-                    &polish_for(iterations),
+                    &PolishConfig::with_iterations(iterations),
                 );
                 // From the second rung on, where the candidates have nearly converged, the
                 // level check joins the ranking (rung 0's fits are too rough for it).
@@ -292,16 +293,12 @@ pub(super) fn finish(
     config: &SearchConfig,
     finalist: &Finalist<'_>,
 ) -> FrontEntry {
-    let polish_for = |iterations: usize| PolishConfig {
-        max_iterations: iterations,
-        ..PolishConfig::default()
-    };
     let last = config.polish_iterations.last().copied().unwrap_or(0);
     let prune_config = PruneConfig {
         tolerance: config.term_tolerance,
         slack: config.term_slack,
         max_attempts: config.term_attempts,
-        polish: polish_for(last.min(300)),
+        polish: PolishConfig::with_iterations(last.min(300)),
     };
     let score = |n: &Network| score_of(n, data);
     let pruned = prune(net, &data.fit, &score, finalist.floor, &prune_config);
@@ -309,14 +306,19 @@ pub(super) fn finish(
         &pruned.network,
         &nonzero_mask(&pruned.network),
         &data.fit,
-        &polish_for(last),
+        &PolishConfig::with_iterations(last),
     );
     let net = final_fit.network;
     let level_mse = level_of(&net, data, config, finalist.restart);
     let score = ranked(score_of(&net, data), level_mse);
     let edge_mse = (!data.edge.is_empty()).then(|| mse_on(&net, &data.edge));
     let steps_mse = mse_on(&net, &data.steps);
-    let refit = polish(&net, &nonzero_mask(&net), &data.all, &polish_for(last));
+    let refit = polish(
+        &net,
+        &nonzero_mask(&net),
+        &data.all,
+        &PolishConfig::with_iterations(last),
+    );
     let training_mse = mse_on(&refit.network, &data.all);
     FrontEntry::new(
         finalist.outputs,

@@ -103,10 +103,7 @@ pub fn level_score(net: &Network, faces: &[Face], iterations: usize, seed: u64) 
         return None;
     }
     let mask = nonzero_mask(net);
-    let config = PolishConfig {
-        max_iterations: iterations,
-        ..PolishConfig::default()
-    };
+    let config = PolishConfig::with_iterations(iterations);
     let mut worst = 0.0f64;
     for (f, face) in faces.iter().enumerate() {
         let mix = 0x9e37_79b9_7f4a_7c15u64.wrapping_mul(f as u64 + 1);

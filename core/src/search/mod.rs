@@ -28,7 +28,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-use crate::data::{Split, Task};
+use crate::data::{Demonstration, Split, Task};
 use crate::domain::{Domain, Workspace};
 use crate::error::{Error, Result};
 use crate::model::{LevelFace, Model, NetworkFront, SearchRecord, SubNetwork};
@@ -356,19 +356,7 @@ pub struct ShardResult {
     /// against the fingerprint. (Absent in version-1 shards, which the merge refuses by their
     /// version.)
     #[serde(default)]
-    pub demos: Vec<TrainingDemo>,
-}
-
-/// One training demonstration as a shard carries it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TrainingDemo {
-    /// Task parameters.
-    pub gamma: Vec<f64>,
-    /// Time of every sample.
-    pub time: Vec<f64>,
-    /// Outputs, `[sample][output]` row-major.
-    pub values: Vec<f64>,
+    pub demos: Vec<Demonstration>,
 }
 
 /// The search's samples of every network, with the edge split they come from.
@@ -536,11 +524,7 @@ pub fn run_shard(
         brackets: Vec::new(),
         demos: task
             .demos_in(Split::Training)
-            .map(|(_, d)| TrainingDemo {
-                gamma: d.gamma.clone(),
-                time: d.time.clone(),
-                values: d.values.clone(),
-            })
+            .map(|(_, d)| d.clone())
             .collect(),
     };
     let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
@@ -656,7 +640,6 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
             });
         }
         let seeds = seeded::seeded_finalists(&siblings, &first.config, families);
-        drop(siblings);
         for (mine, more) in finalists.iter_mut().zip(seeds) {
             mine.extend(more);
         }
@@ -708,15 +691,6 @@ fn check_shard_contents(shards: &[ShardResult]) -> Result<()> {
 fn shard_task(meta: &ShardResult) -> Result<Task> {
     let h = &meta.header;
     let bad = |reason: String| Error::InvalidShards { reason };
-    let demos = meta
-        .demos
-        .iter()
-        .map(|d| crate::data::Demonstration {
-            gamma: d.gamma.clone(),
-            time: d.time.clone(),
-            values: d.values.clone(),
-        })
-        .collect();
     let task = Task::new(
         h.task.clone(),
         h.params.clone(),
@@ -731,7 +705,7 @@ fn shard_task(meta: &ShardResult) -> Result<Task> {
             min: min.clone(),
             max: max.clone(),
         }),
-        demos,
+        meta.demos.clone(),
     )
     .map_err(|e| bad(format!("the training demonstrations of the shards: {e}")))?;
     if task.count(Split::Training) != task.demos.len()

@@ -28,6 +28,16 @@ pub struct PolishConfig {
     pub relative_tolerance: f64,
 }
 
+impl PolishConfig {
+    /// At most `max_iterations` iterations, the default tolerance otherwise.
+    pub fn with_iterations(max_iterations: usize) -> PolishConfig {
+        PolishConfig {
+            max_iterations,
+            ..PolishConfig::default()
+        }
+    }
+}
+
 impl Default for PolishConfig {
     fn default() -> PolishConfig {
         PolishConfig {

@@ -106,10 +106,7 @@ pub(super) fn seeded_finalists(
                 &seed,
                 &seed_mask(&seed),
                 &target.data.fit,
-                &PolishConfig {
-                    max_iterations: iterations,
-                    ..PolishConfig::default()
-                },
+                &PolishConfig::with_iterations(iterations),
             );
             if !polished.mse.is_finite() {
                 return (t, None);
@@ -302,10 +299,7 @@ mod tests {
             &z,
             &nonzero_mask(&z),
             &data[1].fit,
-            &PolishConfig {
-                max_iterations: 1500,
-                ..PolishConfig::default()
-            },
+            &PolishConfig::with_iterations(1500),
         );
         assert!(stuck.mse > 1e-6, "{:e}", stuck.mse);
     }
