@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use eqln_codegen::export::{export, ExportOptions, Exported, Lang};
 use eqln_codegen::options::{MathLib, Precision};
-use eqln_core::atomic_file::write_atomically;
+use eqln_core::atomic_file::{write_all_atomically, write_atomically};
 use eqln_core::model::{Model, Pick};
 
 /// Target language.
@@ -156,21 +156,23 @@ pub fn run(args: &ExportArgs) -> Result<Vec<PathBuf>> {
         .with_context(|| format!("exporting {}", args.model.display()))?;
     match args.output.as_ref().filter(|p| p.as_os_str() != "-") {
         Some(path) => {
-            let mut written = Vec::new();
-            if let Some(h) = header {
-                let hp = path.with_extension("h");
-                if hp == *path {
-                    anyhow::bail!(
-                        "-o {}: the C source needs a name other than its header's",
-                        path.display()
-                    );
-                }
-                write(&hp, &h)?;
-                written.push(hp);
+            let Some(h) = header else {
+                write(path, &main)?;
+                return Ok(vec![path.clone()]);
+            };
+            let hp = path.with_extension("h");
+            if hp == *path {
+                anyhow::bail!(
+                    "-o {}: the C source needs a name other than its header's",
+                    path.display()
+                );
             }
-            write(path, &main)?;
-            written.push(path.clone());
-            Ok(written)
+            // The source first: killed between the two renames, a new source beside an old
+            // header fails to compile on the pair id instead of a new header's sizes meeting
+            // an old source.
+            write_all_atomically(&[(path, main.as_bytes()), (&hp, h.as_bytes())])
+                .context("writing the C source and header")?;
+            Ok(vec![hp, path.clone()])
         }
         None => {
             let mut out = std::io::stdout().lock();

@@ -464,3 +464,135 @@ fn header_only_c_compiles_with_every_warning_an_error() {
         }
     }
 }
+
+/// A model of one hidden layer or two of `exp`, square, product and `sin` units with weights
+/// of random sign and magnitudes from 0.1 to 50 (many of which overflow `f32` somewhere in the
+/// box, few of which overflow `f64`), over g in [0, 3] and t in [0, 10].
+fn overflow_prone_model(rng: &mut ChaCha8Rng) -> Model {
+    use eqln_core::domain::Domain;
+    use eqln_core::model::SubNetwork;
+    use eqln_core::network::{Architecture, Network};
+    use eqln_core::units::UnitCounts;
+    let layers = rng.random_range(1..=2usize);
+    let hidden: Vec<UnitCounts> = (0..layers)
+        .map(|_| loop {
+            let c = UnitCounts {
+                exp: rng.random_range(0..=1),
+                square: rng.random_range(0..=1),
+                mul: rng.random_range(0..=1),
+                sin: rng.random_range(0..=1),
+                ..UnitCounts::default()
+            };
+            if c.outputs() > 0 {
+                break c;
+            }
+        })
+        .collect();
+    let mut network = Network::zeros(Architecture {
+        inputs: 2,
+        hidden,
+        outputs: 1,
+    });
+    for p in network.params_mut() {
+        let magnitude = 10f64.powf(rng.random_range(-1.0..1.7));
+        *p = if rng.random::<bool>() {
+            magnitude
+        } else {
+            -magnitude
+        };
+    }
+    Model {
+        params: vec!["g".into()],
+        time: "t".into(),
+        outputs: vec!["y".into()],
+        domain: Domain {
+            feature_box: vec![[0.0, 3.0]],
+            training_box: vec![[1.0, 2.0]],
+            time: [0.0, 10.0],
+        },
+        workspace: None,
+        networks: vec![SubNetwork {
+            outputs: vec![0],
+            network,
+        }],
+        training: serde_json::Value::Null,
+        meta: serde_json::Value::Null,
+    }
+}
+
+/// Issue 28, defect 1: the finiteness proof ran in f64 whatever the precision, so an f32
+/// export of `exp(10 t)` over t in [0, 10] was accepted and returned inf. Every f32 export that
+/// is accepted must now give finite outputs on a grid over the box when compiled and run.
+#[test]
+fn accepted_f32_exports_are_finite_on_a_grid_over_the_box() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mut rng = ChaCha8Rng::seed_from_u64(28);
+    let (mut accepted, mut refused) = (Vec::new(), 0usize);
+    for k in 0..80 {
+        let model = overflow_prone_model(&mut rng);
+        let math = if k % 2 == 0 {
+            MathLib::Std
+        } else {
+            MathLib::Builtin
+        };
+        let opts = ExportOptions {
+            name: format!("f{k}"),
+            precision: Precision::F32,
+            math,
+            header_only: true,
+            ..ExportOptions::new(Lang::C)
+        };
+        match export(&model, &opts) {
+            Ok(files) => {
+                // One translation unit each: header-only helpers are per-file.
+                std::fs::write(d.join(format!("f{k}.h")), &files.main).unwrap();
+                let unit = format!(
+                    "#include <math.h>\n#include <stdio.h>\n#include \"f{k}.h\"\n\
+                     int check_f{k}(void) {{\n  int i, j, bad = 0; float g[1], y[1];\n\
+                     \x20 for (i = 0; i <= 60; i++) for (j = 0; j <= 200; j++) {{\n\
+                     \x20   float t = 10.0f * (float)j / 200.0f; g[0] = 3.0f * (float)i / 60.0f;\n\
+                     \x20   f{k}(g, t, y);\n\
+                     \x20   if (!isfinite(y[0])) {{ printf(\"f{k} %g %g %g\\n\", g[0], t, y[0]); bad++; }}\n\
+                     \x20 }}\n  return bad;\n}}\n"
+                );
+                std::fs::write(d.join(format!("f{k}.c")), unit).unwrap();
+                accepted.push(k);
+            }
+            Err(e) => {
+                let text = e.to_string();
+                assert!(text.contains("f32") && text.contains("--clamp"), "{text}");
+                refused += 1;
+            }
+        }
+    }
+    // Both outcomes occur, so the check below is not vacuous and the proof is not a refusal
+    // of everything.
+    assert!(
+        accepted.len() >= 10 && refused >= 10,
+        "{} accepted, {refused} refused",
+        accepted.len()
+    );
+    let mut main = String::from("#include <stdio.h>\n");
+    for k in &accepted {
+        main.push_str(&format!("int check_f{k}(void);\n"));
+    }
+    main.push_str("int main(void) {\n  int bad = 0;\n");
+    for k in &accepted {
+        main.push_str(&format!("  bad += check_f{k}();\n"));
+    }
+    main.push_str("  printf(\"%d\\n\", bad);\n  return 0;\n}\n");
+    std::fs::write(d.join("main.c"), &main).unwrap();
+    let mut cc = Command::new("cc");
+    cc.args(["-O1", "-std=c99", "main.c"])
+        .args(accepted.iter().map(|k| format!("f{k}.c")))
+        .args(["-o", "main", "-lm"])
+        .current_dir(d);
+    compile(&mut cc);
+    let out = run(&d.join("main"), "");
+    assert_eq!(
+        out.lines().last(),
+        Some("0"),
+        "non-finite outputs of accepted f32 exports:\n{out}"
+    );
+}

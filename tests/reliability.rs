@@ -243,3 +243,130 @@ fn checkpoint_keeps_a_usable_model_through_an_interrupted_run() {
     assert!(eqln(d).args(&args).status().unwrap().success());
     assert!(d.join("done.json").exists() && d.join("cp.json").exists());
 }
+
+/// The pair id a generated C header defines, or its source checks.
+fn pair_id(text: &str) -> Option<String> {
+    text.lines()
+        .find_map(|l| {
+            l.strip_prefix("#define EQLN_TRAJ_PAIR ")
+                .or_else(|| l.split_once("EQLN_TRAJ_PAIR != ").map(|(_, id)| id))
+        })
+        .map(str::to_string)
+}
+
+/// Issue 28, defect 2: the header and the source were renamed into place one after the other
+/// with the source's write in between, so a kill could leave a new header beside an old
+/// source (which compiles, with the header's sizes wrong for it). Now both are written before
+/// either is renamed, the source first, and each carries the pair's id: whatever moment the
+/// kill comes, the pair is old, new, or a new source beside an old header, which refuses to
+/// compile.
+#[test]
+fn killing_a_c_export_never_leaves_a_new_header_beside_an_old_source() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let models = concat!(env!("CARGO_MANIFEST_DIR"), "/generated/models");
+    let export = |model: &str| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_eqln-export"));
+        c.args([&format!("{models}/{model}"), "--lang", "c", "-o", "traj.c"])
+            .current_dir(d)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null());
+        c
+    };
+    let read = |f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+    assert!(export("toy.json").status().unwrap().success());
+    let (old_c, old_h) = (read("traj.c"), read("traj.h"));
+    let start = std::time::Instant::now();
+    assert!(export("phi4.json").status().unwrap().success());
+    let took = start.elapsed().as_micros() as u64;
+    let (new_c, new_h) = (read("traj.c"), read("traj.h"));
+    let old_id = pair_id(&old_h).unwrap();
+    let new_id = pair_id(&new_h).unwrap();
+    assert_ne!(old_id, new_id);
+    assert_eq!(pair_id(&old_c).as_ref(), Some(&old_id));
+    assert_eq!(pair_id(&new_c).as_ref(), Some(&new_id));
+
+    let restore = || {
+        std::fs::write(d.join("traj.c"), &old_c).unwrap();
+        std::fs::write(d.join("traj.h"), &old_h).unwrap();
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(28);
+    let (mut old, mut new, mut mixed) = (0, 0, 0);
+    let mut mixed_compiled = false;
+    for _ in 0..200 {
+        restore();
+        let mut child = export("phi4.json").spawn().unwrap();
+        std::thread::sleep(Duration::from_micros(
+            rng.random_range(0..took + took / 4 + 1),
+        ));
+        let _ = child.kill();
+        let _ = child.wait();
+        let (c, h) = (read("traj.c"), read("traj.h"));
+        assert!(c == old_c || c == new_c, "a partial traj.c");
+        assert!(h == old_h || h == new_h, "a partial traj.h");
+        match (c == new_c, h == new_h) {
+            (false, false) => old += 1,
+            (true, true) => new += 1,
+            (true, false) => {
+                mixed += 1;
+                if !mixed_compiled {
+                    // The one mismatch a kill can leave is refused by the compiler.
+                    let out = Command::new("cc")
+                        .args(["-c", "traj.c", "-o", "traj.o"])
+                        .current_dir(d)
+                        .output()
+                        .unwrap();
+                    assert!(!out.status.success(), "a mismatched pair compiled");
+                    let err = String::from_utf8_lossy(&out.stderr);
+                    assert!(err.contains("export both again"), "{err}");
+                    mixed_compiled = true;
+                }
+            }
+            (false, true) => panic!("a new traj.h beside an old traj.c"),
+        }
+    }
+    eprintln!("C export under 200 kills: {old} old pairs, {new} new pairs, {mixed} new sources beside old headers (refused by the compiler)");
+    // A mismatched pair built by hand is refused the same way.
+    std::fs::write(d.join("traj.c"), &new_c).unwrap();
+    std::fs::write(d.join("traj.h"), &old_h).unwrap();
+    let out = Command::new("cc")
+        .args(["-c", "traj.c", "-o", "traj.o"])
+        .current_dir(d)
+        .output()
+        .unwrap();
+    assert!(!out.status.success(), "a mismatched pair compiled");
+    // And a matched pair compiles.
+    std::fs::write(d.join("traj.h"), &new_h).unwrap();
+    let out = Command::new("cc")
+        .args(["-c", "traj.c", "-o", "traj.o"])
+        .current_dir(d)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Issue 28, defect 2: `-o` naming a folder left `somedir.h` behind.
+#[test]
+fn a_c_export_that_fails_writes_neither_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir(d.join("somedir")).unwrap();
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/generated/models/toy.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_eqln-export"))
+        .args([model, "--lang", "c", "-o", "somedir"])
+        .current_dir(d)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("somedir") && err.contains("folder"), "{err}");
+    let left: Vec<_> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("somedir")], "{left:?}");
+}

@@ -6,8 +6,8 @@
 
 use eqln_core::domain::grid_points;
 use eqln_core::expr::interval::pieces_for;
+use eqln_core::expr::model_dag;
 use eqln_core::expr::poly::expand;
-use eqln_core::expr::{model_dag, Node};
 use eqln_core::model::Model;
 
 use crate::backend::Backend;
@@ -17,6 +17,7 @@ use crate::equations::{print, Format, Names};
 use crate::error::CodegenError;
 use crate::eval::run_function;
 use crate::options::{CodeOptions, Domains, MathLib, Precision, ValidOptions};
+use crate::range::prove_finite;
 use crate::rust::{self, RustBackend};
 use crate::schedule::{Cost, Plan};
 
@@ -69,35 +70,93 @@ impl ExportOptions {
     }
 }
 
-/// Largest `|generated − network| / max(1, |network|)` over a grid of about 10 000 points of
-/// the feature box × time (training and extrapolation region), with the generated code's own
-/// precision, math and order of operations; and the number of points.
+/// Most scalar operations the deviation measurement spends (network and generated code
+/// together): the grid gets coarser for larger models, so that export time stays linear in the
+/// model's size.
+pub const DEVIATION_BUDGET: usize = 50_000_000;
+
+/// Most grid points of the deviation measurement.
+const DEVIATION_POINTS: usize = 10_000;
+
+/// The deviation of generated code from the network, measured on a grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Deviation {
+    /// Largest `|generated − network| / max(1, |network|)` (infinite if some output is not
+    /// finite or not a number in one but not the other).
+    pub worst: f64,
+    /// Grid points measured.
+    pub points: usize,
+    /// The first point where the deviation is not finite: γ, t, generated and network value.
+    pub broken: Option<(Vec<f64>, f64, f64, f64)>,
+}
+
+/// `v` saturated as generated code with `--clamp` saturates it: into `[lo, hi]`, NaN to the
+/// middle.
+fn saturate(v: f64, [lo, hi]: [f64; 2]) -> f64 {
+    if v.is_nan() {
+        0.5 * (lo + hi)
+    } else {
+        v.clamp(lo, hi)
+    }
+}
+
+/// Largest `|generated − network| / max(1, |network|)` over a grid of up to 10 000 points of
+/// the feature box × time (training and extrapolation region; fewer points for large models,
+/// see [`DEVIATION_BUDGET`]), with the generated code's own precision, math and order of
+/// operations. With `clamp` (workspace bounds per output) both sides are saturated as the
+/// generated code saturates its outputs.
 pub fn measured_deviation(
     model: &Model,
     plan: &Plan,
     precision: Precision,
     math: MathLib,
-) -> (f64, usize) {
+    clamp: Option<&[[f64; 2]]>,
+) -> Deviation {
     let mut region = model.domain.feature_box.clone();
     region.push(model.domain.time);
-    let per_dim = pieces_for(region.len(), 10_000).max(2);
+    let network: usize = model
+        .networks
+        .iter()
+        .map(|n| n.network.params().len())
+        .sum();
+    let per_point = plan.direct[0].stmts.len() + 2 * network + 1;
+    let budget = (DEVIATION_BUDGET / per_point.max(1)).clamp(1, DEVIATION_POINTS);
+    let per_dim = pieces_for(region.len(), budget).max(2);
     let points = grid_points(&region, per_dim);
     let n = model.params.len();
     let mut worst = 0.0f64;
+    let mut broken = None;
     for x in &points {
-        let want = model.predict(&x[..n], x[n]);
-        let got = run_function(&plan.direct[0], precision, math, &x[..n], x[n], &[]);
-        for (a, b) in want.iter().zip(got) {
-            let e = (a - b).abs() / a.abs().max(1.0);
-            // A NaN deviation is the worst there is.
-            worst = if e.is_nan() {
-                f64::INFINITY
+        let mut want = model.predict(&x[..n], x[n]);
+        let mut got = run_function(&plan.direct[0], precision, math, &x[..n], x[n], &[]);
+        if let Some(bounds) = clamp {
+            for ((w, g), &b) in want.iter_mut().zip(got.iter_mut()).zip(bounds) {
+                *w = saturate(*w, b);
+                *g = saturate(*g, b);
+            }
+        }
+        for (&a, &b) in want.iter().zip(&got) {
+            let e = if a == b {
+                0.0
             } else {
-                worst.max(e)
+                (a - b).abs() / a.abs().max(1.0)
             };
+            if e.is_finite() {
+                worst = worst.max(e);
+            } else {
+                // A NaN or infinite deviation is the worst there is.
+                worst = f64::INFINITY;
+                if broken.is_none() {
+                    broken = Some((x[..n].to_vec(), x[n], b, a));
+                }
+            }
         }
     }
-    (worst, points.len())
+    Deviation {
+        worst,
+        points: points.len(),
+        broken,
+    }
 }
 
 fn cost_text(c: Cost) -> String {
@@ -109,7 +168,7 @@ fn cost_text(c: Cost) -> String {
     )
 }
 
-fn doc_lines(model: &Model, plan: &Plan, opts: &ExportOptions) -> Vec<String> {
+fn doc_lines(model: &Model, plan: &Plan, opts: &ExportOptions, dev: &Deviation) -> Vec<String> {
     let name = &opts.name;
     let mut inputs = model.params.clone();
     inputs.push(model.time.clone());
@@ -158,10 +217,10 @@ fn doc_lines(model: &Model, plan: &Plan, opts: &ExportOptions) -> Vec<String> {
         lines.extend(text.lines().map(str::to_string));
         lines.push("```".into());
     }
-    let (dev, points) = measured_deviation(model, plan, opts.precision, opts.math);
     lines.push(String::new());
     lines.push(format!(
-        "Max |{name} - network| / max(1, |network|) = {dev:.1e}, measured at export over {points} grid points of the feature range x time."
+        "Max |{name} - network| / max(1, |network|) = {:.1e}, measured at export over {} grid points of the feature range x time.",
+        dev.worst, dev.points
     ));
     if opts.clamp {
         lines.push("Outputs are saturated to the workspace bounds (NaN to their middle); non-finite derivatives become 0.".into());
@@ -191,33 +250,31 @@ fn doc_lines(model: &Model, plan: &Plan, opts: &ExportOptions) -> Vec<String> {
 }
 
 /// Proves with interval bounds that every value the generated code computes (the outputs,
-/// their time derivatives if asked for, and every sub-expression) is finite for every input
-/// in the feature box × time range; `exp` of an unbounded argument is what can break this.
-fn check_finite(model: &Model, derivatives: bool) -> Result<(), CodegenError> {
-    let mut dag = model_dag(model);
-    if derivatives {
-        let t = dag.inputs - 1;
-        let roots = dag.roots.clone();
-        let d1 = dag.derivative(&roots, t);
-        let d2 = dag.derivative(&d1, t);
-        dag.roots.extend(d1);
-        dag.roots.extend(d2);
-        dag = dag.compact();
-    }
+/// their time derivatives if asked for, the partially evaluated functions, and every partial
+/// sum and product) is finite in the target precision for every input in the feature box ×
+/// time range ([`crate::range`]).
+fn check_finite(model: &Model, plan: &Plan, precision: Precision) -> Result<(), CodegenError> {
     let mut region = model.domain.feature_box.clone();
     region.push(model.domain.time);
-    let pieces = pieces_for(region.len(), 4096).max(1);
-    match dag.first_unbounded(&region, pieces) {
-        None => Ok(()),
-        Some((node, [lo, hi])) => Err(CodegenError::Unbounded {
-            what: match &dag.nodes()[node] {
-                Node::Apply(f, _) => format!("{}(…)", f.name()),
-                Node::Product(_) => "a product".into(),
-                Node::Sum(..) => "a sum".into(),
-                Node::Const(_) | Node::Input(_) => "an input".into(),
+    let label = |p: Precision| match p {
+        Precision::F64 => "f64",
+        Precision::F32 => "f32",
+    };
+    match prove_finite(plan, &region, precision) {
+        Ok(()) => Ok(()),
+        Err(o) => Err(CodegenError::Unbounded {
+            what: o.what,
+            function: o.function,
+            precision: label(precision),
+            alternative: if precision == Precision::F32
+                && prove_finite(plan, &region, Precision::F64).is_ok()
+            {
+                ", export with --precision f64,"
+            } else {
+                ""
             },
-            lo,
-            hi,
+            lo: o.bound[0],
+            hi: o.bound[1],
         }),
     }
 }
@@ -227,7 +284,7 @@ fn prepare(model: &Model, opts: &ExportOptions) -> Result<(Plan, ValidOptions), 
     let plan = Plan::new(&model_dag(model), opts.derivatives)
         .map_err(|e| CodegenError::Unsupported(e.0))?;
     if !opts.clamp {
-        check_finite(model, opts.derivatives)?;
+        check_finite(model, &plan, opts.precision)?;
     }
     let domains = Domains {
         params: model.params.clone(),
@@ -248,10 +305,28 @@ fn prepare(model: &Model, opts: &ExportOptions) -> Result<(Plan, ValidOptions), 
         precision: opts.precision,
         math: opts.math,
         clamp: opts.clamp,
-        doc: doc_lines(model, &plan, opts),
+        doc: Vec::new(),
         domains,
     }
     .validate()?;
+    let clamp_bounds = code.domains.workspace.clone().filter(|_| opts.clamp);
+    let dev = measured_deviation(
+        model,
+        &plan,
+        opts.precision,
+        opts.math,
+        clamp_bounds.as_deref(),
+    );
+    // A file whose own accuracy line is not finite is never written.
+    if let Some((gamma, t, got, want)) = dev.broken.clone() {
+        return Err(CodegenError::Inaccurate {
+            gamma,
+            t,
+            got,
+            want,
+        });
+    }
+    let code = code.with_doc(doc_lines(model, &plan, opts, &dev));
     Ok((plan, code))
 }
 

@@ -10,6 +10,8 @@
 //!   [`runtime`]: the helpers and built-in math a plan calls;
 //! * [`backend`]: the interface of a code backend; [`rust`] and [`c`]: its two
 //!   implementations; [`eval`]: the same code run in-process;
+//! * [`range`]: the proof that generated code stays finite in its precision; [`reserved`]:
+//!   the rule for the generated function's name;
 //! * [`export`]: a model to finished, documented source files;
 //! * [`escape`]: model-supplied text made inert for each context of the generated source.
 
@@ -26,6 +28,8 @@ pub mod literal;
 pub mod lower;
 pub mod macro_input;
 pub mod options;
+pub mod range;
+pub mod reserved;
 pub mod runtime;
 pub mod rust;
 pub mod schedule;

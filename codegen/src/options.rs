@@ -4,8 +4,6 @@
 
 use std::ops::Deref;
 
-use syn::Ident;
-
 use crate::error::CodegenError;
 
 /// Floating-point precision of generated code.
@@ -66,7 +64,7 @@ impl CodeOptions {
     /// The options, checked: the name is a lower-case identifier valid in Rust and C, and
     /// `clamp` has workspace bounds.
     pub fn validate(self) -> Result<ValidOptions, CodegenError> {
-        check_name(&self.name)?;
+        crate::reserved::check_function_name(&self.name)?;
         if self.clamp && self.domains.workspace.is_none() {
             return Err(CodegenError::NoWorkspace);
         }
@@ -78,6 +76,14 @@ impl CodeOptions {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ValidOptions(CodeOptions);
 
+impl ValidOptions {
+    /// The same options with other comment lines (which no check looks at).
+    pub fn with_doc(mut self, doc: Vec<String>) -> ValidOptions {
+        self.0.doc = doc;
+        self
+    }
+}
+
 impl Deref for ValidOptions {
     type Target = CodeOptions;
 
@@ -86,34 +92,7 @@ impl Deref for ValidOptions {
     }
 }
 
-/// The struct name for a function name: `traj` → `Traj`, `phi1_traj` → `Phi1Traj`.
-pub fn struct_name(name: &str) -> String {
-    name.split('_')
-        .filter(|p| !p.is_empty())
-        .map(|p| {
-            let mut c = p.chars();
-            c.next()
-                .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
-                .unwrap_or_default()
-        })
-        .collect()
-}
-
-/// Checks that `name` is a lower-case identifier valid in Rust and C.
-fn check_name(name: &str) -> Result<(), CodegenError> {
-    let ok = !name.is_empty()
-        && name.starts_with(|c: char| c.is_ascii_lowercase() || c == '_')
-        && name
-            .chars()
-            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
-        && !struct_name(name).is_empty()
-        && syn::parse_str::<Ident>(name).is_ok();
-    if ok {
-        Ok(())
-    } else {
-        Err(CodegenError::BadName(name.to_string()))
-    }
-}
+pub use crate::reserved::struct_name;
 
 #[cfg(test)]
 mod tests {
@@ -135,7 +114,7 @@ mod tests {
 
     #[test]
     fn valid_names_pass_and_keep_the_options() {
-        for name in ["traj", "phi1_traj", "_x", "a2b"] {
+        for name in ["traj", "phi1_traj", "a2b"] {
             let valid = options(name, false, None).validate().unwrap();
             assert_eq!(valid.name, name);
             assert_eq!(*valid, options(name, false, None));
@@ -145,11 +124,11 @@ mod tests {
     #[test]
     fn names_that_are_not_lower_case_identifiers_are_refused() {
         for name in [
-            "", "Traj", "2x", "a-b", "a b", "é", "fn", "self", "_", "__", "x;y",
+            "", "Traj", "2x", "a-b", "a b", "é", "fn", "self", "_", "__", "x;y", "_x", "_1",
         ] {
             let e = options(name, false, None).validate().unwrap_err();
             assert!(
-                matches!(e, CodegenError::BadName(ref n) if n == name),
+                matches!(e, CodegenError::BadName(ref n, _) if *n == name.escape_debug().to_string()),
                 "{name:?}: {e}"
             );
         }
@@ -163,17 +142,5 @@ mod tests {
             .validate()
             .is_ok());
         assert!(options("traj", false, None).validate().is_ok());
-    }
-
-    #[test]
-    fn struct_names_are_upper_camel_case() {
-        for (name, strukt) in [
-            ("traj", "Traj"),
-            ("phi1_traj", "Phi1Traj"),
-            ("a__b_", "AB"),
-            ("_", ""),
-        ] {
-            assert_eq!(struct_name(name), strukt);
-        }
     }
 }

@@ -16,14 +16,10 @@ pub fn write_atomically(
         action,
         cause,
     };
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
     let mut tmp = tempfile::Builder::new()
         .prefix(".eqln-")
         .suffix(".tmp")
-        .tempfile_in(dir)
+        .tempfile_in(parent_of(path))
         .map_err(|e| io("creating a temporary file beside", e))?;
     {
         let mut buffered = std::io::BufWriter::new(tmp.as_file_mut());
@@ -32,6 +28,53 @@ pub fn write_atomically(
     }
     tmp.as_file().sync_all().map_err(|e| io("syncing", e))?;
     persist(tmp, path)
+}
+
+/// Writes several files that belong together (a C header and its source): every one goes to
+/// a temporary file beside its target first, and only when all are complete and synced are
+/// they renamed into place, in the order given. A failure before the renames changes no file;
+/// a process killed between two renames leaves the earlier files new and the later ones old,
+/// so callers put the file that detects a mismatch (the C source, which checks its header's
+/// pair id) first. Refuses, before writing anything, a target that is a folder.
+pub fn write_all_atomically(files: &[(&Path, &[u8])]) -> Result<()> {
+    for (path, _) in files {
+        if path.is_dir() {
+            return Err(Error::Io {
+                path: path.to_path_buf(),
+                action: "writing",
+                cause: std::io::Error::new(std::io::ErrorKind::IsADirectory, "it is a folder"),
+            });
+        }
+    }
+    let mut finished = Vec::with_capacity(files.len());
+    for (path, bytes) in files {
+        let io = |action, cause| Error::Io {
+            path: path.to_path_buf(),
+            action,
+            cause,
+        };
+        let mut tmp = tempfile::Builder::new()
+            .prefix(".eqln-")
+            .suffix(".tmp")
+            .tempfile_in(parent_of(path))
+            .map_err(|e| io("creating a temporary file beside", e))?;
+        tmp.as_file_mut()
+            .write_all(bytes)
+            .map_err(|e| io("writing", e))?;
+        tmp.as_file().sync_all().map_err(|e| io("syncing", e))?;
+        finished.push((tmp, *path));
+    }
+    for (tmp, path) in finished {
+        persist(tmp, path)?;
+    }
+    Ok(())
+}
+
+fn parent_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
 }
 
 /// Renames a finished temporary file onto `path`, first giving it the permissions the file it

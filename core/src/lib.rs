@@ -24,6 +24,7 @@ pub mod domain;
 mod error;
 pub mod evaluate;
 pub mod expr;
+pub mod input_file;
 pub mod model;
 pub mod names;
 pub mod network;

@@ -28,6 +28,9 @@
  * - eval_dt2: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi1.h"
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x04012cf6bd21648
+#error "phi1.h is not the header exported with this source: export both again"
+#endif
 
 #include <math.h>
 

@@ -30,6 +30,9 @@
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
 
+/* Identifies this export: its source refuses to compile beside another export's header. */
+#define EQLN_TRAJ_PAIR 0x04012cf6bd21648
+
 #ifdef __cplusplus
 extern "C" {
 #endif

@@ -30,6 +30,9 @@
  * - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi2.h"
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x3f927bf2981e909
+#error "phi2.h is not the header exported with this source: export both again"
+#endif
 
 #include <math.h>
 

@@ -32,6 +32,9 @@
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
 
+/* Identifies this export: its source refuses to compile beside another export's header. */
+#define EQLN_TRAJ_PAIR 0x3f927bf2981e909
+
 #ifdef __cplusplus
 extern "C" {
 #endif

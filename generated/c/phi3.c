@@ -32,6 +32,9 @@
  * - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi3.h"
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0xe345a3f8fa550ef
+#error "phi3.h is not the header exported with this source: export both again"
+#endif
 
 #include <math.h>
 

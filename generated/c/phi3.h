@@ -34,6 +34,9 @@
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
 
+/* Identifies this export: its source refuses to compile beside another export's header. */
+#define EQLN_TRAJ_PAIR 0xe345a3f8fa550ef
+
 #ifdef __cplusplus
 extern "C" {
 #endif

@@ -28,6 +28,9 @@
  * - eval_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #include "phi4.h"
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0xa8f5a027cc886a9
+#error "phi4.h is not the header exported with this source: export both again"
+#endif
 
 #include <math.h>
 

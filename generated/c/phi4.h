@@ -30,6 +30,9 @@
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
 
+/* Identifies this export: its source refuses to compile beside another export's header. */
+#define EQLN_TRAJ_PAIR 0xa8f5a027cc886a9
+
 #ifdef __cplusplus
 extern "C" {
 #endif

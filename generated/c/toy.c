@@ -26,6 +26,9 @@
  * - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #include "toy.h"
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0xa16a2384f7dd795
+#error "toy.h is not the header exported with this source: export both again"
+#endif
 
 #include <math.h>
 

@@ -28,6 +28,9 @@
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
 
+/* Identifies this export: its source refuses to compile beside another export's header. */
+#define EQLN_TRAJ_PAIR 0xa16a2384f7dd795
+
 #ifdef __cplusplus
 extern "C" {
 #endif

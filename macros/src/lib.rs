@@ -51,26 +51,19 @@ fn expand(input: MacroInput) -> syn::Result<TokenStream> {
         .map(PathBuf::from)
         .ok_or_else(|| error("CARGO_MANIFEST_DIR is not set: build with cargo".into()))?;
     let full = resolve(&base, &relative);
-    let text = match std::fs::read_to_string(&full) {
-        Ok(text) => text,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Err(error(format!(
-                "model file `{relative}` not found: looked for `{}` ({})",
-                full.display(),
-                if Path::new(&relative).is_absolute() {
-                    "an absolute path is used as written"
-                } else {
-                    "a relative path starts at the crate's folder, CARGO_MANIFEST_DIR"
-                }
-            )))
-        }
-        Err(e) => {
-            return Err(error(format!(
-                "cannot read model file `{}`: {e}",
-                full.display()
-            )))
-        }
-    };
+    if !full.exists() {
+        return Err(error(format!(
+            "model file `{relative}` not found: looked for `{}` ({})",
+            full.display(),
+            if Path::new(&relative).is_absolute() {
+                "an absolute path is used as written"
+            } else {
+                "a relative path starts at the crate's folder, CARGO_MANIFEST_DIR"
+            }
+        )));
+    }
+    let text = eqln_core::input_file::read_capped(&full, eqln_core::model::MAX_FILE_BYTES)
+        .map_err(|e| error(format!("cannot read the model file: {e}")))?;
     let model = Model::from_json(&text, relative.as_ref()).map_err(|e| error(e.to_string()))?;
     options.model_name = full
         .file_name()

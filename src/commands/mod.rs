@@ -14,10 +14,14 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use eqln_core::data::Task;
+use eqln_core::input_file::read_capped;
 use eqln_core::model::Model;
 use eqln_core::search::SearchConfig;
 use eqln_core::train::{train_with_checkpoint, TrainConfig, TrainReport};
 use indicatif::MultiProgress;
+
+/// Largest `--config FILE` read.
+const MAX_CONFIG_BYTES: u64 = 16 * 1024 * 1024;
 
 use crate::args::ConfigOverrides;
 use crate::progress::TrainingBar;
@@ -28,8 +32,7 @@ pub fn apply_overrides(config: TrainConfig, o: &ConfigOverrides) -> Result<Train
     let mut config = match &o.config {
         None => config,
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
+            let text = read_capped(path, MAX_CONFIG_BYTES)?;
             config.with_json_patch(&text).with_context(|| {
                 format!("{}: not a valid training configuration", path.display())
             })?
@@ -63,8 +66,7 @@ pub fn apply_search_overrides(config: SearchConfig, o: &ConfigOverrides) -> Resu
     let mut config = match &o.config {
         None => config,
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
+            let text = read_capped(path, MAX_CONFIG_BYTES)?;
             config
                 .with_json_patch(&text)
                 .with_context(|| format!("{}: not a valid search configuration", path.display()))?

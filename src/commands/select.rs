@@ -4,6 +4,7 @@
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
+use eqln_core::input_file::read_capped;
 use eqln_core::search::{merge, ShardResult};
 
 use super::train::print_picks;
@@ -35,17 +36,7 @@ pub fn run(args: SelectArgs) -> Result<ExitCode> {
     }
     let mut shards: Vec<ShardResult> = Vec::with_capacity(paths.len());
     for path in &paths {
-        let len = std::fs::metadata(path)
-            .with_context(|| format!("reading {}", path.display()))?
-            .len();
-        if len > MAX_SHARD_BYTES {
-            bail!(
-                "{}: {len} bytes is over the limit of {MAX_SHARD_BYTES}",
-                path.display()
-            );
-        }
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let text = read_capped(path, MAX_SHARD_BYTES)?;
         let mut de = serde_json::Deserializer::from_str(&text);
         let shard: ShardResult = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let place = e.path().to_string();

@@ -317,6 +317,7 @@ pub fn generate(
     };
 
     let guard = format!("EQLN_{upper}_H");
+    let pair = format!("EQLN_{upper}_PAIR");
     let mut h = CWriter::new();
     file_comment(&mut h, &opts.doc);
     h.line(&format!("#ifndef {guard}"));
@@ -324,6 +325,13 @@ pub fn generate(
     h.blank();
     if header_only {
         h.line(includes(opts.math));
+        h.blank();
+    }
+    if !header_only {
+        h.comment(
+            "Identifies this export: its source refuses to compile beside another export's header.",
+        );
+        h.line(&format!("#define {pair} {PAIR_PLACEHOLDER}"));
         h.blank();
     }
     for l in ["#ifdef __cplusplus", "extern \"C\" {", "#endif", ""] {
@@ -374,6 +382,13 @@ pub fn generate(
     let mut c = CWriter::new();
     file_comment(&mut c, &opts.doc);
     c.line(&format!("#include \"{header_name}\""));
+    c.line(&format!(
+        "#if !defined({pair}) || {pair} != {PAIR_PLACEHOLDER}"
+    ));
+    c.line(&format!(
+        "#error \"{header_name} is not the header exported with this source: export both again\""
+    ));
+    c.line("#endif");
     c.blank();
     c.line(includes(opts.math));
     c.blank();
@@ -383,8 +398,24 @@ pub fn generate(
     c.blank();
     support(&mut c, plan, &p, helper_storage)?;
     definitions(&mut c, plan, &p, &protos, storage)?;
+    let (header, source) = (h.finish(), c.finish());
+    let id = pair_id(&header, &source);
     Ok(CFiles {
-        header: h.finish(),
-        source: Some(c.finish()),
+        header: header.replace(PAIR_PLACEHOLDER, &id),
+        source: Some(source.replace(PAIR_PLACEHOLDER, &id)),
     })
+}
+
+/// Stands for the pair id until both files are complete (no generated text contains it).
+const PAIR_PLACEHOLDER: &str = "EQLN_PAIR_ID_PLACEHOLDER";
+
+/// The id a header and its source share: 60 bits of an FNV-1a hash of both texts (before the
+/// id is filled in), as a hexadecimal literal that `#if` compares as a signed integer.
+fn pair_id(header: &str, source: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in header.bytes().chain([0]).chain(source.bytes()) {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("0x{:015x}", h >> 4)
 }

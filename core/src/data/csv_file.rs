@@ -26,17 +26,16 @@ pub struct CsvColumns {
     pub demo: Option<String>,
 }
 
+/// Largest CSV file read (a million rows of a dozen columns is about 200 MB).
+pub const MAX_CSV_BYTES: u64 = 1024 * 1024 * 1024;
+
 /// Reads demonstrations from a CSV file.
 ///
 /// Every named column must exist exactly once; every cell must be a finite number; rows of one
 /// demonstration must share their task parameters and have strictly increasing time; every
 /// demonstration needs at least two time steps.
 pub fn read_demonstrations(path: &Path, columns: &CsvColumns) -> Result<Vec<Demonstration>> {
-    let file = std::fs::File::open(path).map_err(|cause| Error::Io {
-        path: path.to_path_buf(),
-        action: "reading",
-        cause,
-    })?;
+    let file = crate::input_file::open_capped(path, MAX_CSV_BYTES)?;
     read_demonstrations_from(file, path, columns)
 }
 

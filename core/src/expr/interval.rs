@@ -94,7 +94,9 @@ fn cos_range([lo, hi]: Interval) -> Interval {
     [bottom, top]
 }
 
-fn apply(f: Func, x: Interval) -> Interval {
+/// An enclosure of `f(x)` for every `x` in the interval (outward-rounded for f64 and a libm
+/// within 1 ulp; callers at another precision widen it further).
+pub fn func_range(f: Func, x: Interval) -> Interval {
     let r = match f {
         Func::Sin => sin_range(x),
         Func::Cos => cos_range(x),
@@ -172,7 +174,7 @@ impl Dag {
                     }
                     acc
                 }
-                Node::Apply(f, c) => apply(*f, v[c.0 as usize]),
+                Node::Apply(f, c) => func_range(*f, v[c.0 as usize]),
             };
             // NaN (from inf - inf) means nothing is known.
             let iv = if iv[0].is_nan() || iv[1].is_nan() {
@@ -199,7 +201,7 @@ impl Dag {
 }
 
 /// Calls `f` with every sub-box of a grid of `pieces` per dimension over `inputs`.
-fn for_each_cell(inputs: &[Interval], pieces: usize, mut f: impl FnMut(&[Interval])) {
+pub fn for_each_cell(inputs: &[Interval], pieces: usize, mut f: impl FnMut(&[Interval])) {
     let pieces = pieces.max(1);
     let dims = inputs.len();
     let total = pieces.checked_pow(dims as u32).unwrap_or(usize::MAX);

@@ -85,20 +85,7 @@ struct Probe {
 impl Model {
     /// Reads and validates a model file.
     pub fn load(path: &Path) -> Result<Model> {
-        let io = |cause| Error::Io {
-            path: path.to_path_buf(),
-            action: "reading",
-            cause,
-        };
-        let len = std::fs::metadata(path).map_err(io)?.len();
-        if len > MAX_FILE_BYTES {
-            return Err(Error::InvalidModel {
-                path: path.to_path_buf(),
-                place: "file".into(),
-                reason: format!("{len} bytes is over the limit of {MAX_FILE_BYTES}"),
-            });
-        }
-        let text = std::fs::read_to_string(path).map_err(io)?;
+        let text = crate::input_file::read_capped(path, MAX_FILE_BYTES)?;
         Model::from_json(&text, path)
     }
 

@@ -1,0 +1,579 @@
+//! The rule for the generated function's name (`--name`, the macro's `name = …`): which
+//! identifiers it and the names derived from it (`traj_dt`, `traj_state`, `TRAJ_OUTPUTS`,
+//! `Traj`, …) may not be, in Rust and in C.
+//!
+//! A name that passes is `[a-z][a-z0-9_]*`, at most 64 characters, without `__` (C and C++
+//! reserve identifiers with a double underscore or a leading underscore); not a keyword of
+//! Rust (every edition), C (C89 to C23) or C++ (the header is C++-compatible); not `main`; not
+//! a name of the C standard library (a function or macro of `<math.h>`, `<stdlib.h>`,
+//! `<stdio.h>`, `<string.h>`, `<time.h>`, `<ctype.h>`, `<assert.h>`, `<errno.h>` or the type
+//! names of `<stdint.h>`, `<stddef.h>`, `<stdbool.h>`), which a controller's translation
+//! unit includes beside the header; and not beginning with `eqln` (the generated helpers'
+//! prefix). Every derived identifier is checked against the same lists.
+
+use crate::error::CodegenError;
+
+/// Most characters of a function name.
+pub const MAX_FUNCTION_NAME: usize = 64;
+
+/// Keywords and reserved words of Rust, every edition (strict, reserved and the 2024 `gen`).
+const RUST_KEYWORDS: &[&str] = &[
+    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",
+    "false", "fn", "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub",
+    "ref", "return", "self", "static", "struct", "super", "trait", "true", "type", "unsafe", "use",
+    "where", "while", "abstract", "become", "box", "do", "final", "gen", "macro", "override",
+    "priv", "try", "typeof", "unsized", "virtual", "yield",
+];
+
+/// Type names of Rust's prelude and primitives, which a struct name may not shadow.
+const RUST_TYPES: &[&str] = &[
+    "Option",
+    "Result",
+    "Some",
+    "None",
+    "Ok",
+    "Err",
+    "Vec",
+    "String",
+    "Box",
+    "Copy",
+    "Clone",
+    "Send",
+    "Sync",
+    "Sized",
+    "Drop",
+    "Fn",
+    "FnMut",
+    "FnOnce",
+    "Iterator",
+    "Default",
+    "Eq",
+    "PartialEq",
+    "Ord",
+    "PartialOrd",
+    "Debug",
+    "Self",
+    "From",
+    "Into",
+    "ToString",
+    "ToOwned",
+];
+
+/// Keywords of C (C89 to C23, including the spellings of `<stdbool.h>`, `<stdalign.h>`,
+/// `<stdnoreturn.h>`, `<complex.h>` and `<threads.h>` macros) and of C++.
+const C_KEYWORDS: &[&str] = &[
+    "auto",
+    "break",
+    "case",
+    "char",
+    "const",
+    "continue",
+    "default",
+    "do",
+    "double",
+    "else",
+    "enum",
+    "extern",
+    "float",
+    "for",
+    "goto",
+    "if",
+    "inline",
+    "int",
+    "long",
+    "register",
+    "restrict",
+    "return",
+    "short",
+    "signed",
+    "sizeof",
+    "static",
+    "struct",
+    "switch",
+    "typedef",
+    "union",
+    "unsigned",
+    "void",
+    "volatile",
+    "while",
+    "bool",
+    "true",
+    "false",
+    "alignas",
+    "alignof",
+    "noreturn",
+    "static_assert",
+    "thread_local",
+    "complex",
+    "imaginary",
+    "nullptr",
+    "constexpr",
+    "typeof",
+    "typeof_unqual",
+    "asm",
+    "fortran",
+    "and",
+    "and_eq",
+    "bitand",
+    "bitor",
+    "catch",
+    "class",
+    "compl",
+    "concept",
+    "consteval",
+    "constinit",
+    "const_cast",
+    "co_await",
+    "co_return",
+    "co_yield",
+    "decltype",
+    "delete",
+    "dynamic_cast",
+    "explicit",
+    "export",
+    "friend",
+    "mutable",
+    "namespace",
+    "new",
+    "noexcept",
+    "not",
+    "not_eq",
+    "operator",
+    "or",
+    "or_eq",
+    "private",
+    "protected",
+    "public",
+    "reinterpret_cast",
+    "requires",
+    "static_cast",
+    "template",
+    "this",
+    "throw",
+    "try",
+    "typeid",
+    "typename",
+    "using",
+    "virtual",
+    "wchar_t",
+    "xor",
+    "xor_eq",
+    "char8_t",
+    "char16_t",
+    "char32_t",
+    "main",
+];
+
+/// Functions and lower-case macros of the C standard library headers a controller's code
+/// commonly includes, and the type names of `<stdint.h>`, `<stddef.h>` and `<stdbool.h>`.
+const C_LIBRARY: &[&str] = &[
+    // <math.h>, with the float and long double variants derived below.
+    "acos",
+    "asin",
+    "atan",
+    "atan2",
+    "cos",
+    "sin",
+    "tan",
+    "acosh",
+    "asinh",
+    "atanh",
+    "cosh",
+    "sinh",
+    "tanh",
+    "exp",
+    "exp2",
+    "expm1",
+    "frexp",
+    "ilogb",
+    "ldexp",
+    "log",
+    "log10",
+    "log1p",
+    "log2",
+    "logb",
+    "modf",
+    "scalbn",
+    "scalbln",
+    "cbrt",
+    "fabs",
+    "hypot",
+    "pow",
+    "sqrt",
+    "erf",
+    "erfc",
+    "lgamma",
+    "tgamma",
+    "gamma",
+    "ceil",
+    "floor",
+    "nearbyint",
+    "rint",
+    "lrint",
+    "llrint",
+    "round",
+    "lround",
+    "llround",
+    "trunc",
+    "fmod",
+    "remainder",
+    "remquo",
+    "copysign",
+    "nan",
+    "nextafter",
+    "nexttoward",
+    "fdim",
+    "fmax",
+    "fmin",
+    "fma",
+    "fpclassify",
+    "isfinite",
+    "isinf",
+    "isnan",
+    "isnormal",
+    "signbit",
+    "isgreater",
+    "isgreaterequal",
+    "isless",
+    "islessequal",
+    "islessgreater",
+    "isunordered",
+    "sincos",
+    "exp10",
+    "pow10",
+    "j0",
+    "j1",
+    "jn",
+    "y0",
+    "y1",
+    "yn",
+    "drem",
+    "significand",
+    "finite",
+    "float_t",
+    "double_t",
+    "math_errhandling",
+    // <stdlib.h>
+    "abort",
+    "abs",
+    "atexit",
+    "atof",
+    "atoi",
+    "atol",
+    "atoll",
+    "bsearch",
+    "calloc",
+    "div",
+    "exit",
+    "free",
+    "getenv",
+    "labs",
+    "ldiv",
+    "llabs",
+    "lldiv",
+    "malloc",
+    "mblen",
+    "mbstowcs",
+    "mbtowc",
+    "qsort",
+    "rand",
+    "realloc",
+    "srand",
+    "strtod",
+    "strtof",
+    "strtol",
+    "strtold",
+    "strtoll",
+    "strtoul",
+    "strtoull",
+    "system",
+    "wcstombs",
+    "wctomb",
+    "aligned_alloc",
+    "quick_exit",
+    "at_quick_exit",
+    "div_t",
+    "ldiv_t",
+    "lldiv_t",
+    // <stdio.h>
+    "clearerr",
+    "fclose",
+    "feof",
+    "ferror",
+    "fflush",
+    "fgetc",
+    "fgetpos",
+    "fgets",
+    "fopen",
+    "fprintf",
+    "fputc",
+    "fputs",
+    "fread",
+    "freopen",
+    "fscanf",
+    "fseek",
+    "fsetpos",
+    "ftell",
+    "fwrite",
+    "getc",
+    "getchar",
+    "gets",
+    "perror",
+    "printf",
+    "putc",
+    "putchar",
+    "puts",
+    "remove",
+    "rename",
+    "rewind",
+    "scanf",
+    "setbuf",
+    "setvbuf",
+    "snprintf",
+    "sprintf",
+    "sscanf",
+    "tmpfile",
+    "tmpnam",
+    "ungetc",
+    "vfprintf",
+    "vprintf",
+    "vsnprintf",
+    "vsprintf",
+    "stdin",
+    "stdout",
+    "stderr",
+    "fpos_t",
+    // <string.h>
+    "memchr",
+    "memcmp",
+    "memcpy",
+    "memmove",
+    "memset",
+    "strcat",
+    "strchr",
+    "strcmp",
+    "strcoll",
+    "strcpy",
+    "strcspn",
+    "strerror",
+    "strlen",
+    "strncat",
+    "strncmp",
+    "strncpy",
+    "strpbrk",
+    "strrchr",
+    "strspn",
+    "strstr",
+    "strtok",
+    "strxfrm",
+    // <time.h>, <ctype.h>, <assert.h>, <errno.h>, <setjmp.h>, <signal.h>
+    "time",
+    "clock",
+    "difftime",
+    "mktime",
+    "asctime",
+    "ctime",
+    "gmtime",
+    "localtime",
+    "strftime",
+    "clock_t",
+    "time_t",
+    "tm",
+    "isalnum",
+    "isalpha",
+    "isblank",
+    "iscntrl",
+    "isdigit",
+    "isgraph",
+    "islower",
+    "isprint",
+    "ispunct",
+    "isspace",
+    "isupper",
+    "isxdigit",
+    "tolower",
+    "toupper",
+    "assert",
+    "errno",
+    "setjmp",
+    "longjmp",
+    "jmp_buf",
+    "signal",
+    "raise",
+    // <stdint.h>, <stddef.h>, <stdbool.h>
+    "int8_t",
+    "int16_t",
+    "int32_t",
+    "int64_t",
+    "uint8_t",
+    "uint16_t",
+    "uint32_t",
+    "uint64_t",
+    "intptr_t",
+    "uintptr_t",
+    "intmax_t",
+    "uintmax_t",
+    "size_t",
+    "ptrdiff_t",
+    "max_align_t",
+    "offsetof",
+    "null",
+    "wint_t",
+];
+
+fn c_library(word: &str) -> bool {
+    // `sinf`, `sinl` and the like are the float and long double forms of a <math.h> name.
+    let stem = word
+        .strip_suffix('f')
+        .or_else(|| word.strip_suffix('l'))
+        .filter(|s| C_LIBRARY.contains(s));
+    C_LIBRARY.contains(&word) || stem.is_some()
+}
+
+/// The reason `word` cannot be an identifier of the generated code, if there is one.
+fn reserved(word: &str) -> Option<&'static str> {
+    if RUST_KEYWORDS.contains(&word) {
+        Some("a Rust keyword")
+    } else if C_KEYWORDS.contains(&word) {
+        Some("a C or C++ keyword")
+    } else if c_library(word) {
+        Some("a name of the C standard library")
+    } else if RUST_TYPES.contains(&word) {
+        Some("a type of Rust's prelude")
+    } else {
+        None
+    }
+}
+
+/// The UpperCamelCase struct name of a function name: `traj` → `Traj`, `phi1_traj` →
+/// `Phi1Traj`.
+pub fn struct_name(name: &str) -> String {
+    name.split('_')
+        .filter(|p| !p.is_empty())
+        .map(|p| {
+            let mut c = p.chars();
+            c.next()
+                .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
+                .unwrap_or_default()
+        })
+        .collect()
+}
+
+/// Every identifier the backends derive from `name`: the functions and tables of both
+/// languages, the C state type, and the Rust struct.
+fn derived(name: &str) -> Vec<String> {
+    let suffixes = [
+        "",
+        "_dt",
+        "_dt2",
+        "_state",
+        "_init",
+        "_eval",
+        "_eval_dt",
+        "_eval_dt2",
+        "_training_box",
+        "_feature_box",
+        "_time",
+        "_workspace",
+        "_in_training_domain",
+    ];
+    let mut all: Vec<String> = suffixes.iter().map(|s| format!("{name}{s}")).collect();
+    all.push(struct_name(name));
+    all
+}
+
+/// Checks `name` against the rule of this module.
+pub fn check_function_name(name: &str) -> Result<(), CodegenError> {
+    let bad = |why: String| Err(CodegenError::BadName(name.escape_debug().to_string(), why));
+    if name.is_empty() || name.len() > MAX_FUNCTION_NAME {
+        return bad(format!("a name has 1 to {MAX_FUNCTION_NAME} characters"));
+    }
+    if !name.starts_with(|c: char| c.is_ascii_lowercase()) {
+        return bad("a name starts with a lower-case letter a-z".into());
+    }
+    if let Some(c) = name
+        .chars()
+        .find(|c| !(c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '_'))
+    {
+        return bad(format!(
+            "`{}` is not a lower-case letter, digit or `_`",
+            c.escape_debug()
+        ));
+    }
+    if name.contains("__") {
+        return bad("C reserves identifiers with `__`".into());
+    }
+    if name.starts_with("eqln") {
+        return bad("`eqln` begins the generated code's own helpers".into());
+    }
+    for word in derived(name) {
+        if let Some(why) = reserved(&word) {
+            let what = if word == name {
+                "it is".to_string()
+            } else {
+                format!("it would define `{word}`, which is")
+            };
+            return bad(format!("{what} {why}"));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ordinary_names_pass() {
+        for name in [
+            "traj",
+            "phi1_traj",
+            "a2b",
+            "x",
+            "reach_v2",
+            "sine",
+            "cosine",
+            "expo",
+        ] {
+            assert!(check_function_name(name).is_ok(), "{name}");
+        }
+    }
+
+    #[test]
+    fn reserved_and_malformed_names_are_refused_with_a_reason() {
+        for (name, why) in [
+            ("", "1 to 64"),
+            ("_1", "starts with"),
+            ("_1x", "starts with"),
+            ("_x", "starts with"),
+            ("1x", "starts with"),
+            ("Traj", "starts with"),
+            ("a-b", "`-`"),
+            ("a__b", "`__`"),
+            ("int", "C or C++ keyword"),
+            ("double", "C or C++ keyword"),
+            ("main", "C or C++ keyword"),
+            ("class", "C or C++ keyword"),
+            ("fn", "Rust keyword"),
+            ("gen", "Rust keyword"),
+            ("sin", "C standard library"),
+            ("sinf", "C standard library"),
+            ("expl", "C standard library"),
+            ("printf", "C standard library"),
+            ("uint32_t", "C standard library"),
+            ("eqln_sigmoid", "helpers"),
+            ("option", "prelude"),
+        ] {
+            let e = check_function_name(name).unwrap_err().to_string();
+            assert!(e.contains(why), "{name:?}: {e}");
+        }
+        assert!(check_function_name(&"a".repeat(65)).is_err());
+    }
+
+    #[test]
+    fn struct_names_are_upper_camel_case() {
+        for (name, strukt) in [("traj", "Traj"), ("phi1_traj", "Phi1Traj"), ("a_b_", "AB")] {
+            assert_eq!(struct_name(name), strukt);
+        }
+    }
+}
