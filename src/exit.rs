@@ -14,7 +14,7 @@ pub const INTERRUPTED: i32 = 130;
 pub fn stop_on_interrupt(program: &'static str) {
     // Without a handler (e.g. one is already installed) Ctrl-C still stops the process.
     let _ = ctrlc::set_handler(move || {
-        eprintln!("\n{program}: interrupted");
+        tell(&format!("\n{program}: interrupted"));
         std::process::exit(INTERRUPTED);
     });
 }
@@ -25,10 +25,35 @@ pub fn status(program: &str, result: anyhow::Result<ExitCode>) -> ExitCode {
         Ok(code) => code,
         Err(err) if is_broken_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("{program}: error: {err:#}");
+            tell(&format!("{program}: error: {err:#}"));
             ExitCode::FAILURE
         }
     }
+}
+
+/// The command line parsed, or the exit status after clap's message: help and version go to
+/// stdout as clap prints them; a usage error goes through [`tell`], so that a value the user
+/// typed cannot put control characters on the terminal and a closed stderr cannot panic.
+pub fn parse_args<T: clap::Parser>() -> Result<T, ExitCode> {
+    match T::try_parse() {
+        Ok(args) => Ok(args),
+        Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) => {
+            tell(e.render().to_string().trim_end());
+            Err(ExitCode::from(2))
+        }
+    }
+}
+
+/// Writes one message line to stderr: never panics (a closed or full stderr loses the
+/// message, not the exit status), and every control or formatting character that a
+/// user-supplied string may have carried into it is escaped
+/// ([`eqln_core::names::terminal_safe`]); a message's own line breaks stay.
+pub fn tell(message: &str) {
+    use std::io::Write;
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{}", eqln_core::names::terminal_safe(message));
+    let _ = err.flush();
 }
 
 /// Writing to a closed pipe (`eqln eval … | head`) is not an error.

@@ -8,7 +8,9 @@
 macro_rules! say {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
-        writeln!(std::io::stdout().lock(), $($arg)*)?
+        // Lines that name a task, a file or a column may carry what a user's file held.
+        let line = eqln_core::names::terminal_safe(&format!($($arg)*));
+        writeln!(std::io::stdout().lock(), "{line}")?
     }};
 }
 
@@ -19,7 +21,6 @@ mod source;
 
 use std::process::ExitCode;
 
-use clap::Parser;
 use eqln_cli::{exit, export};
 
 fn main() -> ExitCode {
@@ -28,7 +29,10 @@ fn main() -> ExitCode {
 }
 
 fn run() -> anyhow::Result<ExitCode> {
-    let cli = args::Cli::parse();
+    let cli: args::Cli = match exit::parse_args() {
+        Ok(cli) => cli,
+        Err(code) => return Ok(code),
+    };
     match cli.command {
         args::Command::Train(a) => commands::train::run(*a),
         args::Command::Eval(a) => commands::eval::run(a),

@@ -9,6 +9,7 @@ mod export;
 mod firmware;
 mod generated_code;
 mod golden_generated;
+mod hostile;
 mod reliability;
 mod show;
 mod skip;

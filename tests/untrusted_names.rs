@@ -399,3 +399,82 @@ fn hostile_names_in_memory_compile_to_exactly_the_documented_symbols() {
     check_c_objects(dir.path(), &names, true);
     check_rust_crate(dir.path(), &models, &model_name);
 }
+
+/// Names a `--name` may be tried with: the words C, C++, Rust and the C library reserve and
+/// the generated code's own locals, near misses of them, and random lower-case identifiers.
+fn function_name() -> impl Strategy<Value = String> {
+    let words = prop::sample::select(vec![
+        "int", "double", "float", "sin", "sinf", "cosl", "exp", "main", "class", "fn", "gen",
+        "state", "gamma", "out", "t", "s", "v0", "x", "y", "h", "k", "e", "tm", "time", "errno",
+        "assert", "size_t", "uint32_t", "bool", "true", "eqln", "eqln_sin", "traj", "option",
+        "nan", "inf", "pi", "sqrt", "printf", "abs", "div", "j0", "y1", "remove", "signal",
+    ]);
+    prop_oneof![
+        words.clone().prop_map(str::to_string),
+        (words, "[a-z0-9_]{0,3}").prop_map(|(w, tail)| format!("{w}{tail}")),
+        "[a-z_][a-z0-9_]{0,10}",
+    ]
+}
+
+/// Issue 28, defect 7: names that passed the old Rust-keyword check but wrote C that does not
+/// compile or defines `main` (`int`, `double`, `sin`, `eqln_sigmoid`, `main`). Every name the
+/// rule accepts must give C that compiles beside the standard headers (and as C++), and Rust
+/// that compiles; the property runs on random and adversarial names.
+#[test]
+fn every_accepted_function_name_compiles_in_c_and_rust() {
+    if !tools_present(&["cc", "c++", "nm", "rustc"]) {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let model = phi1();
+    let mut runner = TestRunner::deterministic();
+    let strategy = function_name();
+    let mut accepted: Vec<String> = Vec::new();
+    let mut refused = 0;
+    while accepted.len() < 40 {
+        let name = strategy.new_tree(&mut runner).unwrap().current();
+        if accepted.contains(&name) {
+            continue;
+        }
+        match export(&model, &options(Lang::C, &name, "phi1.json")) {
+            Ok(_) => accepted.push(name),
+            Err(e) => {
+                assert!(
+                    e.to_string().contains("not a valid function name"),
+                    "{name}: {e}"
+                );
+                refused += 1;
+            }
+        }
+        assert!(refused < 10_000, "the rule refuses almost everything");
+    }
+    assert!(refused > 0, "no name was refused: the strategy is too tame");
+    let headers = "#include <assert.h>\n#include <ctype.h>\n#include <errno.h>\n#include <math.h>\n\
+                   #include <stdbool.h>\n#include <stddef.h>\n#include <stdint.h>\n#include <stdio.h>\n\
+                   #include <stdlib.h>\n#include <string.h>\n#include <time.h>\n";
+    let mut cc = strict_cc(d);
+    cc.arg("-c");
+    for name in &accepted {
+        write_c(d, &model, name, "phi1.json");
+        // A controller's translation unit: the standard headers, then the generated one.
+        let user = format!(
+            "{headers}#include \"{name}.h\"\nvoid use_{name}(double *out) {{ const double g[1] = {{0.2}}; {name}(g, 0.5, out); }}\n"
+        );
+        std::fs::write(d.join(format!("use_{name}.c")), user).unwrap();
+        cc.arg(format!("{name}.c")).arg(format!("use_{name}.c"));
+    }
+    compile(&mut cc);
+    let mut cxx = Command::new("c++");
+    cxx.current_dir(d)
+        .args(["-fsyntax-only", "-Wall", "-Werror", "-x", "c++"]);
+    for name in &accepted {
+        cxx.arg(format!("use_{name}.c"));
+    }
+    compile(&mut cxx);
+    let models: Vec<(String, Model)> = accepted
+        .iter()
+        .map(|n| (n.clone(), model.clone()))
+        .collect();
+    check_rust_crate(d, &models, "phi1.json");
+}

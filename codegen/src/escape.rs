@@ -84,7 +84,7 @@ pub fn c_header_name(name: &str) -> Result<(), CodegenError> {
     if ok {
         Ok(())
     } else {
-        Err(CodegenError::BadHeaderName(name.escape_debug().to_string()))
+        Err(CodegenError::BadHeaderName(eqln_core::names::shown(name)))
     }
 }
 

@@ -128,7 +128,7 @@ mod tests {
         ] {
             let e = options(name, false, None).validate().unwrap_err();
             assert!(
-                matches!(e, CodegenError::BadName(ref n, _) if *n == name.escape_debug().to_string()),
+                matches!(e, CodegenError::BadName(ref n, _) if *n == eqln_core::names::shown(name)),
                 "{name:?}: {e}"
             );
         }

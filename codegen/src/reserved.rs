@@ -2,8 +2,9 @@
 //! identifiers it and the names derived from it (`traj_dt`, `traj_state`, `TRAJ_OUTPUTS`,
 //! `Traj`, …) may not be, in Rust and in C.
 //!
-//! A name that passes is `[a-z][a-z0-9_]*`, at most 64 characters, without `__` (C and C++
-//! reserve identifiers with a double underscore or a leading underscore); not a keyword of
+//! A name that passes is `[a-z][a-z0-9_]*`, at most 64 characters, without `__` and not
+//! ending in `_` (C and C++ reserve identifiers with a double underscore or a leading
+//! underscore, and `name_dt` of a name ending in `_` has one); not a keyword of
 //! Rust (every edition), C (C89 to C23) or C++ (the header is C++-compatible); not `main`; not
 //! a name of the C standard library (a function or macro of `<math.h>`, `<stdlib.h>`,
 //! `<stdio.h>`, `<string.h>`, `<time.h>`, `<ctype.h>`, `<assert.h>`, `<errno.h>` or the type
@@ -484,7 +485,7 @@ fn derived(name: &str) -> Vec<String> {
 
 /// Checks `name` against the rule of this module.
 pub fn check_function_name(name: &str) -> Result<(), CodegenError> {
-    let bad = |why: String| Err(CodegenError::BadName(name.escape_debug().to_string(), why));
+    let bad = |why: String| Err(CodegenError::BadName(eqln_core::names::shown(name), why));
     if name.is_empty() || name.len() > MAX_FUNCTION_NAME {
         return bad(format!("a name has 1 to {MAX_FUNCTION_NAME} characters"));
     }
@@ -500,8 +501,11 @@ pub fn check_function_name(name: &str) -> Result<(), CodegenError> {
             c.escape_debug()
         ));
     }
-    if name.contains("__") {
-        return bad("C reserves identifiers with `__`".into());
+    if name.contains("__") || name.ends_with('_') {
+        // A trailing `_` gives `__` in `name_dt`.
+        return bad(
+            "C and C++ reserve identifiers with `__`, and a name ending in `_` makes them".into(),
+        );
     }
     if name.starts_with("eqln") {
         return bad("`eqln` begins the generated code's own helpers".into());
@@ -550,6 +554,7 @@ mod tests {
             ("Traj", "starts with"),
             ("a-b", "`-`"),
             ("a__b", "`__`"),
+            ("a_", "`__`"),
             ("int", "C or C++ keyword"),
             ("double", "C or C++ keyword"),
             ("main", "C or C++ keyword"),

@@ -70,6 +70,27 @@ pub fn write_all_atomically(files: &[(&Path, &[u8])]) -> Result<()> {
     Ok(())
 }
 
+/// Checks, before any work is done, that [`write_atomically`] can put a file at `path`: its
+/// folder exists and is a folder, and `path` itself is not a folder.
+pub fn check_target(path: &Path) -> Result<()> {
+    let refuse = |reason: &str| Error::Io {
+        path: path.to_path_buf(),
+        action: "writing",
+        cause: std::io::Error::new(std::io::ErrorKind::NotFound, reason.to_string()),
+    };
+    if path.is_dir() {
+        return Err(refuse("it is a folder"));
+    }
+    let dir = parent_of(path);
+    if !dir.is_dir() {
+        return Err(refuse(&format!(
+            "the folder {} does not exist",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
 fn parent_of(path: &Path) -> &Path {
     match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,

@@ -62,7 +62,7 @@ pub enum Error {
         reason: String,
     },
     /// Demonstrations cannot be used as given (no training set, inconsistent dimensions, ...).
-    #[error("invalid task `{task}`: {reason}")]
+    #[error("invalid task `{}`: {reason}", crate::names::shown(task))]
     InvalidTask {
         /// Task name.
         task: String,
@@ -92,7 +92,7 @@ pub enum Error {
         reason: String,
     },
     /// A `name=lo:hi,...` list is malformed.
-    #[error("{flag} `{item}`: {reason}")]
+    #[error("{flag} `{}`: {reason}", crate::names::shown(item))]
     InvalidRange {
         /// The option (`--box`, `--workspace`, ...).
         flag: String,
@@ -102,7 +102,7 @@ pub enum Error {
         reason: String,
     },
     /// A name given on the command line or in a file is not known.
-    #[error("unknown {what} `{name}`; known: {known}")]
+    #[error("unknown {what} `{}`; known: {known}", crate::names::shown(name))]
     Unknown {
         /// What kind of thing (task, preset, ...).
         what: &'static str,
@@ -115,9 +115,9 @@ pub enum Error {
 
 fn place_of(line: Option<u64>, column: Option<&str>) -> String {
     match (line, column) {
-        (Some(l), Some(c)) => format!("line {l}, column `{}`", c.escape_debug()),
+        (Some(l), Some(c)) => format!("line {l}, column `{}`", crate::names::shown(c)),
         (Some(l), None) => format!("line {l}"),
-        (None, Some(c)) => format!("column `{}`", c.escape_debug()),
+        (None, Some(c)) => format!("column `{}`", crate::names::shown(c)),
         (None, None) => "header".to_string(),
     }
 }

@@ -33,10 +33,63 @@ pub const NAME_RULE: &str =
     "a name is a letter or `_` followed by letters, digits, `_`, `.` or `-`, \
                              at most 64 characters";
 
-/// `name` quoted for a message: Rust's escaping, so control and formatting characters show as
+/// `name` quoted for a message: [`shown`], so control and formatting characters show as
 /// `\u{…}` instead of acting on the terminal.
 pub fn quoted(name: &str) -> String {
-    format!("\"{}\"", name.escape_debug())
+    format!("\"{}\"", shown(name))
+}
+
+/// Most characters of a user-supplied value echoed in a message by [`shown`].
+pub const MAX_SHOWN_CHARS: usize = 80;
+
+/// Whether `c` must not reach a terminal as it is: control characters (C0, DEL, C1: ESC
+/// starts terminal escape sequences), and the formatting characters that reorder or hide text
+/// (bidirectional embeddings, overrides and isolates, zero-width characters, the BOM).
+pub fn is_unsafe_for_terminal(c: char) -> bool {
+    c.is_control()
+        || matches!(c,
+            '\u{200B}'..='\u{200F}'
+            | '\u{202A}'..='\u{202E}'
+            | '\u{2060}'..='\u{2069}'
+            | '\u{061C}'
+            | '\u{FEFF}'
+            | '\u{FFF9}'..='\u{FFFB}')
+}
+
+/// `text` made safe for a terminal: every character of [`is_unsafe_for_terminal`] written as
+/// `\u{…}`, but for line breaks and tabs, which a message's layout uses. For whole messages;
+/// a single value echoed in one goes through [`shown`].
+pub fn terminal_safe(text: &str) -> String {
+    escaped(text, true)
+}
+
+fn escaped(text: &str, keep_layout: bool) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '\n' | '\t' if keep_layout => out.push(c),
+            '\t' => out.push_str("\\t"),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            c if is_unsafe_for_terminal(c) => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// A user-supplied value (a cell, an option's text, a task name) as a message echoes it: every
+/// character of [`is_unsafe_for_terminal`] (line breaks and tabs too) as `\u{…}`, `\n` or
+/// `\t`, and cut to [`MAX_SHOWN_CHARS`] characters with the length said, so that
+/// a 10 MB cell does not become a 10 MB message. The one function every such value goes
+/// through.
+pub fn shown(text: &str) -> String {
+    let count = text.chars().count();
+    if count <= MAX_SHOWN_CHARS {
+        return escaped(text, false);
+    }
+    let head: String = text.chars().take(MAX_SHOWN_CHARS).collect();
+    format!("{}… ({count} characters)", escaped(&head, false))
 }
 
 fn allowed_first(c: char) -> bool {

@@ -15,7 +15,10 @@ struct Cli {
 
 fn main() -> ExitCode {
     exit::stop_on_interrupt("eqln-export");
-    let cli = Cli::parse();
+    let cli: Cli = match exit::parse_args() {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
     exit::status(
         "eqln-export",
         export::run(&cli.args).map(|_| ExitCode::SUCCESS),

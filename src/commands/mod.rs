@@ -169,7 +169,7 @@ fn train_bar(
     let report = train_with_checkpoint(task, config, groups, &|p| bar.update(p), &save);
     bar.finish();
     if let Some(e) = failure.into_inner().ok().flatten() {
-        eprintln!("eqln: warning: {e:#}");
+        eqln_cli::exit::tell(&format!("eqln: warning: {e:#}"));
     }
     Ok((report?, start.elapsed().as_secs_f64()))
 }

@@ -83,7 +83,7 @@ pub fn run(args: ShowArgs) -> Result<ExitCode> {
         if format == Format::Text {
             writeln!(out, "{line}")?;
         } else {
-            eprintln!("{line}");
+            eqln_cli::exit::tell(&line);
         }
     }
     Ok(ExitCode::SUCCESS)

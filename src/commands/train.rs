@@ -69,6 +69,13 @@ fn task_of(args: &TrainArgs) -> Result<(Task, NetworkPreset)> {
 }
 
 pub fn run(args: TrainArgs) -> Result<ExitCode> {
+    // Where the results go is checked before hours of training, not after.
+    for path in [args.output.as_deref(), args.checkpoint.as_deref()]
+        .into_iter()
+        .flatten()
+    {
+        eqln_core::atomic_file::check_target(path)?;
+    }
     let preset = args.preset.preset();
     let (task, net) = task_of(&args)?;
     let groups = match &args.networks {
@@ -174,7 +181,7 @@ fn with_bars<T>(
     let result = run(&observer);
     bars.finish();
     if let Some(e) = failure.into_inner().ok().flatten() {
-        eprintln!("eqln: warning: {e:#}");
+        eqln_cli::exit::tell(&format!("eqln: warning: {e:#}"));
     }
     Ok((result?, start.elapsed().as_secs_f64()))
 }

@@ -79,6 +79,46 @@ fn identifier(name: &str) -> String {
     s
 }
 
+/// One Python identifier per name of `names` (inputs, then outputs), all distinct: each name's
+/// [`identifier`], with `_2`, `_3`, … appended where that spelling is already taken (by an
+/// earlier name, or by a name spelt exactly so, which keeps its spelling). The mapping is
+/// injective, so `g.1`, `g_1` and `g-1` stay three symbols.
+fn python_identifiers(names: &Names) -> (Vec<String>, Vec<String>) {
+    let all: Vec<&String> = names.inputs.iter().chain(&names.outputs).collect();
+    let bases: Vec<String> = all.iter().map(|n| identifier(n)).collect();
+    // Names that are valid identifiers as they are claim their spelling first.
+    let mut taken: std::collections::HashSet<String> = all
+        .iter()
+        .zip(&bases)
+        .filter(|(n, b)| n.as_str() == b.as_str())
+        .map(|(_, b)| b.clone())
+        .collect();
+    let mut ids = Vec::with_capacity(all.len());
+    let mut exact_used = std::collections::HashSet::new();
+    for (n, base) in all.iter().zip(&bases) {
+        if n.as_str() == base.as_str() && exact_used.insert(base.clone()) {
+            ids.push(base.clone());
+            continue;
+        }
+        let mut k = 1;
+        let id = loop {
+            let candidate = if k == 1 {
+                base.clone()
+            } else {
+                format!("{base}_{k}")
+            };
+            if !taken.contains(&candidate) && !PYTHON_RESERVED.contains(&candidate.as_str()) {
+                break candidate;
+            }
+            k += 1;
+        };
+        taken.insert(id.clone());
+        ids.push(id);
+    }
+    let outputs = ids.split_off(names.inputs.len());
+    (ids, outputs)
+}
+
 /// Python keywords and the names the SymPy script itself binds: a name equal to one gets a
 /// trailing `_`.
 const PYTHON_RESERVED: [&str; 44] = [
@@ -92,6 +132,8 @@ struct Printer<'a> {
     atoms: &'a [Atom],
     names: &'a Names,
     format: Format,
+    /// The inputs' Python identifiers ([`python_identifiers`]).
+    python_inputs: Vec<String>,
 }
 
 impl Printer<'_> {
@@ -117,7 +159,7 @@ impl Printer<'_> {
             Atom::Input(i) => match self.format {
                 Format::Text => greek(&self.names.inputs[*i]),
                 Format::Latex => latex_name(&self.names.inputs[*i]),
-                Format::Sympy => identifier(&self.names.inputs[*i]),
+                Format::Sympy => self.python_inputs[*i].clone(),
             },
             Atom::Apply(f, arg) => {
                 let inner = self.poly(arg);
@@ -229,10 +271,12 @@ fn latex_text(name: &str) -> String {
 
 /// Prints every output of `e` in `format`.
 pub fn print(e: &Expansion, names: &Names, format: Format) -> String {
+    let (python_inputs, python_outputs) = python_identifiers(names);
     let pr = Printer {
         atoms: &e.atoms,
         names,
         format,
+        python_inputs,
     };
     let mut out = String::new();
     match format {
@@ -258,14 +302,28 @@ pub fn print(e: &Expansion, names: &Names, format: Format) -> String {
             out.push('\n');
         }
         Format::Sympy => {
-            let ids: Vec<String> = names.inputs.iter().map(|n| identifier(n)).collect();
+            let ids = &pr.python_inputs;
             out.push_str("from sympy import symbols, sin, cos, exp, sech, tanh, sqrt\n\n");
+            // Say which model name each respelt identifier stands for.
+            for (name, id) in names
+                .inputs
+                .iter()
+                .chain(&names.outputs)
+                .zip(ids.iter().chain(&python_outputs))
+            {
+                if name != id {
+                    out.push_str(&format!(
+                        "# {id} is the model's {}\n",
+                        crate::escape::comment_text(&format!("\"{name}\""))
+                    ));
+                }
+            }
             out.push_str(&format!(
                 "{} = symbols(\"{}\")\n",
                 ids.join(", ") + if ids.len() == 1 { "," } else { "" },
                 ids.join(" ")
             ));
-            let outs: Vec<String> = names.outputs.iter().map(|n| identifier(n)).collect();
+            let outs = &python_outputs;
             for (name, p) in outs.iter().zip(&e.outputs) {
                 out.push_str(&format!("{name} = {}\n", pr.poly(p)));
             }

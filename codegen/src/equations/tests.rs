@@ -123,3 +123,49 @@ fn names_for_each_format() {
     assert_eq!(latex_name("é"), "\\mathrm{é}");
     assert_eq!(superscript(12), "¹²");
 }
+
+/// Issue 28, defect 11: `g.1`, `g_1` and `g-1` all became `g_1`, and `γ` and `τ` both `_`.
+#[test]
+fn python_identifiers_are_distinct_and_valid() {
+    let names = Names {
+        inputs: vec!["g.1".into(), "γ".into(), "g_1".into()],
+        outputs: vec!["g-1".into(), "τ".into(), "exp".into(), "x".into()],
+    };
+    let (inputs, outputs) = python_identifiers(&names);
+    assert_eq!(inputs, ["g_1_2", "_", "g_1"]);
+    assert_eq!(outputs, ["g_1_3", "__2", "exp_", "x"]);
+}
+
+fn valid_python(id: &str) -> bool {
+    id.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+        && id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !PYTHON_RESERVED.contains(&id)
+}
+
+proptest::proptest! {
+    /// Any set of distinct model names maps to distinct, valid Python identifiers that are
+    /// not keywords or names the script binds.
+    #[test]
+    fn python_identifiers_are_injective_on_random_name_sets(
+        raw in proptest::collection::vec("[a-zγτ_][a-z0-9γ_.-]{0,4}", 1..12)
+    ) {
+        let mut distinct: Vec<String> = Vec::new();
+        for n in raw {
+            if !distinct.contains(&n) {
+                distinct.push(n);
+            }
+        }
+        let split = distinct.len() / 2;
+        let names = Names {
+            inputs: distinct[..split].to_vec(),
+            outputs: distinct[split..].to_vec(),
+        };
+        let (inputs, outputs) = python_identifiers(&names);
+        let all: Vec<&String> = inputs.iter().chain(&outputs).collect();
+        let unique: std::collections::HashSet<&&String> = all.iter().collect();
+        proptest::prop_assert_eq!(unique.len(), distinct.len(), "{:?} -> {:?}", distinct, all);
+        for id in &all {
+            proptest::prop_assert!(valid_python(id), "{id}");
+        }
+    }
+}

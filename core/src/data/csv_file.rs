@@ -74,7 +74,7 @@ pub fn read_demonstrations_from<R: std::io::Read>(
                     "no such column; the header has: {}",
                     header
                         .iter()
-                        .map(|h| h.escape_debug().to_string())
+                        .map(crate::names::shown)
                         .collect::<Vec<_>>()
                         .join(", ")
                 ),
@@ -147,14 +147,14 @@ pub fn read_demonstrations_from<R: std::io::Read>(
                 err(
                     Some(line),
                     Some(name),
-                    format!("`{}` is not a number", text.escape_debug()),
+                    format!("`{}` is not a number", crate::names::shown(text)),
                 )
             })?;
             if !v.is_finite() {
                 return Err(err(
                     Some(line),
                     Some(name),
-                    format!("`{}` is not finite", text.escape_debug()),
+                    format!("`{}` is not finite", crate::names::shown(text)),
                 ));
             }
             Ok(v)

@@ -73,6 +73,10 @@ pub struct Task {
     pub splits: Vec<Split>,
 }
 
+/// Largest magnitude of a demonstration's number: squares and sums of squares of many of
+/// them (the mean squared error) stay finite in f64.
+pub const MAX_DATA_MAGNITUDE: f64 = 1e100;
+
 impl Task {
     /// Builds a task, assigning each demonstration to the training split when its gamma lies in
     /// the domain's training box, and checking that every name follows [`crate::names`], that
@@ -135,6 +139,22 @@ impl Task {
                     demo.gamma.len(),
                     demo.time.len(),
                     demo.values.len()
+                )));
+            }
+            let too_large = |v: &f64| !(v.is_finite() && v.abs() <= MAX_DATA_MAGNITUDE);
+            if let Some(v) = demo.gamma.iter().chain(&demo.time).find(|v| too_large(v)) {
+                return Err(bad(format!(
+                    "demonstration {i} has the input {v:e}: inputs must be finite and at most \
+                     {MAX_DATA_MAGNITUDE:e} in magnitude"
+                )));
+            }
+            if let Some(k) = demo.values.iter().position(too_large) {
+                return Err(bad(format!(
+                    "demonstration {i}, output {}: {:e} is more than {MAX_DATA_MAGNITUDE:e} in \
+                     magnitude, which no finite loss can fit (its square overflows); rescale \
+                     the output",
+                    quoted(&outputs[k % d]),
+                    demo.values[k]
                 )));
             }
         }

@@ -123,6 +123,9 @@ impl Poly {
 }
 
 /// Values of all atoms at `inputs`; an atom's argument only uses earlier atoms.
+/// Most term evaluations [`Expansion::rounded_over`] spends choosing the terms to leave out.
+pub const ROUNDING_BUDGET: usize = 20_000_000;
+
 fn atom_values(atoms: &[Atom], inputs: &[f64]) -> Vec<f64> {
     let mut values = Vec::with_capacity(atoms.len());
     for a in atoms {
@@ -311,7 +314,21 @@ impl Expansion {
     /// leftovers of a polished fit (a `1e-14·γ³` beside `1.9·γ·exp(…)`) go; `eqln show`
     /// reports what all of it costs.
     pub fn rounded_over(&self, digits: usize, region: &[crate::domain::Interval]) -> Expansion {
-        let per = super::interval::pieces_for(region.len(), 4096).max(2);
+        // Fewer points for large expansions, so that the work stays within a fixed budget of
+        // term evaluations (linear in the expansion's size).
+        let work: usize = self
+            .atoms
+            .iter()
+            .filter_map(|a| match a {
+                Atom::Apply(_, arg) => Some(arg),
+                Atom::Input(_) => None,
+            })
+            .chain(&self.outputs)
+            .map(|p| p.terms.keys().map(|m| m.len() + 1).sum::<usize>())
+            .sum::<usize>()
+            .max(1);
+        let budget = (ROUNDING_BUDGET / work).clamp(1, 4096);
+        let per = super::interval::pieces_for(region.len(), budget).max(2);
         let points = crate::domain::grid_points(region, per);
         let values: Vec<Vec<f64>> = points.iter().map(|x| atom_values(&self.atoms, x)).collect();
         let keep = 10f64.powi(-(digits as i32 + 3));
@@ -319,21 +336,20 @@ impl Expansion {
             let term = |m: &Monomial, c: f64, v: &[f64]| {
                 m.iter().fold(c, |acc, &(a, q)| acc * v[a].powi(q as i32))
             };
-            let mut size: BTreeMap<&Monomial, f64> = BTreeMap::new();
+            // The largest magnitude of each term, in the order of `p.terms`.
+            let mut size = vec![0.0f64; p.terms.len()];
             let mut whole = 0.0f64;
             for v in &values {
                 let mut sum = 0.0;
-                for (m, c) in &p.terms {
+                for ((m, c), e) in p.terms.iter().zip(size.iter_mut()) {
                     let t = term(m, *c, v);
                     sum += t;
-                    let e = size.entry(m).or_insert(0.0);
                     *e = e.max(t.abs());
                 }
                 whole = whole.max(sum.abs());
             }
             let mut out = Poly::default();
-            for (m, c) in &p.terms {
-                let s = size.get(m).copied().unwrap_or(0.0);
+            for ((m, c), &s) in p.terms.iter().zip(&size) {
                 // NaN or infinite magnitudes are kept: nothing is known about them.
                 if s.is_nan() || whole.is_nan() || s >= keep * whole {
                     out.terms.insert(m.clone(), *c);

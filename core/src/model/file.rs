@@ -32,7 +32,11 @@ pub(super) struct ModelFile {
     pub networks: Vec<NetworkFile>,
     #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
     pub training: serde_json::Value,
-    #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
+    #[serde(
+        default,
+        skip_serializing_if = "serde_json::Value::is_null",
+        deserialize_with = "super::bounded_json::bounded_value"
+    )]
     pub meta: serde_json::Value,
 }
 

@@ -12,6 +12,9 @@ use super::validate::network_shapes;
 use super::{Model, SubNetwork};
 use crate::error::{Error, Result};
 
+/// The values of [`SearchRecord::selection`].
+pub const SELECTIONS: [&str; 2] = ["edge", "time-steps"];
+
 /// The `training.search` record of a model trained by the `default` search.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -142,13 +145,13 @@ impl Pick {
         }
         let mut named = Vec::new();
         for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-            let (name, k) = item
-                .split_once('=')
-                .ok_or_else(|| format!("`{}`: expected K or OUTPUT=K", item.escape_debug()))?;
+            let (name, k) = item.split_once('=').ok_or_else(|| {
+                format!("`{}`: expected K or OUTPUT=K", crate::names::shown(item))
+            })?;
             let k = k.trim().parse::<usize>().map_err(|_| {
                 format!(
                     "`{}`: `{}` is not a front position",
-                    item.escape_debug(),
+                    crate::names::shown(item),
                     k.trim()
                 )
             })?;
@@ -170,6 +173,16 @@ impl SearchRecord {
     /// relative to `training.search`.
     pub(super) fn check(&self, model: &Model) -> std::result::Result<(), (String, String)> {
         let inputs = model.params.len() + 1;
+        if !SELECTIONS.contains(&self.selection.as_str()) {
+            return Err((
+                "selection".into(),
+                format!(
+                    "`{}` is not one of {}",
+                    crate::names::shown(&self.selection),
+                    SELECTIONS.join(", ")
+                ),
+            ));
+        }
         if self.networks.len() != model.networks.len() {
             return Err((
                 "networks".into(),
@@ -257,7 +270,7 @@ impl Model {
                     let Some(o) = self.outputs.iter().position(|n| n == name) else {
                         return Err(bad(format!(
                             "`{}` is not an output (outputs: {})",
-                            name.escape_debug(),
+                            crate::names::shown(name),
                             self.outputs.join(", ")
                         )));
                     };

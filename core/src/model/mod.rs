@@ -1,11 +1,13 @@
 //! A trained model: named inputs and outputs, domain, workspace, and one or more networks that
 //! share the inputs and whose outputs concatenate (SPEC §2).
 
+mod bounded_json;
 mod file;
 mod front;
 pub mod random;
 mod validate;
 
+pub use bounded_json::MAX_META_VALUES;
 pub use file::{FORMAT_NAME, FORMAT_VERSION, MAX_FILE_BYTES};
 pub use front::{FrontEntry, LevelFace, NetworkFront, Pick, SearchRecord};
 pub use validate::{MAX_LAYERS, MAX_LAYER_WIDTH};

@@ -232,6 +232,9 @@ impl SearchConfig {
     }
 }
 
+/// Most shards a search is cut into (`--shard K/N` and the merge both refuse more).
+pub const MAX_SHARDS: usize = 100_000;
+
 /// Which share of the brackets a process runs: bracket `b` belongs to shard `b mod count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
@@ -249,15 +252,15 @@ impl Shard {
     pub fn parse(text: &str) -> std::result::Result<Shard, String> {
         let (k, n) = text
             .split_once('/')
-            .ok_or_else(|| format!("`{}`: expected K/N", text.escape_debug()))?;
+            .ok_or_else(|| format!("`{}`: expected K/N", crate::names::shown(text)))?;
         let parse = |s: &str| s.trim().parse::<usize>().ok();
         match (parse(k), parse(n)) {
-            (Some(index), Some(count)) if count >= 1 && index < count && count <= 100_000 => {
+            (Some(index), Some(count)) if count >= 1 && index < count && count <= MAX_SHARDS => {
                 Ok(Shard { index, count })
             }
             _ => Err(format!(
-                "`{}`: expected K/N with 0 <= K < N",
-                text.escape_debug()
+                "`{}`: expected K/N with 0 <= K < N <= {MAX_SHARDS}",
+                crate::names::shown(text)
             )),
         }
     }
@@ -576,6 +579,13 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
         return Err(bad("no shards".into()));
     };
     let count = first.shard[1];
+    // Checked before anything is sized by it: the count comes from the file.
+    if count == 0 || count > MAX_SHARDS {
+        return Err(bad(format!(
+            "shard {}/{count}: a search has 1 to {MAX_SHARDS} shards",
+            first.shard[0]
+        )));
+    }
     let mut seen = vec![false; count];
     for s in shards {
         if s.format != SHARD_FORMAT || s.version != SHARD_VERSION {
@@ -601,12 +611,18 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
         return Err(bad(format!("shard {k}/{count} is missing")));
     }
     check_shard_contents(shards)?;
+    check_same_search(shards)?;
+    // The demonstrations every shard carries are the ones the fingerprint names.
+    let task = shard_task(first)?;
     let families = first.config.space.families().len();
     let mut by_bracket: Vec<Option<&BracketResult>> = vec![None; first.groups.len() * families];
     for s in shards {
         for b in &s.brackets {
+            // check_shard_contents: every bracket is this search's and belongs to its shard.
             if let Some(slot) = by_bracket.get_mut(b.bracket) {
-                *slot = Some(b);
+                if slot.replace(b).is_some() {
+                    return Err(bad(format!("bracket {} is given twice", b.bracket)));
+                }
             }
         }
     }
@@ -615,7 +631,6 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     }
     let mut finalists = bracket_finalists(first, &by_bracket);
     if first.config.sibling_seeds && first.groups.len() > 1 {
-        let task = shard_task(first)?;
         let (_, data) = search_data(&task, &first.config, &first.groups);
         let inputs = first.header.params.len() + 1;
         let mut siblings = Vec::with_capacity(first.groups.len());
@@ -677,10 +692,61 @@ fn check_shard_contents(shards: &[ShardResult]) -> Result<()> {
                     format!("{} is not a bracket of this search", b.bracket),
                 ));
             };
+            if b.bracket % s.shard[1] != s.shard[0] {
+                return Err(at(
+                    format!("brackets[{i}].bracket"),
+                    format!(
+                        "bracket {} belongs to shard {}/{}, not to this one",
+                        b.bracket,
+                        b.bracket % s.shard[1],
+                        s.shard[1]
+                    ),
+                ));
+            }
             for (k, e) in b.finalists.iter().enumerate() {
                 e.check(&format!("brackets[{i}].finalists[{k}]"), outputs, inputs)
                     .map_err(|(place, reason)| at(place, reason))?;
             }
+        }
+    }
+    Ok(())
+}
+
+/// Checks that every shard records the same search as the first: the same task header,
+/// configuration, networks, selection, edge and level faces, floors and training
+/// demonstrations (the fingerprint covers only some of these, and a merge reads them from the
+/// first shard alone).
+fn check_same_search(shards: &[ShardResult]) -> Result<()> {
+    let Some(first) = shards.first() else {
+        return Ok(());
+    };
+    for s in &shards[1..] {
+        let differs = if s.header != first.header {
+            Some("header")
+        } else if s.config != first.config {
+            Some("config")
+        } else if s.groups != first.groups {
+            Some("groups")
+        } else if s.selection != first.selection {
+            Some("selection")
+        } else if s.edge != first.edge {
+            Some("edge")
+        } else if s.levels != first.levels {
+            Some("levels")
+        } else if s.floors != first.floors {
+            Some("floors")
+        } else if s.demos != first.demos {
+            Some("demos")
+        } else {
+            None
+        };
+        if let Some(field) = differs {
+            return Err(Error::InvalidShards {
+                reason: format!(
+                    "shard {}/{}: at {field}: differs from shard {}/{} of the same search",
+                    s.shard[0], s.shard[1], first.shard[0], first.shard[1]
+                ),
+            });
         }
     }
     Ok(())

@@ -122,6 +122,15 @@ impl Family {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct BadSpace(pub String);
 
+/// Most unit sets of a search space (the standard space has 6).
+pub const MAX_UNIT_SETS: usize = 64;
+/// Most L1 weights of a search space (the standard space has 4).
+pub const MAX_L1_WEIGHTS: usize = 16;
+/// Most unit names in one unit set (the library has 10 kinds; repeats are pointless).
+pub const MAX_UNITS_PER_SET: usize = 16;
+/// Most shapes of one unit set (depth and width 1 to 8 give 64).
+pub const MAX_SHAPES_PER_SET: usize = 64;
+
 impl SearchSpace {
     /// Every family, unit set by unit set, shape by shape.
     pub fn families(&self) -> Vec<Family> {
@@ -183,15 +192,27 @@ impl SearchSpace {
         if self.unit_sets.is_empty() || self.l1.is_empty() {
             return bad("unit_sets and l1 each need at least one entry".into());
         }
+        if self.unit_sets.len() > MAX_UNIT_SETS || self.l1.len() > MAX_L1_WEIGHTS {
+            return bad(format!(
+                "{} unit sets and {} L1 weights: at most {MAX_UNIT_SETS} and {MAX_L1_WEIGHTS}",
+                self.unit_sets.len(),
+                self.l1.len()
+            ));
+        }
         for (i, set) in self.unit_sets.iter().enumerate() {
             if set.units.is_empty() || set.shapes.is_empty() {
                 return bad(format!("unit_sets[{i}] needs units and shapes"));
+            }
+            if set.units.len() > MAX_UNITS_PER_SET || set.shapes.len() > MAX_SHAPES_PER_SET {
+                return bad(format!(
+                    "unit_sets[{i}]: at most {MAX_UNITS_PER_SET} units and {MAX_SHAPES_PER_SET} shapes"
+                ));
             }
             for name in &set.units {
                 if UnitKind::from_name(name).is_none() {
                     return bad(format!(
                         "unit_sets[{i}]: unknown unit `{}`",
-                        name.escape_debug()
+                        crate::names::shown(name)
                     ));
                 }
             }

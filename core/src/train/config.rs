@@ -13,6 +13,9 @@ pub const PAPER_LEARNING_RATE: f64 = 4e-3;
 pub const PAPER_L1: f64 = 4e-3;
 /// The paper's penalty weight `lambda_P`, §3.3.
 pub const PAPER_PENALTY: f64 = 1e-6;
+/// Most epochs a configuration may ask for: 100 times the paper's 20 000 (§4, Table 2).
+pub const MAX_EPOCHS: usize = 2_000_000;
+
 /// The paper's penalty period `k` in epochs, §3.3.
 pub const PAPER_PENALTY_EVERY: usize = 50;
 /// The paper's pruning threshold `delta_W`, §3.4.
@@ -215,8 +218,11 @@ impl TrainConfig {
                 format!("{r} exceeds the limit of {MAX_RESTARTS}"),
             );
         }
-        if self.epochs == 0 {
-            return bad("epochs", "must be at least 1".into());
+        if self.epochs == 0 || self.epochs > MAX_EPOCHS {
+            return bad(
+                "epochs",
+                format!("{} must be 1 to {MAX_EPOCHS}", self.epochs),
+            );
         }
         if self.batch_size == 0 {
             return bad("batch_size", "must be at least 1".into());

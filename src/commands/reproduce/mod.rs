@@ -117,7 +117,10 @@ fn noise_sigma(kind: BuiltinTask, text: Option<&str>) -> Result<f64> {
         }),
         Some(v) => {
             let sigma: f64 = v.parse().map_err(|_| {
-                anyhow::anyhow!("--noise `{}`: expected auto or a number", v.escape_debug())
+                anyhow::anyhow!(
+                    "--noise `{}`: expected auto or a number",
+                    eqln_core::names::shown(v)
+                )
             })?;
             if !(sigma.is_finite() && sigma >= 0.0) {
                 anyhow::bail!("--noise {sigma}: must be a non-negative number");
