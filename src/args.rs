@@ -26,7 +26,8 @@ pub enum Command {
     Demo(DemoArgs),
     /// Write a built-in task's demonstrations to CSV.
     Dataset(DatasetArgs),
-    /// Compare TP-EQLN with EQLN without γ, the activation ablation and GMR on the built-in tasks.
+    /// Compare TP-EQLN with its rivals on the built-in tasks: EQLN without γ, the activation
+    /// ablation, TP-GMM, CNMP, an MLP, a Gaussian process and GMR.
     Reproduce(ReproduceArgs),
     /// Print a model's equations (text, LaTeX or SymPy), with rounding cost and bounds.
     Show(ShowArgs),

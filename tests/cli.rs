@@ -662,13 +662,19 @@ fn a_closed_pipe_is_not_an_error() {
 #[test]
 fn an_io_error_names_its_cause_once() {
     let dir = tempfile::tempdir().unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_eqln"))
-        .args(["show", dir.path().to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains(dir.path().to_str().unwrap()), "{stderr}");
-    assert!(stderr.contains("reading"), "{stderr}");
-    assert_eq!(stderr.matches("os error").count(), 1, "{stderr}");
+    let missing = dir.path().join("missing.json");
+    for (path, cause) in [
+        (missing.as_path(), "os error"),
+        (dir.path(), "not a regular file but a folder"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_eqln"))
+            .args(["show", path.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(!out.status.success());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(path.to_str().unwrap()), "{stderr}");
+        assert!(stderr.contains("reading"), "{stderr}");
+        assert_eq!(stderr.matches(cause).count(), 1, "{stderr}");
+    }
 }

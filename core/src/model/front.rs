@@ -150,9 +150,9 @@ impl Pick {
             })?;
             let k = k.trim().parse::<usize>().map_err(|_| {
                 format!(
-                    "`{}`: `{}` is not a front position",
+                    "`{}`: `{}` is not a front position (0, 1, …)",
                     crate::names::shown(item),
-                    k.trim()
+                    crate::names::shown(k.trim())
                 )
             })?;
             named.push((name.trim().to_string(), k));

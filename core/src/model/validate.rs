@@ -147,7 +147,7 @@ pub(super) fn network_shapes(at: &str, net: &NetworkFile, inputs: usize) -> Resu
             &layer.bias,
             rows,
             cols,
-            "pre-activation rows (unit counts: product units take two)",
+            "pre-activation rows (unit counts: product and division units take two)",
         )?;
         cols = layer.units.outputs();
     }

@@ -611,9 +611,10 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
         return Err(bad(format!("shard {k}/{count} is missing")));
     }
     check_shard_contents(shards)?;
-    check_same_search(shards)?;
-    // The demonstrations every shard carries are the ones the fingerprint names.
+    // The first shard's demonstrations are the ones its fingerprint names, and every other
+    // shard records the same search.
     let task = shard_task(first)?;
+    check_same_search(shards)?;
     let families = first.config.space.families().len();
     let mut by_bracket: Vec<Option<&BracketResult>> = vec![None; first.groups.len() * families];
     for s in shards {

@@ -1,0 +1,128 @@
+//! Shard files are untrusted input (issue 28, defects 4 and 8): a merge of crafted shards —
+//! any shard index or count, bracket index, floor or header — returns an error naming the
+//! problem, never panics, never allocates by a count it read, and never accepts a shard that
+//! differs from the search it claims to belong to.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use eqln_core::data::BuiltinTask;
+use eqln_core::search::{merge, run_shard, Observer, SearchConfig, Shard, ShardResult};
+use proptest::prelude::*;
+
+/// Two shards of a tiny search of Φ4 (two families per network, a few epochs).
+fn two_shards() -> Vec<ShardResult> {
+    let task = BuiltinTask::Phi4.task();
+    let mut config = SearchConfig::standard()
+        .with_json_patch(
+            r#"{"space": {"unit_sets": [{"units": ["id", "sin", "mul"], "shapes": [[1, 1], [2, 1]]}],
+                "l1": [0.00004], "starts": 1}, "epochs": 20, "polish_iterations": [5],
+                "term_attempts": 1}"#,
+        )
+        .unwrap();
+    config.sibling_seeds = false;
+    let observer = Observer {
+        search: &|_| {},
+        training: &|_| {},
+        checkpoint: None,
+    };
+    (0..2)
+        .map(|k| run_shard(&task, &config, &[], Shard { index: k, count: 2 }, &observer).unwrap())
+        .collect()
+}
+
+/// One way to tamper with a shard.
+#[derive(Clone, Debug)]
+enum Tamper {
+    Index(usize),
+    Count(usize),
+    Bracket(usize, usize),
+    Floor(usize, f64),
+    Task(String),
+    Demo(f64),
+    Drop(usize),
+}
+
+fn tamper() -> impl Strategy<Value = (usize, Tamper)> {
+    let huge = prop_oneof![
+        0..8usize,
+        Just(usize::MAX),
+        Just(1usize << 60),
+        Just(1usize << 63),
+        any::<usize>()
+    ];
+    let which = prop_oneof![
+        huge.clone().prop_map(Tamper::Index),
+        huge.clone().prop_map(Tamper::Count),
+        (0..4usize, huge).prop_map(|(i, b)| Tamper::Bracket(i, b)),
+        (0..4usize, any::<f64>()).prop_map(|(i, f)| Tamper::Floor(i, f)),
+        "[a-z\u{1b}\u{202e}]{1,8}".prop_map(Tamper::Task),
+        (-1.0..1.0f64).prop_map(Tamper::Demo),
+        (0..4usize).prop_map(Tamper::Drop),
+    ];
+    (0..2usize, which)
+}
+
+/// Applies `t` to `s`; whether it changed anything.
+fn apply(s: &mut ShardResult, t: &Tamper) -> bool {
+    let before = s.clone();
+    match t {
+        Tamper::Index(k) => s.shard[0] = *k,
+        Tamper::Count(n) => s.shard[1] = *n,
+        Tamper::Bracket(i, b) => {
+            if let Some(x) = s.brackets.get_mut(*i) {
+                x.bracket = *b;
+            }
+        }
+        Tamper::Floor(i, f) => {
+            if let Some(x) = s.floors.get_mut(*i) {
+                *x = *f;
+            }
+        }
+        Tamper::Task(name) => s.header.task = name.clone(),
+        Tamper::Demo(dv) => {
+            if let Some(v) = s.demos.first_mut().and_then(|d| d.values.get_mut(0)) {
+                *v += dv;
+            }
+        }
+        Tamper::Drop(i) => {
+            if *i < s.brackets.len() {
+                s.brackets.remove(*i);
+            }
+        }
+    }
+    *s != before
+}
+
+#[test]
+fn untouched_shards_merge_and_the_order_of_files_does_not_matter() {
+    let shards = two_shards();
+    let a = merge(&shards).unwrap();
+    let reversed: Vec<ShardResult> = shards.iter().rev().cloned().collect();
+    assert_eq!(merge(&reversed).unwrap(), a);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Any tampering with one shard makes the merge refuse (or, for a change the merge does
+    /// not read, changes nothing); it never panics.
+    #[test]
+    fn a_tampered_shard_is_refused_without_panicking((k, t) in tamper()) {
+        thread_local! {
+            static SHARDS: Vec<ShardResult> = two_shards();
+        }
+        let (mut shards, model) = SHARDS.with(|s| (s.clone(), merge(s).unwrap()));
+        if !apply(&mut shards[k], &t) {
+            return Ok(());
+        }
+        match std::panic::catch_unwind(|| merge(&shards)) {
+            Err(_) => prop_assert!(false, "merge panicked on {t:?}"),
+            Ok(Ok(m)) => prop_assert!(false, "a tampered shard ({t:?}) merged: {}", m == model),
+            Ok(Err(e)) => {
+                let text = e.to_string();
+                prop_assert!(text.starts_with("search shards do not fit together"), "{text}");
+                prop_assert!(!text.contains('\u{1b}'), "{text}");
+            }
+        }
+    }
+}
