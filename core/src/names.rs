@@ -33,10 +33,14 @@ pub const NAME_RULE: &str =
     "a name is a letter or `_` followed by letters, digits, `_`, `.` or `-`, \
                              at most 64 characters";
 
-/// `name` quoted for a message: [`shown`], so control and formatting characters show as
-/// `\u{…}` instead of acting on the terminal.
+/// `name` quoted for a message: `"` and `\` escaped, then [`shown`], so control and formatting
+/// characters show as `\u{…}` instead of acting on the terminal.
 pub fn quoted(name: &str) -> String {
-    format!("\"{}\"", shown(name))
+    // Quotes and backslashes escaped first, so the quoted text reads unambiguously.
+    format!(
+        "\"{}\"",
+        shown(&name.replace('\\', "\\\\").replace('"', "\\\""))
+    )
 }
 
 /// Most characters of a user-supplied value echoed in a message by [`shown`].
