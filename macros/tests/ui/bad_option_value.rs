@@ -1,3 +1,0 @@
-eqln_macros::traj!("../generated/models/phi1.json", math = libm);
-
-fn main() {}

@@ -1,3 +1,0 @@
-eqln_macros::traj!("../generated/models/toy.json", clamp);
-
-fn main() {}

@@ -1,0 +1,3 @@
+eqln_macros::traj!("../../generated/models/toy.json", clamp);
+
+fn main() {}
