@@ -134,6 +134,10 @@ pub struct TrainArgs {
     /// search), so that an interrupted run leaves a usable model.
     #[arg(long, value_name = "FILE", conflicts_with = "shard")]
     pub checkpoint: Option<PathBuf>,
+    /// Default preset: stop the search after SECONDS of wall time and write the best model the
+    /// finished brackets give (anytime; the result then depends on the machine's speed).
+    #[arg(long, value_name = "SECONDS", conflicts_with = "shard", value_parser = positive_seconds)]
+    pub time_budget: Option<f64>,
     /// Do not show a progress bar.
     #[arg(short, long)]
     pub quiet: bool,
@@ -352,5 +356,13 @@ impl FormatArg {
             FormatArg::Latex => Format::Latex,
             FormatArg::Sympy => Format::Sympy,
         }
+    }
+}
+
+/// A time budget: a positive, finite number of seconds (at most a year).
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= 3.2e7 => Ok(v),
+        _ => Err("expected a positive number of seconds (at most 3.2e7)".into()),
     }
 }

@@ -678,3 +678,68 @@ fn an_io_error_names_its_cause_once() {
         assert_eq!(stderr.matches(cause).count(), 1, "{stderr}");
     }
 }
+
+#[test]
+fn a_time_budget_returns_the_best_model_found_when_it_runs_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // Two families per network, so that a budget can stop a search half-way.
+    std::fs::write(
+        d.join("two-families.json"),
+        r#"{"space": {"unit_sets": [{"units": ["id", "sin", "cos", "mul"], "shapes": [[1, 1], [2, 1]]}],
+            "l1": [0.00004], "starts": 2}, "epochs": 60, "polish_iterations": [10, 20],
+            "term_attempts": 4}"#,
+    )
+    .unwrap();
+    let base = [
+        "train",
+        "--task",
+        "phi4",
+        "--config",
+        "two-families.json",
+        "--seed",
+        "2",
+        "-q",
+    ];
+    let run = |extra: &[&str], out: &str| {
+        let mut args: Vec<&str> = base.to_vec();
+        args.extend(extra);
+        args.extend(["-o", out]);
+        eqln(&args, d)
+    };
+    // A budget that does not run out changes nothing.
+    ok(&run(&[], "plain.json"));
+    ok(&run(&["--time-budget", "100000"], "roomy.json"));
+    assert_eq!(
+        std::fs::read(d.join("plain.json")).unwrap(),
+        std::fs::read(d.join("roomy.json")).unwrap()
+    );
+    // One that has run out before the search starts still gives every network a candidate,
+    // and says so.
+    let stdout = ok(&run(&["--time-budget", "1e-9"], "short.json"));
+    assert!(stdout.contains("the time budget ran out"), "{stdout}");
+    let model = eqln_core::model::Model::load(&d.join("short.json")).unwrap();
+    assert_eq!(model.training["time_budget"]["finished_brackets"], 3);
+    assert_eq!(model.training["time_budget"]["brackets"], 6);
+    // Not a number of seconds, and with --shard or the paper preset: refused.
+    usage_err(&run(&["--time-budget", "0"], "x.json"));
+    usage_err(&run(&["--time-budget", "-3"], "x.json"));
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend(["--time-budget", "5", "--shard", "0/2", "--out", "s"]);
+    usage_err(&eqln(&args, d));
+    let e = err(&eqln(
+        &[
+            "train",
+            "--task",
+            "toy",
+            "--preset",
+            "paper",
+            "--time-budget",
+            "5",
+            "-o",
+            "p.json",
+        ],
+        d,
+    ));
+    assert!(e.contains("--time-budget"), "{e}");
+}

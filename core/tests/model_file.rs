@@ -334,6 +334,7 @@ fn searched_model() -> Model {
         search: &|_| {},
         training: &|_| {},
         checkpoint: None,
+        stop: None,
     };
     search(&BuiltinTask::Phi4.task(), &config, &[], &observer).unwrap()
 }

@@ -24,6 +24,7 @@ fn two_shards() -> Vec<ShardResult> {
         search: &|_| {},
         training: &|_| {},
         checkpoint: None,
+        stop: None,
     };
     (0..2)
         .map(|k| run_shard(&task, &config, &[], Shard { index: k, count: 2 }, &observer).unwrap())

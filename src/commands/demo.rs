@@ -41,6 +41,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
         search: &|p| bars.search(p),
         training: &|p| bars.training(p),
         checkpoint: None,
+        stop: None,
     };
     let start = std::time::Instant::now();
     let model = search(&task, &config, &[], &observer);

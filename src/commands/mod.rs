@@ -135,6 +135,7 @@ pub fn search_in(
         search: &|p| shown.search(p),
         training: &|p| shown.training(p),
         checkpoint: None,
+        stop: None,
     };
     let start = Instant::now();
     let model = search(task, config, &[], &observer);

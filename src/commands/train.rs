@@ -87,6 +87,9 @@ pub fn run(args: TrainArgs) -> Result<ExitCode> {
             if args.shard.is_some() {
                 bail!("--shard splits the default preset's search; the paper preset has none");
             }
+            if args.time_budget.is_some() {
+                bail!("--time-budget limits the default preset's search; the paper preset runs its epochs");
+            }
             let config = apply_overrides(TrainConfig::paper(&net), &args.overrides)?;
             train_paper(&args, &task, &config, &groups)
         }
@@ -143,16 +146,30 @@ fn train_paper(
     Ok(ExitCode::SUCCESS)
 }
 
+/// How a search process reports and when it stops.
+struct Running<'a> {
+    /// No progress bars.
+    quiet: bool,
+    /// Where the finished brackets' model is saved as they finish (whole searches only).
+    checkpoint: Option<&'a Path>,
+    /// Seconds after which the search stops (`--time-budget`).
+    time_budget: Option<f64>,
+}
+
 /// Runs the search (or one shard) with progress bars; returns the wall time too.
 fn with_bars<T>(
     task: &Task,
     config: &SearchConfig,
     groups: &[Vec<usize>],
     shard: Shard,
-    quiet: bool,
+    running: Running<'_>,
     run: impl FnOnce(&Observer<'_>) -> Result<T>,
-    checkpoint: Option<&Path>,
 ) -> Result<(T, f64)> {
+    let Running {
+        quiet,
+        checkpoint,
+        time_budget,
+    } = running;
     let networks = network_groups(task, groups).len();
     let bars = SearchBars::new(
         shard_candidates(config, networks, shard),
@@ -172,10 +189,15 @@ fn with_bars<T>(
             }
         }
     };
+    let deadline = time_budget.map(|s| {
+        let end = Instant::now() + std::time::Duration::from_secs_f64(s);
+        move || Instant::now() >= end
+    });
     let observer = Observer {
         search: &|p| bars.search(p),
         training: &|p| bars.training(p),
         checkpoint: checkpoint.map(|_| &save as &(dyn Fn(&Model) + Sync)),
+        stop: deadline.as_ref().map(|d| d as &(dyn Fn() -> bool + Sync)),
     };
     let start = Instant::now();
     let result = run(&observer);
@@ -198,9 +220,12 @@ fn train_search(
         config,
         groups,
         Shard::WHOLE,
-        args.quiet,
+        Running {
+            quiet: args.quiet,
+            checkpoint: args.checkpoint.as_deref(),
+            time_budget: args.time_budget,
+        },
         |obs| Ok(search(task, config, groups, obs)?),
-        args.checkpoint.as_deref(),
     )?;
     model
         .save(path)
@@ -211,6 +236,13 @@ fn train_search(
         task.name,
         config.epochs
     );
+    if let Some(b) = model.training.get("time_budget") {
+        say!(
+            "the time budget ran out: {} of {} brackets finished (no sibling seeds)",
+            b["finished_brackets"],
+            b["brackets"]
+        );
+    }
     print_picks(&model)?;
     print_means(&mse_per_demonstration(&model, task))?;
     say!("non-zero parameters: {}", model.nonzero_count());
@@ -231,9 +263,12 @@ fn train_shard(
         config,
         groups,
         shard,
-        args.quiet,
+        Running {
+            quiet: args.quiet,
+            checkpoint: None,
+            time_budget: None,
+        },
         |obs| Ok(run_shard(task, config, groups, shard, obs)?),
-        None,
     )?;
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let path = dir.join(format!("shard-{}-of-{}.json", shard.index, shard.count));

@@ -36,9 +36,16 @@ pub(super) struct Tally<'a> {
     pub report: &'a (dyn Fn(usize, f64) + Sync),
     /// Training progress of each start.
     pub training: &'a (dyn Fn(&Progress) + Sync),
+    /// Whether the search's time budget has run out (`None`: no budget).
+    pub stop: Option<&'a (dyn Fn() -> bool + Sync)>,
 }
 
 impl Tally<'_> {
+    /// Whether the time budget has run out.
+    pub(super) fn out_of_time(&self) -> bool {
+        self.stop.is_some_and(|stop| stop())
+    }
+
     fn decided(&self, n: usize, score: f64) {
         let done = self.done.fetch_add(n, Ordering::Relaxed) + n;
         let best = {
@@ -211,8 +218,12 @@ pub(super) fn run_bracket(
                 .then(a.index.cmp(&b.index))
         })
     };
-    // Later rungs: keep the best 1/eta, polish further.
+    // Later rungs: keep the best 1/eta, polish further (none once the time budget is out: the
+    // rung-0 leaders go straight to the finish).
     for &iterations in config.polish_iterations.iter().skip(1) {
+        if tally.out_of_time() {
+            break;
+        }
         order(&mut live);
         let keep = live
             .len()

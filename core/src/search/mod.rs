@@ -291,6 +291,12 @@ pub struct Observer<'a> {
     /// has a finished bracket, the model the finished brackets give (its `training` record
     /// says it is a checkpoint).
     pub checkpoint: Option<&'a (dyn Fn(&Model) + Sync)>,
+    /// Whether to stop now (`eqln train --time-budget`: whether the budget has run out),
+    /// asked before each bracket and between polishing rungs: brackets not started by then
+    /// are skipped, and a running bracket skips its later rungs and finishes the candidates it
+    /// has. The model then comes from the finished brackets, and says so. A budget makes the
+    /// result depend on the machine's speed; without one (`None`) the search is deterministic.
+    pub stop: Option<&'a (dyn Fn() -> bool + Sync)>,
 }
 
 /// The task as the model records it.
@@ -360,6 +366,15 @@ pub struct ShardResult {
     /// version.)
     #[serde(default)]
     pub demos: Vec<Demonstration>,
+    /// Whether every bracket of the shard ran: false when a time budget ran out first. Such a
+    /// shard is not written to a file (`--time-budget` and `--shard` do not go together), so
+    /// the field is not either.
+    #[serde(skip, default = "complete_by_default")]
+    pub complete: bool,
+}
+
+fn complete_by_default() -> bool {
+    true
 }
 
 /// The search's samples of every network, with the edge split they come from.
@@ -467,7 +482,11 @@ pub fn run_shard(
         })
         .collect();
     let families = config.space.families();
-    let brackets: Vec<usize> = (0..groups.len() * families.len())
+    // Family-major order, so that under a time budget every network gets its first families
+    // before any gets its last; results are put back in bracket order below.
+    let (nf, ng) = (families.len(), groups.len());
+    let brackets: Vec<usize> = (0..nf)
+        .flat_map(|f| (0..ng).map(move |g| g * nf + f))
         .filter(|&b| shard.takes(b))
         .collect();
     let total = shard_candidates(&config, groups.len(), shard);
@@ -479,6 +498,7 @@ pub fn run_shard(
         best: &best,
         report: &report,
         training: observer.training,
+        stop: observer.stop,
     };
     (observer.search)(&SearchProgress {
         done: 0,
@@ -529,10 +549,12 @@ pub fn run_shard(
             .demos_in(Split::Training)
             .map(|(_, d)| d.clone())
             .collect(),
+        complete: true,
     };
     let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
+    let started: Vec<Mutex<bool>> = (0..groups.len()).map(|_| Mutex::new(false)).collect();
     let checkpoint = observer.checkpoint.filter(|_| shard == Shard::WHOLE);
-    let results: Vec<BracketResult> = brackets
+    let results: Vec<Option<BracketResult>> = brackets
         .par_iter()
         .map(|&b| {
             let (g, f) = (b / families.len(), b % families.len());
@@ -544,6 +566,11 @@ pub fn run_shard(
                 floor: floors[g],
                 outputs: &groups[g],
             };
+            // Out of time, a bracket still runs if it is its network's first, so that every
+            // network has a candidate.
+            if std::mem::replace(&mut *lock(&started[g]), true) && tally.out_of_time() {
+                return None;
+            }
             let done = BracketResult {
                 bracket: b,
                 finalists: run_bracket(&data[g], &place, &config, &tally),
@@ -564,11 +591,22 @@ pub fn run_shard(
                     save(&model);
                 }
             }
-            done
+            Some(done)
         })
         .collect();
+    result.complete = results.iter().all(Option::is_some);
+    let mut results: Vec<BracketResult> = results.into_iter().flatten().collect();
+    results.sort_by_key(|r| r.bracket);
     result.brackets = results;
     Ok(result)
+}
+
+/// The value behind `m`, also after a panic elsewhere poisoned it.
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    match m.lock() {
+        Ok(g) => g,
+        Err(poisoned) => poisoned.into_inner(),
+    }
 }
 
 /// Combines the shards of one search into its model: per network, the finalists of every
@@ -627,10 +665,16 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
             }
         }
     }
+    let complete = shards.iter().all(|s| s.complete);
     if let Some(b) = by_bracket.iter().position(Option::is_none) {
-        return Err(bad(format!("bracket {b} is in no shard")));
+        if complete {
+            return Err(bad(format!("bracket {b} is in no shard")));
+        }
     }
     let mut finalists = bracket_finalists(first, &by_bracket);
+    if !complete {
+        return assemble_partial(first, finalists, &by_bracket);
+    }
     if first.config.sibling_seeds && first.groups.len() > 1 {
         let (_, data) = search_data(&task, &first.config, &first.groups);
         let inputs = first.header.params.len() + 1;
@@ -884,6 +928,36 @@ fn assemble(meta: &ShardResult, finalists: Vec<Vec<crate::model::FrontEntry>>) -
         }),
         meta: json!({ "tool": "eqln", "version": env!("CARGO_PKG_VERSION") }),
     })
+}
+
+/// The model of a search whose time budget ran out: the finished brackets' finalists, without
+/// the sibling seeds (they start from every network's pick, which needs all brackets), and a
+/// record of what ran. Refused with a clear reason if some network has no finished bracket.
+fn assemble_partial(
+    meta: &ShardResult,
+    finalists: Vec<Vec<crate::model::FrontEntry>>,
+    by_bracket: &[Option<&BracketResult>],
+) -> Result<Model> {
+    if let Some(g) = finalists.iter().position(Vec::is_empty) {
+        let name = &meta.header.outputs[meta.groups[g][0]];
+        return Err(Error::InvalidTask {
+            task: meta.header.task.clone(),
+            reason: format!(
+                "the time budget ran out before any candidate for the network of `{}` was \
+                 finished; give more time",
+                crate::names::shown(name)
+            ),
+        });
+    }
+    let mut model = assemble(meta, finalists)?;
+    let finished = by_bracket.iter().flatten().count();
+    if let Some(obj) = model.training.as_object_mut() {
+        obj.insert(
+            "time_budget".into(),
+            json!({ "finished_brackets": finished, "brackets": by_bracket.len() }),
+        );
+    }
+    Ok(model)
 }
 
 /// The whole search in this process: [`run_shard`] of every bracket, then [`merge`].
