@@ -1,0 +1,306 @@
+//! `eqln-zoo`: the law zoo, laws the search was not designed on, with a dev half and a test
+//! half (docs/results.md, "The law zoo").
+//!
+//! `eqln-zoo run --half dev --out zoo-out` runs every law of a half (noise-free and noisy) and
+//! writes one result file per law variant; `eqln-zoo report zoo-out` renders the report and
+//! the plot from whatever result files are there, so runs can be split over processes or
+//! machines (`--laws`, `--shard K/N`, GNU parallel) and reported together.
+
+mod data;
+mod laws;
+mod report;
+mod run;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand, ValueEnum};
+use eqln_core::search::SearchConfig;
+
+use laws::Half;
+use run::{run_law, LawResult, RunOptions};
+
+#[derive(Parser)]
+#[command(
+    name = "eqln-zoo",
+    about = "The law zoo: eqln and its rivals on laws it has never seen"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Cmd,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum HalfArg {
+    Dev,
+    Test,
+    All,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// List the laws with their half, source and formula.
+    List,
+    /// Run laws and write one result file per law variant to --out.
+    Run {
+        /// Which half (decisions are made on dev; test is run to report).
+        #[arg(long, value_enum, default_value = "dev")]
+        half: HalfArg,
+        /// Only these laws (comma-separated names).
+        #[arg(long)]
+        laws: Option<String>,
+        /// Every N-th law starting at K (`K/N`), for parallel runs.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Noise-free only, or noisy only (default: both).
+        #[arg(long)]
+        variant: Option<Variant>,
+        /// Seconds of eqln's search per law variant (anytime; default: none).
+        #[arg(long)]
+        time_budget: Option<f64>,
+        /// Three laws, a small search and no Operon: a smoke test for CI.
+        #[arg(long)]
+        quick: bool,
+        /// Skip Operon even when pyoperon is installed.
+        #[arg(long)]
+        no_operon: bool,
+        /// Operon seeds per law.
+        #[arg(long, default_value_t = 3)]
+        operon_seeds: usize,
+        /// Where result files go.
+        #[arg(long, default_value = "zoo-out")]
+        out: PathBuf,
+    },
+    /// Render report.md and far.png from the result files in DIR.
+    Report {
+        /// The folder of result files.
+        dir: PathBuf,
+    },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Variant {
+    Clean,
+    Noisy,
+}
+
+/// The laws `quick` runs: one Feynman, one benchmark, one robot skill, all on dev.
+const QUICK_LAWS: [&str; 3] = ["feynman-I.39.1", "keijzer-13", "robot-approach"];
+
+fn operon_script() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("operon.py")
+}
+
+fn operon_available() -> bool {
+    std::process::Command::new("python3")
+        .args(["-c", "import pyoperon.sklearn"])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run(
+    half: HalfArg,
+    laws: Option<&str>,
+    shard: Option<&str>,
+    variant: Option<Variant>,
+    time_budget: Option<f64>,
+    quick: bool,
+    no_operon: bool,
+    operon_seeds: usize,
+    out: &Path,
+) -> Result<()> {
+    if let Some(l) = laws::all().iter().find(|l| l.half != laws::half_of(l.name)) {
+        bail!(
+            "{}: its written half is not the one its name hashes to",
+            l.name
+        );
+    }
+    let mut chosen: Vec<laws::Law> = laws::all()
+        .into_iter()
+        .filter(|l| match half {
+            HalfArg::Dev => l.half == Half::Dev,
+            HalfArg::Test => l.half == Half::Test,
+            HalfArg::All => true,
+        })
+        .collect();
+    if quick {
+        chosen.retain(|l| QUICK_LAWS.contains(&l.name));
+    }
+    if let Some(list) = laws {
+        let names: Vec<&str> = list.split(',').map(str::trim).collect();
+        for n in &names {
+            if !laws::all().iter().any(|l| l.name == *n) {
+                bail!(
+                    "no law named `{}` (eqln-zoo list)",
+                    eqln_core::names::shown(n)
+                );
+            }
+        }
+        chosen.retain(|l| names.contains(&l.name));
+    }
+    if let Some(text) = shard {
+        let s =
+            eqln_core::search::Shard::parse(text).map_err(|e| anyhow::anyhow!("--shard {e}"))?;
+        chosen = chosen
+            .into_iter()
+            .enumerate()
+            .filter(|(i, _)| i % s.count == s.index)
+            .map(|(_, l)| l)
+            .collect();
+    }
+    let mut search = if quick {
+        SearchConfig::demo()
+    } else {
+        SearchConfig::standard()
+    };
+    if quick {
+        search.epochs = 300;
+        search.polish_iterations = vec![20, 60];
+        search.term_attempts = 4;
+    }
+    let operon = if no_operon || quick {
+        None
+    } else if operon_available() {
+        Some(operon_script())
+    } else {
+        eprintln!("SKIPPED: Operon (pip install pyoperon) is not installed; the report says so");
+        None
+    };
+    let opts = RunOptions {
+        search,
+        time_budget,
+        baselines: true,
+        operon: operon.as_deref(),
+        operon_seeds,
+        mlp_epochs: if quick { 300 } else { 3000 },
+    };
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let variants: Vec<bool> = match variant {
+        Some(Variant::Clean) => vec![false],
+        Some(Variant::Noisy) => vec![true],
+        None => vec![false, true],
+    };
+    for law in &chosen {
+        for &noisy in &variants {
+            let result = run_law(law, noisy, &opts).with_context(|| format!("law {}", law.name))?;
+            let file = out.join(format!(
+                "{}-{}.json",
+                law.name,
+                if noisy { "noisy" } else { "clean" }
+            ));
+            let text = serde_json::to_string_pretty(&result)? + "\n";
+            eqln_core::atomic_file::write_atomically(&file, |w| w.write_all(text.as_bytes()))?;
+            println!(
+                "{:<28} {:<6} {} far {:.1e} (GP {}, MLP {}, Operon {}) {:.0} s",
+                law.name,
+                if noisy { "noisy" } else { "clean" },
+                if result.eqln.recovered {
+                    "recovered"
+                } else {
+                    "         "
+                },
+                result.eqln.far_relative,
+                result
+                    .gp
+                    .as_ref()
+                    .map_or("–".into(), |m| format!("{:.1e}", m.far_relative)),
+                result
+                    .mlp
+                    .as_ref()
+                    .map_or("–".into(), |m| format!("{:.1e}", m.far_relative)),
+                result
+                    .operon
+                    .as_ref()
+                    .map_or("–".into(), |o| format!("{:.1e}", o.picked.far_relative)),
+                result.eqln.seconds
+            );
+        }
+    }
+    Ok(())
+}
+
+use std::io::Write as _;
+
+fn report(dir: &Path) -> Result<()> {
+    let mut results: Vec<LawResult> = Vec::new();
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("reading {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    paths.sort();
+    for p in &paths {
+        let text = eqln_core::input_file::read_capped(p, 16 * 1024 * 1024)?;
+        results
+            .push(serde_json::from_str(&text).with_context(|| format!("reading {}", p.display()))?);
+    }
+    if results.is_empty() {
+        bail!(
+            "{}: no result files (eqln-zoo run --out {})",
+            dir.display(),
+            dir.display()
+        );
+    }
+    let text = report::render(&results, "The law zoo");
+    let md = dir.join("report.md");
+    eqln_core::atomic_file::write_atomically(&md, |w| w.write_all(text.as_bytes()))?;
+    report::plot(&results, &dir.join("far.png"))?;
+    println!(
+        "{} results; wrote {} and far.png",
+        results.len(),
+        md.display()
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Cmd::List => {
+            for l in laws::all() {
+                println!(
+                    "{:<5} {:<28} {:<8} {} param(s), {} output(s), {}expressible: {}",
+                    l.half.name(),
+                    l.name,
+                    format!("{:?}", l.source).to_lowercase(),
+                    l.params,
+                    l.outputs,
+                    if l.expressible { "" } else { "not " },
+                    l.formula
+                );
+            }
+            Ok(())
+        }
+        Cmd::Run {
+            half,
+            laws,
+            shard,
+            variant,
+            time_budget,
+            quick,
+            no_operon,
+            operon_seeds,
+            out,
+        } => run(
+            half,
+            laws.as_deref(),
+            shard.as_deref(),
+            variant,
+            time_budget,
+            quick,
+            no_operon,
+            operon_seeds,
+            &out,
+        ),
+        Cmd::Report { dir } => report(&dir),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "eqln-zoo: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

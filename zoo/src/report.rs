@@ -1,0 +1,250 @@
+//! The zoo's report: one Markdown table per half (dev and test, side by side in the summary,
+//! never pooled) and a scatter plot of eqln's relative far error against the best rival's.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use plotters::prelude::*;
+
+use crate::laws::Half;
+use crate::run::{LawResult, MethodResult};
+
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+const FAMILY: &str = "sans-serif";
+
+fn sci(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.1e}")
+    } else {
+        "∞".into()
+    }
+}
+
+/// The best rival's relative far error on a law (GP, MLP, Operon), with its name.
+fn best_rival(r: &LawResult) -> Option<(&'static str, f64)> {
+    let rivals: [(&'static str, Option<&MethodResult>); 3] = [
+        ("GP", r.gp.as_ref()),
+        ("MLP", r.mlp.as_ref()),
+        ("Operon", r.operon.as_ref().map(|o| &o.picked)),
+    ];
+    rivals
+        .into_iter()
+        .filter_map(|(n, m)| m.map(|m| (n, m.far_relative)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// The summary numbers of one half and variant.
+struct Summary {
+    laws: usize,
+    recovered: usize,
+    operon_ran: usize,
+    operon_recovered: usize,
+    with_rival: usize,
+    at_most_best_rival: usize,
+    noisy_expressible: usize,
+    noisy_at_floor: usize,
+    median_seconds: f64,
+    max_seconds: f64,
+}
+
+fn summary(rows: &[&LawResult]) -> Summary {
+    let mut seconds: Vec<f64> = rows.iter().map(|r| r.eqln.seconds).collect();
+    seconds.sort_by(f64::total_cmp);
+    let median = if seconds.is_empty() {
+        0.0
+    } else {
+        seconds[seconds.len() / 2]
+    };
+    let with_rival: Vec<(&&LawResult, f64)> = rows
+        .iter()
+        .filter_map(|r| best_rival(r).map(|(_, v)| (r, v)))
+        .collect();
+    Summary {
+        laws: rows.len(),
+        recovered: rows.iter().filter(|r| r.eqln.recovered).count(),
+        operon_ran: rows.iter().filter(|r| r.operon.is_some()).count(),
+        operon_recovered: rows
+            .iter()
+            .filter(|r| r.operon.as_ref().is_some_and(|o| o.picked.recovered))
+            .count(),
+        with_rival: with_rival.len(),
+        // Ties at round-off count as not behind.
+        at_most_best_rival: with_rival
+            .iter()
+            .filter(|(r, v)| r.eqln.far_relative <= v.max(crate::run::RECOVERED))
+            .count(),
+        noisy_expressible: rows.iter().filter(|r| r.noisy && r.expressible).count(),
+        noisy_at_floor: rows
+            .iter()
+            .filter(|r| r.noisy && r.expressible && r.eqln.far_mse <= r.noise_variance)
+            .count(),
+        median_seconds: median,
+        max_seconds: seconds.last().copied().unwrap_or(0.0),
+    }
+}
+
+fn percent(a: usize, b: usize) -> String {
+    if b == 0 {
+        "–".into()
+    } else {
+        format!("{a}/{b} ({:.0} %)", 100.0 * a as f64 / b as f64)
+    }
+}
+
+/// The Markdown report of `results`.
+pub fn render(results: &[LawResult], title: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "# {title}\n");
+    let _ = writeln!(
+        out,
+        "Recovered: far MSE relative to the output's variance ≤ 1e-10. Rivals on the same \
+         rows: the project's GP and MLP, and Operon (the seed with the lowest training MSE of \
+         those run, each given eqln's wall time). Far set: task parameters up to the training \
+         box's width outside it. Decisions are made on the dev half; the test half is \
+         reported, never chosen on.\n"
+    );
+    let _ = writeln!(out, "## Summary\n");
+    let _ = writeln!(
+        out,
+        "| half | variant | laws | eqln recovered | Operon recovered | far ≤ best rival | noisy: far MSE ≤ σ² (expressible) | median / max wall time |"
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|");
+    for half in [Half::Dev, Half::Test] {
+        for noisy in [false, true] {
+            let rows: Vec<&LawResult> = results
+                .iter()
+                .filter(|r| r.half == half && r.noisy == noisy)
+                .collect();
+            if rows.is_empty() {
+                continue;
+            }
+            let s = summary(&rows);
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} | {} | {} | {:.0} s / {:.0} s |",
+                half.name(),
+                if noisy { "noisy" } else { "noise-free" },
+                s.laws,
+                percent(s.recovered, s.laws),
+                if s.operon_ran == 0 {
+                    "not run".to_string()
+                } else {
+                    percent(s.operon_recovered, s.operon_ran)
+                },
+                percent(s.at_most_best_rival, s.with_rival),
+                if noisy {
+                    percent(s.noisy_at_floor, s.noisy_expressible)
+                } else {
+                    "–".into()
+                },
+                s.median_seconds,
+                s.max_seconds
+            );
+        }
+    }
+    for half in [Half::Dev, Half::Test] {
+        let rows: Vec<&LawResult> = results.iter().filter(|r| r.half == half).collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let _ = writeln!(out, "\n## The {} half\n", half.name());
+        let _ = writeln!(
+            out,
+            "| law | variant | expressible | recovered | far (rel.) eqln | GP | MLP | Operon | best | edge score | terms | wall time |"
+        );
+        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+        for r in rows {
+            let rel = |m: Option<&MethodResult>| m.map_or("–".into(), |m| sci(m.far_relative));
+            let best = match best_rival(r) {
+                Some((_, v)) if r.eqln.far_relative <= v.max(crate::run::RECOVERED) => "eqln",
+                Some((name, _)) => name,
+                None => "–",
+            };
+            let _ = writeln!(
+                out,
+                "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} s{} |",
+                r.law,
+                if r.noisy { "noisy" } else { "clean" },
+                if r.expressible { "yes" } else { "no" },
+                if r.eqln.recovered { "**yes**" } else { "no" },
+                sci(r.eqln.far_relative),
+                rel(r.gp.as_ref()),
+                rel(r.mlp.as_ref()),
+                r.operon.as_ref().map_or("–".into(), |o| format!(
+                    "{} ({}/{} seeds rec.)",
+                    sci(o.picked.far_relative),
+                    o.seeds_recovered,
+                    o.seeds
+                )),
+                best,
+                r.eqln_extras.edge_score.map_or("–".into(), sci),
+                r.eqln_extras.terms.map_or("–".into(), |t| t.to_string()),
+                r.eqln.seconds,
+                if r.eqln_extras.stopped_early {
+                    " (budget)"
+                } else {
+                    ""
+                }
+            );
+        }
+    }
+    out
+}
+
+/// Writes the scatter plot of eqln's relative far error against the best rival's.
+pub fn plot(results: &[LawResult], path: &Path) -> Result<()> {
+    let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
+    let clamp = |v: f64| v.clamp(1e-32, 1e4).log10();
+    let points: Vec<(f64, f64, Half)> = results
+        .iter()
+        .filter(|r| !r.noisy)
+        .filter_map(|r| best_rival(r).map(|(_, v)| (clamp(v), clamp(r.eqln.far_relative), r.half)))
+        .collect();
+    let root = BitMapBackend::new(path, (720, 640)).into_drawing_area();
+    let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
+        root.fill(&WHITE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("far MSE / variance (log10), noise-free", (FAMILY, 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(-32.0..4.0, -32.0..4.0)?;
+        chart
+            .configure_mesh()
+            .x_desc("best rival (GP, MLP, Operon)")
+            .y_desc("eqln default")
+            .label_style((FAMILY, 14))
+            .draw()?;
+        chart.draw_series(LineSeries::new(
+            [(-32.0, -32.0), (4.0, 4.0)],
+            BLACK.mix(0.4),
+        ))?;
+        for (half, colour) in [
+            (Half::Dev, RGBColor(31, 119, 180)),
+            (Half::Test, RGBColor(214, 39, 40)),
+        ] {
+            chart
+                .draw_series(
+                    points
+                        .iter()
+                        .filter(|p| p.2 == half)
+                        .map(|p| Circle::new((p.0, p.1), 5, colour.filled())),
+                )?
+                .label(half.name())
+                .legend(move |(x, y)| Circle::new((x, y), 5, colour.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .label_font((FAMILY, 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    };
+    draw()
+        .map_err(|e| anyhow::anyhow!("drawing {}: {e}", path.display()))
+        .context("the zoo's plot")
+}

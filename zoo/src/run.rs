@@ -1,0 +1,341 @@
+//! One law, one variant (noise-free or noisy), every method on the same rows: eqln's `default`
+//! search (the user's route: demonstrations → search → model → equations), the project's GP and
+//! MLP baselines, and Operon through `zoo/operon.py` when pyoperon is installed.
+
+use std::path::Path;
+use std::process::Command;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use eqln_core::baselines::gp::{Gp, GpConfig};
+use eqln_core::baselines::mlp::mlp_config;
+use eqln_core::data::{NetworkPreset, Split};
+use eqln_core::expr::model_dag;
+use eqln_core::expr::poly::expand;
+use eqln_core::model::Model;
+use eqln_core::search::{search, Observer, SearchConfig};
+use eqln_core::train::{train, TrainConfig};
+use eqln_core::units::UnitCounts;
+use serde::{Deserialize, Serialize};
+
+use crate::data::{law_data, relative_far_mse, LawData};
+use crate::laws::{Half, Law, Source};
+
+/// A law counts as recovered when its far MSE relative to the output's variance is at most
+/// this (SPEC §3, "What counts as evidence").
+pub const RECOVERED: f64 = 1e-10;
+
+/// How one method did on one law.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct MethodResult {
+    /// Far MSE (absolute).
+    pub far_mse: f64,
+    /// Far MSE relative to each output's variance over the far set, averaged.
+    pub far_relative: f64,
+    /// `far_relative ≤ RECOVERED`.
+    pub recovered: bool,
+    /// Wall time of the fit, seconds.
+    pub seconds: f64,
+}
+
+/// eqln's own extras.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct EqlnExtras {
+    /// The picked candidates' validation (edge) score, the worst over networks.
+    pub edge_score: Option<f64>,
+    /// Terms of the expanded printed equations, over all outputs (None: too large to expand).
+    pub terms: Option<usize>,
+    /// Non-zero parameters.
+    pub parameters: usize,
+    /// Whether the time budget stopped the search.
+    pub stopped_early: bool,
+    /// The equations as `eqln show` prints them (4 significant digits).
+    pub equations: String,
+}
+
+/// Operon's result: the seed with the lowest training MSE (what a user would pick), and how
+/// many seeds recovered the law.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct OperonResult {
+    /// The training-selected seed's scores.
+    pub picked: MethodResult,
+    /// Seeds whose far error reached [`RECOVERED`].
+    pub seeds_recovered: usize,
+    /// Seeds run.
+    pub seeds: usize,
+    /// Wall time per seed, seconds (eqln's wall time on this law).
+    pub seconds_per_seed: f64,
+}
+
+/// Everything measured on one law variant.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct LawResult {
+    /// The law's name.
+    pub law: String,
+    /// Its half.
+    pub half: Half,
+    /// Its source.
+    pub source: Source,
+    /// Its formula.
+    pub formula: String,
+    /// Whether the units can state it.
+    pub expressible: bool,
+    /// The noisy variant.
+    pub noisy: bool,
+    /// Mean noise variance over outputs (0 noise-free).
+    pub noise_variance: f64,
+    /// eqln `default`.
+    pub eqln: MethodResult,
+    /// eqln's extras.
+    pub eqln_extras: EqlnExtras,
+    /// The project's GP.
+    pub gp: Option<MethodResult>,
+    /// The project's MLP.
+    pub mlp: Option<MethodResult>,
+    /// Operon (None when pyoperon is missing).
+    pub operon: Option<OperonResult>,
+}
+
+/// What to run.
+pub struct RunOptions<'a> {
+    /// The search configuration (`standard`, or a small one for `--quick`).
+    pub search: SearchConfig,
+    /// Seconds per law for eqln's search (`--time-budget`).
+    pub time_budget: Option<f64>,
+    /// Run the GP and MLP.
+    pub baselines: bool,
+    /// Run Operon, through this script (None: skip).
+    pub operon: Option<&'a Path>,
+    /// Operon seeds.
+    pub operon_seeds: usize,
+    /// Epochs of the MLP.
+    pub mlp_epochs: usize,
+}
+
+fn scored(data: &LawData, seconds: f64, predict: &dyn Fn(&[f64], f64) -> Vec<f64>) -> MethodResult {
+    let (far_mse, far_relative) = relative_far_mse(&data.far, data.task.outputs.len(), predict);
+    MethodResult {
+        far_mse,
+        far_relative,
+        recovered: far_relative <= RECOVERED,
+        seconds,
+    }
+}
+
+fn edge_score(model: &Model) -> Option<f64> {
+    let record = model.search_record()?;
+    record
+        .networks
+        .iter()
+        .map(|f| f.front.get(f.picked).map(|e| e.score))
+        .try_fold(0.0f64, |worst, s| s.map(|s| worst.max(s)))
+}
+
+fn equations(model: &Model) -> (Option<usize>, String) {
+    let Ok(e) = expand(&model_dag(model)) else {
+        return (None, "(too large to expand)".into());
+    };
+    let terms = e.outputs.iter().map(|p| p.terms.len()).sum();
+    let mut inputs = model.params.clone();
+    inputs.push(model.time.clone());
+    let text = eqln_codegen::equations::print(
+        &e.rounded_over(4, &model.input_region()),
+        &eqln_codegen::equations::Names {
+            inputs,
+            outputs: model.outputs.clone(),
+        },
+        eqln_codegen::equations::Format::Text,
+    );
+    (Some(terms), text)
+}
+
+/// eqln's `default` search on the law's demonstrations.
+fn run_eqln(data: &LawData, opts: &RunOptions<'_>) -> Result<(MethodResult, EqlnExtras, Model)> {
+    let start = Instant::now();
+    let deadline = opts
+        .time_budget
+        .map(|s| start + std::time::Duration::from_secs_f64(s));
+    let stop = move || deadline.is_some_and(|d| Instant::now() >= d);
+    let observer = Observer {
+        search: &|_| {},
+        training: &|_| {},
+        checkpoint: None,
+        stop: Some(&stop),
+    };
+    let model = search(&data.task, &opts.search, &[], &observer)
+        .with_context(|| format!("the search on {}", data.task.name))?;
+    let seconds = start.elapsed().as_secs_f64();
+    let result = scored(data, seconds, &|g, t| model.predict(g, t));
+    let (terms, text) = equations(&model);
+    let extras = EqlnExtras {
+        edge_score: edge_score(&model),
+        terms,
+        parameters: model.nonzero_count(),
+        stopped_early: model.training.get("time_budget").is_some(),
+        equations: text,
+    };
+    Ok((result, extras, model))
+}
+
+fn run_gp(data: &LawData) -> Result<MethodResult> {
+    let start = Instant::now();
+    let (x, y) = data.task.rows(Split::Training);
+    let gp = Gp::fit(&x, &y, &GpConfig::default()).context("fitting the GP")?;
+    let seconds = start.elapsed().as_secs_f64();
+    Ok(scored(data, seconds, &|g, t| {
+        let mut row = g.to_vec();
+        row.push(t);
+        gp.predict(&row)
+    }))
+}
+
+fn run_mlp(data: &LawData, epochs: usize) -> Result<MethodResult> {
+    let start = Instant::now();
+    let base = TrainConfig::paper(&NetworkPreset {
+        hidden: vec![UnitCounts::uniform(1)],
+        batch_size: 150,
+        epochs,
+    });
+    let report = train(&data.task, &mlp_config(&base), &[], &|_| {}).context("training the MLP")?;
+    let seconds = start.elapsed().as_secs_f64();
+    Ok(scored(data, seconds, &|g, t| report.model.predict(g, t)))
+}
+
+/// Writes rows `gamma…, t, outputs…` of `demos` as CSV.
+fn write_rows(
+    path: &Path,
+    demos: &[&eqln_core::data::Demonstration],
+    outputs: usize,
+) -> Result<()> {
+    let mut text = String::new();
+    for d in demos {
+        for (i, &t) in d.time.iter().enumerate() {
+            let mut row: Vec<String> = d.gamma.iter().map(|v| format!("{v:?}")).collect();
+            row.push(format!("{t:?}"));
+            row.extend(
+                d.values[i * outputs..(i + 1) * outputs]
+                    .iter()
+                    .map(|v| format!("{v:?}")),
+            );
+            text.push_str(&row.join(","));
+            text.push('\n');
+        }
+    }
+    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
+}
+
+/// Operon on the same training rows, `seeds` seeds of `seconds` each, through the script.
+fn run_operon(data: &LawData, script: &Path, seeds: usize, seconds: f64) -> Result<OperonResult> {
+    let dir = tempfile::tempdir()?;
+    let d = data.task.outputs.len();
+    let train: Vec<&eqln_core::data::Demonstration> = data
+        .task
+        .demos_in(Split::Training)
+        .map(|(_, m)| m)
+        .collect();
+    let far: Vec<&eqln_core::data::Demonstration> = data.far.iter().collect();
+    write_rows(&dir.path().join("train.csv"), &train, d)?;
+    write_rows(&dir.path().join("far.csv"), &far, d)?;
+    let n_inputs = data.task.params.len() + 1;
+    let mut best: Option<(f64, MethodResult)> = None;
+    let mut recovered = 0;
+    for seed in 0..seeds {
+        let out = dir.path().join(format!("far-pred-{seed}.csv"));
+        let status = Command::new("python3")
+            .arg(script)
+            .args(["--train", "train.csv", "--far", "far.csv", "--out"])
+            .arg(&out)
+            .args([
+                "--inputs",
+                &n_inputs.to_string(),
+                "--outputs",
+                &d.to_string(),
+            ])
+            .args([
+                "--seconds",
+                &format!("{seconds:.3}"),
+                "--seed",
+                &seed.to_string(),
+            ])
+            .current_dir(dir.path())
+            .output()
+            .context("running zoo/operon.py")?;
+        anyhow::ensure!(
+            status.status.success(),
+            "operon.py failed: {}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        let text = std::fs::read_to_string(&out)?;
+        let mut lines = text.lines();
+        let training_mse: f64 = lines
+            .next()
+            .and_then(|l| l.strip_prefix("training_mse,"))
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(f64::INFINITY);
+        let preds: Vec<Vec<f64>> = lines
+            .map(|l| {
+                l.split(',')
+                    .map(|v| v.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        // The predictions come in the far set's row order, which is the order the scoring
+        // asks for them in.
+        let next = std::cell::Cell::new(0usize);
+        let lookup = |_: &[f64], _: f64| -> Vec<f64> {
+            let r = next.get();
+            next.set(r + 1);
+            preds.get(r).cloned().unwrap_or_else(|| vec![f64::NAN; d])
+        };
+        let result = scored(data, seconds, &lookup);
+        if result.recovered {
+            recovered += 1;
+        }
+        if best.as_ref().is_none_or(|(m, _)| training_mse < *m) {
+            best = Some((training_mse, result));
+        }
+    }
+    let (_, picked) = best.context("no Operon seed ran")?;
+    Ok(OperonResult {
+        picked,
+        seeds_recovered: recovered,
+        seeds,
+        seconds_per_seed: seconds,
+    })
+}
+
+/// Every method on one law variant.
+pub fn run_law(law: &Law, noisy: bool, opts: &RunOptions<'_>) -> Result<LawResult> {
+    let data = law_data(law, noisy)?;
+    let (eqln, extras, _model) = run_eqln(&data, opts)?;
+    let gp = if opts.baselines {
+        Some(run_gp(&data)?)
+    } else {
+        None
+    };
+    let mlp = if opts.baselines {
+        Some(run_mlp(&data, opts.mlp_epochs)?)
+    } else {
+        None
+    };
+    let operon = match opts.operon {
+        Some(script) => Some(run_operon(&data, script, opts.operon_seeds, eqln.seconds)?),
+        None => None,
+    };
+    let noise_variance =
+        data.sigma.iter().map(|s| s * s).sum::<f64>() / data.sigma.len().max(1) as f64;
+    Ok(LawResult {
+        law: law.name.into(),
+        half: law.half,
+        source: law.source,
+        formula: law.formula.into(),
+        expressible: law.expressible,
+        noisy,
+        noise_variance,
+        eqln,
+        eqln_extras: extras,
+        gp,
+        mlp,
+        operon,
+    })
+}
