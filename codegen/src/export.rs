@@ -225,6 +225,10 @@ fn doc_lines(model: &Model, plan: &Plan, opts: &ExportOptions, dev: &Deviation) 
     if opts.clamp {
         lines.push("Outputs are saturated to the workspace bounds (NaN to their middle); non-finite derivatives become 0.".into());
         lines.push("So every output is finite and inside the workspace for any input, NaN and infinities included.".into());
+        lines.push(
+            "(The deviation above compares with the network's outputs saturated the same way.)"
+                .into(),
+        );
     } else {
         lines.push("Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give".into());
         lines.push("infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.".into());
