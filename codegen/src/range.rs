@@ -12,7 +12,8 @@
 //! function's range below already encloses (`exp` above `ln(MAX)` is what overflows).
 
 use eqln_core::domain::Interval;
-use eqln_core::expr::interval::{for_each_cell, func_range, pieces_for};
+// Every operand is checked finite before it is used, so these never see 0 · ∞.
+use eqln_core::expr::interval::{for_each_cell, func_range, mul, pieces_for, scale};
 use eqln_core::expr::Func;
 
 use crate::lower::{lower, Join, Lowered, Term};
@@ -88,26 +89,6 @@ impl Arithmetic {
             Err((what(), iv))
         }
     }
-}
-
-fn scale([lo, hi]: Interval, c: f64) -> Interval {
-    if c >= 0.0 {
-        [c * lo, c * hi]
-    } else {
-        [c * hi, c * lo]
-    }
-}
-
-fn mul(a: Interval, b: Interval) -> Interval {
-    let p = [a[0] * b[0], a[0] * b[1], a[1] * b[0], a[1] * b[1]];
-    // 0 · ∞ is NaN: nothing is known then.
-    if p.iter().any(|v| v.is_nan()) {
-        return [f64::NEG_INFINITY, f64::INFINITY];
-    }
-    [
-        p.iter().copied().fold(f64::INFINITY, f64::min),
-        p.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    ]
 }
 
 fn describe_call(f: Func) -> String {

@@ -16,11 +16,7 @@ pub fn write_atomically(
         action,
         cause,
     };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".eqln-")
-        .suffix(".tmp")
-        .tempfile_in(parent_of(path))
-        .map_err(|e| io("creating a temporary file beside", e))?;
+    let mut tmp = temporary_beside(path)?;
     {
         let mut buffered = std::io::BufWriter::new(tmp.as_file_mut());
         write(&mut buffered).map_err(|e| io("writing", e))?;
@@ -53,11 +49,7 @@ pub fn write_all_atomically(files: &[(&Path, &[u8])]) -> Result<()> {
             action,
             cause,
         };
-        let mut tmp = tempfile::Builder::new()
-            .prefix(".eqln-")
-            .suffix(".tmp")
-            .tempfile_in(parent_of(path))
-            .map_err(|e| io("creating a temporary file beside", e))?;
+        let mut tmp = temporary_beside(path)?;
         tmp.as_file_mut()
             .write_all(bytes)
             .map_err(|e| io("writing", e))?;
@@ -89,6 +81,19 @@ pub fn check_target(path: &Path) -> Result<()> {
         )));
     }
     Ok(())
+}
+
+/// A new private temporary file in `path`'s folder (so that renaming it onto `path` is atomic).
+fn temporary_beside(path: &Path) -> Result<tempfile::NamedTempFile> {
+    tempfile::Builder::new()
+        .prefix(".eqln-")
+        .suffix(".tmp")
+        .tempfile_in(parent_of(path))
+        .map_err(|cause| Error::Io {
+            path: path.to_path_buf(),
+            action: "creating a temporary file beside",
+            cause,
+        })
 }
 
 fn parent_of(path: &Path) -> &Path {

@@ -15,7 +15,8 @@ fn widen([lo, hi]: Interval) -> Interval {
     [lo - lo.abs() * REL - ABS, hi + hi.abs() * REL + ABS]
 }
 
-fn scale([lo, hi]: Interval, c: f64) -> Interval {
+/// `c · [lo, hi]`, without rounding.
+pub fn scale([lo, hi]: Interval, c: f64) -> Interval {
     if c >= 0.0 {
         [c * lo, c * hi]
     } else {
@@ -23,7 +24,8 @@ fn scale([lo, hi]: Interval, c: f64) -> Interval {
     }
 }
 
-fn mul(a: Interval, b: Interval) -> Interval {
+/// `a · b`, without rounding.
+pub fn mul(a: Interval, b: Interval) -> Interval {
     let p = [a[0] * b[0], a[0] * b[1], a[1] * b[0], a[1] * b[1]];
     [
         p.iter().copied().fold(f64::INFINITY, f64::min),
