@@ -182,6 +182,33 @@ fn plan_operations(plan: &Plan) -> usize {
         + ops(&plan.init)
 }
 
+/// Every function of `plan` over one sub-box `cell` (task parameters, then time).
+fn check_cell(plan: &Plan, cell: &[Interval], arith: Arithmetic) -> Result<(), Overflow> {
+    let at = |function: &'static str| {
+        move |(what, bound): (String, Interval)| Overflow {
+            function,
+            what,
+            bound,
+        }
+    };
+    // Inputs are rounded to the precision too.
+    let inputs = cell
+        .iter()
+        .map(|&iv| arith.finite(arith.round(iv), &|| "an input".to_string()))
+        .collect::<Result<Vec<Interval>, _>>()
+        .map_err(at("traj"))?;
+    let (gamma, t) = inputs.split_at(plan.params);
+    let t = t.first().copied().unwrap_or([0.0, 0.0]);
+    for (f, name) in plan.direct.iter().zip(["traj", "traj_dt", "traj_dt2"]) {
+        run(f, gamma, t, &[], arith).map_err(at(name))?;
+    }
+    let state = run(&plan.init, gamma, t, &[], arith).map_err(at("init"))?;
+    for (f, name) in plan.staged.iter().zip(["eval", "eval_dt", "eval_dt2"]) {
+        run(f, gamma, t, &state, arith).map_err(at(name))?;
+    }
+    Ok(())
+}
+
 /// Proves that every value of every function of `plan` (the direct functions, `init` and the
 /// staged `eval`s) is finite in `precision` for every input in `region` (the task parameters'
 /// box, then the time range), or names the first value it cannot.
@@ -195,49 +222,9 @@ pub fn prove_finite(
     let cells = (OPERATION_BUDGET / per_pass).clamp(1, MAX_CELLS);
     let pieces = pieces_for(region.len(), cells).max(1);
     let mut found: Option<Overflow> = None;
-    let names = ["traj", "traj_dt", "traj_dt2"];
-    let evals = ["eval", "eval_dt", "eval_dt2"];
     for_each_cell(region, pieces, |cell| {
-        if found.is_some() {
-            return;
-        }
-        let fail = |function: &'static str, (what, bound): (String, Interval)| Overflow {
-            function,
-            what,
-            bound,
-        };
-        // Inputs are rounded to the precision too.
-        let inputs: Result<Vec<Interval>, _> = cell
-            .iter()
-            .map(|&iv| arith.finite(arith.round(iv), &|| "an input".to_string()))
-            .collect();
-        let inputs = match inputs {
-            Ok(v) => v,
-            Err(e) => {
-                found = Some(fail("traj", e));
-                return;
-            }
-        };
-        let (gamma, t) = inputs.split_at(plan.params);
-        let t = t.first().copied().unwrap_or([0.0, 0.0]);
-        for (f, name) in plan.direct.iter().zip(names) {
-            if let Err(e) = run(f, gamma, t, &[], arith) {
-                found = Some(fail(name, e));
-                return;
-            }
-        }
-        let state = match run(&plan.init, gamma, t, &[], arith) {
-            Ok(s) => s,
-            Err(e) => {
-                found = Some(fail("init", e));
-                return;
-            }
-        };
-        for (f, name) in plan.staged.iter().zip(evals) {
-            if let Err(e) = run(f, gamma, t, &state, arith) {
-                found = Some(fail(name, e));
-                return;
-            }
+        if found.is_none() {
+            found = check_cell(plan, cell, arith).err();
         }
     });
     found.map_or(Ok(()), Err)

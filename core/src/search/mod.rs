@@ -552,7 +552,9 @@ pub fn run_shard(
         complete: true,
     };
     let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
-    let started: Vec<Mutex<bool>> = (0..groups.len()).map(|_| Mutex::new(false)).collect();
+    let started: Vec<std::sync::atomic::AtomicBool> = (0..groups.len())
+        .map(|_| std::sync::atomic::AtomicBool::new(false))
+        .collect();
     let checkpoint = observer.checkpoint.filter(|_| shard == Shard::WHOLE);
     let results: Vec<Option<BracketResult>> = brackets
         .par_iter()
@@ -568,7 +570,7 @@ pub fn run_shard(
             };
             // Out of time, a bracket still runs if it is its network's first, so that every
             // network has a candidate.
-            if std::mem::replace(&mut *lock(&started[g]), true) && tally.out_of_time() {
+            if started[g].swap(true, std::sync::atomic::Ordering::Relaxed) && tally.out_of_time() {
                 return None;
             }
             let done = BracketResult {
@@ -599,14 +601,6 @@ pub fn run_shard(
     results.sort_by_key(|r| r.bracket);
     result.brackets = results;
     Ok(result)
-}
-
-/// The value behind `m`, also after a panic elsewhere poisoned it.
-fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-    match m.lock() {
-        Ok(g) => g,
-        Err(poisoned) => poisoned.into_inner(),
-    }
 }
 
 /// Combines the shards of one search into its model: per network, the finalists of every
@@ -766,25 +760,17 @@ fn check_same_search(shards: &[ShardResult]) -> Result<()> {
         return Ok(());
     };
     for s in &shards[1..] {
-        let differs = if s.header != first.header {
-            Some("header")
-        } else if s.config != first.config {
-            Some("config")
-        } else if s.groups != first.groups {
-            Some("groups")
-        } else if s.selection != first.selection {
-            Some("selection")
-        } else if s.edge != first.edge {
-            Some("edge")
-        } else if s.levels != first.levels {
-            Some("levels")
-        } else if s.floors != first.floors {
-            Some("floors")
-        } else if s.demos != first.demos {
-            Some("demos")
-        } else {
-            None
-        };
+        let fields = [
+            ("header", s.header != first.header),
+            ("config", s.config != first.config),
+            ("groups", s.groups != first.groups),
+            ("selection", s.selection != first.selection),
+            ("edge", s.edge != first.edge),
+            ("levels", s.levels != first.levels),
+            ("floors", s.floors != first.floors),
+            ("demos", s.demos != first.demos),
+        ];
+        let differs = fields.iter().find(|(_, d)| *d).map(|(f, _)| *f);
         if let Some(field) = differs {
             return Err(Error::InvalidShards {
                 reason: format!(
