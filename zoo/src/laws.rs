@@ -54,6 +54,9 @@ pub struct Law {
     pub source: Source,
     /// The law in words, as a person writes it (γ are the task parameters, t is time).
     pub formula: &'static str,
+    /// The law in SymPy's syntax over `g1, g2, g3, t` (robot skills' s is `t`), one
+    /// expression per output separated by `;`: what the SRBench check compares with.
+    pub sympy: &'static str,
     /// Number of task parameters (1–3).
     pub params: usize,
     /// Number of outputs (1–3).
@@ -102,13 +105,14 @@ const FEYNMAN: [f64; 2] = [1.0, 5.0];
 const UNIT: [f64; 2] = [0.0, 1.0];
 
 macro_rules! law {
-    ($name:literal, $half:ident, $source:ident, $formula:literal, $p:literal, $o:literal,
+    ($name:literal, $half:ident, $source:ident, $formula:literal, $sympy:literal, $p:literal, $o:literal,
      $box:expr, $time:expr, $expressible:literal, |$g:ident, $t:ident| $body:expr) => {
         Law {
             name: $name,
             half: Half::$half,
             source: Source::$source,
             formula: $formula,
+            sympy: $sympy,
             params: $p,
             outputs: $o,
             feature_box: $box,
@@ -128,6 +132,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "exp(-(t/γ)²/2) / (√(2π) γ)",
+            "exp(-(t/g1)**2/2)/(sqrt(2*pi)*g1)",
             1,
             1,
             FEYNMAN,
@@ -140,6 +145,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "γ t",
+            "g1*t",
             1,
             1,
             FEYNMAN,
@@ -152,6 +158,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "γ t (q₂ E)",
+            "g1*t",
             1,
             1,
             [1.0, 3.0],
@@ -164,6 +171,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Feynman,
             "γ t² / 2",
+            "g1*t**2/2",
             1,
             1,
             FEYNMAN,
@@ -176,6 +184,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Feynman,
             "γ / t",
+            "g1/t",
             1,
             1,
             FEYNMAN,
@@ -188,6 +197,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "arcsin(γ sin t) (γ in [0, 1], t in [0, 1])",
+            "asin(g1*sin(t))",
             1,
             1,
             [0.0, 0.9],
@@ -200,6 +210,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Feynman,
             "t / γ",
+            "t/g1",
             1,
             1,
             FEYNMAN,
@@ -212,6 +223,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Feynman,
             "3/2 γ t",
+            "Rational(3, 2)*g1*t",
             1,
             1,
             FEYNMAN,
@@ -224,6 +236,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "γ / (4π t²)",
+            "g1/(4*pi*t**2)",
             1,
             1,
             FEYNMAN,
@@ -236,6 +249,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Feynman,
             "γ t² / 2 (ε E²/2)",
+            "g1*t**2/2",
             1,
             1,
             [1.0, 4.0],
@@ -248,6 +262,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Feynman,
             "γ / (2 (1 + t))",
+            "g1/(2*(1 + t))",
             1,
             1,
             FEYNMAN,
@@ -261,6 +276,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "γ₁ γ₂ t (m g z)",
+            "g1*g2*t",
             2,
             1,
             FEYNMAN,
@@ -273,6 +289,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Feynman,
             "γ₁ / (4π γ₂ t²)",
+            "g1/(4*pi*g2*t**2)",
             2,
             1,
             FEYNMAN,
@@ -285,6 +302,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Feynman,
             "1 / (1/γ₁ + γ₂/t)",
+            "1/(1/g1 + g2/t)",
             2,
             1,
             FEYNMAN,
@@ -297,6 +315,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "γ₁ γ₂ t / (2π)",
+            "g1*g2*t/(2*pi)",
             2,
             1,
             FEYNMAN,
@@ -309,6 +328,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "γ₁ + γ₂ + 2 √(γ₁ γ₂) cos t",
+            "g1 + g2 + 2*sqrt(g1*g2)*cos(t)",
             2,
             1,
             FEYNMAN,
@@ -321,6 +341,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Feynman,
             "γ₁ γ₂ t",
+            "g1*g2*t",
             2,
             1,
             [1.0, 3.0],
@@ -333,6 +354,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Feynman,
             "−γ₁ γ₂ cos t",
+            "-g1*g2*cos(t)",
             2,
             1,
             FEYNMAN,
@@ -345,6 +367,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "−γ₁ γ₂ cos t (p E cos θ)",
+            "-g1*g2*cos(t)",
             2,
             1,
             [1.0, 3.0],
@@ -357,6 +380,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "γ₁ γ₂ sin t",
+            "g1*g2*sin(t)",
             2,
             1,
             FEYNMAN,
@@ -369,6 +393,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "γ₁ / (4π γ₂ t)",
+            "g1/(4*pi*g2*t)",
             2,
             1,
             FEYNMAN,
@@ -381,6 +406,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "2 γ₁ γ₂ / t",
+            "2*g1*g2/t",
             2,
             1,
             FEYNMAN,
@@ -393,6 +419,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "γ₁ t / γ₂ (n k T / V)",
+            "g1*t/g2",
             2,
             1,
             FEYNMAN,
@@ -405,6 +432,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Feynman,
             "√(γ₁ γ₂ / t)",
+            "sqrt(g1*g2/t)",
             2,
             1,
             FEYNMAN,
@@ -417,6 +445,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Feynman,
             "γ₁ sin(γ₂ t) (a driven oscillator's response)",
+            "g1*sin(g2*t)",
             2,
             1,
             FEYNMAN,
@@ -430,6 +459,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Nguyen,
             "sin γ + sin t²",
+            "sin(g1) + sin(t**2)",
             1,
             1,
             [-1.0, 1.0],
@@ -442,6 +472,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Nguyen,
             "2 sin γ cos t",
+            "2*sin(g1)*cos(t)",
             1,
             1,
             [-1.0, 1.0],
@@ -454,6 +485,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Nguyen,
             "γ^t",
+            "g1**t",
             1,
             1,
             [0.1, 1.0],
@@ -466,6 +498,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Nguyen,
             "γ⁴ − γ³ + t²/2 − t",
+            "g1**4 - g1**3 + t**2/2 - t",
             1,
             1,
             [-1.0, 1.0],
@@ -478,6 +511,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Keijzer,
             "6 sin γ cos t",
+            "6*sin(g1)*cos(t)",
             1,
             1,
             [-3.0, 3.0],
@@ -490,6 +524,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Keijzer,
             "8 / (2 + γ² + t²)",
+            "8/(2 + g1**2 + t**2)",
             1,
             1,
             [-3.0, 3.0],
@@ -502,6 +537,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Keijzer,
             "γ³/5 + t³/2 − t − γ",
+            "g1**3/5 + t**3/2 - t - g1",
             1,
             1,
             [-3.0, 3.0],
@@ -515,6 +551,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Robot,
             "x = γ (10s³ − 15s⁴ + 6s⁵)",
+            "g1*(10*t**3 - 15*t**4 + 6*t**5)",
             1,
             1,
             [0.1, 0.7],
@@ -527,6 +564,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Robot,
             "x = γ₁ mj(s), y = γ₂ mj(s)",
+            "g1*(10*t**3 - 15*t**4 + 6*t**5); g2*(10*t**3 - 15*t**4 + 6*t**5)",
             2,
             2,
             [0.1, 0.7],
@@ -539,6 +577,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Robot,
             "z = 4 γ s (1 − s)",
+            "4*g1*t*(1 - t)",
             1,
             1,
             [0.05, 0.5],
@@ -551,6 +590,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Robot,
             "x = γ sin(2πs), y = 0.1 cos(2πs)",
+            "g1*sin(2*pi*t); cos(2*pi*t)/10",
             1,
             2,
             [0.05, 0.4],
@@ -563,6 +603,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Robot,
             "x = γ e^(−3s) cos(6s)",
+            "g1*exp(-3*t)*cos(6*t)",
             1,
             1,
             [0.1, 0.5],
@@ -575,6 +616,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Robot,
             "z = γ e^(−4s)",
+            "g1*exp(-4*t)",
             1,
             1,
             [0.1, 0.6],
@@ -587,6 +629,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Robot,
             "x = γ cos(πs), y = γ sin(πs)",
+            "g1*cos(pi*t); g1*sin(pi*t)",
             1,
             2,
             [0.2, 0.6],
@@ -599,6 +642,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Robot,
             "x = γ₁ cos(γ₂) s, z = γ₁ sin(γ₂) s − 4.9 s²",
+            "g1*cos(g2)*t; g1*sin(g2)*t - Rational(49, 10)*t**2",
             2,
             2,
             [0.3, 1.2],
@@ -611,6 +655,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Robot,
             "y = γ (σ(10(s − 0.3)) − σ(10(s − 0.7)))",
+            "g1*(1/(1 + exp(-10*(t - Rational(3, 10)))) - 1/(1 + exp(-10*(t - Rational(7, 10)))))",
             1,
             1,
             [0.1, 0.5],
@@ -623,6 +668,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Robot,
             "x = (0.1 + γ s) cos(4s), y = (0.1 + γ s) sin(4s)",
+            "(Rational(1, 10) + g1*t)*cos(4*t); (Rational(1, 10) + g1*t)*sin(4*t)",
             1,
             2,
             [0.1, 0.5],
@@ -638,6 +684,7 @@ pub fn all() -> Vec<Law> {
             Test,
             Robot,
             "x = γ₁ mj(s), z = γ₂ sin(πs)",
+            "g1*(10*t**3 - 15*t**4 + 6*t**5); g2*sin(pi*t)",
             2,
             2,
             [0.1, 0.5],
@@ -650,6 +697,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Robot,
             "x = γ₁ cos(2πs), y = γ₁ sin(2πs), z = γ₂ s",
+            "g1*cos(2*pi*t); g1*sin(2*pi*t); g2*t",
             2,
             3,
             [0.1, 0.4],
@@ -666,6 +714,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Robot,
             "z = γ₁ exp(−(s − γ₂)² / (2·0.1²)) + γ₃ s",
+            "g1*exp(-(t - g2)**2*50) + g3*t",
             3,
             1,
             [0.2, 0.6],
@@ -678,6 +727,7 @@ pub fn all() -> Vec<Law> {
             Dev,
             Robot,
             "θ = γ₁ cos(γ₂ s) (small swings)",
+            "g1*cos(g2*t)",
             2,
             1,
             [1.0, 4.0],
@@ -717,5 +767,75 @@ mod tests {
             assert_eq!(y.len(), law.outputs, "{}", law.name);
             assert!(y.iter().all(|v| v.is_finite()), "{}", law.name);
         }
+    }
+
+    #[test]
+    fn every_law_s_sympy_form_is_its_closure() {
+        let python = std::process::Command::new("python3")
+            .args(["-c", "import sympy"])
+            .output();
+        if !python.is_ok_and(|o| o.status.success()) {
+            assert!(
+                std::env::var("CI").is_err(),
+                "CI installs sympy (.ci/run); this check must run there"
+            );
+            eprintln!("SKIPPED: the SymPy forms of the laws are not checked (pip install sympy)");
+            return;
+        }
+        // Three points inside each law's box; SymPy evaluates the form, Rust the closure.
+        let mut cases = Vec::new();
+        for law in all() {
+            for k in 0..3 {
+                let f = 0.2 + 0.3 * k as f64;
+                let at = |b: [f64; 2], shift: f64| b[0] + (b[1] - b[0]) * (f + shift).min(0.95);
+                let g: Vec<f64> = (0..law.params)
+                    .map(|j| at(law.feature_box, 0.1 * j as f64))
+                    .collect();
+                let t = at(law.time, 0.05);
+                cases.push(serde_json::json!({
+                    "name": law.name, "sympy": law.sympy, "g": g, "t": t, "y": (law.f)(&g, t),
+                }));
+            }
+        }
+        let script = r#"
+import json, sys
+import sympy as sp
+bad = []
+for c in json.load(sys.stdin):
+    names = {n: sp.Symbol(n) for n in ("g1", "g2", "g3", "t")}
+    values = {names["g%d" % (i + 1)]: v for i, v in enumerate(c["g"])}
+    values[names["t"]] = c["t"]
+    forms = [sp.sympify(e, locals=names) for e in c["sympy"].split(";")]
+    got = [float(f.evalf(subs=values)) for f in forms]
+    if len(got) != len(c["y"]) or any(abs(a - b) > 1e-9 * max(1.0, abs(b)) for a, b in zip(got, c["y"])):
+        bad.append((c["name"], got, c["y"]))
+print(json.dumps(bad))
+"#;
+        use std::io::Write;
+        let mut child = std::process::Command::new("python3")
+            .args(["-c", script])
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .expect("python3 runs");
+        let input = serde_json::to_string(&cases).expect("json");
+        child
+            .stdin
+            .take()
+            .expect("stdin")
+            .write_all(input.as_bytes())
+            .expect("write");
+        let out = child.wait_with_output().expect("python3 finishes");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let bad = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(
+            bad.trim(),
+            "[]",
+            "laws whose SymPy form is not their closure"
+        );
     }
 }

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use eqln_core::search::SearchConfig;
 
 use laws::Half;
@@ -43,35 +43,7 @@ enum Cmd {
     /// List the laws with their half, source and formula.
     List,
     /// Run laws and write one result file per law variant to --out.
-    Run {
-        /// Which half (decisions are made on dev; test is run to report).
-        #[arg(long, value_enum, default_value = "dev")]
-        half: HalfArg,
-        /// Only these laws (comma-separated names).
-        #[arg(long)]
-        laws: Option<String>,
-        /// Every N-th law starting at K (`K/N`), for parallel runs.
-        #[arg(long)]
-        shard: Option<String>,
-        /// Noise-free only, or noisy only (default: both).
-        #[arg(long)]
-        variant: Option<Variant>,
-        /// Seconds of eqln's search per law variant (anytime; default: none).
-        #[arg(long)]
-        time_budget: Option<f64>,
-        /// Three laws, a small search and no Operon: a smoke test for CI.
-        #[arg(long)]
-        quick: bool,
-        /// Skip Operon even when pyoperon is installed.
-        #[arg(long)]
-        no_operon: bool,
-        /// Operon seeds per law.
-        #[arg(long, default_value_t = 3)]
-        operon_seeds: usize,
-        /// Where result files go.
-        #[arg(long, default_value = "zoo-out")]
-        out: PathBuf,
-    },
+    Run(RunArgs),
     /// Render report.md and far.png from the result files in DIR.
     Report {
         /// The folder of result files.
@@ -92,25 +64,68 @@ fn operon_script() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("operon.py")
 }
 
-fn operon_available() -> bool {
+fn srbench_script() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("srbench.py")
+}
+
+/// Whether `python3` can import `module`.
+fn python_has(module: &str) -> bool {
     std::process::Command::new("python3")
-        .args(["-c", "import pyoperon.sklearn"])
+        .args(["-c", &format!("import {module}")])
         .output()
         .is_ok_and(|o| o.status.success())
 }
 
-#[allow(clippy::too_many_arguments)]
-fn run(
+/// What `eqln-zoo run` was asked for.
+#[derive(Args)]
+struct RunArgs {
+    /// Which half (decisions are made on dev; test is run to report).
+    #[arg(long, value_enum, default_value = "dev")]
     half: HalfArg,
-    laws: Option<&str>,
-    shard: Option<&str>,
+    /// Only these laws (comma-separated names).
+    #[arg(long)]
+    laws: Option<String>,
+    /// Every N-th law starting at K (`K/N`), for parallel runs.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Noise-free only, or noisy only (default: both).
+    #[arg(long)]
     variant: Option<Variant>,
+    /// Seconds of eqln's search per law variant (anytime; default: none).
+    #[arg(long)]
     time_budget: Option<f64>,
+    /// Three laws, a small search and no Operon: a smoke test for CI.
+    #[arg(long)]
     quick: bool,
+    /// Skip Operon even when pyoperon is installed.
+    #[arg(long)]
     no_operon: bool,
+    /// Operon seeds per law.
+    #[arg(long, default_value_t = 3)]
     operon_seeds: usize,
-    out: &Path,
-) -> Result<()> {
+    /// A JSON object merged over the search's configuration (as `eqln train --config`),
+    /// for experiments on the dev half.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Where result files go.
+    #[arg(long, default_value = "zoo-out")]
+    out: PathBuf,
+}
+
+fn run(args: RunArgs) -> Result<()> {
+    let RunArgs {
+        half,
+        laws,
+        shard,
+        variant,
+        time_budget,
+        quick,
+        no_operon,
+        operon_seeds,
+        config,
+        out,
+    } = args;
+    let out = out.as_path();
     if let Some(l) = laws::all().iter().find(|l| l.half != laws::half_of(l.name)) {
         bail!(
             "{}: its written half is not the one its name hashes to",
@@ -128,7 +143,7 @@ fn run(
     if quick {
         chosen.retain(|l| QUICK_LAWS.contains(&l.name));
     }
-    if let Some(list) = laws {
+    if let Some(list) = laws.as_deref() {
         let names: Vec<&str> = list.split(',').map(str::trim).collect();
         for n in &names {
             if !laws::all().iter().any(|l| l.name == *n) {
@@ -140,7 +155,7 @@ fn run(
         }
         chosen.retain(|l| names.contains(&l.name));
     }
-    if let Some(text) = shard {
+    if let Some(text) = shard.as_deref() {
         let s =
             eqln_core::search::Shard::parse(text).map_err(|e| anyhow::anyhow!("--shard {e}"))?;
         chosen = chosen
@@ -160,9 +175,17 @@ fn run(
         search.polish_iterations = vec![20, 60];
         search.term_attempts = 4;
     }
+    if let Some(path) = &config {
+        let text = eqln_core::input_file::read_capped(path, 1 << 20)
+            .with_context(|| format!("reading {}", path.display()))?;
+        search = search
+            .with_json_patch(&text)
+            .and_then(SearchConfig::check)
+            .with_context(|| format!("{}", path.display()))?;
+    }
     let operon = if no_operon || quick {
         None
-    } else if operon_available() {
+    } else if python_has("pyoperon.sklearn") {
         Some(operon_script())
     } else {
         eprintln!("SKIPPED: Operon (pip install pyoperon) is not installed; the report says so");
@@ -176,6 +199,12 @@ fn run(
         operon_seeds,
         mlp_epochs: if quick { 300 } else { 3000 },
     };
+    let srbench = if python_has("sympy") {
+        Some(srbench_script())
+    } else {
+        eprintln!("SKIPPED: the SRBench check (pip install sympy) is not run; the report says so");
+        None
+    };
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let variants: Vec<bool> = match variant {
         Some(Variant::Clean) => vec![false],
@@ -184,12 +213,18 @@ fn run(
     };
     for law in &chosen {
         for &noisy in &variants {
-            let result = run_law(law, noisy, &opts).with_context(|| format!("law {}", law.name))?;
-            let file = out.join(format!(
-                "{}-{}.json",
-                law.name,
-                if noisy { "noisy" } else { "clean" }
-            ));
+            let (mut result, model) =
+                run_law(law, noisy, &opts).with_context(|| format!("law {}", law.name))?;
+            if let Some(script) = &srbench {
+                result.symbolic = run::srbench_check(&result, law, script)?;
+            }
+            let stem = format!("{}-{}", law.name, if noisy { "noisy" } else { "clean" });
+            let file = out.join(format!("{stem}.json"));
+            let model_text = model.to_json();
+            eqln_core::atomic_file::write_atomically(
+                &out.join(format!("{stem}.model.json")),
+                |w| w.write_all(model_text.as_bytes()),
+            )?;
             let text = serde_json::to_string_pretty(&result)? + "\n";
             eqln_core::atomic_file::write_atomically(&file, |w| w.write_all(text.as_bytes()))?;
             println!(
@@ -228,7 +263,10 @@ fn report(dir: &Path) -> Result<()> {
     let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("reading {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .filter(|p| {
+            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            name.ends_with(".json") && !name.ends_with(".model.json")
+        })
         .collect();
     paths.sort();
     for p in &paths {
@@ -273,27 +311,7 @@ fn main() -> ExitCode {
             }
             Ok(())
         }
-        Cmd::Run {
-            half,
-            laws,
-            shard,
-            variant,
-            time_budget,
-            quick,
-            no_operon,
-            operon_seeds,
-            out,
-        } => run(
-            half,
-            laws.as_deref(),
-            shard.as_deref(),
-            variant,
-            time_budget,
-            quick,
-            no_operon,
-            operon_seeds,
-            &out,
-        ),
+        Cmd::Run(args) => run(args),
         Cmd::Report { dir } => report(&dir),
     };
     match result {

@@ -40,6 +40,8 @@ struct Summary {
     recovered: usize,
     operon_ran: usize,
     operon_recovered: usize,
+    checked: usize,
+    symbolic: usize,
     with_rival: usize,
     at_most_best_rival: usize,
     noisy_expressible: usize,
@@ -68,6 +70,8 @@ fn summary(rows: &[&LawResult]) -> Summary {
             .iter()
             .filter(|r| r.operon.as_ref().is_some_and(|o| o.picked.recovered))
             .count(),
+        checked: rows.iter().filter(|r| r.symbolic.is_some()).count(),
+        symbolic: rows.iter().filter(|r| r.symbolic == Some(true)).count(),
         with_rival: with_rival.len(),
         // Ties at round-off count as not behind.
         at_most_best_rival: with_rival
@@ -98,7 +102,10 @@ pub fn render(results: &[LawResult], title: &str) -> String {
     let _ = writeln!(out, "# {title}\n");
     let _ = writeln!(
         out,
-        "Recovered: far MSE relative to the output's variance ≤ 1e-10. Rivals on the same \
+        "Recovered: far MSE relative to the output's variance ≤ 1e-10. SymPy: the SRBench check of \
+         eqln's equations where SymPy is installed (every constant snapped to the simplest number \
+         within 1e-6, π and e allowed; the difference from the law simplifies to a constant or \
+         the ratio to one; `zoo/srbench.py`). Rivals on the same \
          rows: the project's GP and MLP, and Operon (the seed with the lowest training MSE of \
          those run, each given eqln's wall time). Far set: task parameters up to the training \
          box's width outside it. Decisions are made on the dev half; the test half is \
@@ -107,9 +114,9 @@ pub fn render(results: &[LawResult], title: &str) -> String {
     let _ = writeln!(out, "## Summary\n");
     let _ = writeln!(
         out,
-        "| half | variant | laws | eqln recovered | Operon recovered | far ≤ best rival | noisy: far MSE ≤ σ² (expressible) | median / max wall time |"
+        "| half | variant | laws | eqln recovered | eqln symbolic (SymPy) | Operon recovered | far ≤ best rival | noisy: far MSE ≤ σ² (expressible) | median / max wall time |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|");
     for half in [Half::Dev, Half::Test] {
         for noisy in [false, true] {
             let rows: Vec<&LawResult> = results
@@ -122,11 +129,16 @@ pub fn render(results: &[LawResult], title: &str) -> String {
             let s = summary(&rows);
             let _ = writeln!(
                 out,
-                "| {} | {} | {} | {} | {} | {} | {} | {:.0} s / {:.0} s |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {:.0} s / {:.0} s |",
                 half.name(),
                 if noisy { "noisy" } else { "noise-free" },
                 s.laws,
                 percent(s.recovered, s.laws),
+                if s.checked == 0 {
+                    "not run".to_string()
+                } else {
+                    percent(s.symbolic, s.checked)
+                },
                 if s.operon_ran == 0 {
                     "not run".to_string()
                 } else {
@@ -151,9 +163,9 @@ pub fn render(results: &[LawResult], title: &str) -> String {
         let _ = writeln!(out, "\n## The {} half\n", half.name());
         let _ = writeln!(
             out,
-            "| law | variant | expressible | recovered | far (rel.) eqln | GP | MLP | Operon | best | edge score | terms | wall time |"
+            "| law | variant | expressible | recovered | SymPy | far (rel.) eqln | GP | MLP | Operon | best | edge score | terms | wall time |"
         );
-        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for r in rows {
             let rel = |m: Option<&MethodResult>| m.map_or("–".into(), |m| sci(m.far_relative));
             let best = match best_rival(r) {
@@ -163,11 +175,16 @@ pub fn render(results: &[LawResult], title: &str) -> String {
             };
             let _ = writeln!(
                 out,
-                "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} s{} |",
+                "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} s{} |",
                 r.law,
                 if r.noisy { "noisy" } else { "clean" },
                 if r.expressible { "yes" } else { "no" },
                 if r.eqln.recovered { "**yes**" } else { "no" },
+                match r.symbolic {
+                    Some(true) => "yes",
+                    Some(false) => "no",
+                    None => "–",
+                },
                 sci(r.eqln.far_relative),
                 rel(r.gp.as_ref()),
                 rel(r.mlp.as_ref()),

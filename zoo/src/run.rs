@@ -29,13 +29,21 @@ pub const RECOVERED: f64 = 1e-10;
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct MethodResult {
     /// Far MSE (absolute).
+    #[serde(deserialize_with = "null_is_infinite")]
     pub far_mse: f64,
     /// Far MSE relative to each output's variance over the far set, averaged.
+    #[serde(deserialize_with = "null_is_infinite")]
     pub far_relative: f64,
     /// `far_relative ≤ RECOVERED`.
     pub recovered: bool,
     /// Wall time of the fit, seconds.
     pub seconds: f64,
+}
+
+/// A number as JSON writes it: a non-finite error is written as `null`, and read back as
+/// infinite (a method whose prediction overflowed is infinitely far off).
+fn null_is_infinite<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
 }
 
 /// eqln's own extras.
@@ -51,6 +59,10 @@ pub struct EqlnExtras {
     pub stopped_early: bool,
     /// The equations as `eqln show` prints them (4 significant digits).
     pub equations: String,
+    /// The equations at full precision as a SymPy script (`eqln show --format sympy`), what
+    /// the SRBench check reads.
+    #[serde(default)]
+    pub sympy: Option<String>,
 }
 
 /// Operon's result: the seed with the lowest training MSE (what a user would pick), and how
@@ -94,6 +106,10 @@ pub struct LawResult {
     pub mlp: Option<MethodResult>,
     /// Operon (None when pyoperon is missing).
     pub operon: Option<OperonResult>,
+    /// The SRBench check of eqln's equations (`zoo/srbench.py`): every output's difference
+    /// from the law simplifies to a constant, or its ratio to one. None where SymPy is absent.
+    #[serde(default)]
+    pub symbolic: Option<bool>,
 }
 
 /// What to run.
@@ -131,22 +147,51 @@ fn edge_score(model: &Model) -> Option<f64> {
         .try_fold(0.0f64, |worst, s| s.map(|s| worst.max(s)))
 }
 
-fn equations(model: &Model) -> (Option<usize>, String) {
+/// The printed equations: expanded terms, the text at 4 significant digits, and the SymPy
+/// script at full precision.
+fn equations(model: &Model) -> (Option<usize>, String, Option<String>) {
     let Ok(e) = expand(&model_dag(model)) else {
-        return (None, "(too large to expand)".into());
+        return (None, "(too large to expand)".into(), None);
     };
     let terms = e.outputs.iter().map(|p| p.terms.len()).sum();
     let mut inputs = model.params.clone();
     inputs.push(model.time.clone());
+    let names = eqln_codegen::equations::Names {
+        inputs,
+        outputs: model.outputs.clone(),
+    };
     let text = eqln_codegen::equations::print(
         &e.rounded_over(4, &model.input_region()),
-        &eqln_codegen::equations::Names {
-            inputs,
-            outputs: model.outputs.clone(),
-        },
+        &names,
         eqln_codegen::equations::Format::Text,
     );
-    (Some(terms), text)
+    let sympy = eqln_codegen::equations::print(&e, &names, eqln_codegen::equations::Format::Sympy);
+    (Some(terms), text, Some(sympy))
+}
+
+/// The SRBench check of `result`'s equations against `law` with `zoo/srbench.py`.
+pub fn srbench_check(result: &LawResult, law: &Law, script: &Path) -> Result<Option<bool>> {
+    let Some(program) = &result.eqln_extras.sympy else {
+        return Ok(None);
+    };
+    let dir = tempfile::tempdir()?;
+    let request = dir.path().join("request.json");
+    let body = serde_json::json!({ "program": program, "truth": law.sympy });
+    std::fs::write(&request, serde_json::to_string(&body)?)?;
+    let out = Command::new("python3")
+        .arg(script)
+        .arg(&request)
+        .output()
+        .context("running zoo/srbench.py")?;
+    anyhow::ensure!(
+        out.status.success(),
+        "srbench.py failed on {}: {}",
+        law.name,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let verdicts: Vec<bool> = serde_json::from_slice(&out.stdout)
+        .with_context(|| format!("srbench.py's answer on {}", law.name))?;
+    Ok(Some(!verdicts.is_empty() && verdicts.iter().all(|&v| v)))
 }
 
 /// eqln's `default` search on the law's demonstrations.
@@ -166,13 +211,14 @@ fn run_eqln(data: &LawData, opts: &RunOptions<'_>) -> Result<(MethodResult, Eqln
         .with_context(|| format!("the search on {}", data.task.name))?;
     let seconds = start.elapsed().as_secs_f64();
     let result = scored(data, seconds, &|g, t| model.predict(g, t));
-    let (terms, text) = equations(&model);
+    let (terms, text, sympy) = equations(&model);
     let extras = EqlnExtras {
         edge_score: edge_score(&model),
         terms,
         parameters: model.nonzero_count(),
         stopped_early: model.training.get("time_budget").is_some(),
         equations: text,
+        sympy,
     };
     Ok((result, extras, model))
 }
@@ -305,9 +351,10 @@ fn run_operon(data: &LawData, script: &Path, seeds: usize, seconds: f64) -> Resu
 }
 
 /// Every method on one law variant.
-pub fn run_law(law: &Law, noisy: bool, opts: &RunOptions<'_>) -> Result<LawResult> {
+/// Every method on one law variant, and eqln's model.
+pub fn run_law(law: &Law, noisy: bool, opts: &RunOptions<'_>) -> Result<(LawResult, Model)> {
     let data = law_data(law, noisy)?;
-    let (eqln, extras, _model) = run_eqln(&data, opts)?;
+    let (eqln, extras, model) = run_eqln(&data, opts)?;
     let gp = if opts.baselines {
         Some(run_gp(&data)?)
     } else {
@@ -324,7 +371,7 @@ pub fn run_law(law: &Law, noisy: bool, opts: &RunOptions<'_>) -> Result<LawResul
     };
     let noise_variance =
         data.sigma.iter().map(|s| s * s).sum::<f64>() / data.sigma.len().max(1) as f64;
-    Ok(LawResult {
+    let result = LawResult {
         law: law.name.into(),
         half: law.half,
         source: law.source,
@@ -337,5 +384,7 @@ pub fn run_law(law: &Law, noisy: bool, opts: &RunOptions<'_>) -> Result<LawResul
         gp,
         mlp,
         operon,
-    })
+        symbolic: None,
+    };
+    Ok((result, model))
 }

@@ -124,7 +124,7 @@ pub(super) fn train_config_for(
 }
 
 /// The validation score of a network: edge MSE if there is an edge, else the time-step MSE.
-fn score_of(net: &Network, data: &SearchData) -> f64 {
+pub(super) fn score_of(net: &Network, data: &SearchData) -> f64 {
     let s = if data.edge.is_empty() {
         mse_on(net, &data.steps)
     } else {
@@ -309,13 +309,28 @@ pub(super) fn finish(
         tolerance: config.term_tolerance,
         slack: config.term_slack,
         max_attempts: config.term_attempts,
-        polish: PolishConfig::with_iterations(last.min(300)),
+        polish: PolishConfig::with_iterations(last.min(PRUNE_POLISH_CAP)),
     };
     let score = |n: &Network| score_of(n, data);
     let pruned = prune(net, &data.fit, &score, finalist.floor, &prune_config);
+    finish_pruned(&pruned.network, data, config, finalist)
+}
+
+/// Most Levenberg–Marquardt iterations after one dropped term: a drop that is right lands
+/// within a few dozen, and the finish polishes to convergence anyway.
+pub(super) const PRUNE_POLISH_CAP: usize = 300;
+
+/// A finalist whose terms are already pruned, made into a front entry as [`finish`] does.
+pub(super) fn finish_pruned(
+    pruned: &Network,
+    data: &SearchData,
+    config: &SearchConfig,
+    finalist: &Finalist<'_>,
+) -> FrontEntry {
+    let last = config.polish_iterations.last().copied().unwrap_or(0);
     let final_fit = polish(
-        &pruned.network,
-        &nonzero_mask(&pruned.network),
+        pruned,
+        &nonzero_mask(pruned),
         &data.fit,
         &PolishConfig::with_iterations(last),
     );

@@ -8,6 +8,10 @@
 //! the demonstrations. The work is cut into brackets (a family for a network) that never look
 //! at each other, so that a shard of them can run anywhere ([`run_shard`]) and [`merge`] gives
 //! the result of the whole search bit for bit.
+//!
+//! The stages, in order: [`run_shard`] (the brackets, [`bracket`]), then in [`merge`] the
+//! bracket finalists of every shard, the sibling seeds ([`seeded`]), symbolic refinement of
+//! the best candidates ([`refine`], with [`swap`]), and the front and pick of each network.
 
 mod bracket;
 pub mod data;
@@ -16,8 +20,10 @@ pub mod front;
 pub mod levels;
 pub mod polish;
 pub mod prune;
+mod refine;
 mod seeded;
 pub mod space;
+mod swap;
 
 pub use space::{Family, SearchSpace, UnitSet};
 
@@ -98,6 +104,13 @@ pub struct SearchConfig {
     /// ([`seeded`]); off in model files written before it.
     #[serde(default)]
     pub sibling_seeds: bool,
+    /// Finalists per network that symbolic refinement edits after the brackets and sibling
+    /// seeds ([`refine`]); 0 turns it off (and is what model files written before it read as).
+    #[serde(default)]
+    pub refine_candidates: usize,
+    /// Most term drops refinement tries per candidate.
+    #[serde(default)]
+    pub refine_attempts: usize,
 }
 
 /// The paper's six units (§3.2, eq. 2).
@@ -146,6 +159,8 @@ impl SearchConfig {
             pick_window: 1.5,
             level_iterations: 100,
             sibling_seeds: true,
+            refine_candidates: 3,
+            refine_attempts: 64,
         }
     }
 
@@ -221,6 +236,12 @@ impl SearchConfig {
         }
         if self.level_iterations > 100_000 {
             return bad("level_iterations", "at most 100 000".into());
+        }
+        if self.refine_candidates > 16 {
+            return bad("refine_candidates", "at most 16".into());
+        }
+        if self.refine_attempts > 10_000 {
+            return bad("refine_attempts", "at most 10 000".into());
         }
         if !(self.pick_window.is_finite() && self.pick_window >= 1.0) {
             return bad(
@@ -669,36 +690,83 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     if !complete {
         return assemble_partial(first, finalists, &by_bracket);
     }
-    if first.config.sibling_seeds && first.groups.len() > 1 {
-        let (_, data) = search_data(&task, &first.config, &first.groups);
-        let inputs = first.header.params.len() + 1;
-        let mut siblings = Vec::with_capacity(first.groups.len());
-        for (g, outputs) in first.groups.iter().enumerate() {
-            let Some((_, picked)) = pick_among(&finalists[g], first.floors[g], &first.config)
-            else {
-                // No finite candidate: assemble says so.
-                return assemble(first, finalists);
-            };
-            let entry = &finalists[g][picked];
-            siblings.push(seeded::Sibling {
-                data: &data[g],
-                outputs,
-                names: outputs
-                    .iter()
-                    .map(|&o| first.header.outputs[o].as_str())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-                floor: first.floors[g],
-                picked: entry,
-                network: entry.network_for(inputs),
-            });
-        }
-        let seeds = seeded::seeded_finalists(&siblings, &first.config, families);
-        for (mine, more) in finalists.iter_mut().zip(seeds) {
-            mine.extend(more);
-        }
+    let config = &first.config;
+    let seeds = config.sibling_seeds && first.groups.len() > 1;
+    let refines = config.refine_candidates > 0 && config.refine_attempts > 0;
+    if !seeds && !refines {
+        return assemble(first, finalists);
+    }
+    let (_, data) = search_data(&task, config, &first.groups);
+    let inputs = first.header.params.len() + 1;
+    if seeds && !add_sibling_seeds(first, &mut finalists, &data, inputs, families) {
+        // No finite candidate for some network: assemble says so.
+        return assemble(first, finalists);
+    }
+    if refines {
+        add_refined(first, &mut finalists, &data, inputs, families);
     }
     assemble(first, finalists)
+}
+
+/// Stage 2 of the merge: every network's sibling seeds ([`seeded`]) added to its finalists.
+/// False, with nothing added, if some network has no finite candidate to seed from.
+fn add_sibling_seeds(
+    first: &ShardResult,
+    finalists: &mut [Vec<crate::model::FrontEntry>],
+    data: &[SearchData],
+    inputs: usize,
+    families: usize,
+) -> bool {
+    let mut siblings = Vec::with_capacity(first.groups.len());
+    for (g, outputs) in first.groups.iter().enumerate() {
+        let Some((_, picked)) = pick_among(&finalists[g], first.floors[g], &first.config) else {
+            return false;
+        };
+        let entry = &finalists[g][picked];
+        siblings.push(seeded::Sibling {
+            data: &data[g],
+            outputs,
+            names: outputs
+                .iter()
+                .map(|&o| first.header.outputs[o].as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+            floor: first.floors[g],
+            picked: entry,
+            network: entry.network_for(inputs),
+        });
+    }
+    let seeds = seeded::seeded_finalists(&siblings, &first.config, families);
+    for (mine, more) in finalists.iter_mut().zip(seeds) {
+        mine.extend(more);
+    }
+    true
+}
+
+/// Stage 3 of the merge: every network's refined candidates ([`refine`]) added to its
+/// finalists.
+fn add_refined(
+    first: &ShardResult,
+    finalists: &mut [Vec<crate::model::FrontEntry>],
+    data: &[SearchData],
+    inputs: usize,
+    families: usize,
+) {
+    let networks: Vec<refine::Refinable<'_>> = first
+        .groups
+        .iter()
+        .enumerate()
+        .map(|(g, outputs)| refine::Refinable {
+            data: &data[g],
+            outputs,
+            floor: first.floors[g],
+            finalists: &finalists[g],
+        })
+        .collect();
+    let refined = refine::refined_finalists(&networks, &first.config, inputs, families);
+    for (mine, more) in finalists.iter_mut().zip(refined) {
+        mine.extend(more);
+    }
 }
 
 /// Checks what the merge reads of shard files, which may come from anywhere: network groups
