@@ -28,7 +28,7 @@
  * - eval_dt2: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi1.h"
-#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x04012cf6bd21648
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x462c7c273a9a91b
 #error "phi1.h is not the header exported with this source: export both again"
 #endif
 
@@ -40,7 +40,7 @@ const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
 void traj(const double gamma[1], double t, double out[3]) {
-    const double v0 = 0.57 - 0.1736481776669303 * t;
+    const double v0 = 0.57 - 0.17364817766693028 * t;
     const double v1 = -0.41 + 0.984807753012208 * t;
     const double v2 = 1.6835875742536848 - 3.3671751485073695 * t;
     const double v3 = v2 * v2;
@@ -62,7 +62,7 @@ void traj_dt(const double gamma[1], double t, double out[3]) {
     const double v4 = 11.337868480725627 - 22.675736961451253 * t;
     const double v5 = gamma[0] * v3 * v4;
     const double v6 = 1.8997251447687273 * v5;
-    out[0] = -0.1736481776669303;
+    out[0] = -0.17364817766693028;
     out[1] = 0.984807753012208;
     out[2] = v6;
 }
@@ -89,7 +89,7 @@ void traj_init(traj_state *state, const double gamma[1]) {
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = 0.57 - 0.1736481776669303 * t;
+    const double v0 = 0.57 - 0.17364817766693028 * t;
     const double v1 = -0.41 + 0.984807753012208 * t;
     const double v2 = 1.6835875742536848 - 3.3671751485073695 * t;
     const double v3 = v2 * v2;
@@ -111,7 +111,7 @@ void traj_eval_dt(const traj_state *state, double t, double out[3]) {
     const double v4 = 11.337868480725627 - 22.675736961451253 * t;
     const double v5 = state->s[0] * v3 * v4;
     const double v6 = 1.8997251447687273 * v5;
-    out[0] = -0.1736481776669303;
+    out[0] = -0.17364817766693028;
     out[1] = 0.984807753012208;
     out[2] = v6;
 }

@@ -31,7 +31,7 @@
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0x04012cf6bd21648
+#define EQLN_TRAJ_PAIR 0x462c7c273a9a91b
 
 #ifdef __cplusplus
 extern "C" {

@@ -16,21 +16,21 @@
  * z = 3.325·γ₁·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 6.7e-16, measured at export over 9261 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 5.6e-16, measured at export over 9261 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 35 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt: 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 37 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 27 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 16 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 19 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 15 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi2.h"
-#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x3f927bf2981e909
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x0d322d956159e43
 #error "phi2.h is not the header exported with this source: export both again"
 #endif
 
@@ -42,163 +42,123 @@ const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
 void traj(const double gamma[2], double t, double out[3]) {
-    const double v0 = -0.2193361241597338 + 0.4386722483194676 * gamma[1];
+    const double v0 = -0.21934092677668846 + 0.4386818535533763 * gamma[1];
     const double v1 = t * v0;
-    const double v2 = 0.57 + 0.3958494715181281 * v1;
+    const double v2 = 0.57 + 0.3958408041280004 * v1;
     const double v3 = 0.3817038418093195 - 0.7634076836186391 * gamma[1];
     const double v4 = t * v3;
     const double v5 = -0.41 + 1.2900155109051399 * v4;
-    const double v6 = 0.3784793446721244 - 1.8249956920481505 * t;
-    const double v7 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
-    const double v8 = v6 * v7;
-    const double v9 = 3.0625541609686575 + 1.2220362689201296 * gamma[1]
-                          - 3.5069509325187864 * t - 1.6303427515451618 * v8;
-    const double v10 = v9 * v9;
-    const double v11 = -v10;
-    const double v12 = exp(v11);
-    const double v13 = -0.1056655151060834 - 2.7755575615628914e-16 * gamma[0]
-                           + 0.6932999553557166 * v12;
-    const double v14 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
-    const double v15 = v13 * v14;
-    const double v16 = 0.003840796155111126 + 0.5066883536552432 * gamma[0]
-                           - 0.025200499900044693 * v12 - 1.3023545477420144 * v15;
+    const double v6 = gamma[1] * t;
+    const double v7 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v6;
+    const double v8 = v7 * v7;
+    const double v9 = -v8;
+    const double v10 = exp(v9);
+    const double v11 = gamma[0] * v10;
+    const double v12 = 3.3245190033452725 * v11;
     out[0] = v2;
     out[1] = v5;
-    out[2] = v16;
+    out[2] = v12;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[2], double t, double out[3]) {
-    const double v0 = 0.3784793446721244 - 1.8249956920481505 * t;
-    const double v1 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
-    const double v2 = v0 * v1;
-    const double v3 = 3.0625541609686575 + 1.2220362689201296 * gamma[1]
-                          - 3.5069509325187864 * t - 1.6303427515451618 * v2;
-    const double v4 = v3 * v3;
-    const double v5 = -v4;
-    const double v6 = exp(v5);
-    const double v7 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
-    const double v8 = -0.08682408883346515 + 0.1736481776669303 * gamma[1];
-    const double v9 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
-    const double v10 = -2.946278254943948 + 5.892556509887895 * gamma[1];
-    const double v11 = v3 * v6 * v10;
-    const double v12 = v3 * v6 * v7 * v10;
-    const double v13 = 0.050400999800089386 * v11 + 1.8058446996137063 * v12;
-    out[0] = v8;
-    out[1] = v9;
-    out[2] = v13;
+    const double v0 = gamma[1] * t;
+    const double v1 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
+    const double v2 = v1 * v1;
+    const double v3 = -v2;
+    const double v4 = exp(v3);
+    const double v5 = -0.08682408883346521 + 0.17364817766693016 * gamma[1];
+    const double v6 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
+    const double v7 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
+    const double v8 = gamma[0] * v1 * v4 * v7;
+    const double v9 = -6.649038006690545 * v8;
+    out[0] = v5;
+    out[1] = v6;
+    out[2] = v9;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[2], double t, double out[3]) {
-    const double v0 = 0.3784793446721244 - 1.8249956920481505 * t;
-    const double v1 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
-    const double v2 = v0 * v1;
-    const double v3 = 3.0625541609686575 + 1.2220362689201296 * gamma[1]
-                          - 3.5069509325187864 * t - 1.6303427515451618 * v2;
-    const double v4 = v3 * v3;
-    const double v5 = -v4;
-    const double v6 = exp(v5);
-    const double v7 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
-    const double v8 = -2.946278254943948 + 5.892556509887895 * gamma[1];
-    const double v9 = v6 * v8 * v8;
-    const double v10 = v3 * v3 * v6 * v8 * v8;
-    const double v11 = v6 * v7 * v8 * v8;
-    const double v12 = v3 * v3 * v6 * v7 * v8 * v8;
-    const double v13 = 0.050400999800089386 * v9 - 0.10080199960017877 * v10
-                           + 1.8058446996137063 * v11 - 3.6116893992274126 * v12;
+    const double v0 = gamma[1] * t;
+    const double v1 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
+    const double v2 = v1 * v1;
+    const double v3 = -v2;
+    const double v4 = exp(v3);
+    const double v5 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
+    const double v6 = gamma[0] * v4 * v5 * v5;
+    const double v7 = gamma[0] * v1 * v1 * v4 * v5 * v5;
+    const double v8 = -6.649038006690545 * v6 + 13.29807601338109 * v7;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = v13;
+    out[2] = v8;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[2]) {
-    const double v0 = -0.2193361241597338 + 0.4386722483194676 * gamma[1];
+    const double v0 = -0.21934092677668846 + 0.4386818535533763 * gamma[1];
     const double v1 = 0.3817038418093195 - 0.7634076836186391 * gamma[1];
-    const double v2 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
-    const double v3 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
-    const double v4 = -0.08682408883346515 + 0.1736481776669303 * gamma[1];
-    const double v5 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
-    const double v6 = -2.946278254943948 + 5.892556509887895 * gamma[1];
-    const double v7 = 3.0625541609686575 + 1.2220362689201296 * gamma[1];
-    const double v8 = -0.1056655151060834 - 2.7755575615628914e-16 * gamma[0];
-    const double v9 = 0.003840796155111126 + 0.5066883536552432 * gamma[0];
-    const double v10 = v3 * v6;
-    const double v11 = v6 * v6;
-    const double v12 = v6 * v6;
-    const double v13 = v3 * v6 * v6;
-    const double v14 = v3 * v6 * v6;
-    state->s[0] = v0;
-    state->s[1] = v1;
-    state->s[2] = v2;
-    state->s[3] = v7;
-    state->s[4] = v8;
+    const double v2 = -0.08682408883346521 + 0.17364817766693016 * gamma[1];
+    const double v3 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
+    const double v4 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
+    const double v5 = gamma[0] * v4;
+    const double v6 = gamma[0] * v4 * v4;
+    const double v7 = gamma[0] * v4 * v4;
+    state->s[0] = gamma[0];
+    state->s[1] = gamma[1];
+    state->s[2] = v0;
+    state->s[3] = v1;
+    state->s[4] = v2;
     state->s[5] = v3;
-    state->s[6] = v9;
-    state->s[7] = v4;
-    state->s[8] = v5;
-    state->s[9] = v6;
-    state->s[10] = v10;
-    state->s[11] = v11;
-    state->s[12] = v12;
-    state->s[13] = v13;
-    state->s[14] = v14;
+    state->s[6] = v5;
+    state->s[7] = v6;
+    state->s[8] = v7;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = t * state->s[0];
-    const double v1 = 0.57 + 0.3958494715181281 * v0;
-    const double v2 = t * state->s[1];
+    const double v0 = t * state->s[2];
+    const double v1 = 0.57 + 0.3958408041280004 * v0;
+    const double v2 = t * state->s[3];
     const double v3 = -0.41 + 1.2900155109051399 * v2;
-    const double v4 = 0.3784793446721244 - 1.8249956920481505 * t;
-    const double v5 = v4 * state->s[2];
-    const double v6 = state->s[3] - 3.5069509325187864 * t - 1.6303427515451618 * v5;
-    const double v7 = v6 * v6;
-    const double v8 = -v7;
-    const double v9 = exp(v8);
-    const double v10 = state->s[4] + 0.6932999553557166 * v9;
-    const double v11 = v10 * state->s[5];
-    const double v12 = state->s[6] - 0.025200499900044693 * v9 - 1.3023545477420144 * v11;
+    const double v4 = state->s[1] * t;
+    const double v5 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v4;
+    const double v6 = v5 * v5;
+    const double v7 = -v6;
+    const double v8 = exp(v7);
+    const double v9 = state->s[0] * v8;
+    const double v10 = 3.3245190033452725 * v9;
     out[0] = v1;
     out[1] = v3;
-    out[2] = v12;
+    out[2] = v10;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = 0.3784793446721244 - 1.8249956920481505 * t;
-    const double v1 = v0 * state->s[2];
-    const double v2 = state->s[3] - 3.5069509325187864 * t - 1.6303427515451618 * v1;
-    const double v3 = v2 * v2;
-    const double v4 = -v3;
-    const double v5 = exp(v4);
-    const double v6 = v2 * v5 * state->s[9];
-    const double v7 = state->s[10] * v2 * v5;
-    const double v8 = 0.050400999800089386 * v6 + 1.8058446996137063 * v7;
-    out[0] = state->s[7];
-    out[1] = state->s[8];
-    out[2] = v8;
+    const double v0 = state->s[1] * t;
+    const double v1 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
+    const double v2 = v1 * v1;
+    const double v3 = -v2;
+    const double v4 = exp(v3);
+    const double v5 = state->s[6] * v1 * v4;
+    const double v6 = -6.649038006690545 * v5;
+    out[0] = state->s[4];
+    out[1] = state->s[5];
+    out[2] = v6;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = 0.3784793446721244 - 1.8249956920481505 * t;
-    const double v1 = v0 * state->s[2];
-    const double v2 = state->s[3] - 3.5069509325187864 * t - 1.6303427515451618 * v1;
-    const double v3 = v2 * v2;
-    const double v4 = -v3;
-    const double v5 = exp(v4);
-    const double v6 = state->s[11] * v5;
-    const double v7 = state->s[12] * v2 * v2 * v5;
-    const double v8 = state->s[13] * v5;
-    const double v9 = state->s[14] * v2 * v2 * v5;
-    const double v10 = 0.050400999800089386 * v6 - 0.10080199960017877 * v7
-                           + 1.8058446996137063 * v8 - 3.6116893992274126 * v9;
+    const double v0 = state->s[1] * t;
+    const double v1 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
+    const double v2 = v1 * v1;
+    const double v3 = -v2;
+    const double v4 = exp(v3);
+    const double v5 = state->s[7] * v4;
+    const double v6 = state->s[8] * v1 * v1 * v4;
+    const double v7 = -6.649038006690545 * v5 + 13.29807601338109 * v6;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = v10;
+    out[2] = v7;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

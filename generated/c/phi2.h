@@ -16,24 +16,24 @@
  * z = 3.325·γ₁·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 6.7e-16, measured at export over 9261 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 5.6e-16, measured at export over 9261 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 35 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt: 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 37 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 27 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 16 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 19 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 15 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0x3f927bf2981e909
+#define EQLN_TRAJ_PAIR 0x0d322d956159e43
 
 #ifdef __cplusplus
 extern "C" {
@@ -46,7 +46,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[15];
+    double s[9];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

@@ -16,18 +16,18 @@
  * z = 3.325·γ₁·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 3.6e-7, measured at export over 9261 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.9e-7, measured at export over 9261 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 35 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt: 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 37 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 27 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 16 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 19 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 15 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -45,7 +45,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    float s[15];
+    float s[9];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */
@@ -162,157 +162,123 @@ static inline float eqln_exp(float x) {
 }
 
 static inline void traj(const float gamma[2], float t, float out[3]) {
-    const float v0 = -0.21933612f + 0.43867224f * gamma[1];
+    const float v0 = -0.21934092f + 0.43868184f * gamma[1];
     const float v1 = t * v0;
-    const float v2 = 0.57f + 0.39584947f * v1;
+    const float v2 = 0.57f + 0.3958408f * v1;
     const float v3 = 0.38170385f - 0.7634077f * gamma[1];
     const float v4 = t * v3;
     const float v5 = -0.41f + 1.2900155f * v4;
-    const float v6 = 0.37847933f - 1.8249956f * t;
-    const float v7 = 0.18843806f + 1.980446f * gamma[1];
-    const float v8 = v6 * v7;
-    const float v9 = 3.0625541f + 1.2220362f * gamma[1] - 3.5069509f * t - 1.6303427f * v8;
-    const float v10 = v9 * v9;
-    const float v11 = -v10;
-    const float v12 = eqln_exp(v11);
-    const float v13 = -0.10566551f - 2.7755576e-16f * gamma[0] + 0.69329995f * v12;
-    const float v14 = -0.02790993f - 3.6819544f * gamma[0];
-    const float v15 = v13 * v14;
-    const float v16 = 0.0038407962f + 0.50668836f * gamma[0] - 0.0252005f * v12
-                          - 1.3023546f * v15;
+    const float v6 = gamma[1] * t;
+    const float v7 = 2.9462783f - 2.9462783f * t + 5.8925567f * v6;
+    const float v8 = v7 * v7;
+    const float v9 = -v8;
+    const float v10 = eqln_exp(v9);
+    const float v11 = gamma[0] * v10;
+    const float v12 = 3.324519f * v11;
     out[0] = v2;
     out[1] = v5;
-    out[2] = v16;
+    out[2] = v12;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt(const float gamma[2], float t, float out[3]) {
-    const float v0 = 0.37847933f - 1.8249956f * t;
-    const float v1 = 0.18843806f + 1.980446f * gamma[1];
-    const float v2 = v0 * v1;
-    const float v3 = 3.0625541f + 1.2220362f * gamma[1] - 3.5069509f * t - 1.6303427f * v2;
-    const float v4 = v3 * v3;
-    const float v5 = -v4;
-    const float v6 = eqln_exp(v5);
-    const float v7 = -0.02790993f - 3.6819544f * gamma[0];
-    const float v8 = -0.08682409f + 0.17364818f * gamma[1];
-    const float v9 = 0.49240386f - 0.9848077f * gamma[1];
-    const float v10 = -2.9462783f + 5.8925567f * gamma[1];
-    const float v11 = v3 * v6 * v10;
-    const float v12 = v3 * v6 * v7 * v10;
-    const float v13 = 0.050401f * v11 + 1.8058447f * v12;
-    out[0] = v8;
-    out[1] = v9;
-    out[2] = v13;
+    const float v0 = gamma[1] * t;
+    const float v1 = 2.9462783f - 2.9462783f * t + 5.8925567f * v0;
+    const float v2 = v1 * v1;
+    const float v3 = -v2;
+    const float v4 = eqln_exp(v3);
+    const float v5 = -0.08682409f + 0.17364818f * gamma[1];
+    const float v6 = 0.49240386f - 0.9848077f * gamma[1];
+    const float v7 = -2.9462783f + 5.8925567f * gamma[1];
+    const float v8 = gamma[0] * v1 * v4 * v7;
+    const float v9 = -6.649038f * v8;
+    out[0] = v5;
+    out[1] = v6;
+    out[2] = v9;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt2(const float gamma[2], float t, float out[3]) {
-    const float v0 = 0.37847933f - 1.8249956f * t;
-    const float v1 = 0.18843806f + 1.980446f * gamma[1];
-    const float v2 = v0 * v1;
-    const float v3 = 3.0625541f + 1.2220362f * gamma[1] - 3.5069509f * t - 1.6303427f * v2;
-    const float v4 = v3 * v3;
-    const float v5 = -v4;
-    const float v6 = eqln_exp(v5);
-    const float v7 = -0.02790993f - 3.6819544f * gamma[0];
-    const float v8 = -2.9462783f + 5.8925567f * gamma[1];
-    const float v9 = v6 * v8 * v8;
-    const float v10 = v3 * v3 * v6 * v8 * v8;
-    const float v11 = v6 * v7 * v8 * v8;
-    const float v12 = v3 * v3 * v6 * v7 * v8 * v8;
-    const float v13 = 0.050401f * v9 - 0.100802f * v10 + 1.8058447f * v11 - 3.6116893f * v12;
+    const float v0 = gamma[1] * t;
+    const float v1 = 2.9462783f - 2.9462783f * t + 5.8925567f * v0;
+    const float v2 = v1 * v1;
+    const float v3 = -v2;
+    const float v4 = eqln_exp(v3);
+    const float v5 = -2.9462783f + 5.8925567f * gamma[1];
+    const float v6 = gamma[0] * v4 * v5 * v5;
+    const float v7 = gamma[0] * v1 * v1 * v4 * v5 * v5;
+    const float v8 = -6.649038f * v6 + 13.298076f * v7;
     out[0] = 0.0f;
     out[1] = 0.0f;
-    out[2] = v13;
+    out[2] = v8;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 static inline void traj_init(traj_state *state, const float gamma[2]) {
-    const float v0 = -0.21933612f + 0.43867224f * gamma[1];
+    const float v0 = -0.21934092f + 0.43868184f * gamma[1];
     const float v1 = 0.38170385f - 0.7634077f * gamma[1];
-    const float v2 = 0.18843806f + 1.980446f * gamma[1];
-    const float v3 = -0.02790993f - 3.6819544f * gamma[0];
-    const float v4 = -0.08682409f + 0.17364818f * gamma[1];
-    const float v5 = 0.49240386f - 0.9848077f * gamma[1];
-    const float v6 = -2.9462783f + 5.8925567f * gamma[1];
-    const float v7 = 3.0625541f + 1.2220362f * gamma[1];
-    const float v8 = -0.10566551f - 2.7755576e-16f * gamma[0];
-    const float v9 = 0.0038407962f + 0.50668836f * gamma[0];
-    const float v10 = v3 * v6;
-    const float v11 = v6 * v6;
-    const float v12 = v6 * v6;
-    const float v13 = v3 * v6 * v6;
-    const float v14 = v3 * v6 * v6;
-    state->s[0] = v0;
-    state->s[1] = v1;
-    state->s[2] = v2;
-    state->s[3] = v7;
-    state->s[4] = v8;
+    const float v2 = -0.08682409f + 0.17364818f * gamma[1];
+    const float v3 = 0.49240386f - 0.9848077f * gamma[1];
+    const float v4 = -2.9462783f + 5.8925567f * gamma[1];
+    const float v5 = gamma[0] * v4;
+    const float v6 = gamma[0] * v4 * v4;
+    const float v7 = gamma[0] * v4 * v4;
+    state->s[0] = gamma[0];
+    state->s[1] = gamma[1];
+    state->s[2] = v0;
+    state->s[3] = v1;
+    state->s[4] = v2;
     state->s[5] = v3;
-    state->s[6] = v9;
-    state->s[7] = v4;
-    state->s[8] = v5;
-    state->s[9] = v6;
-    state->s[10] = v10;
-    state->s[11] = v11;
-    state->s[12] = v12;
-    state->s[13] = v13;
-    state->s[14] = v14;
+    state->s[6] = v5;
+    state->s[7] = v6;
+    state->s[8] = v7;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 static inline void traj_eval(const traj_state *state, float t, float out[3]) {
-    const float v0 = t * state->s[0];
-    const float v1 = 0.57f + 0.39584947f * v0;
-    const float v2 = t * state->s[1];
+    const float v0 = t * state->s[2];
+    const float v1 = 0.57f + 0.3958408f * v0;
+    const float v2 = t * state->s[3];
     const float v3 = -0.41f + 1.2900155f * v2;
-    const float v4 = 0.37847933f - 1.8249956f * t;
-    const float v5 = v4 * state->s[2];
-    const float v6 = state->s[3] - 3.5069509f * t - 1.6303427f * v5;
-    const float v7 = v6 * v6;
-    const float v8 = -v7;
-    const float v9 = eqln_exp(v8);
-    const float v10 = state->s[4] + 0.69329995f * v9;
-    const float v11 = v10 * state->s[5];
-    const float v12 = state->s[6] - 0.0252005f * v9 - 1.3023546f * v11;
+    const float v4 = state->s[1] * t;
+    const float v5 = 2.9462783f - 2.9462783f * t + 5.8925567f * v4;
+    const float v6 = v5 * v5;
+    const float v7 = -v6;
+    const float v8 = eqln_exp(v7);
+    const float v9 = state->s[0] * v8;
+    const float v10 = 3.324519f * v9;
     out[0] = v1;
     out[1] = v3;
-    out[2] = v12;
+    out[2] = v10;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) {
-    const float v0 = 0.37847933f - 1.8249956f * t;
-    const float v1 = v0 * state->s[2];
-    const float v2 = state->s[3] - 3.5069509f * t - 1.6303427f * v1;
-    const float v3 = v2 * v2;
-    const float v4 = -v3;
-    const float v5 = eqln_exp(v4);
-    const float v6 = v2 * v5 * state->s[9];
-    const float v7 = state->s[10] * v2 * v5;
-    const float v8 = 0.050401f * v6 + 1.8058447f * v7;
-    out[0] = state->s[7];
-    out[1] = state->s[8];
-    out[2] = v8;
+    const float v0 = state->s[1] * t;
+    const float v1 = 2.9462783f - 2.9462783f * t + 5.8925567f * v0;
+    const float v2 = v1 * v1;
+    const float v3 = -v2;
+    const float v4 = eqln_exp(v3);
+    const float v5 = state->s[6] * v1 * v4;
+    const float v6 = -6.649038f * v5;
+    out[0] = state->s[4];
+    out[1] = state->s[5];
+    out[2] = v6;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt2(const traj_state *state, float t, float out[3]) {
-    const float v0 = 0.37847933f - 1.8249956f * t;
-    const float v1 = v0 * state->s[2];
-    const float v2 = state->s[3] - 3.5069509f * t - 1.6303427f * v1;
-    const float v3 = v2 * v2;
-    const float v4 = -v3;
-    const float v5 = eqln_exp(v4);
-    const float v6 = state->s[11] * v5;
-    const float v7 = state->s[12] * v2 * v2 * v5;
-    const float v8 = state->s[13] * v5;
-    const float v9 = state->s[14] * v2 * v2 * v5;
-    const float v10 = 0.050401f * v6 - 0.100802f * v7 + 1.8058447f * v8 - 3.6116893f * v9;
+    const float v0 = state->s[1] * t;
+    const float v1 = 2.9462783f - 2.9462783f * t + 5.8925567f * v0;
+    const float v2 = v1 * v1;
+    const float v3 = -v2;
+    const float v4 = eqln_exp(v3);
+    const float v5 = state->s[7] * v4;
+    const float v6 = state->s[8] * v1 * v1 * v4;
+    const float v7 = -6.649038f * v5 + 13.298076f * v6;
     out[0] = 0.0f;
     out[1] = 0.0f;
-    out[2] = v10;
+    out[2] = v7;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

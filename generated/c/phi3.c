@@ -15,24 +15,24 @@
  * ```text
  * x = 0.1736·γ₂·s − 0.08682·s + 0.57
  * y = −0.9848·γ₂·s + 0.4924·s − 0.41
- * z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 1.56·γ₂³·s − 0.01753·γ₂⁴ − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 1.56·γ₂²·γ₃ + 4.059·γ₂²·s + 0.07368·γ₂³ + 3.279·γ₂·γ₃ − 18.01·γ₂·s − 0.4453·γ₂² + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² + 0.773·γ₂ − 16.37·γ₃ + 8.186·s − 1.93 − 19.16·γ₂·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 0.4306·γ₂²·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 0.9049·γ₂·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 19.16·γ₃·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 9.582·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 4.518·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 2.644·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657)²)
+ * z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 34.72·γ₂·s + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² − 34.72·γ₃ + 17.36·s − 8.681)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.0e-15, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.4e-15, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 35 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 38 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 43 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt: 17 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj: 20 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 19 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 7 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 11 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi3.h"
-#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0xe345a3f8fa550ef
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x321dcb5fbaf9178
 #error "phi3.h is not the header exported with this source: export both again"
 #endif
 
@@ -44,181 +44,129 @@ const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
 void traj(const double gamma[3], double t, double out[3]) {
-    const double v0 = 0.2194036520290214 - 0.4388073040580435 * gamma[1];
+    const double v0 = 0.21940431873757382 - 0.43880863747514803 * gamma[1];
     const double v1 = t * v0;
-    const double v2 = 0.57 - 0.39572763730469035 * v1;
+    const double v2 = 0.57 - 0.39572643479873376 * v1;
     const double v3 = 0.38158266547546915 - 0.7631653309509401 * gamma[1];
     const double v4 = t * v3;
     const double v5 = -0.41 + 1.2904251714174335 * v4;
-    const double v6 = -0.05533756487118451 + 0.03355535606323006 * gamma[1]
-                          + 1.493346209998576 * t;
-    const double v7 = 0.9291524014211786 - 2.0547719475929846 * gamma[1];
-    const double v8 = -0.21579214451836784 + 0.37000632318738463 * gamma[1];
-    const double v9 = v6 * v7;
-    const double v10 = v8 * v8;
-    const double v11 = -v10;
-    const double v12 = exp(v11);
-    const double v13 = -1.290480928954334 - 5.892556509887896 * gamma[2]
-                           + 0.2817085745538643 * t + 1.9203466143406358 * v9
-                           - 1.6261596049704725 * v12;
-    const double v14 = v13 * v13;
-    const double v15 = -v14;
-    const double v16 = exp(v15);
-    const double v17 = -1.3877787807814457e-16 - 5.199204441648352 * gamma[0]
-                           + 2.220446049250313e-16 * v9;
-    const double v18 = v16 * v17;
-    const double v19 = -0.6394284049909893 * v18;
+    const double v6 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
+    const double v7 = t * v6;
+    const double v8 = -2.946278254943948 - 5.892556509887896 * gamma[2] + 3.262236333151194 * v7;
+    const double v9 = v8 * v8;
+    const double v10 = -v9;
+    const double v11 = exp(v10);
+    const double v12 = gamma[0] * v11;
+    const double v13 = 3.3245190033452725 * v12;
     out[0] = v2;
     out[1] = v5;
-    out[2] = v19;
+    out[2] = v13;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[3], double t, double out[3]) {
-    const double v0 = -0.05533756487118451 + 0.03355535606323006 * gamma[1]
-                          + 1.493346209998576 * t;
-    const double v1 = 0.9291524014211786 - 2.0547719475929846 * gamma[1];
-    const double v2 = -0.21579214451836784 + 0.37000632318738463 * gamma[1];
-    const double v3 = v0 * v1;
-    const double v4 = v2 * v2;
-    const double v5 = -v4;
-    const double v6 = exp(v5);
-    const double v7 = -1.290480928954334 - 5.892556509887896 * gamma[2] + 0.2817085745538643 * t
-                          + 1.9203466143406358 * v3 - 1.6261596049704725 * v6;
-    const double v8 = v7 * v7;
-    const double v9 = -v8;
-    const double v10 = exp(v9);
-    const double v11 = -1.3877787807814457e-16 - 5.199204441648352 * gamma[0]
-                           + 2.220446049250313e-16 * v3;
-    const double v12 = -0.08682408883346507 + 0.17364817766693041 * gamma[1];
-    const double v13 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
-    const double v14 = 2.946278254943945 - 5.8925565098879025 * gamma[1];
-    const double v15 = 3.0809715160748764e-16 - 6.813407394611062e-16 * gamma[1];
-    const double v16 = v7 * v10 * v11 * v14;
-    const double v17 = v10 * v15;
-    const double v18 = 1.2788568099819786 * v16 - 0.6394284049909893 * v17;
-    out[0] = v12;
-    out[1] = v13;
-    out[2] = v18;
+    const double v0 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
+    const double v1 = t * v0;
+    const double v2 = -2.946278254943948 - 5.892556509887896 * gamma[2] + 3.262236333151194 * v1;
+    const double v3 = v2 * v2;
+    const double v4 = -v3;
+    const double v5 = exp(v4);
+    const double v6 = -0.08682408883346511 + 0.17364817766693036 * gamma[1];
+    const double v7 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
+    const double v8 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
+    const double v9 = gamma[0] * v2 * v5 * v8;
+    const double v10 = -6.649038006690545 * v9;
+    out[0] = v6;
+    out[1] = v7;
+    out[2] = v10;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[3], double t, double out[3]) {
-    const double v0 = -0.05533756487118451 + 0.03355535606323006 * gamma[1]
-                          + 1.493346209998576 * t;
-    const double v1 = 0.9291524014211786 - 2.0547719475929846 * gamma[1];
-    const double v2 = -0.21579214451836784 + 0.37000632318738463 * gamma[1];
-    const double v3 = v0 * v1;
-    const double v4 = v2 * v2;
-    const double v5 = -v4;
-    const double v6 = exp(v5);
-    const double v7 = -1.290480928954334 - 5.892556509887896 * gamma[2] + 0.2817085745538643 * t
-                          + 1.9203466143406358 * v3 - 1.6261596049704725 * v6;
-    const double v8 = v7 * v7;
-    const double v9 = -v8;
-    const double v10 = exp(v9);
-    const double v11 = -1.3877787807814457e-16 - 5.199204441648352 * gamma[0]
-                           + 2.220446049250313e-16 * v3;
-    const double v12 = 2.946278254943945 - 5.8925565098879025 * gamma[1];
-    const double v13 = 3.0809715160748764e-16 - 6.813407394611062e-16 * gamma[1];
-    const double v14 = v10 * v11 * v12 * v12;
-    const double v15 = v7 * v7 * v10 * v11 * v12 * v12;
-    const double v16 = v7 * v10 * v12 * v13;
-    const double v17 = 1.2788568099819786 * v14 - 2.557713619963957 * v15
-                           + 2.557713619963957 * v16;
+    const double v0 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
+    const double v1 = t * v0;
+    const double v2 = -2.946278254943948 - 5.892556509887896 * gamma[2] + 3.262236333151194 * v1;
+    const double v3 = v2 * v2;
+    const double v4 = -v3;
+    const double v5 = exp(v4);
+    const double v6 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
+    const double v7 = gamma[0] * v5 * v6 * v6;
+    const double v8 = gamma[0] * v2 * v2 * v5 * v6 * v6;
+    const double v9 = -6.649038006690545 * v7 + 13.29807601338109 * v8;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = v17;
+    out[2] = v9;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[3]) {
-    const double v0 = 0.2194036520290214 - 0.4388073040580435 * gamma[1];
+    const double v0 = 0.21940431873757382 - 0.43880863747514803 * gamma[1];
     const double v1 = 0.38158266547546915 - 0.7631653309509401 * gamma[1];
-    const double v2 = 0.9291524014211786 - 2.0547719475929846 * gamma[1];
-    const double v3 = -0.21579214451836784 + 0.37000632318738463 * gamma[1];
-    const double v4 = v3 * v3;
-    const double v5 = -v4;
-    const double v6 = exp(v5);
-    const double v7 = -0.08682408883346507 + 0.17364817766693041 * gamma[1];
-    const double v8 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
-    const double v9 = 2.946278254943945 - 5.8925565098879025 * gamma[1];
-    const double v10 = 3.0809715160748764e-16 - 6.813407394611062e-16 * gamma[1];
-    const double v11 = -0.05533756487118451 + 0.03355535606323006 * gamma[1];
-    const double v12 = -1.290480928954334 - 5.892556509887896 * gamma[2]
-                           - 1.6261596049704725 * v6;
-    const double v13 = -1.3877787807814457e-16 - 5.199204441648352 * gamma[0];
-    const double v14 = v9 * v9;
-    const double v15 = v9 * v9;
-    const double v16 = v9 * v10;
-    state->s[0] = v0;
-    state->s[1] = v1;
-    state->s[2] = v11;
+    const double v2 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
+    const double v3 = -0.08682408883346511 + 0.17364817766693036 * gamma[1];
+    const double v4 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
+    const double v5 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
+    const double v6 = -2.946278254943948 - 5.892556509887896 * gamma[2];
+    const double v7 = gamma[0] * v5;
+    const double v8 = gamma[0] * v5 * v5;
+    const double v9 = gamma[0] * v5 * v5;
+    state->s[0] = gamma[0];
+    state->s[1] = v0;
+    state->s[2] = v1;
     state->s[3] = v2;
-    state->s[4] = v12;
-    state->s[5] = v13;
-    state->s[6] = v7;
-    state->s[7] = v8;
-    state->s[8] = v9;
-    state->s[9] = v10;
-    state->s[10] = v14;
-    state->s[11] = v15;
-    state->s[12] = v16;
+    state->s[4] = v6;
+    state->s[5] = v3;
+    state->s[6] = v4;
+    state->s[7] = v7;
+    state->s[8] = v8;
+    state->s[9] = v9;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = t * state->s[0];
-    const double v1 = 0.57 - 0.39572763730469035 * v0;
-    const double v2 = t * state->s[1];
+    const double v0 = t * state->s[1];
+    const double v1 = 0.57 - 0.39572643479873376 * v0;
+    const double v2 = t * state->s[2];
     const double v3 = -0.41 + 1.2904251714174335 * v2;
-    const double v4 = state->s[2] + 1.493346209998576 * t;
-    const double v5 = v4 * state->s[3];
-    const double v6 = state->s[4] + 0.2817085745538643 * t + 1.9203466143406358 * v5;
-    const double v7 = v6 * v6;
-    const double v8 = -v7;
-    const double v9 = exp(v8);
-    const double v10 = state->s[5] + 2.220446049250313e-16 * v5;
-    const double v11 = v9 * v10;
-    const double v12 = -0.6394284049909893 * v11;
+    const double v4 = t * state->s[3];
+    const double v5 = state->s[4] + 3.262236333151194 * v4;
+    const double v6 = v5 * v5;
+    const double v7 = -v6;
+    const double v8 = exp(v7);
+    const double v9 = state->s[0] * v8;
+    const double v10 = 3.3245190033452725 * v9;
     out[0] = v1;
     out[1] = v3;
-    out[2] = v12;
+    out[2] = v10;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[2] + 1.493346209998576 * t;
-    const double v1 = v0 * state->s[3];
-    const double v2 = state->s[4] + 0.2817085745538643 * t + 1.9203466143406358 * v1;
-    const double v3 = v2 * v2;
-    const double v4 = -v3;
-    const double v5 = exp(v4);
-    const double v6 = state->s[5] + 2.220446049250313e-16 * v1;
-    const double v7 = v2 * v5 * v6 * state->s[8];
-    const double v8 = v5 * state->s[9];
-    const double v9 = 1.2788568099819786 * v7 - 0.6394284049909893 * v8;
-    out[0] = state->s[6];
-    out[1] = state->s[7];
-    out[2] = v9;
+    const double v0 = t * state->s[3];
+    const double v1 = state->s[4] + 3.262236333151194 * v0;
+    const double v2 = v1 * v1;
+    const double v3 = -v2;
+    const double v4 = exp(v3);
+    const double v5 = state->s[7] * v1 * v4;
+    const double v6 = -6.649038006690545 * v5;
+    out[0] = state->s[5];
+    out[1] = state->s[6];
+    out[2] = v6;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[2] + 1.493346209998576 * t;
-    const double v1 = v0 * state->s[3];
-    const double v2 = state->s[4] + 0.2817085745538643 * t + 1.9203466143406358 * v1;
-    const double v3 = v2 * v2;
-    const double v4 = -v3;
-    const double v5 = exp(v4);
-    const double v6 = state->s[5] + 2.220446049250313e-16 * v1;
-    const double v7 = state->s[10] * v5 * v6;
-    const double v8 = state->s[11] * v2 * v2 * v5 * v6;
-    const double v9 = state->s[12] * v2 * v5;
-    const double v10 = 1.2788568099819786 * v7 - 2.557713619963957 * v8 + 2.557713619963957 * v9;
+    const double v0 = t * state->s[3];
+    const double v1 = state->s[4] + 3.262236333151194 * v0;
+    const double v2 = v1 * v1;
+    const double v3 = -v2;
+    const double v4 = exp(v3);
+    const double v5 = state->s[8] * v4;
+    const double v6 = state->s[9] * v1 * v1 * v4;
+    const double v7 = -6.649038006690545 * v5 + 13.29807601338109 * v6;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = v10;
+    out[2] = v7;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

@@ -15,27 +15,27 @@
  * ```text
  * x = 0.1736·γ₂·s − 0.08682·s + 0.57
  * y = −0.9848·γ₂·s + 0.4924·s − 0.41
- * z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 1.56·γ₂³·s − 0.01753·γ₂⁴ − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 1.56·γ₂²·γ₃ + 4.059·γ₂²·s + 0.07368·γ₂³ + 3.279·γ₂·γ₃ − 18.01·γ₂·s − 0.4453·γ₂² + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² + 0.773·γ₂ − 16.37·γ₃ + 8.186·s − 1.93 − 19.16·γ₂·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 0.4306·γ₂²·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 0.9049·γ₂·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 19.16·γ₃·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 9.582·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 4.518·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 2.644·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657)²)
+ * z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 34.72·γ₂·s + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² − 34.72·γ₃ + 17.36·s − 8.681)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.0e-15, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.4e-15, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 35 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 38 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 43 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt: 17 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj: 20 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 19 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 7 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 11 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0xe345a3f8fa550ef
+#define EQLN_TRAJ_PAIR 0x321dcb5fbaf9178
 
 #ifdef __cplusplus
 extern "C" {
@@ -48,7 +48,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[13];
+    double s[10];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

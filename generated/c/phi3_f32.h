@@ -15,21 +15,21 @@
  * ```text
  * x = 0.1736·γ₂·s − 0.08682·s + 0.57
  * y = −0.9848·γ₂·s + 0.4924·s − 0.41
- * z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 1.56·γ₂³·s − 0.01753·γ₂⁴ − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 1.56·γ₂²·γ₃ + 4.059·γ₂²·s + 0.07368·γ₂³ + 3.279·γ₂·γ₃ − 18.01·γ₂·s − 0.4453·γ₂² + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² + 0.773·γ₂ − 16.37·γ₃ + 8.186·s − 1.93 − 19.16·γ₂·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 0.4306·γ₂²·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 0.9049·γ₂·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 19.16·γ₃·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 9.582·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 4.518·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 2.644·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657)²)
+ * z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 34.72·γ₂·s + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² − 34.72·γ₃ + 17.36·s − 8.681)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 6.1e-7, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 6.5e-7, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 35 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 38 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 43 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt: 17 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj: 20 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 19 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 7 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 11 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -47,7 +47,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    float s[13];
+    float s[10];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */
@@ -164,172 +164,129 @@ static inline float eqln_exp(float x) {
 }
 
 static inline void traj(const float gamma[3], float t, float out[3]) {
-    const float v0 = 0.21940365f - 0.4388073f * gamma[1];
+    const float v0 = 0.21940432f - 0.43880865f * gamma[1];
     const float v1 = t * v0;
-    const float v2 = 0.57f - 0.39572763f * v1;
+    const float v2 = 0.57f - 0.39572644f * v1;
     const float v3 = 0.38158268f - 0.76316535f * gamma[1];
     const float v4 = t * v3;
     const float v5 = -0.41f + 1.2904252f * v4;
-    const float v6 = -0.055337563f + 0.033555355f * gamma[1] + 1.4933462f * t;
-    const float v7 = 0.9291524f - 2.054772f * gamma[1];
-    const float v8 = -0.21579215f + 0.37000632f * gamma[1];
-    const float v9 = v6 * v7;
-    const float v10 = v8 * v8;
-    const float v11 = -v10;
-    const float v12 = eqln_exp(v11);
-    const float v13 = -1.290481f - 5.8925567f * gamma[2] + 0.28170857f * t + 1.9203466f * v9
-                          - 1.6261595f * v12;
-    const float v14 = v13 * v13;
-    const float v15 = -v14;
-    const float v16 = eqln_exp(v15);
-    const float v17 = -1.3877788e-16f - 5.1992044f * gamma[0] + 2.220446e-16f * v9;
-    const float v18 = v16 * v17;
-    const float v19 = -0.6394284f * v18;
+    const float v6 = 0.9031468f - 1.8062936f * gamma[1];
+    const float v7 = t * v6;
+    const float v8 = -2.9462783f - 5.8925567f * gamma[2] + 3.2622364f * v7;
+    const float v9 = v8 * v8;
+    const float v10 = -v9;
+    const float v11 = eqln_exp(v10);
+    const float v12 = gamma[0] * v11;
+    const float v13 = 3.324519f * v12;
     out[0] = v2;
     out[1] = v5;
-    out[2] = v19;
+    out[2] = v13;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt(const float gamma[3], float t, float out[3]) {
-    const float v0 = -0.055337563f + 0.033555355f * gamma[1] + 1.4933462f * t;
-    const float v1 = 0.9291524f - 2.054772f * gamma[1];
-    const float v2 = -0.21579215f + 0.37000632f * gamma[1];
-    const float v3 = v0 * v1;
-    const float v4 = v2 * v2;
-    const float v5 = -v4;
-    const float v6 = eqln_exp(v5);
-    const float v7 = -1.290481f - 5.8925567f * gamma[2] + 0.28170857f * t + 1.9203466f * v3
-                         - 1.6261595f * v6;
-    const float v8 = v7 * v7;
-    const float v9 = -v8;
-    const float v10 = eqln_exp(v9);
-    const float v11 = -1.3877788e-16f - 5.1992044f * gamma[0] + 2.220446e-16f * v3;
-    const float v12 = -0.08682409f + 0.17364818f * gamma[1];
-    const float v13 = 0.49240386f - 0.9848077f * gamma[1];
-    const float v14 = 2.9462783f - 5.8925567f * gamma[1];
-    const float v15 = 3.0809714e-16f - 6.8134076e-16f * gamma[1];
-    const float v16 = v7 * v10 * v11 * v14;
-    const float v17 = v10 * v15;
-    const float v18 = 1.2788568f * v16 - 0.6394284f * v17;
-    out[0] = v12;
-    out[1] = v13;
-    out[2] = v18;
+    const float v0 = 0.9031468f - 1.8062936f * gamma[1];
+    const float v1 = t * v0;
+    const float v2 = -2.9462783f - 5.8925567f * gamma[2] + 3.2622364f * v1;
+    const float v3 = v2 * v2;
+    const float v4 = -v3;
+    const float v5 = eqln_exp(v4);
+    const float v6 = -0.08682409f + 0.17364818f * gamma[1];
+    const float v7 = 0.49240386f - 0.9848077f * gamma[1];
+    const float v8 = 2.9462783f - 5.8925567f * gamma[1];
+    const float v9 = gamma[0] * v2 * v5 * v8;
+    const float v10 = -6.649038f * v9;
+    out[0] = v6;
+    out[1] = v7;
+    out[2] = v10;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt2(const float gamma[3], float t, float out[3]) {
-    const float v0 = -0.055337563f + 0.033555355f * gamma[1] + 1.4933462f * t;
-    const float v1 = 0.9291524f - 2.054772f * gamma[1];
-    const float v2 = -0.21579215f + 0.37000632f * gamma[1];
-    const float v3 = v0 * v1;
-    const float v4 = v2 * v2;
-    const float v5 = -v4;
-    const float v6 = eqln_exp(v5);
-    const float v7 = -1.290481f - 5.8925567f * gamma[2] + 0.28170857f * t + 1.9203466f * v3
-                         - 1.6261595f * v6;
-    const float v8 = v7 * v7;
-    const float v9 = -v8;
-    const float v10 = eqln_exp(v9);
-    const float v11 = -1.3877788e-16f - 5.1992044f * gamma[0] + 2.220446e-16f * v3;
-    const float v12 = 2.9462783f - 5.8925567f * gamma[1];
-    const float v13 = 3.0809714e-16f - 6.8134076e-16f * gamma[1];
-    const float v14 = v10 * v11 * v12 * v12;
-    const float v15 = v7 * v7 * v10 * v11 * v12 * v12;
-    const float v16 = v7 * v10 * v12 * v13;
-    const float v17 = 1.2788568f * v14 - 2.5577135f * v15 + 2.5577135f * v16;
+    const float v0 = 0.9031468f - 1.8062936f * gamma[1];
+    const float v1 = t * v0;
+    const float v2 = -2.9462783f - 5.8925567f * gamma[2] + 3.2622364f * v1;
+    const float v3 = v2 * v2;
+    const float v4 = -v3;
+    const float v5 = eqln_exp(v4);
+    const float v6 = 2.9462783f - 5.8925567f * gamma[1];
+    const float v7 = gamma[0] * v5 * v6 * v6;
+    const float v8 = gamma[0] * v2 * v2 * v5 * v6 * v6;
+    const float v9 = -6.649038f * v7 + 13.298076f * v8;
     out[0] = 0.0f;
     out[1] = 0.0f;
-    out[2] = v17;
+    out[2] = v9;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 static inline void traj_init(traj_state *state, const float gamma[3]) {
-    const float v0 = 0.21940365f - 0.4388073f * gamma[1];
+    const float v0 = 0.21940432f - 0.43880865f * gamma[1];
     const float v1 = 0.38158268f - 0.76316535f * gamma[1];
-    const float v2 = 0.9291524f - 2.054772f * gamma[1];
-    const float v3 = -0.21579215f + 0.37000632f * gamma[1];
-    const float v4 = v3 * v3;
-    const float v5 = -v4;
-    const float v6 = eqln_exp(v5);
-    const float v7 = -0.08682409f + 0.17364818f * gamma[1];
-    const float v8 = 0.49240386f - 0.9848077f * gamma[1];
-    const float v9 = 2.9462783f - 5.8925567f * gamma[1];
-    const float v10 = 3.0809714e-16f - 6.8134076e-16f * gamma[1];
-    const float v11 = -0.055337563f + 0.033555355f * gamma[1];
-    const float v12 = -1.290481f - 5.8925567f * gamma[2] - 1.6261595f * v6;
-    const float v13 = -1.3877788e-16f - 5.1992044f * gamma[0];
-    const float v14 = v9 * v9;
-    const float v15 = v9 * v9;
-    const float v16 = v9 * v10;
-    state->s[0] = v0;
-    state->s[1] = v1;
-    state->s[2] = v11;
+    const float v2 = 0.9031468f - 1.8062936f * gamma[1];
+    const float v3 = -0.08682409f + 0.17364818f * gamma[1];
+    const float v4 = 0.49240386f - 0.9848077f * gamma[1];
+    const float v5 = 2.9462783f - 5.8925567f * gamma[1];
+    const float v6 = -2.9462783f - 5.8925567f * gamma[2];
+    const float v7 = gamma[0] * v5;
+    const float v8 = gamma[0] * v5 * v5;
+    const float v9 = gamma[0] * v5 * v5;
+    state->s[0] = gamma[0];
+    state->s[1] = v0;
+    state->s[2] = v1;
     state->s[3] = v2;
-    state->s[4] = v12;
-    state->s[5] = v13;
-    state->s[6] = v7;
-    state->s[7] = v8;
-    state->s[8] = v9;
-    state->s[9] = v10;
-    state->s[10] = v14;
-    state->s[11] = v15;
-    state->s[12] = v16;
+    state->s[4] = v6;
+    state->s[5] = v3;
+    state->s[6] = v4;
+    state->s[7] = v7;
+    state->s[8] = v8;
+    state->s[9] = v9;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 static inline void traj_eval(const traj_state *state, float t, float out[3]) {
-    const float v0 = t * state->s[0];
-    const float v1 = 0.57f - 0.39572763f * v0;
-    const float v2 = t * state->s[1];
+    const float v0 = t * state->s[1];
+    const float v1 = 0.57f - 0.39572644f * v0;
+    const float v2 = t * state->s[2];
     const float v3 = -0.41f + 1.2904252f * v2;
-    const float v4 = state->s[2] + 1.4933462f * t;
-    const float v5 = v4 * state->s[3];
-    const float v6 = state->s[4] + 0.28170857f * t + 1.9203466f * v5;
-    const float v7 = v6 * v6;
-    const float v8 = -v7;
-    const float v9 = eqln_exp(v8);
-    const float v10 = state->s[5] + 2.220446e-16f * v5;
-    const float v11 = v9 * v10;
-    const float v12 = -0.6394284f * v11;
+    const float v4 = t * state->s[3];
+    const float v5 = state->s[4] + 3.2622364f * v4;
+    const float v6 = v5 * v5;
+    const float v7 = -v6;
+    const float v8 = eqln_exp(v7);
+    const float v9 = state->s[0] * v8;
+    const float v10 = 3.324519f * v9;
     out[0] = v1;
     out[1] = v3;
-    out[2] = v12;
+    out[2] = v10;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) {
-    const float v0 = state->s[2] + 1.4933462f * t;
-    const float v1 = v0 * state->s[3];
-    const float v2 = state->s[4] + 0.28170857f * t + 1.9203466f * v1;
-    const float v3 = v2 * v2;
-    const float v4 = -v3;
-    const float v5 = eqln_exp(v4);
-    const float v6 = state->s[5] + 2.220446e-16f * v1;
-    const float v7 = v2 * v5 * v6 * state->s[8];
-    const float v8 = v5 * state->s[9];
-    const float v9 = 1.2788568f * v7 - 0.6394284f * v8;
-    out[0] = state->s[6];
-    out[1] = state->s[7];
-    out[2] = v9;
+    const float v0 = t * state->s[3];
+    const float v1 = state->s[4] + 3.2622364f * v0;
+    const float v2 = v1 * v1;
+    const float v3 = -v2;
+    const float v4 = eqln_exp(v3);
+    const float v5 = state->s[7] * v1 * v4;
+    const float v6 = -6.649038f * v5;
+    out[0] = state->s[5];
+    out[1] = state->s[6];
+    out[2] = v6;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt2(const traj_state *state, float t, float out[3]) {
-    const float v0 = state->s[2] + 1.4933462f * t;
-    const float v1 = v0 * state->s[3];
-    const float v2 = state->s[4] + 0.28170857f * t + 1.9203466f * v1;
-    const float v3 = v2 * v2;
-    const float v4 = -v3;
-    const float v5 = eqln_exp(v4);
-    const float v6 = state->s[5] + 2.220446e-16f * v1;
-    const float v7 = state->s[10] * v5 * v6;
-    const float v8 = state->s[11] * v2 * v2 * v5 * v6;
-    const float v9 = state->s[12] * v2 * v5;
-    const float v10 = 1.2788568f * v7 - 2.5577135f * v8 + 2.5577135f * v9;
+    const float v0 = t * state->s[3];
+    const float v1 = state->s[4] + 3.2622364f * v0;
+    const float v2 = v1 * v1;
+    const float v3 = -v2;
+    const float v4 = eqln_exp(v3);
+    const float v5 = state->s[8] * v4;
+    const float v6 = state->s[9] * v1 * v1 * v4;
+    const float v7 = -6.649038f * v5 + 13.298076f * v6;
     out[0] = 0.0f;
     out[1] = 0.0f;
-    out[2] = v10;
+    out[2] = v7;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

@@ -28,7 +28,7 @@
  * - eval_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #include "phi4.h"
-#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0xa8f5a027cc886a9
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x84156b4bd58a04b
 #error "phi4.h is not the header exported with this source: export both again"
 #endif
 
@@ -40,17 +40,17 @@ const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
 void traj(const double gamma[1], double t, double out[3]) {
-    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
+    const double v0 = 1.5707963267948966 - 1.5707963267948966 * t;
     const double v1 = sin(v0);
-    const double v2 = -0.317900399202337 - 2.119335994682245 * gamma[0];
-    const double v3 = 0.35971288166509874 - 0.35971288166509874 * v1;
+    const double v2 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
+    const double v3 = 0.3609215224053305 - 0.3609215224053305 * v1;
     const double v4 = v2 * v3;
-    const double v5 = -1.3117292266653444 * v4;
+    const double v5 = -1.3408379236776955 * v4;
     const double v6 = -1.5707963267948966 * t;
     const double v7 = sin(v6);
-    const double v8 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    const double v8 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
     const double v9 = v7 * v8;
-    const double v10 = 1.1474091177012904 * v9;
+    const double v10 = 0.5362671332739503 * v9;
     out[0] = 0.0;
     out[1] = v5;
     out[2] = v10;
@@ -58,16 +58,16 @@ void traj(const double gamma[1], double t, double out[3]) {
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[1], double t, double out[3]) {
-    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
-    const double v1 = -0.317900399202337 - 2.119335994682245 * gamma[0];
+    const double v0 = 1.5707963267948966 - 1.5707963267948966 * t;
+    const double v1 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
     const double v2 = -1.5707963267948966 * t;
-    const double v3 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    const double v3 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
     const double v4 = cos(v0);
     const double v5 = v1 * v4;
-    const double v6 = -0.7411738066716543 * v5;
+    const double v6 = -0.7601668778096528 * v5;
     const double v7 = cos(v2);
     const double v8 = v3 * v7;
-    const double v9 = -1.80234602741616 * v8;
+    const double v9 = -0.8423664431275503 * v8;
     out[0] = 0.0;
     out[1] = v6;
     out[2] = v9;
@@ -75,16 +75,16 @@ void traj_dt(const double gamma[1], double t, double out[3]) {
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[1], double t, double out[3]) {
-    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
+    const double v0 = 1.5707963267948966 - 1.5707963267948966 * t;
     const double v1 = sin(v0);
-    const double v2 = -0.317900399202337 - 2.119335994682245 * gamma[0];
+    const double v2 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
     const double v3 = -1.5707963267948966 * t;
     const double v4 = sin(v3);
-    const double v5 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    const double v5 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
     const double v6 = v4 * v5;
     const double v7 = v1 * v2;
-    const double v8 = -1.1642330930364249 * v7;
-    const double v9 = -2.831118519478678 * v6;
+    const double v8 = -1.1940673394145476 * v7;
+    const double v9 = -1.323186114680038 * v6;
     out[0] = 0.0;
     out[1] = v8;
     out[2] = v9;
@@ -92,23 +92,23 @@ void traj_dt2(const double gamma[1], double t, double out[3]) {
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[1]) {
-    const double v0 = -0.317900399202337 - 2.119335994682245 * gamma[0];
-    const double v1 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    const double v0 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
+    const double v1 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
     state->s[0] = v0;
     state->s[1] = v1;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
+    const double v0 = 1.5707963267948966 - 1.5707963267948966 * t;
     const double v1 = sin(v0);
-    const double v2 = 0.35971288166509874 - 0.35971288166509874 * v1;
+    const double v2 = 0.3609215224053305 - 0.3609215224053305 * v1;
     const double v3 = state->s[0] * v2;
-    const double v4 = -1.3117292266653444 * v3;
+    const double v4 = -1.3408379236776955 * v3;
     const double v5 = -1.5707963267948966 * t;
     const double v6 = sin(v5);
     const double v7 = v6 * state->s[1];
-    const double v8 = 1.1474091177012904 * v7;
+    const double v8 = 0.5362671332739503 * v7;
     out[0] = 0.0;
     out[1] = v4;
     out[2] = v8;
@@ -116,14 +116,14 @@ void traj_eval(const traj_state *state, double t, double out[3]) {
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
+    const double v0 = 1.5707963267948966 - 1.5707963267948966 * t;
     const double v1 = -1.5707963267948966 * t;
     const double v2 = cos(v0);
     const double v3 = state->s[0] * v2;
-    const double v4 = -0.7411738066716543 * v3;
+    const double v4 = -0.7601668778096528 * v3;
     const double v5 = cos(v1);
     const double v6 = state->s[1] * v5;
-    const double v7 = -1.80234602741616 * v6;
+    const double v7 = -0.8423664431275503 * v6;
     out[0] = 0.0;
     out[1] = v4;
     out[2] = v7;
@@ -131,14 +131,14 @@ void traj_eval_dt(const traj_state *state, double t, double out[3]) {
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = 1.5707963267948966 - 1.570796326794896 * t;
+    const double v0 = 1.5707963267948966 - 1.5707963267948966 * t;
     const double v1 = sin(v0);
     const double v2 = -1.5707963267948966 * t;
     const double v3 = sin(v2);
     const double v4 = v3 * state->s[1];
     const double v5 = v1 * state->s[0];
-    const double v6 = -1.1642330930364249 * v5;
-    const double v7 = -2.831118519478678 * v4;
+    const double v6 = -1.1940673394145476 * v5;
+    const double v7 = -1.323186114680038 * v4;
     out[0] = 0.0;
     out[1] = v6;
     out[2] = v7;

@@ -31,7 +31,7 @@
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0xa8f5a027cc886a9
+#define EQLN_TRAJ_PAIR 0x84156b4bd58a04b
 
 #ifdef __cplusplus
 extern "C" {

@@ -12,15 +12,15 @@
  * f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t + 0.5·sin(0.15·γ − 1.2·t + 0.2292) + 0.2·cos(1.4·γ − 0.7708) + 1.3·σ(0.5·γ + 1.4·t)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.4e-15, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.2e-15, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 30 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 28 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
  * - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
@@ -29,7 +29,7 @@
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0xa16a2384f7dd795
+#define EQLN_TRAJ_PAIR 0x5756ffa96d06721
 
 #ifdef __cplusplus
 extern "C" {

@@ -12,15 +12,15 @@
  * f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t + 0.5·sin(0.15·γ − 1.2·t + 0.2292) + 0.2·cos(1.4·γ − 0.7708) + 1.3·σ(0.5·γ + 1.4·t)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 6.3e-7, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 5.9e-7, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 30 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 28 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
  * - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
@@ -279,14 +279,14 @@ static inline void traj(const float gamma[1], float t, float out[1]) {
     const float v0 = -3.3707964f - 0.15f * gamma[0] + 1.2f * t;
     const float v1 = 0.7707963f - 1.4f * gamma[0];
     const float v2 = 0.5f * gamma[0] + 1.4f * t;
-    const float v3 = 0.6523045f - 0.3743467f * gamma[0] - 0.56152004f * t;
-    const float v4 = 0.5511304f - 0.4851074f * gamma[0] - 0.12127685f * t;
+    const float v3 = 1.0513391f - 0.37021086f * gamma[0] - 0.55531627f * t;
+    const float v4 = 0.56436837f - 0.4864569f * gamma[0] - 0.121614225f * t;
     const float v5 = eqln_sin(v0);
     const float v6 = eqln_cos(v1);
     const float v7 = eqln_sigmoid(v2);
     const float v8 = v3 * v4;
-    const float v9 = 0.12669888f + 0.07176869f * gamma[0] - 0.0729458f * t + 0.5f * v5
-                         + 0.2f * v6 + 1.3f * v7 - 0.3524261f * v8;
+    const float v9 = 0.21085893f - 0.09281289f * t + 0.5f * v5 + 0.2f * v6 + 1.3f * v7
+                         - 0.35537466f * v8;
     out[0] = v9;
 }
 
@@ -321,9 +321,9 @@ static inline void traj_init(traj_state *state, const float gamma[1]) {
     const float v1 = eqln_cos(v0);
     const float v2 = -3.3707964f - 0.15f * gamma[0];
     const float v3 = 0.5f * gamma[0];
-    const float v4 = 0.6523045f - 0.3743467f * gamma[0];
-    const float v5 = 0.5511304f - 0.4851074f * gamma[0];
-    const float v6 = 0.12669888f + 0.07176869f * gamma[0] + 0.2f * v1;
+    const float v4 = 1.0513391f - 0.37021086f * gamma[0];
+    const float v5 = 0.56436837f - 0.4864569f * gamma[0];
+    const float v6 = 0.21085893f + 0.2f * v1;
     const float v7 = 0.064f - 0.112f * gamma[0];
     state->s[0] = v2;
     state->s[1] = v3;
@@ -337,12 +337,12 @@ static inline void traj_init(traj_state *state, const float gamma[1]) {
 static inline void traj_eval(const traj_state *state, float t, float out[1]) {
     const float v0 = state->s[0] + 1.2f * t;
     const float v1 = state->s[1] + 1.4f * t;
-    const float v2 = state->s[2] - 0.56152004f * t;
-    const float v3 = state->s[3] - 0.12127685f * t;
+    const float v2 = state->s[2] - 0.55531627f * t;
+    const float v3 = state->s[3] - 0.121614225f * t;
     const float v4 = eqln_sin(v0);
     const float v5 = eqln_sigmoid(v1);
     const float v6 = v2 * v3;
-    const float v7 = state->s[4] - 0.0729458f * t + 0.5f * v4 + 1.3f * v5 - 0.3524261f * v6;
+    const float v7 = state->s[4] - 0.09281289f * t + 0.5f * v4 + 1.3f * v5 - 0.35537466f * v6;
     out[0] = v7;
 }
 

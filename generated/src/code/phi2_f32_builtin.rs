@@ -15,90 +15,76 @@
 /// z = 3.325·γ₁·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 3.6e-7, measured at export over 9261 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 1.9e-7, measured at export over 9261 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 35 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 37 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 27 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 16 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 19 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 15 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f32; 2], t: f32) -> [f32; 3] {
-    let v0: f32 = -0.21933612 + 0.43867224 * gamma[1];
+    let v0: f32 = -0.21934092 + 0.43868184 * gamma[1];
     let v1: f32 = t * v0;
-    let v2: f32 = 0.57 + 0.39584947 * v1;
+    let v2: f32 = 0.57 + 0.3958408 * v1;
     let v3: f32 = 0.38170385 - 0.7634077 * gamma[1];
     let v4: f32 = t * v3;
     let v5: f32 = -0.41 + 1.2900155 * v4;
-    let v6: f32 = 0.37847933 - 1.8249956 * t;
-    let v7: f32 = 0.18843806 + 1.980446 * gamma[1];
-    let v8: f32 = v6 * v7;
-    let v9: f32 = 3.0625541 + 1.2220362 * gamma[1] - 3.5069509 * t - 1.6303427 * v8;
-    let v10: f32 = v9 * v9;
-    let v11: f32 = -v10;
-    let v12: f32 = eqln_exp(v11);
-    let v13: f32 = -0.10566551 - 2.7755576e-16 * gamma[0] + 0.69329995 * v12;
-    let v14: f32 = -0.02790993 - 3.6819544 * gamma[0];
-    let v15: f32 = v13 * v14;
-    let v16: f32 = 0.0038407962 + 0.50668836 * gamma[0] - 0.0252005 * v12
-        - 1.3023546 * v15;
-    [v2, v5, v16]
+    let v6: f32 = gamma[1] * t;
+    let v7: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v6;
+    let v8: f32 = v7 * v7;
+    let v9: f32 = -v8;
+    let v10: f32 = eqln_exp(v9);
+    let v11: f32 = gamma[0] * v10;
+    let v12: f32 = 3.324519 * v11;
+    [v2, v5, v12]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 2], t: f32) -> [f32; 3] {
-    let v0: f32 = 0.37847933 - 1.8249956 * t;
-    let v1: f32 = 0.18843806 + 1.980446 * gamma[1];
-    let v2: f32 = v0 * v1;
-    let v3: f32 = 3.0625541 + 1.2220362 * gamma[1] - 3.5069509 * t - 1.6303427 * v2;
-    let v4: f32 = v3 * v3;
-    let v5: f32 = -v4;
-    let v6: f32 = eqln_exp(v5);
-    let v7: f32 = -0.02790993 - 3.6819544 * gamma[0];
-    let v8: f32 = -0.08682409 + 0.17364818 * gamma[1];
-    let v9: f32 = 0.49240386 - 0.9848077 * gamma[1];
-    let v10: f32 = -2.9462783 + 5.8925567 * gamma[1];
-    let v11: f32 = v3 * v6 * v10;
-    let v12: f32 = v3 * v6 * v7 * v10;
-    let v13: f32 = 0.050401 * v11 + 1.8058447 * v12;
-    [v8, v9, v13]
+    let v0: f32 = gamma[1] * t;
+    let v1: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v0;
+    let v2: f32 = v1 * v1;
+    let v3: f32 = -v2;
+    let v4: f32 = eqln_exp(v3);
+    let v5: f32 = -0.08682409 + 0.17364818 * gamma[1];
+    let v6: f32 = 0.49240386 - 0.9848077 * gamma[1];
+    let v7: f32 = -2.9462783 + 5.8925567 * gamma[1];
+    let v8: f32 = gamma[0] * v1 * v4 * v7;
+    let v9: f32 = -6.649038 * v8;
+    [v5, v6, v9]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f32; 2], t: f32) -> [f32; 3] {
-    let v0: f32 = 0.37847933 - 1.8249956 * t;
-    let v1: f32 = 0.18843806 + 1.980446 * gamma[1];
-    let v2: f32 = v0 * v1;
-    let v3: f32 = 3.0625541 + 1.2220362 * gamma[1] - 3.5069509 * t - 1.6303427 * v2;
-    let v4: f32 = v3 * v3;
-    let v5: f32 = -v4;
-    let v6: f32 = eqln_exp(v5);
-    let v7: f32 = -0.02790993 - 3.6819544 * gamma[0];
-    let v8: f32 = -2.9462783 + 5.8925567 * gamma[1];
-    let v9: f32 = v6 * v8 * v8;
-    let v10: f32 = v3 * v3 * v6 * v8 * v8;
-    let v11: f32 = v6 * v7 * v8 * v8;
-    let v12: f32 = v3 * v3 * v6 * v7 * v8 * v8;
-    let v13: f32 = 0.050401 * v9 - 0.100802 * v10 + 1.8058447 * v11 - 3.6116893 * v12;
-    [0.0, 0.0, v13]
+    let v0: f32 = gamma[1] * t;
+    let v1: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v0;
+    let v2: f32 = v1 * v1;
+    let v3: f32 = -v2;
+    let v4: f32 = eqln_exp(v3);
+    let v5: f32 = -2.9462783 + 5.8925567 * gamma[1];
+    let v6: f32 = gamma[0] * v4 * v5 * v5;
+    let v7: f32 = gamma[0] * v1 * v1 * v4 * v5 * v5;
+    let v8: f32 = -6.649038 * v6 + 13.298076 * v7;
+    [0.0, 0.0, v8]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f32; 15],
+    state: [f32; 9],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -116,74 +102,60 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f32; 2]) -> Self {
-        let v0: f32 = -0.21933612 + 0.43867224 * gamma[1];
+        let v0: f32 = -0.21934092 + 0.43868184 * gamma[1];
         let v1: f32 = 0.38170385 - 0.7634077 * gamma[1];
-        let v2: f32 = 0.18843806 + 1.980446 * gamma[1];
-        let v3: f32 = -0.02790993 - 3.6819544 * gamma[0];
-        let v4: f32 = -0.08682409 + 0.17364818 * gamma[1];
-        let v5: f32 = 0.49240386 - 0.9848077 * gamma[1];
-        let v6: f32 = -2.9462783 + 5.8925567 * gamma[1];
-        let v7: f32 = 3.0625541 + 1.2220362 * gamma[1];
-        let v8: f32 = -0.10566551 - 2.7755576e-16 * gamma[0];
-        let v9: f32 = 0.0038407962 + 0.50668836 * gamma[0];
-        let v10: f32 = v3 * v6;
-        let v11: f32 = v6 * v6;
-        let v12: f32 = v6 * v6;
-        let v13: f32 = v3 * v6 * v6;
-        let v14: f32 = v3 * v6 * v6;
-        let state = [v0, v1, v2, v7, v8, v3, v9, v4, v5, v6, v10, v11, v12, v13, v14];
+        let v2: f32 = -0.08682409 + 0.17364818 * gamma[1];
+        let v3: f32 = 0.49240386 - 0.9848077 * gamma[1];
+        let v4: f32 = -2.9462783 + 5.8925567 * gamma[1];
+        let v5: f32 = gamma[0] * v4;
+        let v6: f32 = gamma[0] * v4 * v4;
+        let v7: f32 = gamma[0] * v4 * v4;
+        let state = [gamma[0], gamma[1], v0, v1, v2, v3, v5, v6, v7];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = t * self.state[0];
-        let v1: f32 = 0.57 + 0.39584947 * v0;
-        let v2: f32 = t * self.state[1];
+        let v0: f32 = t * self.state[2];
+        let v1: f32 = 0.57 + 0.3958408 * v0;
+        let v2: f32 = t * self.state[3];
         let v3: f32 = -0.41 + 1.2900155 * v2;
-        let v4: f32 = 0.37847933 - 1.8249956 * t;
-        let v5: f32 = v4 * self.state[2];
-        let v6: f32 = self.state[3] - 3.5069509 * t - 1.6303427 * v5;
-        let v7: f32 = v6 * v6;
-        let v8: f32 = -v7;
-        let v9: f32 = eqln_exp(v8);
-        let v10: f32 = self.state[4] + 0.69329995 * v9;
-        let v11: f32 = v10 * self.state[5];
-        let v12: f32 = self.state[6] - 0.0252005 * v9 - 1.3023546 * v11;
-        [v1, v3, v12]
+        let v4: f32 = self.state[1] * t;
+        let v5: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v4;
+        let v6: f32 = v5 * v5;
+        let v7: f32 = -v6;
+        let v8: f32 = eqln_exp(v7);
+        let v9: f32 = self.state[0] * v8;
+        let v10: f32 = 3.324519 * v9;
+        [v1, v3, v10]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = 0.37847933 - 1.8249956 * t;
-        let v1: f32 = v0 * self.state[2];
-        let v2: f32 = self.state[3] - 3.5069509 * t - 1.6303427 * v1;
-        let v3: f32 = v2 * v2;
-        let v4: f32 = -v3;
-        let v5: f32 = eqln_exp(v4);
-        let v6: f32 = v2 * v5 * self.state[9];
-        let v7: f32 = self.state[10] * v2 * v5;
-        let v8: f32 = 0.050401 * v6 + 1.8058447 * v7;
-        [self.state[7], self.state[8], v8]
+        let v0: f32 = self.state[1] * t;
+        let v1: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v0;
+        let v2: f32 = v1 * v1;
+        let v3: f32 = -v2;
+        let v4: f32 = eqln_exp(v3);
+        let v5: f32 = self.state[6] * v1 * v4;
+        let v6: f32 = -6.649038 * v5;
+        [self.state[4], self.state[5], v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = 0.37847933 - 1.8249956 * t;
-        let v1: f32 = v0 * self.state[2];
-        let v2: f32 = self.state[3] - 3.5069509 * t - 1.6303427 * v1;
-        let v3: f32 = v2 * v2;
-        let v4: f32 = -v3;
-        let v5: f32 = eqln_exp(v4);
-        let v6: f32 = self.state[11] * v5;
-        let v7: f32 = self.state[12] * v2 * v2 * v5;
-        let v8: f32 = self.state[13] * v5;
-        let v9: f32 = self.state[14] * v2 * v2 * v5;
-        let v10: f32 = 0.050401 * v6 - 0.100802 * v7 + 1.8058447 * v8 - 3.6116893 * v9;
-        [0.0, 0.0, v10]
+        let v0: f32 = self.state[1] * t;
+        let v1: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v0;
+        let v2: f32 = v1 * v1;
+        let v3: f32 = -v2;
+        let v4: f32 = eqln_exp(v3);
+        let v5: f32 = self.state[7] * v4;
+        let v6: f32 = self.state[8] * v1 * v1 * v4;
+        let v7: f32 = -6.649038 * v5 + 13.298076 * v6;
+        [0.0, 0.0, v7]
     }
 }
 

@@ -15,95 +15,76 @@
 /// z = 3.325·γ₁·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 6.7e-16, measured at export over 9261 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 5.6e-16, measured at export over 9261 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 35 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 37 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 27 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 16 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 19 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 15 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 2], t: f64) -> [f64; 3] {
-    let v0: f64 = -0.2193361241597338 + 0.4386722483194676 * gamma[1];
+    let v0: f64 = -0.21934092677668846 + 0.4386818535533763 * gamma[1];
     let v1: f64 = t * v0;
-    let v2: f64 = 0.57 + 0.3958494715181281 * v1;
+    let v2: f64 = 0.57 + 0.3958408041280004 * v1;
     let v3: f64 = 0.3817038418093195 - 0.7634076836186391 * gamma[1];
     let v4: f64 = t * v3;
     let v5: f64 = -0.41 + 1.2900155109051399 * v4;
-    let v6: f64 = 0.3784793446721244 - 1.8249956920481505 * t;
-    let v7: f64 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
-    let v8: f64 = v6 * v7;
-    let v9: f64 = 3.0625541609686575 + 1.2220362689201296 * gamma[1]
-        - 3.5069509325187864 * t - 1.6303427515451618 * v8;
-    let v10: f64 = v9 * v9;
-    let v11: f64 = -v10;
-    let v12: f64 = eqln_exp(v11);
-    let v13: f64 = -0.1056655151060834 - 2.7755575615628914e-16 * gamma[0]
-        + 0.6932999553557166 * v12;
-    let v14: f64 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
-    let v15: f64 = v13 * v14;
-    let v16: f64 = 0.003840796155111126 + 0.5066883536552432 * gamma[0]
-        - 0.025200499900044693 * v12 - 1.3023545477420144 * v15;
-    [v2, v5, v16]
+    let v6: f64 = gamma[1] * t;
+    let v7: f64 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v6;
+    let v8: f64 = v7 * v7;
+    let v9: f64 = -v8;
+    let v10: f64 = eqln_exp(v9);
+    let v11: f64 = gamma[0] * v10;
+    let v12: f64 = 3.3245190033452725 * v11;
+    [v2, v5, v12]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 2], t: f64) -> [f64; 3] {
-    let v0: f64 = 0.3784793446721244 - 1.8249956920481505 * t;
-    let v1: f64 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
-    let v2: f64 = v0 * v1;
-    let v3: f64 = 3.0625541609686575 + 1.2220362689201296 * gamma[1]
-        - 3.5069509325187864 * t - 1.6303427515451618 * v2;
-    let v4: f64 = v3 * v3;
-    let v5: f64 = -v4;
-    let v6: f64 = eqln_exp(v5);
-    let v7: f64 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
-    let v8: f64 = -0.08682408883346515 + 0.1736481776669303 * gamma[1];
-    let v9: f64 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
-    let v10: f64 = -2.946278254943948 + 5.892556509887895 * gamma[1];
-    let v11: f64 = v3 * v6 * v10;
-    let v12: f64 = v3 * v6 * v7 * v10;
-    let v13: f64 = 0.050400999800089386 * v11 + 1.8058446996137063 * v12;
-    [v8, v9, v13]
+    let v0: f64 = gamma[1] * t;
+    let v1: f64 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
+    let v2: f64 = v1 * v1;
+    let v3: f64 = -v2;
+    let v4: f64 = eqln_exp(v3);
+    let v5: f64 = -0.08682408883346521 + 0.17364817766693016 * gamma[1];
+    let v6: f64 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
+    let v7: f64 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
+    let v8: f64 = gamma[0] * v1 * v4 * v7;
+    let v9: f64 = -6.649038006690545 * v8;
+    [v5, v6, v9]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 2], t: f64) -> [f64; 3] {
-    let v0: f64 = 0.3784793446721244 - 1.8249956920481505 * t;
-    let v1: f64 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
-    let v2: f64 = v0 * v1;
-    let v3: f64 = 3.0625541609686575 + 1.2220362689201296 * gamma[1]
-        - 3.5069509325187864 * t - 1.6303427515451618 * v2;
-    let v4: f64 = v3 * v3;
-    let v5: f64 = -v4;
-    let v6: f64 = eqln_exp(v5);
-    let v7: f64 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
-    let v8: f64 = -2.946278254943948 + 5.892556509887895 * gamma[1];
-    let v9: f64 = v6 * v8 * v8;
-    let v10: f64 = v3 * v3 * v6 * v8 * v8;
-    let v11: f64 = v6 * v7 * v8 * v8;
-    let v12: f64 = v3 * v3 * v6 * v7 * v8 * v8;
-    let v13: f64 = 0.050400999800089386 * v9 - 0.10080199960017877 * v10
-        + 1.8058446996137063 * v11 - 3.6116893992274126 * v12;
-    [0.0, 0.0, v13]
+    let v0: f64 = gamma[1] * t;
+    let v1: f64 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
+    let v2: f64 = v1 * v1;
+    let v3: f64 = -v2;
+    let v4: f64 = eqln_exp(v3);
+    let v5: f64 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
+    let v6: f64 = gamma[0] * v4 * v5 * v5;
+    let v7: f64 = gamma[0] * v1 * v1 * v4 * v5 * v5;
+    let v8: f64 = -6.649038006690545 * v6 + 13.29807601338109 * v7;
+    [0.0, 0.0, v8]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 15],
+    state: [f64; 9],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -121,76 +102,63 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 2]) -> Self {
-        let v0: f64 = -0.2193361241597338 + 0.4386722483194676 * gamma[1];
+        let v0: f64 = -0.21934092677668846 + 0.4386818535533763 * gamma[1];
         let v1: f64 = 0.3817038418093195 - 0.7634076836186391 * gamma[1];
-        let v2: f64 = 0.18843806336151944 + 1.9804459560513827 * gamma[1];
-        let v3: f64 = -0.027909930356065676 - 3.6819544937130324 * gamma[0];
-        let v4: f64 = -0.08682408883346515 + 0.1736481776669303 * gamma[1];
-        let v5: f64 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
-        let v6: f64 = -2.946278254943948 + 5.892556509887895 * gamma[1];
-        let v7: f64 = 3.0625541609686575 + 1.2220362689201296 * gamma[1];
-        let v8: f64 = -0.1056655151060834 - 2.7755575615628914e-16 * gamma[0];
-        let v9: f64 = 0.003840796155111126 + 0.5066883536552432 * gamma[0];
-        let v10: f64 = v3 * v6;
-        let v11: f64 = v6 * v6;
-        let v12: f64 = v6 * v6;
-        let v13: f64 = v3 * v6 * v6;
-        let v14: f64 = v3 * v6 * v6;
-        let state = [v0, v1, v2, v7, v8, v3, v9, v4, v5, v6, v10, v11, v12, v13, v14];
+        let v2: f64 = -0.08682408883346521 + 0.17364817766693016 * gamma[1];
+        let v3: f64 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
+        let v4: f64 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
+        let v5: f64 = gamma[0] * v4;
+        let v6: f64 = gamma[0] * v4 * v4;
+        let v7: f64 = gamma[0] * v4 * v4;
+        let state = [gamma[0], gamma[1], v0, v1, v2, v3, v5, v6, v7];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = t * self.state[0];
-        let v1: f64 = 0.57 + 0.3958494715181281 * v0;
-        let v2: f64 = t * self.state[1];
+        let v0: f64 = t * self.state[2];
+        let v1: f64 = 0.57 + 0.3958408041280004 * v0;
+        let v2: f64 = t * self.state[3];
         let v3: f64 = -0.41 + 1.2900155109051399 * v2;
-        let v4: f64 = 0.3784793446721244 - 1.8249956920481505 * t;
-        let v5: f64 = v4 * self.state[2];
-        let v6: f64 = self.state[3] - 3.5069509325187864 * t - 1.6303427515451618 * v5;
-        let v7: f64 = v6 * v6;
-        let v8: f64 = -v7;
-        let v9: f64 = eqln_exp(v8);
-        let v10: f64 = self.state[4] + 0.6932999553557166 * v9;
-        let v11: f64 = v10 * self.state[5];
-        let v12: f64 = self.state[6] - 0.025200499900044693 * v9
-            - 1.3023545477420144 * v11;
-        [v1, v3, v12]
+        let v4: f64 = self.state[1] * t;
+        let v5: f64 = 2.9462782549439477 - 2.9462782549439477 * t
+            + 5.892556509887895 * v4;
+        let v6: f64 = v5 * v5;
+        let v7: f64 = -v6;
+        let v8: f64 = eqln_exp(v7);
+        let v9: f64 = self.state[0] * v8;
+        let v10: f64 = 3.3245190033452725 * v9;
+        [v1, v3, v10]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = 0.3784793446721244 - 1.8249956920481505 * t;
-        let v1: f64 = v0 * self.state[2];
-        let v2: f64 = self.state[3] - 3.5069509325187864 * t - 1.6303427515451618 * v1;
-        let v3: f64 = v2 * v2;
-        let v4: f64 = -v3;
-        let v5: f64 = eqln_exp(v4);
-        let v6: f64 = v2 * v5 * self.state[9];
-        let v7: f64 = self.state[10] * v2 * v5;
-        let v8: f64 = 0.050400999800089386 * v6 + 1.8058446996137063 * v7;
-        [self.state[7], self.state[8], v8]
+        let v0: f64 = self.state[1] * t;
+        let v1: f64 = 2.9462782549439477 - 2.9462782549439477 * t
+            + 5.892556509887895 * v0;
+        let v2: f64 = v1 * v1;
+        let v3: f64 = -v2;
+        let v4: f64 = eqln_exp(v3);
+        let v5: f64 = self.state[6] * v1 * v4;
+        let v6: f64 = -6.649038006690545 * v5;
+        [self.state[4], self.state[5], v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = 0.3784793446721244 - 1.8249956920481505 * t;
-        let v1: f64 = v0 * self.state[2];
-        let v2: f64 = self.state[3] - 3.5069509325187864 * t - 1.6303427515451618 * v1;
-        let v3: f64 = v2 * v2;
-        let v4: f64 = -v3;
-        let v5: f64 = eqln_exp(v4);
-        let v6: f64 = self.state[11] * v5;
-        let v7: f64 = self.state[12] * v2 * v2 * v5;
-        let v8: f64 = self.state[13] * v5;
-        let v9: f64 = self.state[14] * v2 * v2 * v5;
-        let v10: f64 = 0.050400999800089386 * v6 - 0.10080199960017877 * v7
-            + 1.8058446996137063 * v8 - 3.6116893992274126 * v9;
-        [0.0, 0.0, v10]
+        let v0: f64 = self.state[1] * t;
+        let v1: f64 = 2.9462782549439477 - 2.9462782549439477 * t
+            + 5.892556509887895 * v0;
+        let v2: f64 = v1 * v1;
+        let v3: f64 = -v2;
+        let v4: f64 = eqln_exp(v3);
+        let v5: f64 = self.state[7] * v4;
+        let v6: f64 = self.state[8] * v1 * v1 * v4;
+        let v7: f64 = -6.649038006690545 * v5 + 13.29807601338109 * v6;
+        [0.0, 0.0, v7]
     }
 }
 

@@ -14,107 +14,82 @@
 /// ```text
 /// x = 0.1736·γ₂·s − 0.08682·s + 0.57
 /// y = −0.9848·γ₂·s + 0.4924·s − 0.41
-/// z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 1.56·γ₂³·s − 0.01753·γ₂⁴ − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 1.56·γ₂²·γ₃ + 4.059·γ₂²·s + 0.07368·γ₂³ + 3.279·γ₂·γ₃ − 18.01·γ₂·s − 0.4453·γ₂² + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² + 0.773·γ₂ − 16.37·γ₃ + 8.186·s − 1.93 − 19.16·γ₂·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 0.4306·γ₂²·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 0.9049·γ₂·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 19.16·γ₃·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 9.582·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 4.518·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 2.644·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657)²)
+/// z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 34.72·γ₂·s + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² − 34.72·γ₃ + 17.36·s − 8.681)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 6.1e-7, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 6.5e-7, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 35 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 38 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 43 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt: 17 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj: 20 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 19 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 7 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 11 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f32; 3], t: f32) -> [f32; 3] {
-    let v0: f32 = 0.21940365 - 0.4388073 * gamma[1];
+    let v0: f32 = 0.21940432 - 0.43880865 * gamma[1];
     let v1: f32 = t * v0;
-    let v2: f32 = 0.57 - 0.39572763 * v1;
+    let v2: f32 = 0.57 - 0.39572644 * v1;
     let v3: f32 = 0.38158268 - 0.76316535 * gamma[1];
     let v4: f32 = t * v3;
     let v5: f32 = -0.41 + 1.2904252 * v4;
-    let v6: f32 = -0.055337563 + 0.033555355 * gamma[1] + 1.4933462 * t;
-    let v7: f32 = 0.9291524 - 2.054772 * gamma[1];
-    let v8: f32 = -0.21579215 + 0.37000632 * gamma[1];
-    let v9: f32 = v6 * v7;
-    let v10: f32 = v8 * v8;
-    let v11: f32 = -v10;
-    let v12: f32 = eqln_exp(v11);
-    let v13: f32 = -1.290481 - 5.8925567 * gamma[2] + 0.28170857 * t + 1.9203466 * v9
-        - 1.6261595 * v12;
-    let v14: f32 = v13 * v13;
-    let v15: f32 = -v14;
-    let v16: f32 = eqln_exp(v15);
-    let v17: f32 = -1.3877788e-16 - 5.1992044 * gamma[0] + 2.220446e-16 * v9;
-    let v18: f32 = v16 * v17;
-    let v19: f32 = -0.6394284 * v18;
-    [v2, v5, v19]
+    let v6: f32 = 0.9031468 - 1.8062936 * gamma[1];
+    let v7: f32 = t * v6;
+    let v8: f32 = -2.9462783 - 5.8925567 * gamma[2] + 3.2622364 * v7;
+    let v9: f32 = v8 * v8;
+    let v10: f32 = -v9;
+    let v11: f32 = eqln_exp(v10);
+    let v12: f32 = gamma[0] * v11;
+    let v13: f32 = 3.324519 * v12;
+    [v2, v5, v13]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 3], t: f32) -> [f32; 3] {
-    let v0: f32 = -0.055337563 + 0.033555355 * gamma[1] + 1.4933462 * t;
-    let v1: f32 = 0.9291524 - 2.054772 * gamma[1];
-    let v2: f32 = -0.21579215 + 0.37000632 * gamma[1];
-    let v3: f32 = v0 * v1;
-    let v4: f32 = v2 * v2;
-    let v5: f32 = -v4;
-    let v6: f32 = eqln_exp(v5);
-    let v7: f32 = -1.290481 - 5.8925567 * gamma[2] + 0.28170857 * t + 1.9203466 * v3
-        - 1.6261595 * v6;
-    let v8: f32 = v7 * v7;
-    let v9: f32 = -v8;
-    let v10: f32 = eqln_exp(v9);
-    let v11: f32 = -1.3877788e-16 - 5.1992044 * gamma[0] + 2.220446e-16 * v3;
-    let v12: f32 = -0.08682409 + 0.17364818 * gamma[1];
-    let v13: f32 = 0.49240386 - 0.9848077 * gamma[1];
-    let v14: f32 = 2.9462783 - 5.8925567 * gamma[1];
-    let v15: f32 = 3.0809714e-16 - 6.8134076e-16 * gamma[1];
-    let v16: f32 = v7 * v10 * v11 * v14;
-    let v17: f32 = v10 * v15;
-    let v18: f32 = 1.2788568 * v16 - 0.6394284 * v17;
-    [v12, v13, v18]
+    let v0: f32 = 0.9031468 - 1.8062936 * gamma[1];
+    let v1: f32 = t * v0;
+    let v2: f32 = -2.9462783 - 5.8925567 * gamma[2] + 3.2622364 * v1;
+    let v3: f32 = v2 * v2;
+    let v4: f32 = -v3;
+    let v5: f32 = eqln_exp(v4);
+    let v6: f32 = -0.08682409 + 0.17364818 * gamma[1];
+    let v7: f32 = 0.49240386 - 0.9848077 * gamma[1];
+    let v8: f32 = 2.9462783 - 5.8925567 * gamma[1];
+    let v9: f32 = gamma[0] * v2 * v5 * v8;
+    let v10: f32 = -6.649038 * v9;
+    [v6, v7, v10]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f32; 3], t: f32) -> [f32; 3] {
-    let v0: f32 = -0.055337563 + 0.033555355 * gamma[1] + 1.4933462 * t;
-    let v1: f32 = 0.9291524 - 2.054772 * gamma[1];
-    let v2: f32 = -0.21579215 + 0.37000632 * gamma[1];
-    let v3: f32 = v0 * v1;
-    let v4: f32 = v2 * v2;
-    let v5: f32 = -v4;
-    let v6: f32 = eqln_exp(v5);
-    let v7: f32 = -1.290481 - 5.8925567 * gamma[2] + 0.28170857 * t + 1.9203466 * v3
-        - 1.6261595 * v6;
-    let v8: f32 = v7 * v7;
-    let v9: f32 = -v8;
-    let v10: f32 = eqln_exp(v9);
-    let v11: f32 = -1.3877788e-16 - 5.1992044 * gamma[0] + 2.220446e-16 * v3;
-    let v12: f32 = 2.9462783 - 5.8925567 * gamma[1];
-    let v13: f32 = 3.0809714e-16 - 6.8134076e-16 * gamma[1];
-    let v14: f32 = v10 * v11 * v12 * v12;
-    let v15: f32 = v7 * v7 * v10 * v11 * v12 * v12;
-    let v16: f32 = v7 * v10 * v12 * v13;
-    let v17: f32 = 1.2788568 * v14 - 2.5577135 * v15 + 2.5577135 * v16;
-    [0.0, 0.0, v17]
+    let v0: f32 = 0.9031468 - 1.8062936 * gamma[1];
+    let v1: f32 = t * v0;
+    let v2: f32 = -2.9462783 - 5.8925567 * gamma[2] + 3.2622364 * v1;
+    let v3: f32 = v2 * v2;
+    let v4: f32 = -v3;
+    let v5: f32 = eqln_exp(v4);
+    let v6: f32 = 2.9462783 - 5.8925567 * gamma[1];
+    let v7: f32 = gamma[0] * v5 * v6 * v6;
+    let v8: f32 = gamma[0] * v2 * v2 * v5 * v6 * v6;
+    let v9: f32 = -6.649038 * v7 + 13.298076 * v8;
+    [0.0, 0.0, v9]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f32; 13],
+    state: [f32; 10],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -132,77 +107,62 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f32; 3]) -> Self {
-        let v0: f32 = 0.21940365 - 0.4388073 * gamma[1];
+        let v0: f32 = 0.21940432 - 0.43880865 * gamma[1];
         let v1: f32 = 0.38158268 - 0.76316535 * gamma[1];
-        let v2: f32 = 0.9291524 - 2.054772 * gamma[1];
-        let v3: f32 = -0.21579215 + 0.37000632 * gamma[1];
-        let v4: f32 = v3 * v3;
-        let v5: f32 = -v4;
-        let v6: f32 = eqln_exp(v5);
-        let v7: f32 = -0.08682409 + 0.17364818 * gamma[1];
-        let v8: f32 = 0.49240386 - 0.9848077 * gamma[1];
-        let v9: f32 = 2.9462783 - 5.8925567 * gamma[1];
-        let v10: f32 = 3.0809714e-16 - 6.8134076e-16 * gamma[1];
-        let v11: f32 = -0.055337563 + 0.033555355 * gamma[1];
-        let v12: f32 = -1.290481 - 5.8925567 * gamma[2] - 1.6261595 * v6;
-        let v13: f32 = -1.3877788e-16 - 5.1992044 * gamma[0];
-        let v14: f32 = v9 * v9;
-        let v15: f32 = v9 * v9;
-        let v16: f32 = v9 * v10;
-        let state = [v0, v1, v11, v2, v12, v13, v7, v8, v9, v10, v14, v15, v16];
+        let v2: f32 = 0.9031468 - 1.8062936 * gamma[1];
+        let v3: f32 = -0.08682409 + 0.17364818 * gamma[1];
+        let v4: f32 = 0.49240386 - 0.9848077 * gamma[1];
+        let v5: f32 = 2.9462783 - 5.8925567 * gamma[1];
+        let v6: f32 = -2.9462783 - 5.8925567 * gamma[2];
+        let v7: f32 = gamma[0] * v5;
+        let v8: f32 = gamma[0] * v5 * v5;
+        let v9: f32 = gamma[0] * v5 * v5;
+        let state = [gamma[0], v0, v1, v2, v6, v3, v4, v7, v8, v9];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = t * self.state[0];
-        let v1: f32 = 0.57 - 0.39572763 * v0;
-        let v2: f32 = t * self.state[1];
+        let v0: f32 = t * self.state[1];
+        let v1: f32 = 0.57 - 0.39572644 * v0;
+        let v2: f32 = t * self.state[2];
         let v3: f32 = -0.41 + 1.2904252 * v2;
-        let v4: f32 = self.state[2] + 1.4933462 * t;
-        let v5: f32 = v4 * self.state[3];
-        let v6: f32 = self.state[4] + 0.28170857 * t + 1.9203466 * v5;
-        let v7: f32 = v6 * v6;
-        let v8: f32 = -v7;
-        let v9: f32 = eqln_exp(v8);
-        let v10: f32 = self.state[5] + 2.220446e-16 * v5;
-        let v11: f32 = v9 * v10;
-        let v12: f32 = -0.6394284 * v11;
-        [v1, v3, v12]
+        let v4: f32 = t * self.state[3];
+        let v5: f32 = self.state[4] + 3.2622364 * v4;
+        let v6: f32 = v5 * v5;
+        let v7: f32 = -v6;
+        let v8: f32 = eqln_exp(v7);
+        let v9: f32 = self.state[0] * v8;
+        let v10: f32 = 3.324519 * v9;
+        [v1, v3, v10]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = self.state[2] + 1.4933462 * t;
-        let v1: f32 = v0 * self.state[3];
-        let v2: f32 = self.state[4] + 0.28170857 * t + 1.9203466 * v1;
-        let v3: f32 = v2 * v2;
-        let v4: f32 = -v3;
-        let v5: f32 = eqln_exp(v4);
-        let v6: f32 = self.state[5] + 2.220446e-16 * v1;
-        let v7: f32 = v2 * v5 * v6 * self.state[8];
-        let v8: f32 = v5 * self.state[9];
-        let v9: f32 = 1.2788568 * v7 - 0.6394284 * v8;
-        [self.state[6], self.state[7], v9]
+        let v0: f32 = t * self.state[3];
+        let v1: f32 = self.state[4] + 3.2622364 * v0;
+        let v2: f32 = v1 * v1;
+        let v3: f32 = -v2;
+        let v4: f32 = eqln_exp(v3);
+        let v5: f32 = self.state[7] * v1 * v4;
+        let v6: f32 = -6.649038 * v5;
+        [self.state[5], self.state[6], v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = self.state[2] + 1.4933462 * t;
-        let v1: f32 = v0 * self.state[3];
-        let v2: f32 = self.state[4] + 0.28170857 * t + 1.9203466 * v1;
-        let v3: f32 = v2 * v2;
-        let v4: f32 = -v3;
-        let v5: f32 = eqln_exp(v4);
-        let v6: f32 = self.state[5] + 2.220446e-16 * v1;
-        let v7: f32 = self.state[10] * v5 * v6;
-        let v8: f32 = self.state[11] * v2 * v2 * v5 * v6;
-        let v9: f32 = self.state[12] * v2 * v5;
-        let v10: f32 = 1.2788568 * v7 - 2.5577135 * v8 + 2.5577135 * v9;
-        [0.0, 0.0, v10]
+        let v0: f32 = t * self.state[3];
+        let v1: f32 = self.state[4] + 3.2622364 * v0;
+        let v2: f32 = v1 * v1;
+        let v3: f32 = -v2;
+        let v4: f32 = eqln_exp(v3);
+        let v5: f32 = self.state[8] * v4;
+        let v6: f32 = self.state[9] * v1 * v1 * v4;
+        let v7: f32 = -6.649038 * v5 + 13.298076 * v6;
+        [0.0, 0.0, v7]
     }
 }
 

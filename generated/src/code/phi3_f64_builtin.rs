@@ -14,114 +14,85 @@
 /// ```text
 /// x = 0.1736·γ₂·s − 0.08682·s + 0.57
 /// y = −0.9848·γ₂·s + 0.4924·s − 0.41
-/// z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 1.56·γ₂³·s − 0.01753·γ₂⁴ − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 1.56·γ₂²·γ₃ + 4.059·γ₂²·s + 0.07368·γ₂³ + 3.279·γ₂·γ₃ − 18.01·γ₂·s − 0.4453·γ₂² + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² + 0.773·γ₂ − 16.37·γ₃ + 8.186·s − 1.93 − 19.16·γ₂·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 0.4306·γ₂²·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 0.9049·γ₂·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 19.16·γ₃·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) + 9.582·s·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 4.518·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657) − 2.644·exp(−0.1369·γ₂² + 0.1597·γ₂ − 0.04657)²)
+/// z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 34.72·γ₂·s + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² − 34.72·γ₃ + 17.36·s − 8.681)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 1.0e-15, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 1.4e-15, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 35 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 38 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 43 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 28 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt: 17 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval_dt2: 23 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj: 20 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 19 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 7 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 11 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 3], t: f64) -> [f64; 3] {
-    let v0: f64 = 0.2194036520290214 - 0.4388073040580435 * gamma[1];
+    let v0: f64 = 0.21940431873757382 - 0.43880863747514803 * gamma[1];
     let v1: f64 = t * v0;
-    let v2: f64 = 0.57 - 0.39572763730469035 * v1;
+    let v2: f64 = 0.57 - 0.39572643479873376 * v1;
     let v3: f64 = 0.38158266547546915 - 0.7631653309509401 * gamma[1];
     let v4: f64 = t * v3;
     let v5: f64 = -0.41 + 1.2904251714174335 * v4;
-    let v6: f64 = -0.05533756487118451 + 0.03355535606323006 * gamma[1]
-        + 1.493346209998576 * t;
-    let v7: f64 = 0.9291524014211786 - 2.0547719475929846 * gamma[1];
-    let v8: f64 = -0.21579214451836784 + 0.37000632318738463 * gamma[1];
-    let v9: f64 = v6 * v7;
-    let v10: f64 = v8 * v8;
-    let v11: f64 = -v10;
-    let v12: f64 = eqln_exp(v11);
-    let v13: f64 = -1.290480928954334 - 5.892556509887896 * gamma[2]
-        + 0.2817085745538643 * t + 1.9203466143406358 * v9 - 1.6261596049704725 * v12;
-    let v14: f64 = v13 * v13;
-    let v15: f64 = -v14;
-    let v16: f64 = eqln_exp(v15);
-    let v17: f64 = -1.3877787807814457e-16 - 5.199204441648352 * gamma[0]
-        + 2.220446049250313e-16 * v9;
-    let v18: f64 = v16 * v17;
-    let v19: f64 = -0.6394284049909893 * v18;
-    [v2, v5, v19]
+    let v6: f64 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
+    let v7: f64 = t * v6;
+    let v8: f64 = -2.946278254943948 - 5.892556509887896 * gamma[2]
+        + 3.262236333151194 * v7;
+    let v9: f64 = v8 * v8;
+    let v10: f64 = -v9;
+    let v11: f64 = eqln_exp(v10);
+    let v12: f64 = gamma[0] * v11;
+    let v13: f64 = 3.3245190033452725 * v12;
+    [v2, v5, v13]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 3], t: f64) -> [f64; 3] {
-    let v0: f64 = -0.05533756487118451 + 0.03355535606323006 * gamma[1]
-        + 1.493346209998576 * t;
-    let v1: f64 = 0.9291524014211786 - 2.0547719475929846 * gamma[1];
-    let v2: f64 = -0.21579214451836784 + 0.37000632318738463 * gamma[1];
-    let v3: f64 = v0 * v1;
-    let v4: f64 = v2 * v2;
-    let v5: f64 = -v4;
-    let v6: f64 = eqln_exp(v5);
-    let v7: f64 = -1.290480928954334 - 5.892556509887896 * gamma[2]
-        + 0.2817085745538643 * t + 1.9203466143406358 * v3 - 1.6261596049704725 * v6;
-    let v8: f64 = v7 * v7;
-    let v9: f64 = -v8;
-    let v10: f64 = eqln_exp(v9);
-    let v11: f64 = -1.3877787807814457e-16 - 5.199204441648352 * gamma[0]
-        + 2.220446049250313e-16 * v3;
-    let v12: f64 = -0.08682408883346507 + 0.17364817766693041 * gamma[1];
-    let v13: f64 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
-    let v14: f64 = 2.946278254943945 - 5.8925565098879025 * gamma[1];
-    let v15: f64 = 3.0809715160748764e-16 - 6.813407394611062e-16 * gamma[1];
-    let v16: f64 = v7 * v10 * v11 * v14;
-    let v17: f64 = v10 * v15;
-    let v18: f64 = 1.2788568099819786 * v16 - 0.6394284049909893 * v17;
-    [v12, v13, v18]
+    let v0: f64 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
+    let v1: f64 = t * v0;
+    let v2: f64 = -2.946278254943948 - 5.892556509887896 * gamma[2]
+        + 3.262236333151194 * v1;
+    let v3: f64 = v2 * v2;
+    let v4: f64 = -v3;
+    let v5: f64 = eqln_exp(v4);
+    let v6: f64 = -0.08682408883346511 + 0.17364817766693036 * gamma[1];
+    let v7: f64 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
+    let v8: f64 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
+    let v9: f64 = gamma[0] * v2 * v5 * v8;
+    let v10: f64 = -6.649038006690545 * v9;
+    [v6, v7, v10]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 3], t: f64) -> [f64; 3] {
-    let v0: f64 = -0.05533756487118451 + 0.03355535606323006 * gamma[1]
-        + 1.493346209998576 * t;
-    let v1: f64 = 0.9291524014211786 - 2.0547719475929846 * gamma[1];
-    let v2: f64 = -0.21579214451836784 + 0.37000632318738463 * gamma[1];
-    let v3: f64 = v0 * v1;
-    let v4: f64 = v2 * v2;
-    let v5: f64 = -v4;
-    let v6: f64 = eqln_exp(v5);
-    let v7: f64 = -1.290480928954334 - 5.892556509887896 * gamma[2]
-        + 0.2817085745538643 * t + 1.9203466143406358 * v3 - 1.6261596049704725 * v6;
-    let v8: f64 = v7 * v7;
-    let v9: f64 = -v8;
-    let v10: f64 = eqln_exp(v9);
-    let v11: f64 = -1.3877787807814457e-16 - 5.199204441648352 * gamma[0]
-        + 2.220446049250313e-16 * v3;
-    let v12: f64 = 2.946278254943945 - 5.8925565098879025 * gamma[1];
-    let v13: f64 = 3.0809715160748764e-16 - 6.813407394611062e-16 * gamma[1];
-    let v14: f64 = v10 * v11 * v12 * v12;
-    let v15: f64 = v7 * v7 * v10 * v11 * v12 * v12;
-    let v16: f64 = v7 * v10 * v12 * v13;
-    let v17: f64 = 1.2788568099819786 * v14 - 2.557713619963957 * v15
-        + 2.557713619963957 * v16;
-    [0.0, 0.0, v17]
+    let v0: f64 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
+    let v1: f64 = t * v0;
+    let v2: f64 = -2.946278254943948 - 5.892556509887896 * gamma[2]
+        + 3.262236333151194 * v1;
+    let v3: f64 = v2 * v2;
+    let v4: f64 = -v3;
+    let v5: f64 = eqln_exp(v4);
+    let v6: f64 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
+    let v7: f64 = gamma[0] * v5 * v6 * v6;
+    let v8: f64 = gamma[0] * v2 * v2 * v5 * v6 * v6;
+    let v9: f64 = -6.649038006690545 * v7 + 13.29807601338109 * v8;
+    [0.0, 0.0, v9]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 13],
+    state: [f64; 10],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -139,79 +110,62 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 3]) -> Self {
-        let v0: f64 = 0.2194036520290214 - 0.4388073040580435 * gamma[1];
+        let v0: f64 = 0.21940431873757382 - 0.43880863747514803 * gamma[1];
         let v1: f64 = 0.38158266547546915 - 0.7631653309509401 * gamma[1];
-        let v2: f64 = 0.9291524014211786 - 2.0547719475929846 * gamma[1];
-        let v3: f64 = -0.21579214451836784 + 0.37000632318738463 * gamma[1];
-        let v4: f64 = v3 * v3;
-        let v5: f64 = -v4;
-        let v6: f64 = eqln_exp(v5);
-        let v7: f64 = -0.08682408883346507 + 0.17364817766693041 * gamma[1];
-        let v8: f64 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
-        let v9: f64 = 2.946278254943945 - 5.8925565098879025 * gamma[1];
-        let v10: f64 = 3.0809715160748764e-16 - 6.813407394611062e-16 * gamma[1];
-        let v11: f64 = -0.05533756487118451 + 0.03355535606323006 * gamma[1];
-        let v12: f64 = -1.290480928954334 - 5.892556509887896 * gamma[2]
-            - 1.6261596049704725 * v6;
-        let v13: f64 = -1.3877787807814457e-16 - 5.199204441648352 * gamma[0];
-        let v14: f64 = v9 * v9;
-        let v15: f64 = v9 * v9;
-        let v16: f64 = v9 * v10;
-        let state = [v0, v1, v11, v2, v12, v13, v7, v8, v9, v10, v14, v15, v16];
+        let v2: f64 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
+        let v3: f64 = -0.08682408883346511 + 0.17364817766693036 * gamma[1];
+        let v4: f64 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
+        let v5: f64 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
+        let v6: f64 = -2.946278254943948 - 5.892556509887896 * gamma[2];
+        let v7: f64 = gamma[0] * v5;
+        let v8: f64 = gamma[0] * v5 * v5;
+        let v9: f64 = gamma[0] * v5 * v5;
+        let state = [gamma[0], v0, v1, v2, v6, v3, v4, v7, v8, v9];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = t * self.state[0];
-        let v1: f64 = 0.57 - 0.39572763730469035 * v0;
-        let v2: f64 = t * self.state[1];
+        let v0: f64 = t * self.state[1];
+        let v1: f64 = 0.57 - 0.39572643479873376 * v0;
+        let v2: f64 = t * self.state[2];
         let v3: f64 = -0.41 + 1.2904251714174335 * v2;
-        let v4: f64 = self.state[2] + 1.493346209998576 * t;
-        let v5: f64 = v4 * self.state[3];
-        let v6: f64 = self.state[4] + 0.2817085745538643 * t + 1.9203466143406358 * v5;
-        let v7: f64 = v6 * v6;
-        let v8: f64 = -v7;
-        let v9: f64 = eqln_exp(v8);
-        let v10: f64 = self.state[5] + 2.220446049250313e-16 * v5;
-        let v11: f64 = v9 * v10;
-        let v12: f64 = -0.6394284049909893 * v11;
-        [v1, v3, v12]
+        let v4: f64 = t * self.state[3];
+        let v5: f64 = self.state[4] + 3.262236333151194 * v4;
+        let v6: f64 = v5 * v5;
+        let v7: f64 = -v6;
+        let v8: f64 = eqln_exp(v7);
+        let v9: f64 = self.state[0] * v8;
+        let v10: f64 = 3.3245190033452725 * v9;
+        [v1, v3, v10]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = self.state[2] + 1.493346209998576 * t;
-        let v1: f64 = v0 * self.state[3];
-        let v2: f64 = self.state[4] + 0.2817085745538643 * t + 1.9203466143406358 * v1;
-        let v3: f64 = v2 * v2;
-        let v4: f64 = -v3;
-        let v5: f64 = eqln_exp(v4);
-        let v6: f64 = self.state[5] + 2.220446049250313e-16 * v1;
-        let v7: f64 = v2 * v5 * v6 * self.state[8];
-        let v8: f64 = v5 * self.state[9];
-        let v9: f64 = 1.2788568099819786 * v7 - 0.6394284049909893 * v8;
-        [self.state[6], self.state[7], v9]
+        let v0: f64 = t * self.state[3];
+        let v1: f64 = self.state[4] + 3.262236333151194 * v0;
+        let v2: f64 = v1 * v1;
+        let v3: f64 = -v2;
+        let v4: f64 = eqln_exp(v3);
+        let v5: f64 = self.state[7] * v1 * v4;
+        let v6: f64 = -6.649038006690545 * v5;
+        [self.state[5], self.state[6], v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = self.state[2] + 1.493346209998576 * t;
-        let v1: f64 = v0 * self.state[3];
-        let v2: f64 = self.state[4] + 0.2817085745538643 * t + 1.9203466143406358 * v1;
-        let v3: f64 = v2 * v2;
-        let v4: f64 = -v3;
-        let v5: f64 = eqln_exp(v4);
-        let v6: f64 = self.state[5] + 2.220446049250313e-16 * v1;
-        let v7: f64 = self.state[10] * v5 * v6;
-        let v8: f64 = self.state[11] * v2 * v2 * v5 * v6;
-        let v9: f64 = self.state[12] * v2 * v5;
-        let v10: f64 = 1.2788568099819786 * v7 - 2.557713619963957 * v8
-            + 2.557713619963957 * v9;
-        [0.0, 0.0, v10]
+        let v0: f64 = t * self.state[3];
+        let v1: f64 = self.state[4] + 3.262236333151194 * v0;
+        let v2: f64 = v1 * v1;
+        let v3: f64 = -v2;
+        let v4: f64 = eqln_exp(v3);
+        let v5: f64 = self.state[8] * v4;
+        let v6: f64 = self.state[9] * v1 * v1 * v4;
+        let v7: f64 = -6.649038006690545 * v5 + 13.29807601338109 * v6;
+        [0.0, 0.0, v7]
     }
 }
 

@@ -13,7 +13,7 @@
 /// z = γ₁·sin(1.571·s) + 0.15·sin(1.571·s)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 2.0e-7, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 1.8e-7, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
@@ -31,15 +31,15 @@
 pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 3] {
     let v0: f32 = 1.5707964 - 1.5707964 * t;
     let v1: f32 = eqln_sin(v0);
-    let v2: f32 = -0.3179004 - 2.119336 * gamma[0];
-    let v3: f32 = 0.35971287 - 0.35971287 * v1;
+    let v2: f32 = -0.30995753 - 2.0663836 * gamma[0];
+    let v3: f32 = 0.36092153 - 0.36092153 * v1;
     let v4: f32 = v2 * v3;
-    let v5: f32 = -1.3117292 * v4;
+    let v5: f32 = -1.340838 * v4;
     let v6: f32 = -1.5707964 * t;
     let v7: f32 = eqln_sin(v6);
-    let v8: f32 = -0.1307293 - 0.87152874 * gamma[0];
+    let v8: f32 = -0.27971134 - 1.8647423 * gamma[0];
     let v9: f32 = v7 * v8;
-    let v10: f32 = 1.1474091 * v9;
+    let v10: f32 = 0.53626716 * v9;
     [0.0, v5, v10]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -48,15 +48,15 @@ pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 3] {
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 1], t: f32) -> [f32; 3] {
     let v0: f32 = 1.5707964 - 1.5707964 * t;
-    let v1: f32 = -0.3179004 - 2.119336 * gamma[0];
+    let v1: f32 = -0.30995753 - 2.0663836 * gamma[0];
     let v2: f32 = -1.5707964 * t;
-    let v3: f32 = -0.1307293 - 0.87152874 * gamma[0];
+    let v3: f32 = -0.27971134 - 1.8647423 * gamma[0];
     let v4: f32 = eqln_cos(v0);
     let v5: f32 = v1 * v4;
-    let v6: f32 = -0.7411738 * v5;
+    let v6: f32 = -0.7601669 * v5;
     let v7: f32 = eqln_cos(v2);
     let v8: f32 = v3 * v7;
-    let v9: f32 = -1.802346 * v8;
+    let v9: f32 = -0.84236646 * v8;
     [0.0, v6, v9]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -66,14 +66,14 @@ pub fn traj_dt(gamma: &[f32; 1], t: f32) -> [f32; 3] {
 pub fn traj_dt2(gamma: &[f32; 1], t: f32) -> [f32; 3] {
     let v0: f32 = 1.5707964 - 1.5707964 * t;
     let v1: f32 = eqln_sin(v0);
-    let v2: f32 = -0.3179004 - 2.119336 * gamma[0];
+    let v2: f32 = -0.30995753 - 2.0663836 * gamma[0];
     let v3: f32 = -1.5707964 * t;
     let v4: f32 = eqln_sin(v3);
-    let v5: f32 = -0.1307293 - 0.87152874 * gamma[0];
+    let v5: f32 = -0.27971134 - 1.8647423 * gamma[0];
     let v6: f32 = v4 * v5;
     let v7: f32 = v1 * v2;
-    let v8: f32 = -1.1642331 * v7;
-    let v9: f32 = -2.8311186 * v6;
+    let v8: f32 = -1.1940674 * v7;
+    let v9: f32 = -1.3231862 * v6;
     [0.0, v8, v9]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -99,8 +99,8 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f32; 1]) -> Self {
-        let v0: f32 = -0.3179004 - 2.119336 * gamma[0];
-        let v1: f32 = -0.1307293 - 0.87152874 * gamma[0];
+        let v0: f32 = -0.30995753 - 2.0663836 * gamma[0];
+        let v1: f32 = -0.27971134 - 1.8647423 * gamma[0];
         let state = [v0, v1];
         Self { state }
     }
@@ -110,13 +110,13 @@ impl Traj {
     pub fn eval(&self, t: f32) -> [f32; 3] {
         let v0: f32 = 1.5707964 - 1.5707964 * t;
         let v1: f32 = eqln_sin(v0);
-        let v2: f32 = 0.35971287 - 0.35971287 * v1;
+        let v2: f32 = 0.36092153 - 0.36092153 * v1;
         let v3: f32 = self.state[0] * v2;
-        let v4: f32 = -1.3117292 * v3;
+        let v4: f32 = -1.340838 * v3;
         let v5: f32 = -1.5707964 * t;
         let v6: f32 = eqln_sin(v5);
         let v7: f32 = v6 * self.state[1];
-        let v8: f32 = 1.1474091 * v7;
+        let v8: f32 = 0.53626716 * v7;
         [0.0, v4, v8]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
@@ -127,10 +127,10 @@ impl Traj {
         let v1: f32 = -1.5707964 * t;
         let v2: f32 = eqln_cos(v0);
         let v3: f32 = self.state[0] * v2;
-        let v4: f32 = -0.7411738 * v3;
+        let v4: f32 = -0.7601669 * v3;
         let v5: f32 = eqln_cos(v1);
         let v6: f32 = self.state[1] * v5;
-        let v7: f32 = -1.802346 * v6;
+        let v7: f32 = -0.84236646 * v6;
         [0.0, v4, v7]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
@@ -143,8 +143,8 @@ impl Traj {
         let v3: f32 = eqln_sin(v2);
         let v4: f32 = v3 * self.state[1];
         let v5: f32 = v1 * self.state[0];
-        let v6: f32 = -1.1642331 * v5;
-        let v7: f32 = -2.8311186 * v4;
+        let v6: f32 = -1.1940674 * v5;
+        let v7: f32 = -1.3231862 * v4;
         [0.0, v6, v7]
     }
 }

@@ -29,17 +29,17 @@
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
+    let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
     let v1: f64 = eqln_sin(v0);
-    let v2: f64 = -0.317900399202337 - 2.119335994682245 * gamma[0];
-    let v3: f64 = 0.35971288166509874 - 0.35971288166509874 * v1;
+    let v2: f64 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
+    let v3: f64 = 0.3609215224053305 - 0.3609215224053305 * v1;
     let v4: f64 = v2 * v3;
-    let v5: f64 = -1.3117292266653444 * v4;
+    let v5: f64 = -1.3408379236776955 * v4;
     let v6: f64 = -1.5707963267948966 * t;
     let v7: f64 = eqln_sin(v6);
-    let v8: f64 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    let v8: f64 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
     let v9: f64 = v7 * v8;
-    let v10: f64 = 1.1474091177012904 * v9;
+    let v10: f64 = 0.5362671332739503 * v9;
     [0.0, v5, v10]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -47,16 +47,16 @@ pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
-    let v1: f64 = -0.317900399202337 - 2.119335994682245 * gamma[0];
+    let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
+    let v1: f64 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
     let v2: f64 = -1.5707963267948966 * t;
-    let v3: f64 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    let v3: f64 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
     let v4: f64 = eqln_cos(v0);
     let v5: f64 = v1 * v4;
-    let v6: f64 = -0.7411738066716543 * v5;
+    let v6: f64 = -0.7601668778096528 * v5;
     let v7: f64 = eqln_cos(v2);
     let v8: f64 = v3 * v7;
-    let v9: f64 = -1.80234602741616 * v8;
+    let v9: f64 = -0.8423664431275503 * v8;
     [0.0, v6, v9]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -64,16 +64,16 @@ pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 3] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
+    let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
     let v1: f64 = eqln_sin(v0);
-    let v2: f64 = -0.317900399202337 - 2.119335994682245 * gamma[0];
+    let v2: f64 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
     let v3: f64 = -1.5707963267948966 * t;
     let v4: f64 = eqln_sin(v3);
-    let v5: f64 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+    let v5: f64 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
     let v6: f64 = v4 * v5;
     let v7: f64 = v1 * v2;
-    let v8: f64 = -1.1642330930364249 * v7;
-    let v9: f64 = -2.831118519478678 * v6;
+    let v8: f64 = -1.1940673394145476 * v7;
+    let v9: f64 = -1.323186114680038 * v6;
     [0.0, v8, v9]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -99,8 +99,8 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 1]) -> Self {
-        let v0: f64 = -0.317900399202337 - 2.119335994682245 * gamma[0];
-        let v1: f64 = -0.13072930804359362 - 0.8715287202906244 * gamma[0];
+        let v0: f64 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
+        let v1: f64 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
         let state = [v0, v1];
         Self { state }
     }
@@ -108,43 +108,43 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
+        let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
         let v1: f64 = eqln_sin(v0);
-        let v2: f64 = 0.35971288166509874 - 0.35971288166509874 * v1;
+        let v2: f64 = 0.3609215224053305 - 0.3609215224053305 * v1;
         let v3: f64 = self.state[0] * v2;
-        let v4: f64 = -1.3117292266653444 * v3;
+        let v4: f64 = -1.3408379236776955 * v3;
         let v5: f64 = -1.5707963267948966 * t;
         let v6: f64 = eqln_sin(v5);
         let v7: f64 = v6 * self.state[1];
-        let v8: f64 = 1.1474091177012904 * v7;
+        let v8: f64 = 0.5362671332739503 * v7;
         [0.0, v4, v8]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
+        let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
         let v1: f64 = -1.5707963267948966 * t;
         let v2: f64 = eqln_cos(v0);
         let v3: f64 = self.state[0] * v2;
-        let v4: f64 = -0.7411738066716543 * v3;
+        let v4: f64 = -0.7601668778096528 * v3;
         let v5: f64 = eqln_cos(v1);
         let v6: f64 = self.state[1] * v5;
-        let v7: f64 = -1.80234602741616 * v6;
+        let v7: f64 = -0.8423664431275503 * v6;
         [0.0, v4, v7]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = 1.5707963267948966 - 1.570796326794896 * t;
+        let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
         let v1: f64 = eqln_sin(v0);
         let v2: f64 = -1.5707963267948966 * t;
         let v3: f64 = eqln_sin(v2);
         let v4: f64 = v3 * self.state[1];
         let v5: f64 = v1 * self.state[0];
-        let v6: f64 = -1.1642330930364249 * v5;
-        let v7: f64 = -2.831118519478678 * v4;
+        let v6: f64 = -1.1940673394145476 * v5;
+        let v7: f64 = -1.323186114680038 * v4;
         [0.0, v6, v7]
     }
 }

@@ -11,15 +11,15 @@
 /// f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t + 0.5·sin(0.15·γ − 1.2·t + 0.2292) + 0.2·cos(1.4·γ − 0.7708) + 1.3·σ(0.5·γ + 1.4·t)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 6.3e-7, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 5.9e-7, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 30 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+/// - traj: 28 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
 /// - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 /// - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
@@ -30,14 +30,14 @@ pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 1] {
     let v0: f32 = -3.3707964 - 0.15 * gamma[0] + 1.2 * t;
     let v1: f32 = 0.7707963 - 1.4 * gamma[0];
     let v2: f32 = 0.5 * gamma[0] + 1.4 * t;
-    let v3: f32 = 0.6523045 - 0.3743467 * gamma[0] - 0.56152004 * t;
-    let v4: f32 = 0.5511304 - 0.4851074 * gamma[0] - 0.12127685 * t;
+    let v3: f32 = 1.0513391 - 0.37021086 * gamma[0] - 0.55531627 * t;
+    let v4: f32 = 0.56436837 - 0.4864569 * gamma[0] - 0.121614225 * t;
     let v5: f32 = eqln_sin(v0);
     let v6: f32 = eqln_cos(v1);
     let v7: f32 = eqln_sigmoid(v2);
     let v8: f32 = v3 * v4;
-    let v9: f32 = 0.12669888 + 0.07176869 * gamma[0] - 0.0729458 * t + 0.5 * v5
-        + 0.2 * v6 + 1.3 * v7 - 0.3524261 * v8;
+    let v9: f32 = 0.21085893 - 0.09281289 * t + 0.5 * v5 + 0.2 * v6 + 1.3 * v7
+        - 0.35537466 * v8;
     [v9]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -96,9 +96,9 @@ impl Traj {
         let v1: f32 = eqln_cos(v0);
         let v2: f32 = -3.3707964 - 0.15 * gamma[0];
         let v3: f32 = 0.5 * gamma[0];
-        let v4: f32 = 0.6523045 - 0.3743467 * gamma[0];
-        let v5: f32 = 0.5511304 - 0.4851074 * gamma[0];
-        let v6: f32 = 0.12669888 + 0.07176869 * gamma[0] + 0.2 * v1;
+        let v4: f32 = 1.0513391 - 0.37021086 * gamma[0];
+        let v5: f32 = 0.56436837 - 0.4864569 * gamma[0];
+        let v6: f32 = 0.21085893 + 0.2 * v1;
         let v7: f32 = 0.064 - 0.112 * gamma[0];
         let state = [v2, v3, v4, v5, v6, v7];
         Self { state }
@@ -109,13 +109,13 @@ impl Traj {
     pub fn eval(&self, t: f32) -> [f32; 1] {
         let v0: f32 = self.state[0] + 1.2 * t;
         let v1: f32 = self.state[1] + 1.4 * t;
-        let v2: f32 = self.state[2] - 0.56152004 * t;
-        let v3: f32 = self.state[3] - 0.12127685 * t;
+        let v2: f32 = self.state[2] - 0.55531627 * t;
+        let v3: f32 = self.state[3] - 0.121614225 * t;
         let v4: f32 = eqln_sin(v0);
         let v5: f32 = eqln_sigmoid(v1);
         let v6: f32 = v2 * v3;
-        let v7: f32 = self.state[4] - 0.0729458 * t + 0.5 * v4 + 1.3 * v5
-            - 0.3524261 * v6;
+        let v7: f32 = self.state[4] - 0.09281289 * t + 0.5 * v4 + 1.3 * v5
+            - 0.35537466 * v6;
         [v7]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.

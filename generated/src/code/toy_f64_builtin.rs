@@ -11,15 +11,15 @@
 /// f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t + 0.5·sin(0.15·γ − 1.2·t + 0.2292) + 0.2·cos(1.4·γ − 0.7708) + 1.3·σ(0.5·γ + 1.4·t)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 1.4e-15, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 1.2e-15, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 30 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
+/// - traj: 28 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
 /// - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 /// - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
@@ -27,20 +27,19 @@
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 1] {
-    let v0: f64 = -3.3707963267948964 - 0.15 * gamma[0] + 1.2 * t;
-    let v1: f64 = 0.7707963267949479 - 1.4000000000000148 * gamma[0];
-    let v2: f64 = 0.5000000000000013 * gamma[0] + 1.4000000000000004 * t;
-    let v3: f64 = 0.6523044830950614 - 0.37434669213766963 * gamma[0]
-        - 0.5615200382065555 * t;
-    let v4: f64 = 0.5511303948838813 - 0.4851073960770848 * gamma[0]
-        - 0.12127684901926941 * t;
+    let v0: f64 = -3.3707963267948964 - 0.15000000000000005 * gamma[0] + 1.2 * t;
+    let v1: f64 = 0.7707963267932816 - 1.3999999999987291 * gamma[0];
+    let v2: f64 = 0.5000000000000007 * gamma[0] + 1.4000000000000012 * t;
+    let v3: f64 = 1.0513392005760152 - 0.37021086467156145 * gamma[0]
+        - 0.5553162970083274 * t;
+    let v4: f64 = 0.5643683757060795 - 0.48645688701936274 * gamma[0]
+        - 0.12161422175480475 * t;
     let v5: f64 = eqln_sin(v0);
     let v6: f64 = eqln_cos(v1);
     let v7: f64 = eqln_sigmoid(v2);
     let v8: f64 = v3 * v4;
-    let v9: f64 = 0.12669888834651616 + 0.07176869711211226 * gamma[0]
-        - 0.07294580629545927 * t + 0.5 * v5 + 0.1999999999999941 * v6
-        + 1.3000000000000005 * v7 - 0.35242611143631797 * v8;
+    let v9: f64 = 0.21085892391193992 - 0.09281289105222146 * t + 0.5 * v5
+        + 0.20000000000053542 * v6 + 1.2999999999999992 * v7 - 0.35537466043766097 * v8;
     [v9]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -48,14 +47,13 @@ pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 1] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 1] {
-    let v0: f64 = -3.3707963267948964 - 0.15 * gamma[0] + 1.2 * t;
-    let v1: f64 = 0.5000000000000013 * gamma[0] + 1.4000000000000004 * t;
+    let v0: f64 = -3.3707963267948964 - 0.15000000000000005 * gamma[0] + 1.2 * t;
+    let v1: f64 = 0.5000000000000007 * gamma[0] + 1.4000000000000012 * t;
     let v2: f64 = eqln_sigmoid(v1);
     let v3: f64 = eqln_cos(v0);
     let v4: f64 = v2 * v2;
-    let v5: f64 = 0.06400000000000006 - 0.11200000000000002 * gamma[0]
-        - 0.04800000000000001 * t + 1.8200000000000012 * v2 + 0.6 * v3
-        - 1.8200000000000012 * v4;
+    let v5: f64 = 0.06400000000000011 - 0.112 * gamma[0] - 0.048000000000000015 * t
+        + 1.8200000000000005 * v2 + 0.6 * v3 - 1.8200000000000005 * v4;
     [v5]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -63,15 +61,15 @@ pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 1] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 1] {
-    let v0: f64 = -3.3707963267948964 - 0.15 * gamma[0] + 1.2 * t;
-    let v1: f64 = 0.5000000000000013 * gamma[0] + 1.4000000000000004 * t;
+    let v0: f64 = -3.3707963267948964 - 0.15000000000000005 * gamma[0] + 1.2 * t;
+    let v1: f64 = 0.5000000000000007 * gamma[0] + 1.4000000000000012 * t;
     let v2: f64 = eqln_sin(v0);
     let v3: f64 = eqln_sigmoid(v1);
     let v4: f64 = v3 * v3;
-    let v5: f64 = 1.4000000000000004 * v3 - 1.4000000000000004 * v4;
+    let v5: f64 = 1.4000000000000012 * v3 - 1.4000000000000012 * v4;
     let v6: f64 = v3 * v5;
-    let v7: f64 = -0.04800000000000001 - 0.72 * v2 + 2.5480000000000023 * v3
-        - 2.5480000000000023 * v4 - 3.6400000000000023 * v6;
+    let v7: f64 = -0.048000000000000015 - 0.72 * v2 + 2.548000000000003 * v3
+        - 2.548000000000003 * v4 - 3.640000000000001 * v6;
     [v7]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -97,15 +95,14 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 1]) -> Self {
-        let v0: f64 = 0.7707963267949479 - 1.4000000000000148 * gamma[0];
+        let v0: f64 = 0.7707963267932816 - 1.3999999999987291 * gamma[0];
         let v1: f64 = eqln_cos(v0);
-        let v2: f64 = -3.3707963267948964 - 0.15 * gamma[0];
-        let v3: f64 = 0.5000000000000013 * gamma[0];
-        let v4: f64 = 0.6523044830950614 - 0.37434669213766963 * gamma[0];
-        let v5: f64 = 0.5511303948838813 - 0.4851073960770848 * gamma[0];
-        let v6: f64 = 0.12669888834651616 + 0.07176869711211226 * gamma[0]
-            + 0.1999999999999941 * v1;
-        let v7: f64 = 0.06400000000000006 - 0.11200000000000002 * gamma[0];
+        let v2: f64 = -3.3707963267948964 - 0.15000000000000005 * gamma[0];
+        let v3: f64 = 0.5000000000000007 * gamma[0];
+        let v4: f64 = 1.0513392005760152 - 0.37021086467156145 * gamma[0];
+        let v5: f64 = 0.5643683757060795 - 0.48645688701936274 * gamma[0];
+        let v6: f64 = 0.21085892391193992 + 0.20000000000053542 * v1;
+        let v7: f64 = 0.06400000000000011 - 0.112 * gamma[0];
         let state = [v2, v3, v4, v5, v6, v7];
         Self { state }
     }
@@ -114,14 +111,14 @@ impl Traj {
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 1] {
         let v0: f64 = self.state[0] + 1.2 * t;
-        let v1: f64 = self.state[1] + 1.4000000000000004 * t;
-        let v2: f64 = self.state[2] - 0.5615200382065555 * t;
-        let v3: f64 = self.state[3] - 0.12127684901926941 * t;
+        let v1: f64 = self.state[1] + 1.4000000000000012 * t;
+        let v2: f64 = self.state[2] - 0.5553162970083274 * t;
+        let v3: f64 = self.state[3] - 0.12161422175480475 * t;
         let v4: f64 = eqln_sin(v0);
         let v5: f64 = eqln_sigmoid(v1);
         let v6: f64 = v2 * v3;
-        let v7: f64 = self.state[4] - 0.07294580629545927 * t + 0.5 * v4
-            + 1.3000000000000005 * v5 - 0.35242611143631797 * v6;
+        let v7: f64 = self.state[4] - 0.09281289105222146 * t + 0.5 * v4
+            + 1.2999999999999992 * v5 - 0.35537466043766097 * v6;
         [v7]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
@@ -129,12 +126,12 @@ impl Traj {
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 1] {
         let v0: f64 = self.state[0] + 1.2 * t;
-        let v1: f64 = self.state[1] + 1.4000000000000004 * t;
+        let v1: f64 = self.state[1] + 1.4000000000000012 * t;
         let v2: f64 = eqln_sigmoid(v1);
         let v3: f64 = eqln_cos(v0);
         let v4: f64 = v2 * v2;
-        let v5: f64 = self.state[5] - 0.04800000000000001 * t + 1.8200000000000012 * v2
-            + 0.6 * v3 - 1.8200000000000012 * v4;
+        let v5: f64 = self.state[5] - 0.048000000000000015 * t + 1.8200000000000005 * v2
+            + 0.6 * v3 - 1.8200000000000005 * v4;
         [v5]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
@@ -142,14 +139,14 @@ impl Traj {
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 1] {
         let v0: f64 = self.state[0] + 1.2 * t;
-        let v1: f64 = self.state[1] + 1.4000000000000004 * t;
+        let v1: f64 = self.state[1] + 1.4000000000000012 * t;
         let v2: f64 = eqln_sin(v0);
         let v3: f64 = eqln_sigmoid(v1);
         let v4: f64 = v3 * v3;
-        let v5: f64 = 1.4000000000000004 * v3 - 1.4000000000000004 * v4;
+        let v5: f64 = 1.4000000000000012 * v3 - 1.4000000000000012 * v4;
         let v6: f64 = v3 * v5;
-        let v7: f64 = -0.04800000000000001 - 0.72 * v2 + 2.5480000000000023 * v3
-            - 2.5480000000000023 * v4 - 3.6400000000000023 * v6;
+        let v7: f64 = -0.048000000000000015 - 0.72 * v2 + 2.548000000000003 * v3
+            - 2.548000000000003 * v4 - 3.640000000000001 * v6;
         [v7]
     }
 }
