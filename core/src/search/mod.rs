@@ -196,6 +196,11 @@ impl SearchConfig {
             .map_err(|e| bad(format!("at {}: {}", e.path(), e.inner())))
     }
 
+    /// Whether symbolic refinement runs ([`refine`]): it needs candidates and attempts.
+    pub fn refines(&self) -> bool {
+        self.refine_candidates > 0 && self.refine_attempts > 0
+    }
+
     /// Checks every value.
     pub fn check(self) -> Result<SearchConfig> {
         let bad = |field, reason: String| Err(Error::InvalidConfig { field, reason });
@@ -692,7 +697,7 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     }
     let config = &first.config;
     let seeds = config.sibling_seeds && first.groups.len() > 1;
-    let refines = config.refine_candidates > 0 && config.refine_attempts > 0;
+    let refines = config.refines();
     if !seeds && !refines {
         return assemble(first, finalists);
     }

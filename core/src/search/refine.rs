@@ -142,7 +142,7 @@ pub(super) fn refined_finalists(
     inputs: usize,
     families: usize,
 ) -> Vec<Vec<FrontEntry>> {
-    if config.refine_candidates == 0 || config.refine_attempts == 0 {
+    if !config.refines() {
         return vec![Vec::new(); networks.len()];
     }
     let jobs: Vec<(usize, usize, usize)> = networks
@@ -319,17 +319,14 @@ mod tests {
 
     #[test]
     fn the_candidates_are_the_lowest_scores_simplest_first_at_the_floor() {
-        let (net, _) = (
-            Network::zeros(Architecture {
-                inputs: 2,
-                hidden: vec![UnitCounts {
-                    id: 1,
-                    ..UnitCounts::default()
-                }],
-                outputs: 1,
-            }),
-            (),
-        );
+        let net = Network::zeros(Architecture {
+            inputs: 2,
+            hidden: vec![UnitCounts {
+                id: 1,
+                ..UnitCounts::default()
+            }],
+            outputs: 1,
+        });
         let entry = |score: f64, complexity: usize| {
             let mut e = FrontEntry::new(
                 &[0],

@@ -155,12 +155,11 @@ mod tests {
     }
 
     #[test]
-    fn a_swap_to_the_same_function_changes_nothing_and_a_real_swap_changes_one_unit() {
+    fn a_swap_changes_one_unit_and_swapping_back_restores_the_function() {
         let n = net();
         let x = [0.4, -1.3];
-        // sin(z) → id(z) then back is not the same network layout, so compare through the
-        // function: a unit swapped for a kind whose value differs changes the outputs, and a
-        // swap between kinds of layer 2 keeps layer 1's rows.
+        // A swap moves the unit to its new kind's block, so compare the function, not the
+        // parameter vector.
         let s = swapped(&n, 0, 1, UnitKind::Cos).unwrap();
         assert_eq!(s.architecture().hidden[0].sin, 1);
         assert_eq!(s.architecture().hidden[0].cos, 1);
