@@ -44,9 +44,22 @@ pub struct ShowArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: FormatArg,
-    /// Round every constant to this many significant digits (and report what it costs).
+    /// Round every constant to this many significant digits (1 to 17) and report what it
+    /// costs, or `auto`: the fewest digits per constant that keep every output within
+    /// --tolerance of the network, with the bound proven over the box.
+    #[arg(long, value_parser = parse_digits, value_name = "N|auto")]
+    pub digits: Option<Digits>,
+    /// For `--digits auto`: the largest deviation from the network allowed, as a fraction of
+    /// each output's range over the box.
+    #[arg(long, default_value_t = 1e-3, value_name = "FRACTION")]
+    pub tolerance: f64,
+    /// Print every number as computed, without recognising constants (π/2, 0.15).
     #[arg(long)]
-    pub digits: Option<usize>,
+    pub no_snap: bool,
+    /// Print the fully expanded form (the paper's eq. 8: a polynomial in the inputs and
+    /// function atoms) instead of the factored one.
+    #[arg(long)]
+    pub expanded: bool,
     /// Print a guaranteed enclosure of every output over the box.
     #[arg(long)]
     pub bounds: bool,
@@ -61,6 +74,27 @@ pub struct ShowArgs {
     /// Use other front candidates: `K` (the K-th simplest of every network) or `OUTPUT=K,...`.
     #[arg(long, value_name = "K|OUTPUT=K,...")]
     pub pick: Option<String>,
+}
+
+/// `--digits`: a fixed number of significant digits, or the fewest that are proven enough.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Digits {
+    /// This many significant digits for every constant.
+    Fixed(usize),
+    /// The fewest per constant within the tolerance.
+    Auto,
+}
+
+fn parse_digits(s: &str) -> Result<Digits, String> {
+    if s == "auto" {
+        return Ok(Digits::Auto);
+    }
+    match s.parse::<usize>() {
+        Ok(d) if (1..=17).contains(&d) => Ok(Digits::Fixed(d)),
+        _ => Err(format!(
+            "{s:?} is neither a number of digits from 1 to 17 nor `auto`"
+        )),
+    }
 }
 
 #[derive(Args, Debug)]

@@ -163,3 +163,176 @@ fn a_constant_output_is_reported_as_enclosed_exactly() {
     assert!(line.contains("constant, enclosed exactly"), "{line}");
     assert!(!out.contains("NaN"), "{out}");
 }
+
+fn committed(task: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("generated/models/{task}.json"))
+}
+
+const TASKS: [&str; 5] = ["toy", "phi1", "phi2", "phi3", "phi4"];
+
+#[test]
+fn the_committed_models_print_as_their_laws() {
+    let show = |task: &str| eqln(&["show", committed(task).to_str().unwrap()]);
+    let phi1 = show("phi1");
+    // A Gaussian in completed-square form, centre 0.5 and width 0.21, normalised.
+    assert!(
+        phi1.contains("z = γ₁·exp(−(s − 0.5)²/(2·0.21²))/(0.21·√(2π))\n"),
+        "{phi1}"
+    );
+    assert!(phi1.contains("x = −sin(10°)·s + 0.57\n"), "{phi1}");
+    let phi4 = show("phi4");
+    assert!(
+        phi4.contains("y = (γ₁ + 0.15)·(1 − cos(π·s/2))\n"),
+        "{phi4}"
+    );
+    assert!(phi4.contains("z = (γ₁ + 0.15)·sin(π·s/2)\n"), "{phi4}");
+    assert!(phi4.contains("recognised constants"), "{phi4}");
+    let toy = show("toy");
+    assert!(
+        toy.contains("0.2·sin(1.4·γ + 0.8)") && toy.contains("− 0.5·cos(0.15·γ − 1.2·t + 1.8)"),
+        "{toy}"
+    );
+    // --no-snap prints the numbers as computed.
+    let raw = eqln(&["show", committed("phi4").to_str().unwrap(), "--no-snap"]);
+    assert!(
+        raw.contains("1.5707963267948966·s") && !raw.contains('π'),
+        "{raw}"
+    );
+}
+
+/// The numbers of the `  name: …` lines after the line starting with `heading`.
+fn report(out: &str, heading: &str) -> Vec<(String, Vec<f64>)> {
+    report_lines(out, heading)
+        .into_iter()
+        .map(|(name, nums, _)| (name, nums))
+        .collect()
+}
+
+/// [`report`] with each line's text.
+fn report_lines(out: &str, heading: &str) -> Vec<(String, Vec<f64>, String)> {
+    let mut lines = out.lines().skip_while(|l| !l.starts_with(heading)).skip(1);
+    let mut rows = Vec::new();
+    while let Some(l) = lines.next().filter(|l| l.starts_with("  ")) {
+        let (name, rest) = l.trim().split_once(':').unwrap();
+        let nums = rest
+            .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+            .filter_map(|s| s.parse().ok())
+            .collect();
+        rows.push((name.to_string(), nums, l.to_string()));
+    }
+    rows
+}
+
+#[test]
+fn rounding_every_committed_model_to_three_digits_is_proven_within_a_thousandth_of_its_range() {
+    for task in TASKS {
+        let out = eqln(&["show", committed(task).to_str().unwrap(), "--digits", "3"]);
+        let rows = report(&out, "rounded to 3 significant digits");
+        assert!(!rows.is_empty(), "{out}");
+        for (name, nums) in rows {
+            // sampled, its fraction of the range, proven, its fraction of the range
+            let (sampled, proven, fraction) = (nums[0], nums[2], nums[3]);
+            assert!(sampled <= proven, "{task} {name}: {out}");
+            assert!(fraction <= 1e-3, "{task} {name}: {out}");
+        }
+    }
+}
+
+#[test]
+fn digits_auto_proves_its_tolerance_on_every_committed_model() {
+    for task in TASKS {
+        for tolerance in ["1e-3", "1e-5"] {
+            let out = eqln(&[
+                "show",
+                committed(task).to_str().unwrap(),
+                "--digits",
+                "auto",
+                "--no-snap",
+                "--tolerance",
+                tolerance,
+            ]);
+            let rows = report_lines(&out, "proven over");
+            assert!(!rows.is_empty(), "{out}");
+            assert!(!out.contains("NOT within"), "{task}: {out}");
+            for (name, nums, line) in rows {
+                // `≤ bound (tolerance t)`, or `≤ bound (the output is 0 over the box)`.
+                let tolerance = if line.contains("the output is 0") {
+                    1e-300
+                } else {
+                    nums[1]
+                };
+                assert!(nums[0] <= tolerance, "{task} {name}: {out}");
+            }
+        }
+    }
+}
+
+#[test]
+fn printed_size_follows_the_dag() {
+    // The committed models and, where present, the law zoo's saved models.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut models: Vec<PathBuf> = TASKS.iter().map(|t| committed(t)).collect();
+    for dir in ["docs/zoo/test-clean-full"] {
+        if let Ok(entries) = std::fs::read_dir(root.join(dir)) {
+            models.extend(
+                entries
+                    .filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.to_string_lossy().ends_with(".model.json")),
+            );
+        }
+    }
+    assert!(models.len() > TASKS.len(), "the zoo's models are committed");
+    for m in models {
+        let out = eqln(&["show", m.to_str().unwrap(), "--digits", "4"]);
+        let line = out.lines().find(|l| l.starts_with("size:")).unwrap();
+        let per_node: f64 = line
+            .split('(')
+            .nth(1)
+            .and_then(|s| s.split_whitespace().next())
+            .and_then(|s| s.parse().ok())
+            .unwrap();
+        assert!(per_node <= 40.0, "{}: {line}", m.display());
+    }
+}
+
+#[test]
+fn bad_digits_and_tolerances_are_refused_by_name() {
+    let model = committed("phi1");
+    for (args, says) in [
+        (
+            vec!["--digits", "0"],
+            "neither a number of digits from 1 to 17 nor `auto`",
+        ),
+        (vec!["--digits", "many"], "neither a number of digits"),
+        (
+            vec!["--digits", "auto", "--tolerance", "2"],
+            "--tolerance 2",
+        ),
+        (
+            vec!["--digits", "auto", "--expanded"],
+            "--digits auto works on the factored form",
+        ),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_eqln"))
+            .arg("show")
+            .arg(&model)
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn the_committed_models_sympy_scripts_evaluate_like_the_network() {
+    if !sympy_available() {
+        crate::skip::skip("Python's sympy (pip install sympy)");
+        return;
+    }
+    // π, sin(10°) and the normal density's √(2π) as SymPy writes them.
+    for task in TASKS {
+        check_sympy(&committed(task));
+    }
+}

@@ -21,7 +21,9 @@
 use crate::error::CodegenError;
 
 /// Non-ASCII signs the equation printer uses, kept as they are in comments.
-const MATH_SIGNS: [char; 11] = ['·', '−', '⁻', '⁺', '–', '…', '≤', '≥', '×', '≈', '∈'];
+const MATH_SIGNS: [char; 13] = [
+    '·', '−', '⁻', '⁺', '–', '…', '≤', '≥', '×', '≈', '∈', '°', '√',
+];
 
 fn kept(c: char) -> bool {
     (' '..='~').contains(&c) || (!c.is_ascii() && c.is_alphanumeric()) || MATH_SIGNS.contains(&c)
@@ -94,7 +96,7 @@ mod tests {
 
     #[test]
     fn comment_text_keeps_equations_and_marks_the_rest() {
-        let eq = "z = 0.57 − 0.174·s + 1e-7·γ₁² + sin(π·t) ≤ 1… (x – y)";
+        let eq = "z = 0.57 − 0.174·s + 1e-7·γ₁² + sin(π·t) ≤ 1… (x – y) + sin(10°)/√(2π)";
         assert_eq!(comment_text(eq), eq);
         assert_eq!(comment_text("a\nb\r\tc"), "a<U+000A>b<U+000D><U+0009>c");
         assert_eq!(comment_text("x\u{202e}y\u{2066}"), "x<U+202E>y<U+2066>");

@@ -7,13 +7,12 @@
 use eqln_core::domain::grid_points;
 use eqln_core::expr::interval::pieces_for;
 use eqln_core::expr::model_dag;
-use eqln_core::expr::poly::expand;
 use eqln_core::model::Model;
 
 use crate::backend::Backend;
 pub use crate::backend::Exported;
 use crate::c::CBackend;
-use crate::equations::{print, Format, Names};
+use crate::equations::{Format, Names};
 use crate::error::CodegenError;
 use crate::eval::run_function;
 use crate::options::{CodeOptions, Domains, MathLib, Precision, ValidOptions};
@@ -201,22 +200,21 @@ fn doc_lines(model: &Model, plan: &Plan, opts: &ExportOptions, dev: &Deviation) 
     }
     let [lo, hi] = model.domain.time;
     lines.push(format!("- time {} in [{lo}, {hi}]", model.time));
-    if let Ok(e) = expand(&model_dag(model)) {
-        lines.push(String::new());
-        lines.push("Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):".into());
-        lines.push(String::new());
-        lines.push("```text".into());
-        let text = print(
-            &e.rounded_over(4, &model.input_region()),
-            &Names {
-                inputs,
-                outputs: model.outputs.clone(),
-            },
-            Format::Text,
-        );
-        lines.extend(text.lines().map(str::to_string));
-        lines.push("```".into());
-    }
+    lines.push(String::new());
+    lines.push("Equations (constants rounded to 4 significant digits or recognised, terms under 1e-7 of their sum over the feature range left out):".into());
+    lines.push(String::new());
+    lines.push("```text".into());
+    let shown = crate::equations::shown(&model_dag(model), &model.input_region(), Some(4), true);
+    let text = crate::equations::print_readable(
+        &shown.form,
+        &Names {
+            inputs,
+            outputs: model.outputs.clone(),
+        },
+        Format::Text,
+    );
+    lines.extend(text.lines().map(str::to_string));
+    lines.push("```".into());
     lines.push(String::new());
     lines.push(format!(
         "Max |{name} - network| / max(1, |network|) = {:.1e}, measured at export over {} grid points of the feature range x time.",

@@ -77,4 +77,12 @@ fuzz_target!(|data: &[u8]| {
             let _ = print(&e.rounded(4), &names, format);
         }
     }
+    let region = model.input_region();
+    for digits in [None, Some(3)] {
+        let shown = eqln_codegen::equations::shown(&dag, &region, digits, true);
+        for format in [Format::Text, Format::Latex, Format::Sympy] {
+            let _ = eqln_codegen::equations::print_readable(&shown.form, &names, format);
+        }
+        let _ = eqln_codegen::equations::proven_deviation(&shown.form, &region);
+    }
 });

@@ -10,12 +10,12 @@
  * - feature range g3 in [-0.2, 0]
  * - time s in [0, 1]
  *
- * Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
+ * Equations (constants rounded to 4 significant digits or recognised, terms under 1e-7 of their sum over the feature range left out):
  *
  * ```text
- * x = 0.1736·γ₂·s − 0.08682·s + 0.57
- * y = −0.9848·γ₂·s + 0.4924·s − 0.41
- * z = 3.325·γ₁·exp(−34.72·γ₂²·s² − 69.44·γ₂·γ₃·s + 34.72·γ₂·s² − 34.72·γ₂·s + 34.72·γ₃·s − 34.72·γ₃² − 8.681·s² − 34.72·γ₃ + 17.36·s − 8.681)
+ * x = sin(10°)·(γ₂ − 0.5)·s + 0.57
+ * y = −cos(10°)·(γ₂ − 0.5)·s − 0.41
+ * z = γ₁·exp(−((γ₂ − 0.5)·s + γ₃ + 0.5)²/(2·0.12²))/(0.12·√(2π))
  * ```
  *
  * Max |traj - network| / max(1, |network|) = 6.5e-7, measured at export over 10000 grid points of the feature range x time.

@@ -6,12 +6,12 @@
  * - feature range g1 in [0.06, 0.6]
  * - time s in [0, 1]
  *
- * Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
+ * Equations (constants rounded to 4 significant digits or recognised, terms under 1e-7 of their sum over the feature range left out):
  *
  * ```text
  * x = 0
- * y = γ₁ + 0.15 − γ₁·sin(1.571·s + 1.571) − 0.15·sin(1.571·s + 1.571)
- * z = γ₁·sin(1.571·s) + 0.15·sin(1.571·s)
+ * y = (γ₁ + 0.15)·(1 − cos(π·s/2))
+ * z = (γ₁ + 0.15)·sin(π·s/2)
  * ```
  *
  * Max |traj - network| / max(1, |network|) = 3.3e-16, measured at export over 10000 grid points of the feature range x time.
@@ -31,7 +31,7 @@
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0x84156b4bd58a04b
+#define EQLN_TRAJ_PAIR 0x600b413cd1ed870
 
 #ifdef __cplusplus
 extern "C" {

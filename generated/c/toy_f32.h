@@ -6,10 +6,10 @@
  * - feature range g in [0, 3]
  * - time t in [0, 10]
  *
- * Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
+ * Equations (constants rounded to 4 significant digits or recognised, terms under 1e-7 of their sum over the feature range left out):
  *
  * ```text
- * f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t + 0.5·sin(0.15·γ − 1.2·t + 0.2292) + 0.2·cos(1.4·γ − 0.7708) + 1.3·σ(0.5·γ + 1.4·t)
+ * f = −0.064·γ² − 0.112·γ·t − 0.024·t² + 0.256·γ + 0.064·t + 0.2·sin(1.4·γ + 0.8) + 1.3·σ(0.5·γ + 1.4·t) − 0.5·cos(0.15·γ − 1.2·t + 1.8)
  * ```
  *
  * Max |traj - network| / max(1, |network|) = 5.9e-7, measured at export over 10000 grid points of the feature range x time.

@@ -5,11 +5,10 @@
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use eqln_codegen::equations::{print, Format, Names};
+use eqln_codegen::equations::{print_readable, shown, Format, Names};
 use eqln_core::data::{BuiltinTask, Split};
 use eqln_core::evaluate::mse_per_demonstration;
 use eqln_core::expr::model_dag;
-use eqln_core::expr::poly::expand;
 use eqln_core::search::{search, shard_candidates, Observer, SearchConfig, Shard};
 use eqln_core::train::loss::mse;
 
@@ -75,17 +74,9 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
         inputs: vec!["g".into(), "t".into()],
         outputs: vec!["f".into()],
     };
-    match expand(&model_dag(&model)) {
-        Ok(e) => {
-            let learned = print(
-                &e.rounded_over(3, &model.input_region()),
-                &names,
-                Format::Text,
-            );
-            say!("\nlearned (3 significant digits): {}", learned.trim_end());
-        }
-        Err(_) => say!("\nlearned equation: too large to expand"),
-    }
+    let shown = shown(&model_dag(&model), &model.input_region(), Some(3), true);
+    let learned = print_readable(&shown.form, &names, Format::Text);
+    say!("\nlearned (3 significant digits): {}", learned.trim_end());
     say!("ground truth (§3.5, eq. 7):      {GROUND_TRUTH}");
     let mut written = vec![model_path.clone()];
     for (lang, file) in [(LangArg::Rust, "traj.rs"), (LangArg::C, "traj.c")] {

@@ -5,14 +5,17 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use anyhow::{anyhow, bail, Result};
-use eqln_codegen::equations::{print, Format, Names};
+use eqln_codegen::equations::{
+    fewest_digits, print, print_readable, proven_deviation, ranges, sample_points,
+    sampled_deviation, shown, without_small_terms, Format, Names, Shown, SAMPLE_POINTS,
+};
 use eqln_core::domain::{grid_points, Interval};
 use eqln_core::expr::interval::pieces_for;
 use eqln_core::expr::poly::{expand, Expansion};
 use eqln_core::expr::{model_dag, Dag};
 use eqln_core::model::Model;
 
-use crate::args::ShowArgs;
+use crate::args::{Digits, ShowArgs};
 use crate::source::parse_ranges;
 
 /// Grid points per check (the rounding deviation and the sampled range of --bounds).
@@ -22,8 +25,11 @@ const BOUND_CELLS: usize = 4_096;
 
 pub fn run(args: ShowArgs) -> Result<ExitCode> {
     let format = args.format.format();
-    if args.digits == Some(0) || args.digits.is_some_and(|d| d > 17) {
-        bail!("--digits must be between 1 and 17");
+    if !(args.tolerance > 0.0 && args.tolerance < 1.0) {
+        bail!(
+            "--tolerance {}: must be a fraction of each output's range, above 0 and below 1",
+            args.tolerance
+        );
     }
     let model = crate::export::load_model(&args.model, args.pick.as_deref())?;
     if args.pareto {
@@ -33,31 +39,214 @@ pub fn run(args: ShowArgs) -> Result<ExitCode> {
     let mut names: Vec<String> = model.params.clone();
     names.push(model.time.clone());
     let region = region(&model, &names, args.region.as_deref())?;
-    let expansion = expand(&dag).map_err(|_| {
+    let printing = Names {
+        inputs: names.clone(),
+        outputs: model.outputs.clone(),
+    };
+    let mut notes = Vec::new();
+    let printed = if args.expanded {
+        expanded(&args, &model, &dag, &region, &printing, format, &mut notes)?
+    } else {
+        factored(&args, &dag, &region, &printing, format, &mut notes)
+    };
+    // `eqln show … | head` closes the pipe early: a write error, which main treats as success,
+    // rather than print!'s panic.
+    let mut out = std::io::stdout().lock();
+    write!(out, "{printed}")?;
+    if args.bounds {
+        notes.extend(bounds_report(&model, &dag, &names, &region));
+    }
+    // Diagnostics go to stdout for text, to stderr otherwise, so LaTeX and SymPy stay clean.
+    for line in notes {
+        if format == Format::Text {
+            writeln!(out, "{line}")?;
+        } else {
+            eqln_cli::exit::tell(&line);
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The factored equations (the default), with notes on what was recognised and what rounding
+/// costs.
+fn factored(
+    args: &ShowArgs,
+    dag: &Dag,
+    region: &[Interval],
+    names: &Names,
+    format: Format,
+    notes: &mut Vec<String>,
+) -> String {
+    let fixed = match args.digits {
+        Some(Digits::Fixed(d)) => Some(d),
+        _ => None,
+    };
+    let Shown { form, snaps } = shown(dag, region, fixed, !args.no_snap);
+    let points = sample_points(region, SAMPLE_POINTS);
+    let range = ranges(dag, &points);
+    let (form, proof) = match args.digits {
+        Some(Digits::Auto) => {
+            let tolerance: Vec<f64> = range.iter().map(|r| args.tolerance * r).collect();
+            // Terms far below what the tolerance lets show are left out first.
+            let form = without_small_terms(&form, &points, args.tolerance * 1e-3);
+            let (form, digits, bound) = fewest_digits(&form, region, &tolerance);
+            notes.push(format!(
+                "digits chosen per constant (--digits auto): {}",
+                if digits.is_empty() {
+                    "no constant to round".to_string()
+                } else {
+                    digits
+                        .iter()
+                        .map(usize::to_string)
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                }
+            ));
+            (form, Some((bound, tolerance)))
+        }
+        _ => (form, None),
+    };
+    let printed = print_readable(&form, names, format);
+    notes.push(format!(
+        "terms: {}",
+        names
+            .outputs
+            .iter()
+            .zip(&form.outputs)
+            .map(|(n, f)| format!("{n} {}", top_terms(f)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    let text_size = print_readable(&form, names, Format::Text).chars().count();
+    notes.push(format!(
+        "size: {text_size} characters printed for {} DAG nodes ({:.1} per node)",
+        dag.len(),
+        text_size as f64 / dag.len().max(1) as f64
+    ));
+    if !snaps.is_empty() {
+        // One entry per constant, with every number that was taken for it.
+        let mut grouped: Vec<(String, Vec<f64>)> = Vec::new();
+        for s in &snaps {
+            let name = constant_text(s, names);
+            match grouped.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, was)) => was.push(s.was),
+                None => grouped.push((name, vec![s.was])),
+            }
+        }
+        let list: Vec<String> = grouped
+            .iter()
+            .map(|(name, was)| {
+                let was: Vec<String> = was.iter().map(f64::to_string).collect();
+                format!("{name} (was {})", was.join(", "))
+            })
+            .collect();
+        notes.push(format!(
+            "recognised constants (equal to round-off; --no-snap prints them as computed): {}",
+            list.join("; ")
+        ));
+    }
+    let describe_region = describe(&names.inputs, region);
+    if let Some(d) = fixed {
+        let grid = grid_points(region, per_dim(region.len()));
+        let dev = sampled_deviation(&form, dag, &grid);
+        let bound = proven_deviation(&form, region);
+        notes.push(format!(
+            "rounded to {d} significant digits: |deviation| from the network over {describe_region} \
+             (largest at {} grid points; proven bound):",
+            grid.len()
+        ));
+        for (o, name) in names.outputs.iter().enumerate() {
+            notes.push(format!(
+                "  {name}: {:.3e} ({:.1e} of its range); proven ≤ {:.3e} ({:.1e} of its range)",
+                dev[o],
+                dev[o] / range[o],
+                bound[o],
+                bound[o] / range[o],
+            ));
+        }
+    }
+    if let Some((bound, tolerance)) = proof {
+        notes.push(format!(
+            "proven over {describe_region}: |deviation| from the network within {} of each output's range",
+            args.tolerance
+        ));
+        for ((name, b), tol) in names.outputs.iter().zip(&bound).zip(&tolerance) {
+            let verdict = if b <= tol {
+                ""
+            } else {
+                ": NOT within the tolerance"
+            };
+            if *tol <= f64::MIN_POSITIVE {
+                // An output that is 0 over the box has no range to be a fraction of.
+                notes.push(format!(
+                    "  {name}: ≤ {b:.3e} (the output is 0 over the box)"
+                ));
+            } else {
+                notes.push(format!(
+                    "  {name}: ≤ {b:.3e} (tolerance {tol:.3e}){verdict}"
+                ));
+            }
+        }
+    }
+    printed
+}
+
+/// A recognised constant as text prints it.
+fn constant_text(s: &eqln_codegen::equations::Snap, names: &Names) -> String {
+    use eqln_codegen::equations::{Form, Num, Readable};
+    let one = Readable {
+        defs: Vec::new(),
+        outputs: vec![Form::Num(
+            Num::new(s.value).printed_as(s.value, Some(s.known)),
+        )],
+    };
+    let text = print_readable(
+        &one,
+        &Names {
+            inputs: names.inputs.clone(),
+            outputs: vec![String::new()],
+        },
+        Format::Text,
+    );
+    text.trim_start_matches(" = ").trim_end().to_string()
+}
+
+/// Additive terms at the top of an output.
+fn top_terms(f: &eqln_codegen::equations::Form) -> usize {
+    match f {
+        eqln_codegen::equations::Form::Sum(ts) => ts.iter().filter(|t| !t.prints_as_zero()).count(),
+        eqln_codegen::equations::Form::Num(n) if n.value == 0.0 => 0,
+        _ => 1,
+    }
+}
+
+/// `--expanded`: the paper's eq. 8 form, every product of sums multiplied out.
+fn expanded(
+    args: &ShowArgs,
+    model: &Model,
+    dag: &Dag,
+    region: &[Interval],
+    names: &Names,
+    format: Format,
+    notes: &mut Vec<String>,
+) -> Result<String> {
+    let expansion = expand(dag).map_err(|_| {
         anyhow!(
             "{}: the expanded equations would have more than {} terms",
             args.model.display(),
             eqln_core::expr::poly::MAX_TERMS
         )
     })?;
-    let shown = match args.digits {
-        Some(d) => expansion.rounded_over(d, &region),
+    let digits = match args.digits {
+        Some(Digits::Fixed(d)) => Some(d),
+        Some(Digits::Auto) => bail!("--digits auto works on the factored form; drop --expanded"),
+        None => None,
+    };
+    let shown = match digits {
+        Some(d) => expansion.rounded_over(d, region),
         None => expansion.clone(),
     };
-    let printed = print(
-        &shown,
-        &Names {
-            inputs: names.clone(),
-            outputs: model.outputs.clone(),
-        },
-        format,
-    );
-    // `eqln show … | head` closes the pipe early: a write error, which main treats as success,
-    // rather than print!'s panic.
-    let mut out = std::io::stdout().lock();
-    write!(out, "{printed}")?;
-    // Diagnostics go to stdout for text, to stderr otherwise, so LaTeX and SymPy stay clean.
-    let mut notes = Vec::new();
+    let printed = print(&shown, names, format);
     notes.push(format!(
         "terms: {}",
         model
@@ -68,25 +257,15 @@ pub fn run(args: ShowArgs) -> Result<ExitCode> {
             .collect::<Vec<_>>()
             .join(", ")
     ));
-    if let Some(d) = args.digits {
-        let (dev, n) = max_deviation(&model, &shown, &region);
+    if let Some(d) = digits {
+        let (dev, n) = max_deviation(model, &shown, region);
         notes.push(format!(
             "rounded to {d} significant digits: max |deviation| from the network {dev:.3e} \
              ({n} grid points over {})",
-            describe(&names, &region)
+            describe(&names.inputs, region)
         ));
     }
-    if args.bounds {
-        notes.extend(bounds_report(&model, &dag, &names, &region));
-    }
-    for line in notes {
-        if format == Format::Text {
-            writeln!(out, "{line}")?;
-        } else {
-            eqln_cli::exit::tell(&line);
-        }
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok(printed)
 }
 
 /// `--pareto`: every network's front, one candidate per block with its scores and equation.
@@ -165,24 +344,28 @@ fn pareto(model: &Model, args: &ShowArgs, format: Format) -> Result<ExitCode> {
                 }],
                 ..model.clone()
             };
-            match expand(&model_dag(&single)) {
-                Ok(x) => {
-                    let shown = x.rounded_over(args.digits.unwrap_or(3), &model.input_region());
-                    let text = print(
-                        &shown,
-                        &Names {
-                            inputs: inputs.clone(),
-                            outputs: names.clone(),
-                        },
-                        format,
-                    );
-                    // Indented for text; LaTeX and SymPy stay as they would be pasted.
-                    let indent = if format == Format::Text { "     " } else { "" };
-                    for line in text.lines() {
-                        writeln!(out, "{indent}{line}")?;
-                    }
-                }
-                Err(_) => writeln!(out, "     (too large to expand)")?,
+            let digits = match args.digits {
+                Some(Digits::Fixed(d)) => d,
+                _ => 3,
+            };
+            let Shown { form, .. } = shown(
+                &model_dag(&single),
+                &model.input_region(),
+                Some(digits),
+                !args.no_snap,
+            );
+            let text = print_readable(
+                &form,
+                &Names {
+                    inputs: inputs.clone(),
+                    outputs: names.clone(),
+                },
+                format,
+            );
+            // Indented for text; LaTeX and SymPy stay as they would be pasted.
+            let indent = if format == Format::Text { "     " } else { "" };
+            for line in text.lines() {
+                writeln!(out, "{indent}{line}")?;
             }
         }
     }

@@ -147,26 +147,33 @@ fn edge_score(model: &Model) -> Option<f64> {
         .try_fold(0.0f64, |worst, s| s.map(|s| worst.max(s)))
 }
 
-/// The printed equations: expanded terms, the text at 4 significant digits, and the SymPy
-/// script at full precision.
+/// The printed equations: the number of expanded terms (`None` when the expansion is too
+/// large), the text at 4 significant digits, and the SymPy script at full precision with
+/// recognised constants.
 fn equations(model: &Model) -> (Option<usize>, String, Option<String>) {
-    let Ok(e) = expand(&model_dag(model)) else {
-        return (None, "(too large to expand)".into(), None);
-    };
-    let terms = e.outputs.iter().map(|p| p.terms.len()).sum();
+    use eqln_codegen::equations::{print_readable, shown, Format, Names};
+    let dag = model_dag(model);
+    let terms = expand(&dag)
+        .ok()
+        .map(|e| e.outputs.iter().map(|p| p.terms.len()).sum());
     let mut inputs = model.params.clone();
     inputs.push(model.time.clone());
-    let names = eqln_codegen::equations::Names {
+    let names = Names {
         inputs,
         outputs: model.outputs.clone(),
     };
-    let text = eqln_codegen::equations::print(
-        &e.rounded_over(4, &model.input_region()),
+    let region = model.input_region();
+    let text = print_readable(
+        &shown(&dag, &region, Some(4), true).form,
         &names,
-        eqln_codegen::equations::Format::Text,
+        Format::Text,
     );
-    let sympy = eqln_codegen::equations::print(&e, &names, eqln_codegen::equations::Format::Sympy);
-    (Some(terms), text, Some(sympy))
+    let sympy = print_readable(
+        &shown(&dag, &region, None, true).form,
+        &names,
+        Format::Sympy,
+    );
+    (terms, text, Some(sympy))
 }
 
 /// The SRBench check of `result`'s equations against `law` with `zoo/srbench.py`.

@@ -2,6 +2,24 @@
 //! (`align`-ready) and SymPy-parsable Python. One term order for all three: the polynomial part
 //! by falling degree, then the constant, then the terms with a function atom (eq. 8's order).
 
+mod form;
+mod known;
+mod outward;
+mod proof;
+mod readable;
+mod render;
+mod tidy;
+
+pub use form::{Form, Num, Readable};
+pub use known::{recognise, Known, Symbol, SNAP_TOLERANCE};
+pub use proof::{proven_deviation, PROOF_CELLS};
+pub use readable::readable;
+pub use render::print_readable;
+pub use tidy::{
+    fewest_digits, ranges, sample_points, sampled_deviation, shown, snapped, without_small_terms,
+    Shown, Snap, SAMPLE_POINTS,
+};
+
 use eqln_core::expr::poly::{Atom, Expansion, Monomial, Poly};
 use eqln_core::expr::Func;
 
@@ -121,12 +139,30 @@ fn python_identifiers(names: &Names) -> (Vec<String>, Vec<String>) {
 
 /// Python keywords and the names the SymPy script itself binds: a name equal to one gets a
 /// trailing `_`.
-const PYTHON_RESERVED: [&str; 44] = [
+const PYTHON_RESERVED: [&str; 47] = [
     "False", "None", "True", "and", "as", "assert", "async", "await", "break", "class", "continue",
     "def", "del", "elif", "else", "except", "finally", "for", "from", "global", "if", "import",
     "in", "is", "lambda", "nonlocal", "not", "or", "pass", "raise", "return", "try", "while",
     "with", "yield", "symbols", "sin", "cos", "exp", "sech", "tanh", "outputs", "inputs", "sqrt",
+    "pi", "E", "Rational",
 ];
+
+/// `v` in `format`: the shortest round-trip text, so the rounded form prints as typed and the
+/// exact form exactly; exponent form for very small or large magnitudes.
+fn number(v: f64, format: Format) -> String {
+    let s = if v != 0.0 && !(1e-4..1e16).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    };
+    match format {
+        Format::Latex if s.contains('e') => {
+            let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+            format!("{m} \\cdot 10^{{{e}}}")
+        }
+        _ => s,
+    }
+}
 
 struct Printer<'a> {
     atoms: &'a [Atom],
@@ -138,20 +174,7 @@ struct Printer<'a> {
 
 impl Printer<'_> {
     fn number(&self, v: f64) -> String {
-        // Shortest round-trip text, so the rounded form prints as typed and the exact form
-        // exactly; exponent form for very small or large magnitudes.
-        let s = if v != 0.0 && !(1e-4..1e16).contains(&v.abs()) {
-            format!("{v:e}")
-        } else {
-            format!("{v}")
-        };
-        match self.format {
-            Format::Latex if s.contains('e') => {
-                let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
-                format!("{m} \\cdot 10^{{{e}}}")
-            }
-            _ => s,
-        }
+        number(v, self.format)
     }
 
     fn atom(&self, a: usize) -> String {
@@ -278,11 +301,38 @@ pub fn print(e: &Expansion, names: &Names, format: Format) -> String {
         format,
         python_inputs,
     };
+    let outputs: Vec<String> = e.outputs.iter().map(|p| pr.poly(p)).collect();
+    layout(
+        names,
+        format,
+        &pr.python_inputs,
+        &python_outputs,
+        &outputs,
+        &[],
+    )
+}
+
+/// The printed page: one line per output (`name = expression`) and the named definitions,
+/// under `where` in text and LaTeX, as assignments before the outputs in a SymPy script.
+fn layout(
+    names: &Names,
+    format: Format,
+    python_inputs: &[String],
+    python_outputs: &[String],
+    outputs: &[String],
+    defs: &[(String, String)],
+) -> String {
     let mut out = String::new();
     match format {
         Format::Text => {
-            for (name, p) in names.outputs.iter().zip(&e.outputs) {
-                out.push_str(&format!("{name} = {}\n", pr.poly(p)));
+            for (name, e) in names.outputs.iter().zip(outputs) {
+                out.push_str(&format!("{name} = {e}\n"));
+            }
+            if !defs.is_empty() {
+                out.push_str("where\n");
+                for (name, d) in defs {
+                    out.push_str(&format!("  {name} = {d}\n"));
+                }
             }
         }
         Format::Latex => {
@@ -292,45 +342,58 @@ pub fn print(e: &Expansion, names: &Names, format: Format) -> String {
                 .map(|n| latex_name(n))
                 .collect::<Vec<_>>()
                 .join(", ");
-            let lines: Vec<String> = names
+            let mut lines: Vec<String> = names
                 .outputs
                 .iter()
-                .zip(&e.outputs)
-                .map(|(name, p)| format!("{}({args}) &= {}", latex_name(name), pr.poly(p)))
+                .zip(outputs)
+                .map(|(name, e)| format!("{}({args}) &= {e}", latex_name(name)))
                 .collect();
+            for (k, (name, d)) in defs.iter().enumerate() {
+                let lead = if k == 0 { "\\text{where } " } else { "" };
+                lines.push(format!("{lead}{name} &= {d}"));
+            }
             out.push_str(&lines.join(" \\\\\n"));
             out.push('\n');
         }
         Format::Sympy => {
-            let ids = &pr.python_inputs;
-            out.push_str("from sympy import symbols, sin, cos, exp, sech, tanh, sqrt\n\n");
-            // Say which model name each respelt identifier stands for.
-            for (name, id) in names
-                .inputs
-                .iter()
-                .chain(&names.outputs)
-                .zip(ids.iter().chain(&python_outputs))
-            {
-                if name != id {
-                    out.push_str(&format!(
-                        "# {id} is the model's {}\n",
-                        crate::escape::comment_text(&format!("\"{name}\""))
-                    ));
-                }
+            out.push_str(&sympy_preamble(names, python_inputs, python_outputs));
+            for (name, d) in defs {
+                out.push_str(&format!("{name} = {d}\n"));
             }
-            out.push_str(&format!(
-                "{} = symbols(\"{}\")\n",
-                ids.join(", ") + if ids.len() == 1 { "," } else { "" },
-                ids.join(" ")
-            ));
-            let outs = &python_outputs;
-            for (name, p) in outs.iter().zip(&e.outputs) {
-                out.push_str(&format!("{name} = {}\n", pr.poly(p)));
+            for (name, e) in python_outputs.iter().zip(outputs) {
+                out.push_str(&format!("{name} = {e}\n"));
             }
-            out.push_str(&format!("outputs = [{}]\n", outs.join(", ")));
-            out.push_str(&format!("inputs = [{}]\n", ids.join(", ")));
+            out.push_str(&format!("outputs = [{}]\n", python_outputs.join(", ")));
+            out.push_str(&format!("inputs = [{}]\n", python_inputs.join(", ")));
         }
     }
+    out
+}
+
+/// The head of a SymPy script: the imports, which model name each respelt identifier stands
+/// for, and the input symbols.
+fn sympy_preamble(names: &Names, inputs: &[String], outputs: &[String]) -> String {
+    let mut out = String::from(
+        "from sympy import symbols, sin, cos, exp, sech, tanh, sqrt, pi, E, Rational\n\n",
+    );
+    for (name, id) in names
+        .inputs
+        .iter()
+        .chain(&names.outputs)
+        .zip(inputs.iter().chain(outputs))
+    {
+        if name != id {
+            out.push_str(&format!(
+                "# {id} is the model's {}\n",
+                crate::escape::comment_text(&format!("\"{name}\""))
+            ));
+        }
+    }
+    out.push_str(&format!(
+        "{} = symbols(\"{}\")\n",
+        inputs.join(", ") + if inputs.len() == 1 { "," } else { "" },
+        inputs.join(" ")
+    ));
     out
 }
 
@@ -350,3 +413,6 @@ fn latex_call(f: Func, inner: &str) -> String {
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod readable_tests;

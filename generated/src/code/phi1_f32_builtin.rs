@@ -5,12 +5,12 @@
 /// - feature range g1 in [0.085, 0.4]
 /// - time s in [0, 1]
 ///
-/// Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
+/// Equations (constants rounded to 4 significant digits or recognised, terms under 1e-7 of their sum over the feature range left out):
 ///
 /// ```text
-/// x = −0.1736·s + 0.57
-/// y = 0.9848·s − 0.41
-/// z = 1.9·γ₁·exp(−11.34·s² + 11.34·s − 2.834)
+/// x = −sin(10°)·s + 0.57
+/// y = cos(10°)·s − 0.41
+/// z = γ₁·exp(−(s − 0.5)²/(2·0.21²))/(0.21·√(2π))
 /// ```
 ///
 /// Max |traj - network| / max(1, |network|) = 1.7e-7, measured at export over 10000 grid points of the feature range x time.

@@ -7,12 +7,12 @@
 /// - feature range g2 in [-0.6, -0.3]
 /// - time s in [0, 1]
 ///
-/// Equations (constants rounded to 4 significant digits, terms under 1e-7 of their sum over the feature range left out):
+/// Equations (constants rounded to 4 significant digits or recognised, terms under 1e-7 of their sum over the feature range left out):
 ///
 /// ```text
-/// x = 0.1736·γ₂·s − 0.08682·s + 0.57
-/// y = −0.9848·γ₂·s + 0.4924·s − 0.41
-/// z = 3.325·γ₁·exp(−34.72·γ₂²·s² + 34.72·γ₂·s² − 34.72·γ₂·s − 8.681·s² + 17.36·s − 8.681)
+/// x = sin(10°)·(γ₂ − 0.5)·s + 0.57
+/// y = −cos(10°)·(γ₂ − 0.5)·s − 0.41
+/// z = γ₁·exp(−(γ₂·s − 0.5·s + 0.5)²/(2·0.12²))/(0.12·√(2π))
 /// ```
 ///
 /// Max |traj - network| / max(1, |network|) = 5.6e-16, measured at export over 9261 grid points of the feature range x time.

@@ -4,11 +4,10 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use eqln_codegen::equations::{print, Format, Names};
+use eqln_codegen::equations::{print_readable, shown, Format, Names};
 use eqln_core::baselines::cnmp::LossPoint;
 use eqln_core::data::{BuiltinTask, Task};
 use eqln_core::expr::model_dag;
-use eqln_core::expr::poly::expand;
 use eqln_core::model::Model;
 use eqln_core::train::Preset;
 
@@ -68,15 +67,12 @@ fn equation(model: &Model) -> Option<String> {
         inputs: vec!["g".into(), "t".into()],
         outputs: vec!["f".into()],
     };
-    expand(&model_dag(model)).ok().map(|e| {
-        print(
-            &e.rounded_over(3, &model.input_region()),
-            &names,
-            Format::Text,
-        )
-        .trim_end()
-        .to_string()
-    })
+    let shown = shown(&model_dag(model), &model.input_region(), Some(3), true);
+    Some(
+        print_readable(&shown.form, &names, Format::Text)
+            .trim_end()
+            .to_string(),
+    )
 }
 
 fn table(out: &mut String, r: &TaskResult) {
