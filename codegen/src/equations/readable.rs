@@ -52,7 +52,26 @@ pub fn readable(dag: &Dag) -> Readable {
         let form = match poly.as_ref().filter(|p| p.len() <= MAX_EXPANDED_TERMS) {
             Some(p) if matches!(node, Node::Sum(..) | Node::Product(_)) => {
                 let expanded = expanded(p, &forms);
-                if expanded.cost() < structural.cost() {
+                // A sum whose polynomial terms expand into like terms is one polynomial the
+                // network happened to split: it reads best as that polynomial (beside plain
+                // function terms), if not much longer.
+                let input = |a: u32| matches!(dag.nodes()[a as usize], Node::Input(_));
+                let polynomial = p.keys().all(|m| {
+                    m.iter().all(|&(a, _)| input(a)) || matches!(m.as_slice(), [(_, 1)])
+                });
+                let merges = match node {
+                    Node::Sum(terms, k) if polynomial => {
+                        let parts: usize = terms
+                            .iter()
+                            .map(|(id, _)| polys[id.0 as usize].as_ref().map_or(0, Poly::len))
+                            .sum::<usize>()
+                            + usize::from(k.0 != 0.0);
+                        p.len() < parts
+                    }
+                    _ => false,
+                };
+                let (e, st) = (expanded.cost(), structural.cost());
+                if e < st || (merges && 2 * e <= 3 * st) {
                     expanded
                 } else {
                     structural

@@ -223,3 +223,20 @@ fn fewest_digits_stay_within_the_tolerance() {
         }
     }
 }
+
+#[test]
+fn a_polynomial_the_network_split_across_terms_prints_expanded() {
+    // −0.064·(γ + 0.25·t − 2/3)·(γ + 1.5·t) + 0.21333·γ + sin(t): the toy law's polynomial,
+    // as one training run factored it.
+    let d = dag_of(|d, g, t| {
+        let a = d.sum(&[(g, 1.0), (t, 0.25)], -2.0 / 3.0);
+        let b = d.sum(&[(g, 1.0), (t, 1.5)], 0.0);
+        let p = d.product(&[(a, 1), (b, 1)]);
+        let s = d.apply(Func::Sin, t);
+        vec![d.sum(&[(p, -0.064), (g, 0.256 - 0.064 * 2.0 / 3.0), (s, 1.0)], 0.0)]
+    });
+    assert_eq!(
+        text(&d, Some(3), &["f"]),
+        "f = −0.064·γ₁² − 0.112·γ₁·s − 0.024·s² + 0.256·γ₁ + 0.064·s + sin(s)\n"
+    );
+}
