@@ -281,9 +281,36 @@ fn check_finite(model: &Model, plan: &Plan, precision: Precision) -> Result<(), 
     }
 }
 
+/// Largest proven difference, as a fraction of an output's range over the feature box × time
+/// range (at least 1), at which the code computes the factored form instead of the network's
+/// own DAG: round-off.
+const FACTORED_TOLERANCE: f64 = 1e-12;
+
+/// The DAG the code computes: the factored form `eqln show --no-snap` prints (every number as
+/// computed, so still the network's) when it has fewer nodes than the network's DAG and is
+/// proven equal to it to round-off ([`FACTORED_TOLERANCE`]) over the feature box × time range;
+/// the network's own DAG otherwise.
+pub fn code_dag(model: &Model) -> eqln_core::expr::Dag {
+    use crate::equations::{proven_deviation, ranges, sample_points, shown, SAMPLE_POINTS};
+    let network = model_dag(model);
+    let region = model.input_region();
+    let factored = shown(&network, &region, None, false).form;
+    let range = ranges(&network, &sample_points(&region, SAMPLE_POINTS));
+    let close = proven_deviation(&factored, &region)
+        .iter()
+        .zip(&range)
+        .all(|(b, r)| *b <= FACTORED_TOLERANCE * r.max(1.0));
+    let dag = factored.to_dag(network.inputs);
+    if close && dag.len() < network.len() {
+        dag
+    } else {
+        network
+    }
+}
+
 /// The plan and backend options for `model`.
 fn prepare(model: &Model, opts: &ExportOptions) -> Result<(Plan, ValidOptions), CodegenError> {
-    let plan = Plan::new(&model_dag(model), opts.derivatives)
+    let plan = Plan::new(&code_dag(model), opts.derivatives)
         .map_err(|e| CodegenError::Unsupported(e.0))?;
     if !opts.clamp {
         check_finite(model, &plan, opts.precision)?;

@@ -19,19 +19,19 @@
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 9 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 4 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0x600b413cd1ed870
+#define EQLN_TRAJ_PAIR 0xe2fb785fffe9d89
 
 #ifdef __cplusplus
 extern "C" {

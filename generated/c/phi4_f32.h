@@ -14,18 +14,18 @@
  * z = (γ₁ + 0.15)·sin(π·s/2)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.8e-7, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.6e-7, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 9 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - eval_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 4 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - eval_dt2: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #ifndef EQLN_TRAJ_H
 #define EQLN_TRAJ_H
@@ -178,108 +178,98 @@ static inline float eqln_cos(float x) {
 }
 
 static inline void traj(const float gamma[1], float t, float out[3]) {
-    const float v0 = 1.5707964f - 1.5707964f * t;
-    const float v1 = eqln_sin(v0);
-    const float v2 = -0.30995753f - 2.0663836f * gamma[0];
-    const float v3 = 0.36092153f - 0.36092153f * v1;
-    const float v4 = v2 * v3;
-    const float v5 = -1.340838f * v4;
-    const float v6 = -1.5707964f * t;
-    const float v7 = eqln_sin(v6);
-    const float v8 = -0.27971134f - 1.8647423f * gamma[0];
-    const float v9 = v7 * v8;
-    const float v10 = 0.53626716f * v9;
+    const float v0 = 0.15f + gamma[0];
+    const float v1 = 1.5707964f * t;
+    const float v2 = eqln_cos(v1);
+    const float v3 = 1.0f - v2;
+    const float v4 = v0 * v3;
+    const float v5 = 0.15f + gamma[0];
+    const float v6 = eqln_sin(v1);
+    const float v7 = v5 * v6;
     out[0] = 0.0f;
-    out[1] = v5;
-    out[2] = v10;
+    out[1] = v4;
+    out[2] = v7;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt(const float gamma[1], float t, float out[3]) {
-    const float v0 = 1.5707964f - 1.5707964f * t;
-    const float v1 = -0.30995753f - 2.0663836f * gamma[0];
-    const float v2 = -1.5707964f * t;
-    const float v3 = -0.27971134f - 1.8647423f * gamma[0];
-    const float v4 = eqln_cos(v0);
-    const float v5 = v1 * v4;
-    const float v6 = -0.7601669f * v5;
-    const float v7 = eqln_cos(v2);
-    const float v8 = v3 * v7;
-    const float v9 = -0.84236646f * v8;
+    const float v0 = 0.15f + gamma[0];
+    const float v1 = 1.5707964f * t;
+    const float v2 = eqln_cos(v1);
+    const float v3 = 0.15f + gamma[0];
+    const float v4 = eqln_sin(v1);
+    const float v5 = v0 * v4;
+    const float v6 = 1.5707964f * v5;
+    const float v7 = v2 * v3;
+    const float v8 = 1.5707964f * v7;
     out[0] = 0.0f;
     out[1] = v6;
-    out[2] = v9;
+    out[2] = v8;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt2(const float gamma[1], float t, float out[3]) {
-    const float v0 = 1.5707964f - 1.5707964f * t;
-    const float v1 = eqln_sin(v0);
-    const float v2 = -0.30995753f - 2.0663836f * gamma[0];
-    const float v3 = -1.5707964f * t;
-    const float v4 = eqln_sin(v3);
-    const float v5 = -0.27971134f - 1.8647423f * gamma[0];
-    const float v6 = v4 * v5;
-    const float v7 = v1 * v2;
-    const float v8 = -1.1940674f * v7;
-    const float v9 = -1.3231862f * v6;
+    const float v0 = 0.15f + gamma[0];
+    const float v1 = 1.5707964f * t;
+    const float v2 = eqln_cos(v1);
+    const float v3 = 0.15f + gamma[0];
+    const float v4 = eqln_sin(v1);
+    const float v5 = v3 * v4;
+    const float v6 = v0 * v2;
+    const float v7 = 2.467401f * v6;
+    const float v8 = -2.467401f * v5;
     out[0] = 0.0f;
-    out[1] = v8;
-    out[2] = v9;
+    out[1] = v7;
+    out[2] = v8;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 static inline void traj_init(traj_state *state, const float gamma[1]) {
-    const float v0 = -0.30995753f - 2.0663836f * gamma[0];
-    const float v1 = -0.27971134f - 1.8647423f * gamma[0];
+    const float v0 = 0.15f + gamma[0];
+    const float v1 = 0.15f + gamma[0];
     state->s[0] = v0;
     state->s[1] = v1;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 static inline void traj_eval(const traj_state *state, float t, float out[3]) {
-    const float v0 = 1.5707964f - 1.5707964f * t;
-    const float v1 = eqln_sin(v0);
-    const float v2 = 0.36092153f - 0.36092153f * v1;
+    const float v0 = 1.5707964f * t;
+    const float v1 = eqln_cos(v0);
+    const float v2 = 1.0f - v1;
     const float v3 = state->s[0] * v2;
-    const float v4 = -1.340838f * v3;
-    const float v5 = -1.5707964f * t;
-    const float v6 = eqln_sin(v5);
-    const float v7 = v6 * state->s[1];
-    const float v8 = 0.53626716f * v7;
+    const float v4 = eqln_sin(v0);
+    const float v5 = state->s[1] * v4;
     out[0] = 0.0f;
-    out[1] = v4;
-    out[2] = v8;
+    out[1] = v3;
+    out[2] = v5;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) {
-    const float v0 = 1.5707964f - 1.5707964f * t;
-    const float v1 = -1.5707964f * t;
-    const float v2 = eqln_cos(v0);
+    const float v0 = 1.5707964f * t;
+    const float v1 = eqln_cos(v0);
+    const float v2 = eqln_sin(v0);
     const float v3 = state->s[0] * v2;
-    const float v4 = -0.7601669f * v3;
-    const float v5 = eqln_cos(v1);
-    const float v6 = state->s[1] * v5;
-    const float v7 = -0.84236646f * v6;
+    const float v4 = 1.5707964f * v3;
+    const float v5 = v1 * state->s[1];
+    const float v6 = 1.5707964f * v5;
     out[0] = 0.0f;
     out[1] = v4;
-    out[2] = v7;
+    out[2] = v6;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt2(const traj_state *state, float t, float out[3]) {
-    const float v0 = 1.5707964f - 1.5707964f * t;
-    const float v1 = eqln_sin(v0);
-    const float v2 = -1.5707964f * t;
-    const float v3 = eqln_sin(v2);
-    const float v4 = v3 * state->s[1];
-    const float v5 = v1 * state->s[0];
-    const float v6 = -1.1940674f * v5;
-    const float v7 = -1.3231862f * v4;
+    const float v0 = 1.5707964f * t;
+    const float v1 = eqln_cos(v0);
+    const float v2 = eqln_sin(v0);
+    const float v3 = state->s[1] * v2;
+    const float v4 = state->s[0] * v1;
+    const float v5 = 2.467401f * v4;
+    const float v6 = -2.467401f * v3;
     out[0] = 0.0f;
-    out[1] = v6;
-    out[2] = v7;
+    out[1] = v5;
+    out[2] = v6;
 }
 
 /* Whether gamma lies in the training box (outside it the model extrapolates). */

@@ -7,7 +7,7 @@ use std::f64::consts::FRAC_PI_2;
 use std::ops::{Add, Div, Mul};
 
 use eqln_core::domain::Interval;
-use eqln_core::expr::Func;
+use eqln_core::expr::{Dag, Func, Id};
 
 use super::known::Known;
 use super::outward::{next_up, outward};
@@ -251,6 +251,35 @@ impl Form {
         }
     }
 
+    /// Adds the form, as printed (every number at its printed value), to `dag` through its
+    /// normalising constructors, `defs` holding the ids of the definitions.
+    pub fn add_to(&self, dag: &mut Dag, defs: &[Id]) -> Id {
+        match self {
+            Form::Num(n) => dag.constant_node(n.value),
+            Form::Input(i) => dag.input(*i),
+            Form::Def(k) => defs[*k],
+            Form::Sum(ts) => {
+                let terms: Vec<(Id, f64)> = ts.iter().map(|t| (t.add_to(dag, defs), 1.0)).collect();
+                dag.sum(&terms, 0.0)
+            }
+            Form::Product(fs) => {
+                let factors: Vec<(Id, i32)> =
+                    fs.iter().map(|(f, p)| (f.add_to(dag, defs), *p)).collect();
+                dag.product(&factors)
+            }
+            Form::Call(f, a) => {
+                let a = a.add_to(dag, defs);
+                dag.apply(*f, a)
+            }
+            Form::Spread(q, w) => {
+                let q = q.add_to(dag, defs);
+                let q2 = dag.product(&[(q, 2)]);
+                dag.sum(&[(q2, 1.0 / (2.0 * w.value * w.value))], 0.0)
+            }
+            Form::Normal(w) => dag.constant_node(1.0 / (w.value * SQRT_TAU)),
+        }
+    }
+
     /// Calls `f` on every number of the form, in print order.
     pub fn for_each_num(&mut self, f: &mut impl FnMut(&mut Num)) {
         match self {
@@ -304,6 +333,23 @@ impl Readable {
     pub fn output_values(&self, inputs: &[f64]) -> Vec<f64> {
         let defs = self.def_values(inputs);
         self.outputs.iter().map(|o| o.eval(inputs, &defs)).collect()
+    }
+
+    /// The printed equations as a DAG over `inputs` inputs, one root per output, nothing
+    /// unused kept.
+    pub fn to_dag(&self, inputs: usize) -> Dag {
+        let mut dag = Dag::new(inputs);
+        let mut ids = Vec::with_capacity(self.defs.len());
+        for d in &self.defs {
+            let id = d.add_to(&mut dag, &ids);
+            ids.push(id);
+        }
+        dag.roots = self
+            .outputs
+            .iter()
+            .map(|o| o.add_to(&mut dag, &ids))
+            .collect();
+        dag.compact()
     }
 
     /// Calls `f` on every number, definitions first, in print order.

@@ -56,9 +56,9 @@ pub fn readable(dag: &Dag) -> Readable {
                 // network happened to split: it reads best as that polynomial (beside plain
                 // function terms), if not much longer.
                 let input = |a: u32| matches!(dag.nodes()[a as usize], Node::Input(_));
-                let polynomial = p.keys().all(|m| {
-                    m.iter().all(|&(a, _)| input(a)) || matches!(m.as_slice(), [(_, 1)])
-                });
+                let polynomial = p
+                    .keys()
+                    .all(|m| m.iter().all(|&(a, _)| input(a)) || matches!(m.as_slice(), [(_, 1)]));
                 let merges = match node {
                     Node::Sum(terms, k) if polynomial => {
                         let parts: usize = terms

@@ -233,7 +233,10 @@ fn a_polynomial_the_network_split_across_terms_prints_expanded() {
         let b = d.sum(&[(g, 1.0), (t, 1.5)], 0.0);
         let p = d.product(&[(a, 1), (b, 1)]);
         let s = d.apply(Func::Sin, t);
-        vec![d.sum(&[(p, -0.064), (g, 0.256 - 0.064 * 2.0 / 3.0), (s, 1.0)], 0.0)]
+        vec![d.sum(
+            &[(p, -0.064), (g, 0.256 - 0.064 * 2.0 / 3.0), (s, 1.0)],
+            0.0,
+        )]
     });
     assert_eq!(
         text(&d, Some(3), &["f"]),

@@ -13,68 +13,63 @@
 /// z = (γ₁ + 0.15)·sin(π·s/2)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 1.8e-7, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 1.6e-7, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 9 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - eval_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - eval_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 4 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 3] {
-    let v0: f32 = 1.5707964 - 1.5707964 * t;
-    let v1: f32 = eqln_sin(v0);
-    let v2: f32 = -0.30995753 - 2.0663836 * gamma[0];
-    let v3: f32 = 0.36092153 - 0.36092153 * v1;
-    let v4: f32 = v2 * v3;
-    let v5: f32 = -1.340838 * v4;
-    let v6: f32 = -1.5707964 * t;
-    let v7: f32 = eqln_sin(v6);
-    let v8: f32 = -0.27971134 - 1.8647423 * gamma[0];
-    let v9: f32 = v7 * v8;
-    let v10: f32 = 0.53626716 * v9;
-    [0.0, v5, v10]
+    let v0: f32 = 0.15 + gamma[0];
+    let v1: f32 = 1.5707964 * t;
+    let v2: f32 = eqln_cos(v1);
+    let v3: f32 = 1.0 - v2;
+    let v4: f32 = v0 * v3;
+    let v5: f32 = 0.15 + gamma[0];
+    let v6: f32 = eqln_sin(v1);
+    let v7: f32 = v5 * v6;
+    [0.0, v4, v7]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 1], t: f32) -> [f32; 3] {
-    let v0: f32 = 1.5707964 - 1.5707964 * t;
-    let v1: f32 = -0.30995753 - 2.0663836 * gamma[0];
-    let v2: f32 = -1.5707964 * t;
-    let v3: f32 = -0.27971134 - 1.8647423 * gamma[0];
-    let v4: f32 = eqln_cos(v0);
-    let v5: f32 = v1 * v4;
-    let v6: f32 = -0.7601669 * v5;
-    let v7: f32 = eqln_cos(v2);
-    let v8: f32 = v3 * v7;
-    let v9: f32 = -0.84236646 * v8;
-    [0.0, v6, v9]
+    let v0: f32 = 0.15 + gamma[0];
+    let v1: f32 = 1.5707964 * t;
+    let v2: f32 = eqln_cos(v1);
+    let v3: f32 = 0.15 + gamma[0];
+    let v4: f32 = eqln_sin(v1);
+    let v5: f32 = v0 * v4;
+    let v6: f32 = 1.5707964 * v5;
+    let v7: f32 = v2 * v3;
+    let v8: f32 = 1.5707964 * v7;
+    [0.0, v6, v8]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f32; 1], t: f32) -> [f32; 3] {
-    let v0: f32 = 1.5707964 - 1.5707964 * t;
-    let v1: f32 = eqln_sin(v0);
-    let v2: f32 = -0.30995753 - 2.0663836 * gamma[0];
-    let v3: f32 = -1.5707964 * t;
-    let v4: f32 = eqln_sin(v3);
-    let v5: f32 = -0.27971134 - 1.8647423 * gamma[0];
-    let v6: f32 = v4 * v5;
-    let v7: f32 = v1 * v2;
-    let v8: f32 = -1.1940674 * v7;
-    let v9: f32 = -1.3231862 * v6;
-    [0.0, v8, v9]
+    let v0: f32 = 0.15 + gamma[0];
+    let v1: f32 = 1.5707964 * t;
+    let v2: f32 = eqln_cos(v1);
+    let v3: f32 = 0.15 + gamma[0];
+    let v4: f32 = eqln_sin(v1);
+    let v5: f32 = v3 * v4;
+    let v6: f32 = v0 * v2;
+    let v7: f32 = 2.467401 * v6;
+    let v8: f32 = -2.467401 * v5;
+    [0.0, v7, v8]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
@@ -99,8 +94,8 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f32; 1]) -> Self {
-        let v0: f32 = -0.30995753 - 2.0663836 * gamma[0];
-        let v1: f32 = -0.27971134 - 1.8647423 * gamma[0];
+        let v0: f32 = 0.15 + gamma[0];
+        let v1: f32 = 0.15 + gamma[0];
         let state = [v0, v1];
         Self { state }
     }
@@ -108,44 +103,39 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = 1.5707964 - 1.5707964 * t;
-        let v1: f32 = eqln_sin(v0);
-        let v2: f32 = 0.36092153 - 0.36092153 * v1;
+        let v0: f32 = 1.5707964 * t;
+        let v1: f32 = eqln_cos(v0);
+        let v2: f32 = 1.0 - v1;
         let v3: f32 = self.state[0] * v2;
-        let v4: f32 = -1.340838 * v3;
-        let v5: f32 = -1.5707964 * t;
-        let v6: f32 = eqln_sin(v5);
-        let v7: f32 = v6 * self.state[1];
-        let v8: f32 = 0.53626716 * v7;
-        [0.0, v4, v8]
+        let v4: f32 = eqln_sin(v0);
+        let v5: f32 = self.state[1] * v4;
+        [0.0, v3, v5]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = 1.5707964 - 1.5707964 * t;
-        let v1: f32 = -1.5707964 * t;
-        let v2: f32 = eqln_cos(v0);
+        let v0: f32 = 1.5707964 * t;
+        let v1: f32 = eqln_cos(v0);
+        let v2: f32 = eqln_sin(v0);
         let v3: f32 = self.state[0] * v2;
-        let v4: f32 = -0.7601669 * v3;
-        let v5: f32 = eqln_cos(v1);
-        let v6: f32 = self.state[1] * v5;
-        let v7: f32 = -0.84236646 * v6;
-        [0.0, v4, v7]
+        let v4: f32 = 1.5707964 * v3;
+        let v5: f32 = v1 * self.state[1];
+        let v6: f32 = 1.5707964 * v5;
+        [0.0, v4, v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = 1.5707964 - 1.5707964 * t;
-        let v1: f32 = eqln_sin(v0);
-        let v2: f32 = -1.5707964 * t;
-        let v3: f32 = eqln_sin(v2);
-        let v4: f32 = v3 * self.state[1];
-        let v5: f32 = v1 * self.state[0];
-        let v6: f32 = -1.1940674 * v5;
-        let v7: f32 = -1.3231862 * v4;
-        [0.0, v6, v7]
+        let v0: f32 = 1.5707964 * t;
+        let v1: f32 = eqln_cos(v0);
+        let v2: f32 = eqln_sin(v0);
+        let v3: f32 = self.state[1] * v2;
+        let v4: f32 = self.state[0] * v1;
+        let v5: f32 = 2.467401 * v4;
+        let v6: f32 = -2.467401 * v3;
+        [0.0, v5, v6]
     }
 }
 

@@ -18,63 +18,58 @@
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 11 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 4 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 9 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - eval_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - eval_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 4 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - eval_dt2: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
-    let v1: f64 = eqln_sin(v0);
-    let v2: f64 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
-    let v3: f64 = 0.3609215224053305 - 0.3609215224053305 * v1;
-    let v4: f64 = v2 * v3;
-    let v5: f64 = -1.3408379236776955 * v4;
-    let v6: f64 = -1.5707963267948966 * t;
-    let v7: f64 = eqln_sin(v6);
-    let v8: f64 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
-    let v9: f64 = v7 * v8;
-    let v10: f64 = 0.5362671332739503 * v9;
-    [0.0, v5, v10]
+    let v0: f64 = 0.14999999999999994 + gamma[0];
+    let v1: f64 = 1.5707963267948966 * t;
+    let v2: f64 = eqln_cos(v1);
+    let v3: f64 = 1.0 - v2;
+    let v4: f64 = v0 * v3;
+    let v5: f64 = 0.1500000000000001 + gamma[0];
+    let v6: f64 = eqln_sin(v1);
+    let v7: f64 = v5 * v6;
+    [0.0, v4, v7]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
-    let v1: f64 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
-    let v2: f64 = -1.5707963267948966 * t;
-    let v3: f64 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
-    let v4: f64 = eqln_cos(v0);
-    let v5: f64 = v1 * v4;
-    let v6: f64 = -0.7601668778096528 * v5;
-    let v7: f64 = eqln_cos(v2);
-    let v8: f64 = v3 * v7;
-    let v9: f64 = -0.8423664431275503 * v8;
-    [0.0, v6, v9]
+    let v0: f64 = 0.14999999999999994 + gamma[0];
+    let v1: f64 = 1.5707963267948966 * t;
+    let v2: f64 = eqln_cos(v1);
+    let v3: f64 = 0.1500000000000001 + gamma[0];
+    let v4: f64 = eqln_sin(v1);
+    let v5: f64 = v0 * v4;
+    let v6: f64 = 1.5707963267948966 * v5;
+    let v7: f64 = v2 * v3;
+    let v8: f64 = 1.5707963267948966 * v7;
+    [0.0, v6, v8]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
-    let v1: f64 = eqln_sin(v0);
-    let v2: f64 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
-    let v3: f64 = -1.5707963267948966 * t;
-    let v4: f64 = eqln_sin(v3);
-    let v5: f64 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
-    let v6: f64 = v4 * v5;
-    let v7: f64 = v1 * v2;
-    let v8: f64 = -1.1940673394145476 * v7;
-    let v9: f64 = -1.323186114680038 * v6;
-    [0.0, v8, v9]
+    let v0: f64 = 0.14999999999999994 + gamma[0];
+    let v1: f64 = 1.5707963267948966 * t;
+    let v2: f64 = eqln_cos(v1);
+    let v3: f64 = 0.1500000000000001 + gamma[0];
+    let v4: f64 = eqln_sin(v1);
+    let v5: f64 = v3 * v4;
+    let v6: f64 = v0 * v2;
+    let v7: f64 = 2.4674011002723395 * v6;
+    let v8: f64 = -2.4674011002723395 * v5;
+    [0.0, v7, v8]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
@@ -99,8 +94,8 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 1]) -> Self {
-        let v0: f64 = -0.30995753155958206 - 2.066383543730548 * gamma[0];
-        let v1: f64 = -0.2797113428977813 - 1.8647422859852076 * gamma[0];
+        let v0: f64 = 0.14999999999999994 + gamma[0];
+        let v1: f64 = 0.1500000000000001 + gamma[0];
         let state = [v0, v1];
         Self { state }
     }
@@ -108,44 +103,39 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
-        let v1: f64 = eqln_sin(v0);
-        let v2: f64 = 0.3609215224053305 - 0.3609215224053305 * v1;
+        let v0: f64 = 1.5707963267948966 * t;
+        let v1: f64 = eqln_cos(v0);
+        let v2: f64 = 1.0 - v1;
         let v3: f64 = self.state[0] * v2;
-        let v4: f64 = -1.3408379236776955 * v3;
-        let v5: f64 = -1.5707963267948966 * t;
-        let v6: f64 = eqln_sin(v5);
-        let v7: f64 = v6 * self.state[1];
-        let v8: f64 = 0.5362671332739503 * v7;
-        [0.0, v4, v8]
+        let v4: f64 = eqln_sin(v0);
+        let v5: f64 = self.state[1] * v4;
+        [0.0, v3, v5]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
-        let v1: f64 = -1.5707963267948966 * t;
-        let v2: f64 = eqln_cos(v0);
+        let v0: f64 = 1.5707963267948966 * t;
+        let v1: f64 = eqln_cos(v0);
+        let v2: f64 = eqln_sin(v0);
         let v3: f64 = self.state[0] * v2;
-        let v4: f64 = -0.7601668778096528 * v3;
-        let v5: f64 = eqln_cos(v1);
-        let v6: f64 = self.state[1] * v5;
-        let v7: f64 = -0.8423664431275503 * v6;
-        [0.0, v4, v7]
+        let v4: f64 = 1.5707963267948966 * v3;
+        let v5: f64 = v1 * self.state[1];
+        let v6: f64 = 1.5707963267948966 * v5;
+        [0.0, v4, v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = 1.5707963267948966 - 1.5707963267948966 * t;
-        let v1: f64 = eqln_sin(v0);
-        let v2: f64 = -1.5707963267948966 * t;
-        let v3: f64 = eqln_sin(v2);
-        let v4: f64 = v3 * self.state[1];
-        let v5: f64 = v1 * self.state[0];
-        let v6: f64 = -1.1940673394145476 * v5;
-        let v7: f64 = -1.323186114680038 * v4;
-        [0.0, v6, v7]
+        let v0: f64 = 1.5707963267948966 * t;
+        let v1: f64 = eqln_cos(v0);
+        let v2: f64 = eqln_sin(v0);
+        let v3: f64 = self.state[1] * v2;
+        let v4: f64 = self.state[0] * v1;
+        let v5: f64 = 2.4674011002723395 * v4;
+        let v6: f64 = -2.4674011002723395 * v3;
+        [0.0, v5, v6]
     }
 }
 
