@@ -604,13 +604,21 @@ fn the_code_computes_the_factored_form_where_it_has_fewer_operations() {
     let model = Model::load(&root.join("generated/models/phi4.json")).unwrap();
     let network = eqln_core::expr::model_dag(&model);
     let code = eqln_codegen::export::code_dag(&model);
-    assert!(code.len() < network.len(), "{} vs {}", code.len(), network.len());
+    assert!(
+        code.len() < network.len(),
+        "{} vs {}",
+        code.len(),
+        network.len()
+    );
     let mut rng = ChaCha8Rng::seed_from_u64(4);
     for _ in 0..2000 {
         // Inside and well outside the feature box and time range.
         let x = [rng.random_range(-1.0..2.0), rng.random_range(-1.0..3.0)];
         for (a, b) in network.root_values(&x).iter().zip(code.root_values(&x)) {
-            assert!((a - b).abs() <= 1e-13 * a.abs().max(1.0), "at {x:?}: {a} vs {b}");
+            assert!(
+                (a - b).abs() <= 1e-13 * a.abs().max(1.0),
+                "at {x:?}: {a} vs {b}"
+            );
         }
     }
     // A model whose factored form is no cheaper keeps its network's DAG.

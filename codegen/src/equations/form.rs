@@ -390,8 +390,20 @@ impl Readable {
 impl std::ops::Mul for Num {
     type Output = Num;
 
-    /// `self · other`.
+    /// `self · other` (exact when either is exactly 1).
     fn mul(self, other: Num) -> Num {
+        if other.is_one() {
+            return Num {
+                known: None,
+                ..self
+            };
+        }
+        if self.is_one() {
+            return Num {
+                known: None,
+                ..other
+            };
+        }
         let [a, b] = self.exact;
         let [c, d] = other.exact;
         Num::from(

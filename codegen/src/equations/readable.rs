@@ -485,16 +485,23 @@ fn periodic(mut f: Func, arg: Form) -> Form {
     Form::Call(f, Box::new(sum(terms))).times(sign)
 }
 
-/// `exp(−k·q² + … + d)` as `e^d · exp(−q²/(2·w²) + …)`.
+/// `exp(−k·q² + … + d)` as `e^d · exp(−q²/(2·w²) + …)`, the square completed first where the
+/// argument has `a·x² + b·x`.
 fn exponential(arg: Form) -> Form {
     let mut amplitude = Num::new(1.0);
-    let mut terms = Vec::new();
+    let mut raw = Vec::new();
     for t in terms_of(arg) {
         let (c, rest) = t.split_coefficient();
         if rest.is_one() {
             amplitude = amplitude.mul(c.exp());
-            continue;
+        } else {
+            raw.push(Form::with_coefficient(c, rest));
         }
+    }
+    let (raw, left) = completed_square(raw);
+    let mut terms = Vec::with_capacity(raw.len());
+    for t in raw {
+        let (c, rest) = t.split_coefficient();
         match rest {
             Form::Product(fs) if c.value < 0.0 && fs.len() == 1 && fs[0].1 == 2 => {
                 let q = fs.into_iter().next().map(|x| x.0).unwrap_or_else(Form::one);
@@ -505,5 +512,46 @@ fn exponential(arg: Form) -> Form {
             rest => terms.push(Form::with_coefficient(c, rest)),
         }
     }
-    Form::Call(Func::Exp, Box::new(sum(terms))).times(amplitude)
+    Form::Call(Func::Exp, Box::new(sum(terms))).times(amplitude.mul(left))
+}
+
+/// `a·x² + b·x + …` (`a < 0`, one input `x`) as `−(x + b/(2a))²/(2·w²) + …` with
+/// `w = 1/√(−2a)`, and the factor `e^(−b²/(4a))` that completing the square leaves.
+fn completed_square(mut terms: Vec<Form>) -> (Vec<Form>, Num) {
+    let one = Num::new(1.0);
+    let square = terms.iter().position(|t| {
+        let (c, rest) = t.clone().split_coefficient();
+        c.value < 0.0
+            && matches!(&rest, Form::Product(fs) if matches!(fs.as_slice(), [(Form::Input(_), 2)]))
+    });
+    let Some(k) = square else {
+        return (terms, one);
+    };
+    let (a, rest) = terms[k].clone().split_coefficient();
+    let Form::Product(fs) = rest else {
+        return (terms, one);
+    };
+    let x = fs[0].0.clone();
+    let linear = terms
+        .iter()
+        .position(|t| t.clone().split_coefficient().1 == x);
+    let b = match linear {
+        Some(j) => terms[j].clone().split_coefficient().0,
+        None => Num::new(0.0),
+    };
+    // a·x² + b·x = a·(x + b/(2a))² − b²/(4a).
+    let two_a = a.mul(Num::new(2.0));
+    let shift = b.div(two_a);
+    let left = b.mul(b).div(a.mul(Num::new(-4.0)));
+    let q = sum(vec![x, Form::Num(shift)]);
+    let w = Num::new(1.0).div(a.mul(Num::new(-2.0)).sqrt());
+    let spread = Form::Spread(Box::new(q), w).times(Num::new(-1.0));
+    let mut drop = vec![k];
+    drop.extend(linear);
+    drop.sort_unstable();
+    for j in drop.into_iter().rev() {
+        terms.remove(j);
+    }
+    terms.push(spread);
+    (terms, left.exp())
 }

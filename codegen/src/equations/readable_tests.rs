@@ -243,3 +243,22 @@ fn a_polynomial_the_network_split_across_terms_prints_expanded() {
         "f = −0.064·γ₁² − 0.112·γ₁·s − 0.024·s² + 0.256·γ₁ + 0.064·s + sin(s)\n"
     );
 }
+
+#[test]
+fn an_expanded_quadratic_in_an_exponential_has_its_square_completed() {
+    // 1.9·γ₁·exp(−k·s² + k·s − k/4 + 0.1), k = 1/(2·0.21²): the square of a network that
+    // squared `s` and added the linear terms separately.
+    let k = 1.0 / (2.0 * 0.21f64 * 0.21);
+    let d = dag_of(|d, g, s| {
+        let s2 = d.product(&[(s, 2)]);
+        let arg = d.sum(&[(s2, -k), (s, k)], -k / 4.0 + 0.1);
+        let e = d.apply(Func::Exp, arg);
+        let p = d.product(&[(g, 1), (e, 1)]);
+        vec![d.sum(&[(p, 1.9)], 0.0)]
+    });
+    assert_eq!(
+        text(&d, Some(3), &["z"]),
+        "z = 2.1·γ₁·exp(−(s − 0.5)²/(2·0.21²))\n"
+    );
+    assert!(worst_difference(&readable(&d), &d) <= 1e-13);
+}
