@@ -2,6 +2,7 @@
 //! (`align`-ready) and SymPy-parsable Python. One term order for all three: the polynomial part
 //! by falling degree, then the constant, then the terms with a function atom (eq. 8's order).
 
+mod canonical;
 mod form;
 mod known;
 mod outward;
