@@ -7,7 +7,8 @@ use std::process::ExitCode;
 use anyhow::{anyhow, bail, Result};
 use eqln_codegen::equations::{
     fewest_digits, print, print_readable, proven_deviation, ranges, sample_points,
-    sampled_deviation, shown, without_small_terms, Format, Names, Shown, SAMPLE_POINTS,
+    sampled_deviation, shown, without_small_terms, Form, Format, Names, Num, Readable, Shown, Snap,
+    SAMPLE_POINTS,
 };
 use eqln_core::domain::{grid_points, Interval};
 use eqln_core::expr::interval::pieces_for;
@@ -106,94 +107,135 @@ fn factored(
         }
         _ => (form, None),
     };
-    let printed = print_readable(&form, names, format);
-    notes.push(format!(
-        "terms: {}",
-        names
-            .outputs
-            .iter()
-            .zip(&form.outputs)
-            .map(|(n, f)| format!("{n} {}", top_terms(f)))
-            .collect::<Vec<_>>()
-            .join(", ")
-    ));
-    let text_size = print_readable(&form, names, Format::Text).chars().count();
-    notes.push(format!(
-        "size: {text_size} characters printed for {} DAG nodes ({:.1} per node)",
-        dag.len(),
-        text_size as f64 / dag.len().max(1) as f64
-    ));
-    if !snaps.is_empty() {
-        // One entry per constant, with every number that was taken for it.
-        let mut grouped: Vec<(String, Vec<f64>)> = Vec::new();
-        for s in &snaps {
-            let name = constant_text(s, names);
-            match grouped.iter_mut().find(|(n, _)| *n == name) {
-                Some((_, was)) => was.push(s.was),
-                None => grouped.push((name, vec![s.was])),
-            }
-        }
-        let list: Vec<String> = grouped
-            .iter()
-            .map(|(name, was)| {
-                let was: Vec<String> = was.iter().map(f64::to_string).collect();
-                format!("{name} (was {})", was.join(", "))
-            })
-            .collect();
-        notes.push(format!(
-            "recognised constants (equal to round-off; --no-snap prints them as computed): {}",
-            list.join("; ")
-        ));
-    }
-    let describe_region = describe(&names.inputs, region);
+    notes.extend(size_notes(&form, dag, names));
+    notes.extend(snap_note(&snaps, names));
+    let place = describe(&names.inputs, region);
     if let Some(d) = fixed {
-        let grid = grid_points(region, per_dim(region.len()));
-        let dev = sampled_deviation(&form, dag, &grid);
-        let bound = proven_deviation(&form, region);
-        notes.push(format!(
-            "rounded to {d} significant digits: |deviation| from the network over {describe_region} \
-             (largest at {} grid points; proven bound):",
-            grid.len()
+        notes.extend(rounding_report(
+            d, &form, dag, region, &range, names, &place,
         ));
-        for (o, name) in names.outputs.iter().enumerate() {
-            notes.push(format!(
-                "  {name}: {:.3e} ({:.1e} of its range); proven ≤ {:.3e} ({:.1e} of its range)",
-                dev[o],
-                dev[o] / range[o],
-                bound[o],
-                bound[o] / range[o],
-            ));
-        }
     }
     if let Some((bound, tolerance)) = proof {
-        notes.push(format!(
-            "proven over {describe_region}: |deviation| from the network within {} of each output's range",
-            args.tolerance
+        notes.extend(proof_report(
+            args.tolerance,
+            &bound,
+            &tolerance,
+            names,
+            &place,
         ));
-        for ((name, b), tol) in names.outputs.iter().zip(&bound).zip(&tolerance) {
+    }
+    print_readable(&form, names, format)
+}
+
+/// The terms of every output, and the printed size against the DAG's.
+fn size_notes(form: &Readable, dag: &Dag, names: &Names) -> [String; 2] {
+    let terms = names
+        .outputs
+        .iter()
+        .zip(&form.outputs)
+        .map(|(n, f)| format!("{n} {}", top_terms(f)))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let size = print_readable(form, names, Format::Text).chars().count();
+    [
+        format!("terms: {terms}"),
+        format!(
+            "size: {size} characters printed for {} DAG nodes ({:.1} per node)",
+            dag.len(),
+            size as f64 / dag.len().max(1) as f64
+        ),
+    ]
+}
+
+/// The recognised constants, one entry per constant with every number taken for it.
+fn snap_note(snaps: &[Snap], names: &Names) -> Option<String> {
+    if snaps.is_empty() {
+        return None;
+    }
+    let mut grouped: Vec<(String, Vec<f64>)> = Vec::new();
+    for s in snaps {
+        let name = constant_text(s, names);
+        match grouped.iter_mut().find(|(n, _)| *n == name) {
+            Some((_, was)) => was.push(s.was),
+            None => grouped.push((name, vec![s.was])),
+        }
+    }
+    let list: Vec<String> = grouped
+        .iter()
+        .map(|(name, was)| {
+            let was: Vec<String> = was.iter().map(f64::to_string).collect();
+            format!("{name} (was {})", was.join(", "))
+        })
+        .collect();
+    Some(format!(
+        "recognised constants (equal to round-off; --no-snap prints them as computed): {}",
+        list.join("; ")
+    ))
+}
+
+/// `--digits N`: per output, the largest deviation on a grid and the proven bound.
+fn rounding_report(
+    digits: usize,
+    form: &Readable,
+    dag: &Dag,
+    region: &[Interval],
+    range: &[f64],
+    names: &Names,
+    place: &str,
+) -> Vec<String> {
+    let grid = grid_points(region, per_dim(region.len()));
+    let dev = sampled_deviation(form, dag, &grid);
+    let bound = proven_deviation(form, region);
+    let mut lines = vec![format!(
+        "rounded to {digits} significant digits: |deviation| from the network over {place} \
+         (largest at {} grid points; proven bound):",
+        grid.len()
+    )];
+    for (o, name) in names.outputs.iter().enumerate() {
+        lines.push(format!(
+            "  {name}: {:.3e} ({:.1e} of its range); proven ≤ {:.3e} ({:.1e} of its range)",
+            dev[o],
+            dev[o] / range[o],
+            bound[o],
+            bound[o] / range[o],
+        ));
+    }
+    lines
+}
+
+/// `--digits auto`: per output, the proven bound against its tolerance.
+fn proof_report(
+    fraction: f64,
+    bound: &[f64],
+    tolerance: &[f64],
+    names: &Names,
+    place: &str,
+) -> Vec<String> {
+    let mut lines = vec![format!(
+        "proven over {place}: |deviation| from the network within {fraction} of each output's range"
+    )];
+    for ((name, b), tol) in names.outputs.iter().zip(bound).zip(tolerance) {
+        if *tol <= f64::MIN_POSITIVE {
+            // An output that is 0 over the box has no range to be a fraction of.
+            lines.push(format!(
+                "  {name}: ≤ {b:.3e} (the output is 0 over the box)"
+            ));
+        } else {
             let verdict = if b <= tol {
                 ""
             } else {
                 ": NOT within the tolerance"
             };
-            if *tol <= f64::MIN_POSITIVE {
-                // An output that is 0 over the box has no range to be a fraction of.
-                notes.push(format!(
-                    "  {name}: ≤ {b:.3e} (the output is 0 over the box)"
-                ));
-            } else {
-                notes.push(format!(
-                    "  {name}: ≤ {b:.3e} (tolerance {tol:.3e}){verdict}"
-                ));
-            }
+            lines.push(format!(
+                "  {name}: ≤ {b:.3e} (tolerance {tol:.3e}){verdict}"
+            ));
         }
     }
-    printed
+    lines
 }
 
 /// A recognised constant as text prints it.
-fn constant_text(s: &eqln_codegen::equations::Snap, names: &Names) -> String {
-    use eqln_codegen::equations::{Form, Num, Readable};
+fn constant_text(s: &Snap, names: &Names) -> String {
     let one = Readable {
         defs: Vec::new(),
         outputs: vec![Form::Num(
@@ -212,10 +254,10 @@ fn constant_text(s: &eqln_codegen::equations::Snap, names: &Names) -> String {
 }
 
 /// Additive terms at the top of an output.
-fn top_terms(f: &eqln_codegen::equations::Form) -> usize {
+fn top_terms(f: &Form) -> usize {
     match f {
-        eqln_codegen::equations::Form::Sum(ts) => ts.iter().filter(|t| !t.prints_as_zero()).count(),
-        eqln_codegen::equations::Form::Num(n) if n.value == 0.0 => 0,
+        Form::Sum(ts) => ts.iter().filter(|t| !t.prints_as_zero()).count(),
+        Form::Num(n) if n.value == 0.0 => 0,
         _ => 1,
     }
 }
