@@ -599,7 +599,8 @@ fn accepted_f32_exports_are_finite_on_a_grid_over_the_box() {
 
 #[test]
 fn the_code_computes_the_factored_form_where_it_has_fewer_operations() {
-    // Φ4's y = (γ₁ + 0.15)·(1 − cos(π·s/2)): the network's DAG multiplies three scaled sums.
+    // Φ4's y = (γ₁ + 0.15)·(1 − cos(π·s/2)): the network's DAG multiplies three scaled sums;
+    // with 0.15 recognised, y and z share `γ₁ + 0.15`.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let model = Model::load(&root.join("generated/models/phi4.json")).unwrap();
     let network = eqln_core::expr::model_dag(&model);
@@ -621,11 +622,12 @@ fn the_code_computes_the_factored_form_where_it_has_fewer_operations() {
             );
         }
     }
-    // A model whose factored form is no cheaper keeps its network's DAG.
-    let toy = Model::load(&root.join("generated/models/toy.json")).unwrap();
-    let dag = eqln_core::expr::model_dag(&toy);
+    // A model whose factored form is no cheaper and has no constant to recognise keeps its
+    // network's DAG (an early training of the toy task).
+    let old = Model::load(&root.join("tests/data/toy-model.json")).unwrap();
+    let dag = eqln_core::expr::model_dag(&old);
     assert_eq!(
-        format!("{:?}", eqln_codegen::export::code_dag(&toy).nodes()),
+        format!("{:?}", eqln_codegen::export::code_dag(&old).nodes()),
         format!("{:?}", dag.nodes())
     );
 }

@@ -286,22 +286,32 @@ fn check_finite(model: &Model, plan: &Plan, precision: Precision) -> Result<(), 
 /// own DAG: round-off.
 const FACTORED_TOLERANCE: f64 = 1e-12;
 
-/// The DAG the code computes: the factored form `eqln show --no-snap` prints (every number as
-/// computed, so still the network's) when it has fewer nodes than the network's DAG and is
-/// proven equal to it to round-off ([`FACTORED_TOLERANCE`]) over the feature box × time range;
-/// the network's own DAG otherwise.
+/// Largest relative distance at which the code writes a number as the constant it is
+/// (`0.14999999999999994` as `0.15`): a few hundred ulps, so that the code stays the model
+/// file's function to round-off everywhere, not only over the box the proof covers. The
+/// printed equations recognise constants a thousand times further off.
+pub const CODE_SNAP_TOLERANCE: f64 = 1e-13;
+
+/// The DAG the code computes: the factored form `eqln show` prints, with only the constants
+/// that are such to [`CODE_SNAP_TOLERANCE`] recognised and no term left out, when it has
+/// fewer DAG nodes than the network's (or as many, with a constant recognised) and is proven
+/// equal to it to round-off ([`FACTORED_TOLERANCE`]) over the feature box × time range; the
+/// network's own DAG otherwise.
 pub fn code_dag(model: &Model) -> eqln_core::expr::Dag {
-    use crate::equations::{proven_deviation, ranges, sample_points, shown, SAMPLE_POINTS};
+    use crate::equations::{
+        proven_deviation, ranges, readable, sample_points, snapped_within, SAMPLE_POINTS,
+    };
     let network = model_dag(model);
     let region = model.input_region();
-    let factored = shown(&network, &region, None, false).form;
+    let (factored, snaps) = snapped_within(&readable(&network), CODE_SNAP_TOLERANCE);
     let range = ranges(&network, &sample_points(&region, SAMPLE_POINTS));
     let close = proven_deviation(&factored, &region)
         .iter()
         .zip(&range)
         .all(|(b, r)| *b <= FACTORED_TOLERANCE * r.max(1.0));
     let dag = factored.to_dag(network.inputs);
-    if close && dag.len() < network.len() {
+    let cheaper = dag.len() < network.len() || (dag.len() == network.len() && !snaps.is_empty());
+    if close && cheaper {
         dag
     } else {
         network

@@ -14,7 +14,7 @@
  * z = γ₁·exp(−(s − 0.5)²/(2·0.21²))/(0.21·√(2π))
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 3.3e-16, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
@@ -28,7 +28,7 @@
  * - eval_dt2: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi1.h"
-#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x189aac7cf147598
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x8e6d238e7dc3627
 #error "phi1.h is not the header exported with this source: export both again"
 #endif
 
@@ -40,11 +40,11 @@ const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
 void traj(const double gamma[1], double t, double out[3]) {
-    const double v0 = 0.57 - 0.17364817766693028 * t;
+    const double v0 = 0.57 - 0.17364817766693033 * t;
     const double v1 = -0.41 + 0.984807753012208 * t;
-    const double v2 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v2 = -0.5 + t;
     const double v3 = v2 * v2;
-    const double v4 = -v3;
+    const double v4 = -11.337868480725625 * v3;
     const double v5 = exp(v4);
     const double v6 = gamma[0] * v5;
     const double v7 = 1.8997251447687273 * v6;
@@ -55,28 +55,28 @@ void traj(const double gamma[1], double t, double out[3]) {
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[1], double t, double out[3]) {
-    const double v0 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v0 = -0.5 + t;
     const double v1 = v0 * v0;
-    const double v2 = -v1;
+    const double v2 = -11.337868480725625 * v1;
     const double v3 = exp(v2);
-    const double v4 = 11.337868480725627 - 22.675736961451253 * t;
+    const double v4 = 11.337868480725625 - 22.67573696145125 * t;
     const double v5 = gamma[0] * v3 * v4;
     const double v6 = 1.8997251447687273 * v5;
-    out[0] = -0.17364817766693028;
+    out[0] = -0.17364817766693033;
     out[1] = 0.984807753012208;
     out[2] = v6;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[1], double t, double out[3]) {
-    const double v0 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v0 = -0.5 + t;
     const double v1 = v0 * v0;
-    const double v2 = -v1;
+    const double v2 = -11.337868480725625 * v1;
     const double v3 = exp(v2);
     const double v4 = gamma[0] * v3;
-    const double v5 = 11.337868480725627 - 22.675736961451253 * t;
+    const double v5 = 11.337868480725625 - 22.67573696145125 * t;
     const double v6 = gamma[0] * v3 * v5 * v5;
-    const double v7 = -43.07766768183056 * v4 + 1.8997251447687273 * v6;
+    const double v7 = -43.077667681830555 * v4 + 1.8997251447687273 * v6;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = v7;
@@ -89,11 +89,11 @@ void traj_init(traj_state *state, const double gamma[1]) {
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = 0.57 - 0.17364817766693028 * t;
+    const double v0 = 0.57 - 0.17364817766693033 * t;
     const double v1 = -0.41 + 0.984807753012208 * t;
-    const double v2 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v2 = -0.5 + t;
     const double v3 = v2 * v2;
-    const double v4 = -v3;
+    const double v4 = -11.337868480725625 * v3;
     const double v5 = exp(v4);
     const double v6 = state->s[0] * v5;
     const double v7 = 1.8997251447687273 * v6;
@@ -104,28 +104,28 @@ void traj_eval(const traj_state *state, double t, double out[3]) {
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v0 = -0.5 + t;
     const double v1 = v0 * v0;
-    const double v2 = -v1;
+    const double v2 = -11.337868480725625 * v1;
     const double v3 = exp(v2);
-    const double v4 = 11.337868480725627 - 22.675736961451253 * t;
+    const double v4 = 11.337868480725625 - 22.67573696145125 * t;
     const double v5 = state->s[0] * v3 * v4;
     const double v6 = 1.8997251447687273 * v5;
-    out[0] = -0.17364817766693028;
+    out[0] = -0.17364817766693033;
     out[1] = 0.984807753012208;
     out[2] = v6;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = 1.6835875742536848 - 3.3671751485073695 * t;
+    const double v0 = -0.5 + t;
     const double v1 = v0 * v0;
-    const double v2 = -v1;
+    const double v2 = -11.337868480725625 * v1;
     const double v3 = exp(v2);
     const double v4 = state->s[0] * v3;
-    const double v5 = 11.337868480725627 - 22.675736961451253 * t;
+    const double v5 = 11.337868480725625 - 22.67573696145125 * t;
     const double v6 = state->s[0] * v3 * v5 * v5;
-    const double v7 = -43.07766768183056 * v4 + 1.8997251447687273 * v6;
+    const double v7 = -43.077667681830555 * v4 + 1.8997251447687273 * v6;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = v7;

@@ -14,7 +14,7 @@
  * z = γ₁·exp(−(s − 0.5)²/(2·0.21²))/(0.21·√(2π))
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 3.3e-16, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
@@ -31,7 +31,7 @@
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0x189aac7cf147598
+#define EQLN_TRAJ_PAIR 0x8e6d238e7dc3627
 
 #ifdef __cplusplus
 extern "C" {

@@ -14,7 +14,7 @@
  * z = γ₁·exp(−(s − 0.5)²/(2·0.21²))/(0.21·√(2π))
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.7e-7, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.1e-7, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
@@ -162,9 +162,9 @@ static inline float eqln_exp(float x) {
 static inline void traj(const float gamma[1], float t, float out[3]) {
     const float v0 = 0.57f - 0.17364818f * t;
     const float v1 = -0.41f + 0.9848077f * t;
-    const float v2 = 1.6835876f - 3.367175f * t;
+    const float v2 = -0.5f + t;
     const float v3 = v2 * v2;
-    const float v4 = -v3;
+    const float v4 = -11.337869f * v3;
     const float v5 = eqln_exp(v4);
     const float v6 = gamma[0] * v5;
     const float v7 = 1.8997252f * v6;
@@ -175,9 +175,9 @@ static inline void traj(const float gamma[1], float t, float out[3]) {
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt(const float gamma[1], float t, float out[3]) {
-    const float v0 = 1.6835876f - 3.367175f * t;
+    const float v0 = -0.5f + t;
     const float v1 = v0 * v0;
-    const float v2 = -v1;
+    const float v2 = -11.337869f * v1;
     const float v3 = eqln_exp(v2);
     const float v4 = 11.337869f - 22.675737f * t;
     const float v5 = gamma[0] * v3 * v4;
@@ -189,9 +189,9 @@ static inline void traj_dt(const float gamma[1], float t, float out[3]) {
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt2(const float gamma[1], float t, float out[3]) {
-    const float v0 = 1.6835876f - 3.367175f * t;
+    const float v0 = -0.5f + t;
     const float v1 = v0 * v0;
-    const float v2 = -v1;
+    const float v2 = -11.337869f * v1;
     const float v3 = eqln_exp(v2);
     const float v4 = gamma[0] * v3;
     const float v5 = 11.337869f - 22.675737f * t;
@@ -211,9 +211,9 @@ static inline void traj_init(traj_state *state, const float gamma[1]) {
 static inline void traj_eval(const traj_state *state, float t, float out[3]) {
     const float v0 = 0.57f - 0.17364818f * t;
     const float v1 = -0.41f + 0.9848077f * t;
-    const float v2 = 1.6835876f - 3.367175f * t;
+    const float v2 = -0.5f + t;
     const float v3 = v2 * v2;
-    const float v4 = -v3;
+    const float v4 = -11.337869f * v3;
     const float v5 = eqln_exp(v4);
     const float v6 = state->s[0] * v5;
     const float v7 = 1.8997252f * v6;
@@ -224,9 +224,9 @@ static inline void traj_eval(const traj_state *state, float t, float out[3]) {
 
 /* traj_dt at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) {
-    const float v0 = 1.6835876f - 3.367175f * t;
+    const float v0 = -0.5f + t;
     const float v1 = v0 * v0;
-    const float v2 = -v1;
+    const float v2 = -11.337869f * v1;
     const float v3 = eqln_exp(v2);
     const float v4 = 11.337869f - 22.675737f * t;
     const float v5 = state->s[0] * v3 * v4;
@@ -238,9 +238,9 @@ static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) 
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt2(const traj_state *state, float t, float out[3]) {
-    const float v0 = 1.6835876f - 3.367175f * t;
+    const float v0 = -0.5f + t;
     const float v1 = v0 * v0;
-    const float v2 = -v1;
+    const float v2 = -11.337869f * v1;
     const float v3 = eqln_exp(v2);
     const float v4 = state->s[0] * v3;
     const float v5 = 11.337869f - 22.675737f * t;

@@ -21,16 +21,16 @@
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt: 16 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 19 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 15 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi2.h"
-#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x5c0cab51d05188f
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0xc4b5d011a4b4c55
 #error "phi2.h is not the header exported with this source: export both again"
 #endif
 
@@ -42,52 +42,50 @@ const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
 void traj(const double gamma[2], double t, double out[3]) {
-    const double v0 = -0.21934092677668846 + 0.4386818535533763 * gamma[1];
-    const double v1 = t * v0;
-    const double v2 = 0.57 + 0.3958408041280004 * v1;
-    const double v3 = 0.3817038418093195 - 0.7634076836186391 * gamma[1];
-    const double v4 = t * v3;
-    const double v5 = -0.41 + 1.2900155109051399 * v4;
-    const double v6 = gamma[1] * t;
-    const double v7 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v6;
-    const double v8 = v7 * v7;
-    const double v9 = -v8;
-    const double v10 = exp(v9);
-    const double v11 = gamma[0] * v10;
-    const double v12 = 3.3245190033452725 * v11;
+    const double v0 = -0.5 + gamma[1];
+    const double v1 = v0 * t;
+    const double v2 = 0.57 + 0.17364817766693033 * v1;
+    const double v3 = -0.41 - 0.984807753012208 * v1;
+    const double v4 = gamma[1] * t;
+    const double v5 = 0.5 - 0.5 * t + v4;
+    const double v6 = v5 * v5;
+    const double v7 = -34.72222222222222 * v6;
+    const double v8 = exp(v7);
+    const double v9 = gamma[0] * v8;
+    const double v10 = 3.324519003345273 * v9;
     out[0] = v2;
-    out[1] = v5;
-    out[2] = v12;
+    out[1] = v3;
+    out[2] = v10;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[2], double t, double out[3]) {
-    const double v0 = gamma[1] * t;
-    const double v1 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
-    const double v2 = v1 * v1;
-    const double v3 = -v2;
-    const double v4 = exp(v3);
-    const double v5 = -0.08682408883346521 + 0.17364817766693016 * gamma[1];
-    const double v6 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
-    const double v7 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
-    const double v8 = gamma[0] * v1 * v4 * v7;
-    const double v9 = -6.649038006690545 * v8;
-    out[0] = v5;
-    out[1] = v6;
+    const double v0 = -0.5 + gamma[1];
+    const double v1 = gamma[1] * t;
+    const double v2 = 0.5 - 0.5 * t + v1;
+    const double v3 = v2 * v2;
+    const double v4 = -34.72222222222222 * v3;
+    const double v5 = exp(v4);
+    const double v6 = -0.08682408883346517 + 0.17364817766693033 * gamma[1];
+    const double v7 = 0.492403876506104 - 0.984807753012208 * gamma[1];
+    const double v8 = v0 * gamma[0] * v2 * v5;
+    const double v9 = -230.8693752323106 * v8;
+    out[0] = v6;
+    out[1] = v7;
     out[2] = v9;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[2], double t, double out[3]) {
-    const double v0 = gamma[1] * t;
-    const double v1 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
-    const double v2 = v1 * v1;
-    const double v3 = -v2;
-    const double v4 = exp(v3);
-    const double v5 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
-    const double v6 = gamma[0] * v4 * v5 * v5;
-    const double v7 = gamma[0] * v1 * v1 * v4 * v5 * v5;
-    const double v8 = -6.649038006690545 * v6 + 13.29807601338109 * v7;
+    const double v0 = -0.5 + gamma[1];
+    const double v1 = gamma[1] * t;
+    const double v2 = 0.5 - 0.5 * t + v1;
+    const double v3 = v2 * v2;
+    const double v4 = -34.72222222222222 * v3;
+    const double v5 = exp(v4);
+    const double v6 = v0 * v0 * gamma[0] * v5;
+    const double v7 = v0 * v0 * gamma[0] * v2 * v2 * v5;
+    const double v8 = -230.8693752323106 * v6 + 16032.595502243792 * v7;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = v8;
@@ -95,67 +93,63 @@ void traj_dt2(const double gamma[2], double t, double out[3]) {
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[2]) {
-    const double v0 = -0.21934092677668846 + 0.4386818535533763 * gamma[1];
-    const double v1 = 0.3817038418093195 - 0.7634076836186391 * gamma[1];
-    const double v2 = -0.08682408883346521 + 0.17364817766693016 * gamma[1];
-    const double v3 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
-    const double v4 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
-    const double v5 = gamma[0] * v4;
-    const double v6 = gamma[0] * v4 * v4;
-    const double v7 = gamma[0] * v4 * v4;
-    state->s[0] = gamma[0];
-    state->s[1] = gamma[1];
-    state->s[2] = v0;
+    const double v0 = -0.5 + gamma[1];
+    const double v1 = -0.08682408883346517 + 0.17364817766693033 * gamma[1];
+    const double v2 = 0.492403876506104 - 0.984807753012208 * gamma[1];
+    const double v3 = v0 * gamma[0];
+    const double v4 = v0 * v0 * gamma[0];
+    const double v5 = v0 * v0 * gamma[0];
+    state->s[0] = gamma[1];
+    state->s[1] = v0;
+    state->s[2] = gamma[0];
     state->s[3] = v1;
     state->s[4] = v2;
     state->s[5] = v3;
-    state->s[6] = v5;
-    state->s[7] = v6;
-    state->s[8] = v7;
+    state->s[6] = v4;
+    state->s[7] = v5;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = t * state->s[2];
-    const double v1 = 0.57 + 0.3958408041280004 * v0;
-    const double v2 = t * state->s[3];
-    const double v3 = -0.41 + 1.2900155109051399 * v2;
-    const double v4 = state->s[1] * t;
-    const double v5 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v4;
-    const double v6 = v5 * v5;
-    const double v7 = -v6;
-    const double v8 = exp(v7);
-    const double v9 = state->s[0] * v8;
-    const double v10 = 3.3245190033452725 * v9;
+    const double v0 = state->s[1] * t;
+    const double v1 = 0.57 + 0.17364817766693033 * v0;
+    const double v2 = -0.41 - 0.984807753012208 * v0;
+    const double v3 = state->s[0] * t;
+    const double v4 = 0.5 - 0.5 * t + v3;
+    const double v5 = v4 * v4;
+    const double v6 = -34.72222222222222 * v5;
+    const double v7 = exp(v6);
+    const double v8 = state->s[2] * v7;
+    const double v9 = 3.324519003345273 * v8;
     out[0] = v1;
-    out[1] = v3;
-    out[2] = v10;
+    out[1] = v2;
+    out[2] = v9;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[1] * t;
-    const double v1 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
+    const double v0 = state->s[0] * t;
+    const double v1 = 0.5 - 0.5 * t + v0;
     const double v2 = v1 * v1;
-    const double v3 = -v2;
+    const double v3 = -34.72222222222222 * v2;
     const double v4 = exp(v3);
-    const double v5 = state->s[6] * v1 * v4;
-    const double v6 = -6.649038006690545 * v5;
-    out[0] = state->s[4];
-    out[1] = state->s[5];
+    const double v5 = state->s[5] * v1 * v4;
+    const double v6 = -230.8693752323106 * v5;
+    out[0] = state->s[3];
+    out[1] = state->s[4];
     out[2] = v6;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = state->s[1] * t;
-    const double v1 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
+    const double v0 = state->s[0] * t;
+    const double v1 = 0.5 - 0.5 * t + v0;
     const double v2 = v1 * v1;
-    const double v3 = -v2;
+    const double v3 = -34.72222222222222 * v2;
     const double v4 = exp(v3);
-    const double v5 = state->s[7] * v4;
-    const double v6 = state->s[8] * v1 * v1 * v4;
-    const double v7 = -6.649038006690545 * v5 + 13.29807601338109 * v6;
+    const double v5 = state->s[6] * v4;
+    const double v6 = state->s[7] * v1 * v1 * v4;
+    const double v7 = -230.8693752323106 * v5 + 16032.595502243792 * v6;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = v7;

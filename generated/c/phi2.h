@@ -21,11 +21,11 @@
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt: 16 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 19 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 15 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
@@ -33,7 +33,7 @@
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0x5c0cab51d05188f
+#define EQLN_TRAJ_PAIR 0xc4b5d011a4b4c55
 
 #ifdef __cplusplus
 extern "C" {
@@ -46,7 +46,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[9];
+    double s[8];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

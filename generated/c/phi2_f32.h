@@ -16,16 +16,16 @@
  * z = γ₁·exp(−(γ₂·s − 0.5·s + 0.5)²/(2·0.12²))/(0.12·√(2π))
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.9e-7, measured at export over 9261 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.8e-7, measured at export over 9261 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt: 16 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 19 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 15 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
@@ -45,7 +45,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    float s[9];
+    float s[8];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */
@@ -162,52 +162,50 @@ static inline float eqln_exp(float x) {
 }
 
 static inline void traj(const float gamma[2], float t, float out[3]) {
-    const float v0 = -0.21934092f + 0.43868184f * gamma[1];
-    const float v1 = t * v0;
-    const float v2 = 0.57f + 0.3958408f * v1;
-    const float v3 = 0.38170385f - 0.7634077f * gamma[1];
-    const float v4 = t * v3;
-    const float v5 = -0.41f + 1.2900155f * v4;
-    const float v6 = gamma[1] * t;
-    const float v7 = 2.9462783f - 2.9462783f * t + 5.8925567f * v6;
-    const float v8 = v7 * v7;
-    const float v9 = -v8;
-    const float v10 = eqln_exp(v9);
-    const float v11 = gamma[0] * v10;
-    const float v12 = 3.324519f * v11;
+    const float v0 = -0.5f + gamma[1];
+    const float v1 = v0 * t;
+    const float v2 = 0.57f + 0.17364818f * v1;
+    const float v3 = -0.41f - 0.9848077f * v1;
+    const float v4 = gamma[1] * t;
+    const float v5 = 0.5f - 0.5f * t + v4;
+    const float v6 = v5 * v5;
+    const float v7 = -34.72222f * v6;
+    const float v8 = eqln_exp(v7);
+    const float v9 = gamma[0] * v8;
+    const float v10 = 3.324519f * v9;
     out[0] = v2;
-    out[1] = v5;
-    out[2] = v12;
+    out[1] = v3;
+    out[2] = v10;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt(const float gamma[2], float t, float out[3]) {
-    const float v0 = gamma[1] * t;
-    const float v1 = 2.9462783f - 2.9462783f * t + 5.8925567f * v0;
-    const float v2 = v1 * v1;
-    const float v3 = -v2;
-    const float v4 = eqln_exp(v3);
-    const float v5 = -0.08682409f + 0.17364818f * gamma[1];
-    const float v6 = 0.49240386f - 0.9848077f * gamma[1];
-    const float v7 = -2.9462783f + 5.8925567f * gamma[1];
-    const float v8 = gamma[0] * v1 * v4 * v7;
-    const float v9 = -6.649038f * v8;
-    out[0] = v5;
-    out[1] = v6;
+    const float v0 = -0.5f + gamma[1];
+    const float v1 = gamma[1] * t;
+    const float v2 = 0.5f - 0.5f * t + v1;
+    const float v3 = v2 * v2;
+    const float v4 = -34.72222f * v3;
+    const float v5 = eqln_exp(v4);
+    const float v6 = -0.08682409f + 0.17364818f * gamma[1];
+    const float v7 = 0.49240386f - 0.9848077f * gamma[1];
+    const float v8 = v0 * gamma[0] * v2 * v5;
+    const float v9 = -230.86937f * v8;
+    out[0] = v6;
+    out[1] = v7;
     out[2] = v9;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt2(const float gamma[2], float t, float out[3]) {
-    const float v0 = gamma[1] * t;
-    const float v1 = 2.9462783f - 2.9462783f * t + 5.8925567f * v0;
-    const float v2 = v1 * v1;
-    const float v3 = -v2;
-    const float v4 = eqln_exp(v3);
-    const float v5 = -2.9462783f + 5.8925567f * gamma[1];
-    const float v6 = gamma[0] * v4 * v5 * v5;
-    const float v7 = gamma[0] * v1 * v1 * v4 * v5 * v5;
-    const float v8 = -6.649038f * v6 + 13.298076f * v7;
+    const float v0 = -0.5f + gamma[1];
+    const float v1 = gamma[1] * t;
+    const float v2 = 0.5f - 0.5f * t + v1;
+    const float v3 = v2 * v2;
+    const float v4 = -34.72222f * v3;
+    const float v5 = eqln_exp(v4);
+    const float v6 = v0 * v0 * gamma[0] * v5;
+    const float v7 = v0 * v0 * gamma[0] * v2 * v2 * v5;
+    const float v8 = -230.86937f * v6 + 16032.596f * v7;
     out[0] = 0.0f;
     out[1] = 0.0f;
     out[2] = v8;
@@ -215,67 +213,63 @@ static inline void traj_dt2(const float gamma[2], float t, float out[3]) {
 
 /* Computes the time-independent part of every output for gamma. */
 static inline void traj_init(traj_state *state, const float gamma[2]) {
-    const float v0 = -0.21934092f + 0.43868184f * gamma[1];
-    const float v1 = 0.38170385f - 0.7634077f * gamma[1];
-    const float v2 = -0.08682409f + 0.17364818f * gamma[1];
-    const float v3 = 0.49240386f - 0.9848077f * gamma[1];
-    const float v4 = -2.9462783f + 5.8925567f * gamma[1];
-    const float v5 = gamma[0] * v4;
-    const float v6 = gamma[0] * v4 * v4;
-    const float v7 = gamma[0] * v4 * v4;
-    state->s[0] = gamma[0];
-    state->s[1] = gamma[1];
-    state->s[2] = v0;
+    const float v0 = -0.5f + gamma[1];
+    const float v1 = -0.08682409f + 0.17364818f * gamma[1];
+    const float v2 = 0.49240386f - 0.9848077f * gamma[1];
+    const float v3 = v0 * gamma[0];
+    const float v4 = v0 * v0 * gamma[0];
+    const float v5 = v0 * v0 * gamma[0];
+    state->s[0] = gamma[1];
+    state->s[1] = v0;
+    state->s[2] = gamma[0];
     state->s[3] = v1;
     state->s[4] = v2;
     state->s[5] = v3;
-    state->s[6] = v5;
-    state->s[7] = v6;
-    state->s[8] = v7;
+    state->s[6] = v4;
+    state->s[7] = v5;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 static inline void traj_eval(const traj_state *state, float t, float out[3]) {
-    const float v0 = t * state->s[2];
-    const float v1 = 0.57f + 0.3958408f * v0;
-    const float v2 = t * state->s[3];
-    const float v3 = -0.41f + 1.2900155f * v2;
-    const float v4 = state->s[1] * t;
-    const float v5 = 2.9462783f - 2.9462783f * t + 5.8925567f * v4;
-    const float v6 = v5 * v5;
-    const float v7 = -v6;
-    const float v8 = eqln_exp(v7);
-    const float v9 = state->s[0] * v8;
-    const float v10 = 3.324519f * v9;
+    const float v0 = state->s[1] * t;
+    const float v1 = 0.57f + 0.17364818f * v0;
+    const float v2 = -0.41f - 0.9848077f * v0;
+    const float v3 = state->s[0] * t;
+    const float v4 = 0.5f - 0.5f * t + v3;
+    const float v5 = v4 * v4;
+    const float v6 = -34.72222f * v5;
+    const float v7 = eqln_exp(v6);
+    const float v8 = state->s[2] * v7;
+    const float v9 = 3.324519f * v8;
     out[0] = v1;
-    out[1] = v3;
-    out[2] = v10;
+    out[1] = v2;
+    out[2] = v9;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) {
-    const float v0 = state->s[1] * t;
-    const float v1 = 2.9462783f - 2.9462783f * t + 5.8925567f * v0;
+    const float v0 = state->s[0] * t;
+    const float v1 = 0.5f - 0.5f * t + v0;
     const float v2 = v1 * v1;
-    const float v3 = -v2;
+    const float v3 = -34.72222f * v2;
     const float v4 = eqln_exp(v3);
-    const float v5 = state->s[6] * v1 * v4;
-    const float v6 = -6.649038f * v5;
-    out[0] = state->s[4];
-    out[1] = state->s[5];
+    const float v5 = state->s[5] * v1 * v4;
+    const float v6 = -230.86937f * v5;
+    out[0] = state->s[3];
+    out[1] = state->s[4];
     out[2] = v6;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt2(const traj_state *state, float t, float out[3]) {
-    const float v0 = state->s[1] * t;
-    const float v1 = 2.9462783f - 2.9462783f * t + 5.8925567f * v0;
+    const float v0 = state->s[0] * t;
+    const float v1 = 0.5f - 0.5f * t + v0;
     const float v2 = v1 * v1;
-    const float v3 = -v2;
+    const float v3 = -34.72222f * v2;
     const float v4 = eqln_exp(v3);
-    const float v5 = state->s[7] * v4;
-    const float v6 = state->s[8] * v1 * v1 * v4;
-    const float v7 = -6.649038f * v5 + 13.298076f * v6;
+    const float v5 = state->s[6] * v4;
+    const float v6 = state->s[7] * v1 * v1 * v4;
+    const float v7 = -230.86937f * v5 + 16032.596f * v6;
     out[0] = 0.0f;
     out[1] = 0.0f;
     out[2] = v7;

@@ -18,21 +18,21 @@
  * z = γ₁·exp(−((γ₂ − 0.5)·s + γ₃ + 0.5)²/(2·0.12²))/(0.12·√(2π))
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.4e-15, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.1e-15, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 20 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 19 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 17 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 11 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 10 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval_dt: 7 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 11 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
 #include "phi3.h"
-#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0xf9855af6b30d086
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0xb434bda771b9e23
 #error "phi3.h is not the header exported with this source: export both again"
 #endif
 
@@ -44,126 +44,113 @@ const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
 void traj(const double gamma[3], double t, double out[3]) {
-    const double v0 = 0.21940431873757382 - 0.43880863747514803 * gamma[1];
-    const double v1 = t * v0;
-    const double v2 = 0.57 - 0.39572643479873376 * v1;
-    const double v3 = 0.38158266547546915 - 0.7631653309509401 * gamma[1];
-    const double v4 = t * v3;
-    const double v5 = -0.41 + 1.2904251714174335 * v4;
-    const double v6 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
-    const double v7 = t * v6;
-    const double v8 = -2.946278254943948 - 5.892556509887896 * gamma[2] + 3.262236333151194 * v7;
-    const double v9 = v8 * v8;
-    const double v10 = -v9;
-    const double v11 = exp(v10);
-    const double v12 = gamma[0] * v11;
-    const double v13 = 3.3245190033452725 * v12;
+    const double v0 = -0.5 + gamma[1];
+    const double v1 = v0 * t;
+    const double v2 = 0.57 + 0.17364817766693033 * v1;
+    const double v3 = -0.41 - 0.984807753012208 * v1;
+    const double v4 = 0.5 + v1 + gamma[2];
+    const double v5 = v4 * v4;
+    const double v6 = -34.72222222222222 * v5;
+    const double v7 = exp(v6);
+    const double v8 = gamma[0] * v7;
+    const double v9 = 3.324519003345273 * v8;
     out[0] = v2;
-    out[1] = v5;
-    out[2] = v13;
+    out[1] = v3;
+    out[2] = v9;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[3], double t, double out[3]) {
-    const double v0 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
-    const double v1 = t * v0;
-    const double v2 = -2.946278254943948 - 5.892556509887896 * gamma[2] + 3.262236333151194 * v1;
+    const double v0 = -0.5 + gamma[1];
+    const double v1 = v0 * t;
+    const double v2 = 0.5 + v1 + gamma[2];
     const double v3 = v2 * v2;
-    const double v4 = -v3;
+    const double v4 = -34.72222222222222 * v3;
     const double v5 = exp(v4);
-    const double v6 = -0.08682408883346511 + 0.17364817766693036 * gamma[1];
-    const double v7 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
-    const double v8 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
-    const double v9 = gamma[0] * v2 * v5 * v8;
-    const double v10 = -6.649038006690545 * v9;
+    const double v6 = -0.08682408883346517 + 0.17364817766693033 * gamma[1];
+    const double v7 = 0.492403876506104 - 0.984807753012208 * gamma[1];
+    const double v8 = v0 * gamma[0] * v2 * v5;
+    const double v9 = -230.8693752323106 * v8;
     out[0] = v6;
     out[1] = v7;
-    out[2] = v10;
+    out[2] = v9;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[3], double t, double out[3]) {
-    const double v0 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
-    const double v1 = t * v0;
-    const double v2 = -2.946278254943948 - 5.892556509887896 * gamma[2] + 3.262236333151194 * v1;
+    const double v0 = -0.5 + gamma[1];
+    const double v1 = v0 * t;
+    const double v2 = 0.5 + v1 + gamma[2];
     const double v3 = v2 * v2;
-    const double v4 = -v3;
+    const double v4 = -34.72222222222222 * v3;
     const double v5 = exp(v4);
-    const double v6 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
-    const double v7 = gamma[0] * v5 * v6 * v6;
-    const double v8 = gamma[0] * v2 * v2 * v5 * v6 * v6;
-    const double v9 = -6.649038006690545 * v7 + 13.29807601338109 * v8;
+    const double v6 = v0 * v0 * gamma[0] * v5;
+    const double v7 = v0 * v0 * gamma[0] * v2 * v2 * v5;
+    const double v8 = -230.8693752323106 * v6 + 16032.595502243792 * v7;
     out[0] = 0.0;
     out[1] = 0.0;
-    out[2] = v9;
+    out[2] = v8;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[3]) {
-    const double v0 = 0.21940431873757382 - 0.43880863747514803 * gamma[1];
-    const double v1 = 0.38158266547546915 - 0.7631653309509401 * gamma[1];
-    const double v2 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
-    const double v3 = -0.08682408883346511 + 0.17364817766693036 * gamma[1];
-    const double v4 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
-    const double v5 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
-    const double v6 = -2.946278254943948 - 5.892556509887896 * gamma[2];
-    const double v7 = gamma[0] * v5;
-    const double v8 = gamma[0] * v5 * v5;
-    const double v9 = gamma[0] * v5 * v5;
-    state->s[0] = gamma[0];
-    state->s[1] = v0;
-    state->s[2] = v1;
-    state->s[3] = v2;
-    state->s[4] = v6;
-    state->s[5] = v3;
-    state->s[6] = v4;
-    state->s[7] = v7;
-    state->s[8] = v8;
-    state->s[9] = v9;
+    const double v0 = -0.5 + gamma[1];
+    const double v1 = -0.08682408883346517 + 0.17364817766693033 * gamma[1];
+    const double v2 = 0.492403876506104 - 0.984807753012208 * gamma[1];
+    const double v3 = 0.5 + gamma[2];
+    const double v4 = v0 * gamma[0];
+    const double v5 = v0 * v0 * gamma[0];
+    const double v6 = v0 * v0 * gamma[0];
+    state->s[0] = v0;
+    state->s[1] = gamma[0];
+    state->s[2] = v3;
+    state->s[3] = v1;
+    state->s[4] = v2;
+    state->s[5] = v4;
+    state->s[6] = v5;
+    state->s[7] = v6;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[3]) {
-    const double v0 = t * state->s[1];
-    const double v1 = 0.57 - 0.39572643479873376 * v0;
-    const double v2 = t * state->s[2];
-    const double v3 = -0.41 + 1.2904251714174335 * v2;
-    const double v4 = t * state->s[3];
-    const double v5 = state->s[4] + 3.262236333151194 * v4;
-    const double v6 = v5 * v5;
-    const double v7 = -v6;
-    const double v8 = exp(v7);
-    const double v9 = state->s[0] * v8;
-    const double v10 = 3.3245190033452725 * v9;
+    const double v0 = state->s[0] * t;
+    const double v1 = 0.57 + 0.17364817766693033 * v0;
+    const double v2 = -0.41 - 0.984807753012208 * v0;
+    const double v3 = state->s[2] + v0;
+    const double v4 = v3 * v3;
+    const double v5 = -34.72222222222222 * v4;
+    const double v6 = exp(v5);
+    const double v7 = state->s[1] * v6;
+    const double v8 = 3.324519003345273 * v7;
     out[0] = v1;
-    out[1] = v3;
-    out[2] = v10;
+    out[1] = v2;
+    out[2] = v8;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[3]) {
-    const double v0 = t * state->s[3];
-    const double v1 = state->s[4] + 3.262236333151194 * v0;
+    const double v0 = state->s[0] * t;
+    const double v1 = state->s[2] + v0;
     const double v2 = v1 * v1;
-    const double v3 = -v2;
+    const double v3 = -34.72222222222222 * v2;
     const double v4 = exp(v3);
-    const double v5 = state->s[7] * v1 * v4;
-    const double v6 = -6.649038006690545 * v5;
-    out[0] = state->s[5];
-    out[1] = state->s[6];
+    const double v5 = state->s[5] * v1 * v4;
+    const double v6 = -230.8693752323106 * v5;
+    out[0] = state->s[3];
+    out[1] = state->s[4];
     out[2] = v6;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
-    const double v0 = t * state->s[3];
-    const double v1 = state->s[4] + 3.262236333151194 * v0;
+    const double v0 = state->s[0] * t;
+    const double v1 = state->s[2] + v0;
     const double v2 = v1 * v1;
-    const double v3 = -v2;
+    const double v3 = -34.72222222222222 * v2;
     const double v4 = exp(v3);
-    const double v5 = state->s[8] * v4;
-    const double v6 = state->s[9] * v1 * v1 * v4;
-    const double v7 = -6.649038006690545 * v5 + 13.29807601338109 * v6;
+    const double v5 = state->s[6] * v4;
+    const double v6 = state->s[7] * v1 * v1 * v4;
+    const double v7 = -230.8693752323106 * v5 + 16032.595502243792 * v6;
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = v7;

@@ -18,16 +18,16 @@
  * z = γ₁·exp(−((γ₂ − 0.5)·s + γ₃ + 0.5)²/(2·0.12²))/(0.12·√(2π))
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.4e-15, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 1.1e-15, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 20 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 19 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
- * - eval: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 17 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 11 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - eval: 10 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval_dt: 7 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 11 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
  */
@@ -35,7 +35,7 @@
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0xf9855af6b30d086
+#define EQLN_TRAJ_PAIR 0xb434bda771b9e23
 
 #ifdef __cplusplus
 extern "C" {
@@ -48,7 +48,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[10];
+    double s[8];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

@@ -14,21 +14,21 @@
  * z = (γ₁ + 0.15)·sin(π·s/2)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 3.3e-16, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 1 arithmetic operation, 0 calls of sin/cos/exp/tanh/sqrt
  * - eval: 4 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #include "phi4.h"
-#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0xe2fb785fffe9d89
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0xf9a8f1b710d20f3
 #error "phi4.h is not the header exported with this source: export both again"
 #endif
 
@@ -40,57 +40,52 @@ const double traj_time[2] = {0.0, 1.0};
 const double traj_workspace[3][2] = {{-0.9, 0.9}, {-0.9, 0.9}, {-0.1, 1.2}};
 
 void traj(const double gamma[1], double t, double out[3]) {
-    const double v0 = 0.14999999999999994 + gamma[0];
+    const double v0 = 0.15 + gamma[0];
     const double v1 = 1.5707963267948966 * t;
     const double v2 = cos(v1);
     const double v3 = 1.0 - v2;
     const double v4 = v0 * v3;
-    const double v5 = 0.1500000000000001 + gamma[0];
-    const double v6 = sin(v1);
-    const double v7 = v5 * v6;
+    const double v5 = sin(v1);
+    const double v6 = v0 * v5;
     out[0] = 0.0;
     out[1] = v4;
-    out[2] = v7;
+    out[2] = v6;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[1], double t, double out[3]) {
-    const double v0 = 0.14999999999999994 + gamma[0];
+    const double v0 = 0.15 + gamma[0];
     const double v1 = 1.5707963267948966 * t;
     const double v2 = cos(v1);
-    const double v3 = 0.1500000000000001 + gamma[0];
-    const double v4 = sin(v1);
-    const double v5 = v0 * v4;
-    const double v6 = 1.5707963267948966 * v5;
-    const double v7 = v2 * v3;
-    const double v8 = 1.5707963267948966 * v7;
+    const double v3 = sin(v1);
+    const double v4 = v0 * v3;
+    const double v5 = 1.5707963267948966 * v4;
+    const double v6 = v0 * v2;
+    const double v7 = 1.5707963267948966 * v6;
     out[0] = 0.0;
-    out[1] = v6;
-    out[2] = v8;
+    out[1] = v5;
+    out[2] = v7;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[1], double t, double out[3]) {
-    const double v0 = 0.14999999999999994 + gamma[0];
+    const double v0 = 0.15 + gamma[0];
     const double v1 = 1.5707963267948966 * t;
     const double v2 = cos(v1);
-    const double v3 = 0.1500000000000001 + gamma[0];
-    const double v4 = sin(v1);
-    const double v5 = v3 * v4;
-    const double v6 = v0 * v2;
-    const double v7 = 2.4674011002723395 * v6;
-    const double v8 = -2.4674011002723395 * v5;
+    const double v3 = sin(v1);
+    const double v4 = v0 * v3;
+    const double v5 = v0 * v2;
+    const double v6 = 2.4674011002723395 * v5;
+    const double v7 = -2.4674011002723395 * v4;
     out[0] = 0.0;
-    out[1] = v7;
-    out[2] = v8;
+    out[1] = v6;
+    out[2] = v7;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[1]) {
-    const double v0 = 0.14999999999999994 + gamma[0];
-    const double v1 = 0.1500000000000001 + gamma[0];
+    const double v0 = 0.15 + gamma[0];
     state->s[0] = v0;
-    state->s[1] = v1;
 }
 
 /* traj at time t for the gamma given to traj_init. */
@@ -100,7 +95,7 @@ void traj_eval(const traj_state *state, double t, double out[3]) {
     const double v2 = 1.0 - v1;
     const double v3 = state->s[0] * v2;
     const double v4 = sin(v0);
-    const double v5 = state->s[1] * v4;
+    const double v5 = state->s[0] * v4;
     out[0] = 0.0;
     out[1] = v3;
     out[2] = v5;
@@ -113,7 +108,7 @@ void traj_eval_dt(const traj_state *state, double t, double out[3]) {
     const double v2 = sin(v0);
     const double v3 = state->s[0] * v2;
     const double v4 = 1.5707963267948966 * v3;
-    const double v5 = v1 * state->s[1];
+    const double v5 = state->s[0] * v1;
     const double v6 = 1.5707963267948966 * v5;
     out[0] = 0.0;
     out[1] = v4;
@@ -125,7 +120,7 @@ void traj_eval_dt2(const traj_state *state, double t, double out[3]) {
     const double v0 = 1.5707963267948966 * t;
     const double v1 = cos(v0);
     const double v2 = sin(v0);
-    const double v3 = state->s[1] * v2;
+    const double v3 = state->s[0] * v2;
     const double v4 = state->s[0] * v1;
     const double v5 = 2.4674011002723395 * v4;
     const double v6 = -2.4674011002723395 * v3;

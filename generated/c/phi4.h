@@ -14,15 +14,15 @@
  * z = (γ₁ + 0.15)·sin(π·s/2)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 3.3e-16, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 1 arithmetic operation, 0 calls of sin/cos/exp/tanh/sqrt
  * - eval: 4 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
@@ -31,7 +31,7 @@
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0xe2fb785fffe9d89
+#define EQLN_TRAJ_PAIR 0xf9a8f1b710d20f3
 
 #ifdef __cplusplus
 extern "C" {
@@ -44,7 +44,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[2];
+    double s[1];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

@@ -19,10 +19,10 @@
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
  * Cost per call:
- * - traj: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - traj_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+ * - traj: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - traj_dt2: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 1 arithmetic operation, 0 calls of sin/cos/exp/tanh/sqrt
  * - eval: 4 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
@@ -43,7 +43,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    float s[2];
+    float s[1];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */
@@ -183,12 +183,11 @@ static inline void traj(const float gamma[1], float t, float out[3]) {
     const float v2 = eqln_cos(v1);
     const float v3 = 1.0f - v2;
     const float v4 = v0 * v3;
-    const float v5 = 0.15f + gamma[0];
-    const float v6 = eqln_sin(v1);
-    const float v7 = v5 * v6;
+    const float v5 = eqln_sin(v1);
+    const float v6 = v0 * v5;
     out[0] = 0.0f;
     out[1] = v4;
-    out[2] = v7;
+    out[2] = v6;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
@@ -196,15 +195,14 @@ static inline void traj_dt(const float gamma[1], float t, float out[3]) {
     const float v0 = 0.15f + gamma[0];
     const float v1 = 1.5707964f * t;
     const float v2 = eqln_cos(v1);
-    const float v3 = 0.15f + gamma[0];
-    const float v4 = eqln_sin(v1);
-    const float v5 = v0 * v4;
-    const float v6 = 1.5707964f * v5;
-    const float v7 = v2 * v3;
-    const float v8 = 1.5707964f * v7;
+    const float v3 = eqln_sin(v1);
+    const float v4 = v0 * v3;
+    const float v5 = 1.5707964f * v4;
+    const float v6 = v0 * v2;
+    const float v7 = 1.5707964f * v6;
     out[0] = 0.0f;
-    out[1] = v6;
-    out[2] = v8;
+    out[1] = v5;
+    out[2] = v7;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
@@ -212,23 +210,20 @@ static inline void traj_dt2(const float gamma[1], float t, float out[3]) {
     const float v0 = 0.15f + gamma[0];
     const float v1 = 1.5707964f * t;
     const float v2 = eqln_cos(v1);
-    const float v3 = 0.15f + gamma[0];
-    const float v4 = eqln_sin(v1);
-    const float v5 = v3 * v4;
-    const float v6 = v0 * v2;
-    const float v7 = 2.467401f * v6;
-    const float v8 = -2.467401f * v5;
+    const float v3 = eqln_sin(v1);
+    const float v4 = v0 * v3;
+    const float v5 = v0 * v2;
+    const float v6 = 2.467401f * v5;
+    const float v7 = -2.467401f * v4;
     out[0] = 0.0f;
-    out[1] = v7;
-    out[2] = v8;
+    out[1] = v6;
+    out[2] = v7;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 static inline void traj_init(traj_state *state, const float gamma[1]) {
     const float v0 = 0.15f + gamma[0];
-    const float v1 = 0.15f + gamma[0];
     state->s[0] = v0;
-    state->s[1] = v1;
 }
 
 /* traj at time t for the gamma given to traj_init. */
@@ -238,7 +233,7 @@ static inline void traj_eval(const traj_state *state, float t, float out[3]) {
     const float v2 = 1.0f - v1;
     const float v3 = state->s[0] * v2;
     const float v4 = eqln_sin(v0);
-    const float v5 = state->s[1] * v4;
+    const float v5 = state->s[0] * v4;
     out[0] = 0.0f;
     out[1] = v3;
     out[2] = v5;
@@ -251,7 +246,7 @@ static inline void traj_eval_dt(const traj_state *state, float t, float out[3]) 
     const float v2 = eqln_sin(v0);
     const float v3 = state->s[0] * v2;
     const float v4 = 1.5707964f * v3;
-    const float v5 = v1 * state->s[1];
+    const float v5 = state->s[0] * v1;
     const float v6 = 1.5707964f * v5;
     out[0] = 0.0f;
     out[1] = v4;
@@ -263,7 +258,7 @@ static inline void traj_eval_dt2(const traj_state *state, float t, float out[3])
     const float v0 = 1.5707964f * t;
     const float v1 = eqln_cos(v0);
     const float v2 = eqln_sin(v0);
-    const float v3 = state->s[1] * v2;
+    const float v3 = state->s[0] * v2;
     const float v4 = state->s[0] * v1;
     const float v5 = 2.467401f * v4;
     const float v6 = -2.467401f * v3;

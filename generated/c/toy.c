@@ -12,7 +12,7 @@
  * f = −0.064·γ² − 0.112·γ·t − 0.024·t² + 0.256·γ + 0.064·t + 0.2·sin(1.4·γ + 0.8) + 1.3·σ(0.5·γ + 1.4·t) − 0.5·cos(0.15·γ − 1.2·t + 1.8)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.2e-15, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 2.2e-15, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
@@ -20,13 +20,13 @@
  * - traj: 28 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
  * - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval: 16 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
 #include "toy.h"
-#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0x281cbe33d0f1d64
+#if !defined(EQLN_TRAJ_PAIR) || EQLN_TRAJ_PAIR != 0xcb761f71d5f04b7
 #error "toy.h is not the header exported with this source: export both again"
 #endif
 
@@ -48,104 +48,99 @@ static double eqln_sigmoid(double z) {
 }
 
 void traj(const double gamma[1], double t, double out[1]) {
-    const double v0 = -3.3707963267948964 - 0.15000000000000005 * gamma[0] + 1.2 * t;
-    const double v1 = 0.7707963267932816 - 1.3999999999987291 * gamma[0];
-    const double v2 = 0.5000000000000007 * gamma[0] + 1.4000000000000012 * t;
-    const double v3 = 1.0513392005760152 - 0.37021086467156145 * gamma[0]
-                          - 0.5553162970083274 * t;
-    const double v4 = 0.5643683757060795 - 0.48645688701936274 * gamma[0]
-                          - 0.12161422175480475 * t;
-    const double v5 = sin(v0);
-    const double v6 = cos(v1);
-    const double v7 = eqln_sigmoid(v2);
-    const double v8 = v3 * v4;
-    const double v9 = 0.21085892391193992 - 0.09281289105222146 * t + 0.5 * v5
-                          + 0.20000000000053542 * v6 + 1.2999999999999992 * v7
-                          - 0.35537466043766097 * v8;
+    const double v0 = gamma[0] * gamma[0];
+    const double v1 = gamma[0] * t;
+    const double v2 = t * t;
+    const double v3 = 0.800000000001615 + 1.3999999999987291 * gamma[0];
+    const double v4 = sin(v3);
+    const double v5 = 0.5 * gamma[0] + 1.4 * t;
+    const double v6 = eqln_sigmoid(v5);
+    const double v7 = 1.8 + 0.15 * gamma[0] - 1.2 * t;
+    const double v8 = cos(v7);
+    const double v9 = -6.653566586578563e-13 + 0.256000000000179 * gamma[0]
+                          - 0.06399999999990538 * v0 + 0.064 * t - 0.112 * v1 - 0.024 * v2
+                          + 0.20000000000053542 * v4 + 1.3 * v6 - 0.5 * v8;
     out[0] = v9;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt(const double gamma[1], double t, double out[1]) {
-    const double v0 = -3.3707963267948964 - 0.15000000000000005 * gamma[0] + 1.2 * t;
-    const double v1 = 0.5000000000000007 * gamma[0] + 1.4000000000000012 * t;
-    const double v2 = eqln_sigmoid(v1);
-    const double v3 = cos(v0);
-    const double v4 = v2 * v2;
-    const double v5 = 0.06400000000000011 - 0.112 * gamma[0] - 0.048000000000000015 * t
-                          + 1.8200000000000005 * v2 + 0.6 * v3 - 1.8200000000000005 * v4;
+    const double v0 = 0.5 * gamma[0] + 1.4 * t;
+    const double v1 = eqln_sigmoid(v0);
+    const double v2 = 1.8 + 0.15 * gamma[0] - 1.2 * t;
+    const double v3 = v1 * v1;
+    const double v4 = sin(v2);
+    const double v5 = 0.064 - 0.112 * gamma[0] - 0.048 * t + 1.8199999999999998 * v1
+                          - 1.8199999999999998 * v3 - 0.6 * v4;
     out[0] = v5;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 void traj_dt2(const double gamma[1], double t, double out[1]) {
-    const double v0 = -3.3707963267948964 - 0.15000000000000005 * gamma[0] + 1.2 * t;
-    const double v1 = 0.5000000000000007 * gamma[0] + 1.4000000000000012 * t;
-    const double v2 = sin(v0);
-    const double v3 = eqln_sigmoid(v1);
-    const double v4 = v3 * v3;
-    const double v5 = 1.4000000000000012 * v3 - 1.4000000000000012 * v4;
-    const double v6 = v3 * v5;
-    const double v7 = -0.048000000000000015 - 0.72 * v2 + 2.548000000000003 * v3
-                          - 2.548000000000003 * v4 - 3.640000000000001 * v6;
+    const double v0 = 0.5 * gamma[0] + 1.4 * t;
+    const double v1 = eqln_sigmoid(v0);
+    const double v2 = 1.8 + 0.15 * gamma[0] - 1.2 * t;
+    const double v3 = cos(v2);
+    const double v4 = v1 * v1;
+    const double v5 = 1.4 * v1 - 1.4 * v4;
+    const double v6 = v1 * v5;
+    const double v7 = -0.048 + 2.5479999999999996 * v1 + 0.72 * v3 - 2.5479999999999996 * v4
+                          - 3.6399999999999997 * v6;
     out[0] = v7;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 void traj_init(traj_state *state, const double gamma[1]) {
-    const double v0 = 0.7707963267932816 - 1.3999999999987291 * gamma[0];
-    const double v1 = cos(v0);
-    const double v2 = -3.3707963267948964 - 0.15000000000000005 * gamma[0];
-    const double v3 = 0.5000000000000007 * gamma[0];
-    const double v4 = 1.0513392005760152 - 0.37021086467156145 * gamma[0];
-    const double v5 = 0.5643683757060795 - 0.48645688701936274 * gamma[0];
-    const double v6 = 0.21085892391193992 + 0.20000000000053542 * v1;
-    const double v7 = 0.06400000000000011 - 0.112 * gamma[0];
-    state->s[0] = v2;
+    const double v0 = gamma[0] * gamma[0];
+    const double v1 = 0.800000000001615 + 1.3999999999987291 * gamma[0];
+    const double v2 = sin(v1);
+    const double v3 = 0.5 * gamma[0];
+    const double v4 = 1.8 + 0.15 * gamma[0];
+    const double v5 = -6.653566586578563e-13 + 0.256000000000179 * gamma[0]
+                          - 0.06399999999990538 * v0 + 0.20000000000053542 * v2;
+    const double v6 = 0.064 - 0.112 * gamma[0];
+    state->s[0] = gamma[0];
     state->s[1] = v3;
     state->s[2] = v4;
     state->s[3] = v5;
     state->s[4] = v6;
-    state->s[5] = v7;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 void traj_eval(const traj_state *state, double t, double out[1]) {
-    const double v0 = state->s[0] + 1.2 * t;
-    const double v1 = state->s[1] + 1.4000000000000012 * t;
-    const double v2 = state->s[2] - 0.5553162970083274 * t;
-    const double v3 = state->s[3] - 0.12161422175480475 * t;
-    const double v4 = sin(v0);
-    const double v5 = eqln_sigmoid(v1);
-    const double v6 = v2 * v3;
-    const double v7 = state->s[4] - 0.09281289105222146 * t + 0.5 * v4 + 1.2999999999999992 * v5
-                          - 0.35537466043766097 * v6;
-    out[0] = v7;
+    const double v0 = state->s[0] * t;
+    const double v1 = t * t;
+    const double v2 = state->s[1] + 1.4 * t;
+    const double v3 = eqln_sigmoid(v2);
+    const double v4 = state->s[2] - 1.2 * t;
+    const double v5 = cos(v4);
+    const double v6 = state->s[3] + 0.064 * t - 0.112 * v0 - 0.024 * v1 + 1.3 * v3 - 0.5 * v5;
+    out[0] = v6;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 void traj_eval_dt(const traj_state *state, double t, double out[1]) {
-    const double v0 = state->s[0] + 1.2 * t;
-    const double v1 = state->s[1] + 1.4000000000000012 * t;
-    const double v2 = eqln_sigmoid(v1);
-    const double v3 = cos(v0);
-    const double v4 = v2 * v2;
-    const double v5 = state->s[5] - 0.048000000000000015 * t + 1.8200000000000005 * v2
-                          + 0.6 * v3 - 1.8200000000000005 * v4;
+    const double v0 = state->s[1] + 1.4 * t;
+    const double v1 = eqln_sigmoid(v0);
+    const double v2 = state->s[2] - 1.2 * t;
+    const double v3 = v1 * v1;
+    const double v4 = sin(v2);
+    const double v5 = state->s[4] - 0.048 * t + 1.8199999999999998 * v1
+                          - 1.8199999999999998 * v3 - 0.6 * v4;
     out[0] = v5;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 void traj_eval_dt2(const traj_state *state, double t, double out[1]) {
-    const double v0 = state->s[0] + 1.2 * t;
-    const double v1 = state->s[1] + 1.4000000000000012 * t;
-    const double v2 = sin(v0);
-    const double v3 = eqln_sigmoid(v1);
-    const double v4 = v3 * v3;
-    const double v5 = 1.4000000000000012 * v3 - 1.4000000000000012 * v4;
-    const double v6 = v3 * v5;
-    const double v7 = -0.048000000000000015 - 0.72 * v2 + 2.548000000000003 * v3
-                          - 2.548000000000003 * v4 - 3.640000000000001 * v6;
+    const double v0 = state->s[1] + 1.4 * t;
+    const double v1 = eqln_sigmoid(v0);
+    const double v2 = state->s[2] - 1.2 * t;
+    const double v3 = cos(v2);
+    const double v4 = v1 * v1;
+    const double v5 = 1.4 * v1 - 1.4 * v4;
+    const double v6 = v1 * v5;
+    const double v7 = -0.048 + 2.5479999999999996 * v1 + 0.72 * v3 - 2.5479999999999996 * v4
+                          - 3.6399999999999997 * v6;
     out[0] = v7;
 }
 

@@ -12,7 +12,7 @@
  * f = −0.064·γ² − 0.112·γ·t − 0.024·t² + 0.256·γ + 0.064·t + 0.2·sin(1.4·γ + 0.8) + 1.3·σ(0.5·γ + 1.4·t) − 0.5·cos(0.15·γ − 1.2·t + 1.8)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 1.2e-15, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 2.2e-15, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
@@ -20,8 +20,8 @@
  * - traj: 28 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
  * - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval: 16 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
@@ -29,7 +29,7 @@
 #define EQLN_TRAJ_H
 
 /* Identifies this export: its source refuses to compile beside another export's header. */
-#define EQLN_TRAJ_PAIR 0x281cbe33d0f1d64
+#define EQLN_TRAJ_PAIR 0xcb761f71d5f04b7
 
 #ifdef __cplusplus
 extern "C" {
@@ -42,7 +42,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    double s[6];
+    double s[5];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */

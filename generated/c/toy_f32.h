@@ -12,7 +12,7 @@
  * f = −0.064·γ² − 0.112·γ·t − 0.024·t² + 0.256·γ + 0.064·t + 0.2·sin(1.4·γ + 0.8) + 1.3·σ(0.5·γ + 1.4·t) − 0.5·cos(0.15·γ − 1.2·t + 1.8)
  * ```
  *
- * Max |traj - network| / max(1, |network|) = 5.9e-7, measured at export over 10000 grid points of the feature range x time.
+ * Max |traj - network| / max(1, |network|) = 7.3e-7, measured at export over 10000 grid points of the feature range x time.
  * Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
  * infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
  *
@@ -20,8 +20,8 @@
  * - traj: 28 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
  * - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
- * - init (once per gamma): 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
- * - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+ * - init (once per gamma): 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+ * - eval: 16 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  * - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
  */
@@ -41,7 +41,7 @@ extern "C" {
 /* traj partially evaluated on a fixed gamma: traj_init computes every sub-expression
  * that does not depend on time once, so that traj_eval computes only what does. */
 typedef struct traj_state {
-    float s[6];
+    float s[5];
 } traj_state;
 
 /* [lo, hi] per task parameter: where the training demonstrations lie. */
@@ -276,97 +276,95 @@ static inline float eqln_sigmoid(float z) {
 }
 
 static inline void traj(const float gamma[1], float t, float out[1]) {
-    const float v0 = -3.3707964f - 0.15f * gamma[0] + 1.2f * t;
-    const float v1 = 0.7707963f - 1.4f * gamma[0];
-    const float v2 = 0.5f * gamma[0] + 1.4f * t;
-    const float v3 = 1.0513391f - 0.37021086f * gamma[0] - 0.55531627f * t;
-    const float v4 = 0.56436837f - 0.4864569f * gamma[0] - 0.121614225f * t;
-    const float v5 = eqln_sin(v0);
-    const float v6 = eqln_cos(v1);
-    const float v7 = eqln_sigmoid(v2);
-    const float v8 = v3 * v4;
-    const float v9 = 0.21085893f - 0.09281289f * t + 0.5f * v5 + 0.2f * v6 + 1.3f * v7
-                         - 0.35537466f * v8;
+    const float v0 = gamma[0] * gamma[0];
+    const float v1 = gamma[0] * t;
+    const float v2 = t * t;
+    const float v3 = 0.8f + 1.4f * gamma[0];
+    const float v4 = eqln_sin(v3);
+    const float v5 = 0.5f * gamma[0] + 1.4f * t;
+    const float v6 = eqln_sigmoid(v5);
+    const float v7 = 1.8f + 0.15f * gamma[0] - 1.2f * t;
+    const float v8 = eqln_cos(v7);
+    const float v9 = -6.6535666e-13f + 0.256f * gamma[0] - 0.064f * v0 + 0.064f * t
+                         - 0.112f * v1 - 0.024f * v2 + 0.2f * v4 + 1.3f * v6 - 0.5f * v8;
     out[0] = v9;
 }
 
 /* First time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt(const float gamma[1], float t, float out[1]) {
-    const float v0 = -3.3707964f - 0.15f * gamma[0] + 1.2f * t;
-    const float v1 = 0.5f * gamma[0] + 1.4f * t;
-    const float v2 = eqln_sigmoid(v1);
-    const float v3 = eqln_cos(v0);
-    const float v4 = v2 * v2;
-    const float v5 = 0.064f - 0.112f * gamma[0] - 0.048f * t + 1.82f * v2 + 0.6f * v3
-                         - 1.82f * v4;
+    const float v0 = 0.5f * gamma[0] + 1.4f * t;
+    const float v1 = eqln_sigmoid(v0);
+    const float v2 = 1.8f + 0.15f * gamma[0] - 1.2f * t;
+    const float v3 = v1 * v1;
+    const float v4 = eqln_sin(v2);
+    const float v5 = 0.064f - 0.112f * gamma[0] - 0.048f * t + 1.82f * v1 - 1.82f * v3
+                         - 0.6f * v4;
     out[0] = v5;
 }
 
 /* Second time derivative of traj (exact, by symbolic differentiation). */
 static inline void traj_dt2(const float gamma[1], float t, float out[1]) {
-    const float v0 = -3.3707964f - 0.15f * gamma[0] + 1.2f * t;
-    const float v1 = 0.5f * gamma[0] + 1.4f * t;
-    const float v2 = eqln_sin(v0);
-    const float v3 = eqln_sigmoid(v1);
-    const float v4 = v3 * v3;
-    const float v5 = 1.4f * v3 - 1.4f * v4;
-    const float v6 = v3 * v5;
-    const float v7 = -0.048f - 0.72f * v2 + 2.548f * v3 - 2.548f * v4 - 3.64f * v6;
+    const float v0 = 0.5f * gamma[0] + 1.4f * t;
+    const float v1 = eqln_sigmoid(v0);
+    const float v2 = 1.8f + 0.15f * gamma[0] - 1.2f * t;
+    const float v3 = eqln_cos(v2);
+    const float v4 = v1 * v1;
+    const float v5 = 1.4f * v1 - 1.4f * v4;
+    const float v6 = v1 * v5;
+    const float v7 = -0.048f + 2.548f * v1 + 0.72f * v3 - 2.548f * v4 - 3.64f * v6;
     out[0] = v7;
 }
 
 /* Computes the time-independent part of every output for gamma. */
 static inline void traj_init(traj_state *state, const float gamma[1]) {
-    const float v0 = 0.7707963f - 1.4f * gamma[0];
-    const float v1 = eqln_cos(v0);
-    const float v2 = -3.3707964f - 0.15f * gamma[0];
+    const float v0 = gamma[0] * gamma[0];
+    const float v1 = 0.8f + 1.4f * gamma[0];
+    const float v2 = eqln_sin(v1);
     const float v3 = 0.5f * gamma[0];
-    const float v4 = 1.0513391f - 0.37021086f * gamma[0];
-    const float v5 = 0.56436837f - 0.4864569f * gamma[0];
-    const float v6 = 0.21085893f + 0.2f * v1;
-    const float v7 = 0.064f - 0.112f * gamma[0];
-    state->s[0] = v2;
+    const float v4 = 1.8f + 0.15f * gamma[0];
+    const float v5 = -6.6535666e-13f + 0.256f * gamma[0] - 0.064f * v0 + 0.2f * v2;
+    const float v6 = 0.064f - 0.112f * gamma[0];
+    state->s[0] = gamma[0];
     state->s[1] = v3;
     state->s[2] = v4;
     state->s[3] = v5;
     state->s[4] = v6;
-    state->s[5] = v7;
 }
 
 /* traj at time t for the gamma given to traj_init. */
 static inline void traj_eval(const traj_state *state, float t, float out[1]) {
-    const float v0 = state->s[0] + 1.2f * t;
-    const float v1 = state->s[1] + 1.4f * t;
-    const float v2 = state->s[2] - 0.55531627f * t;
-    const float v3 = state->s[3] - 0.121614225f * t;
-    const float v4 = eqln_sin(v0);
-    const float v5 = eqln_sigmoid(v1);
-    const float v6 = v2 * v3;
-    const float v7 = state->s[4] - 0.09281289f * t + 0.5f * v4 + 1.3f * v5 - 0.35537466f * v6;
-    out[0] = v7;
+    const float v0 = state->s[0] * t;
+    const float v1 = t * t;
+    const float v2 = state->s[1] + 1.4f * t;
+    const float v3 = eqln_sigmoid(v2);
+    const float v4 = state->s[2] - 1.2f * t;
+    const float v5 = eqln_cos(v4);
+    const float v6 = state->s[3] + 0.064f * t - 0.112f * v0 - 0.024f * v1 + 1.3f * v3
+                         - 0.5f * v5;
+    out[0] = v6;
 }
 
 /* traj_dt at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt(const traj_state *state, float t, float out[1]) {
-    const float v0 = state->s[0] + 1.2f * t;
-    const float v1 = state->s[1] + 1.4f * t;
-    const float v2 = eqln_sigmoid(v1);
-    const float v3 = eqln_cos(v0);
-    const float v4 = v2 * v2;
-    const float v5 = state->s[5] - 0.048f * t + 1.82f * v2 + 0.6f * v3 - 1.82f * v4;
+    const float v0 = state->s[1] + 1.4f * t;
+    const float v1 = eqln_sigmoid(v0);
+    const float v2 = state->s[2] - 1.2f * t;
+    const float v3 = v1 * v1;
+    const float v4 = eqln_sin(v2);
+    const float v5 = state->s[4] - 0.048f * t + 1.82f * v1 - 1.82f * v3 - 0.6f * v4;
     out[0] = v5;
 }
 
 /* traj_dt2 at time t for the gamma given to traj_init. */
 static inline void traj_eval_dt2(const traj_state *state, float t, float out[1]) {
-    const float v0 = state->s[0] + 1.2f * t;
-    const float v1 = state->s[1] + 1.4f * t;
-    const float v2 = eqln_sin(v0);
-    const float v3 = eqln_sigmoid(v1);
-    const float v4 = v3 * v3;
-    const float v5 = 1.4f * v3 - 1.4f * v4;
-    const float v6 = v3 * v5;
-    const float v7 = -0.048f - 0.72f * v2 + 2.548f * v3 - 2.548f * v4 - 3.64f * v6;
+    const float v0 = state->s[1] + 1.4f * t;
+    const float v1 = eqln_sigmoid(v0);
+    const float v2 = state->s[2] - 1.2f * t;
+    const float v3 = eqln_cos(v2);
+    const float v4 = v1 * v1;
+    const float v5 = 1.4f * v1 - 1.4f * v4;
+    const float v6 = v1 * v5;
+    const float v7 = -0.048f + 2.548f * v1 + 0.72f * v3 - 2.548f * v4 - 3.64f * v6;
     out[0] = v7;
 }
 

@@ -43,12 +43,12 @@ fn gcd(a: i64, b: i64) -> i64 {
     }
 }
 
-fn close(x: f64, v: f64) -> bool {
-    (x - v).abs() <= SNAP_TOLERANCE * v.abs()
+fn close(x: f64, v: f64, tolerance: f64) -> bool {
+    (x - v).abs() <= tolerance * v.abs()
 }
 
 /// `p/q · base` near `x` with `q ≤ max_q`, in lowest terms, if there is one.
-fn multiple(x: f64, base: f64, max_q: i64) -> Option<(i64, i64, f64)> {
+fn multiple(x: f64, base: f64, max_q: i64, tolerance: f64) -> Option<(i64, i64, f64)> {
     for q in 1..=max_q {
         let p = (x * q as f64 / base).round();
         if p == 0.0 || p.abs() > MAX_NUMERATOR as f64 * q as f64 {
@@ -59,7 +59,7 @@ fn multiple(x: f64, base: f64, max_q: i64) -> Option<(i64, i64, f64)> {
             continue;
         }
         let v = p as f64 * base / q as f64;
-        if close(x, v) {
+        if close(x, v, tolerance) {
             return Some((p, q, v));
         }
     }
@@ -76,34 +76,39 @@ fn terminates(mut q: i64) -> bool {
     q == 1
 }
 
-/// The constant `x` is to round-off, with its exact value, if it is one.
+/// The constant `x` is to round-off ([`SNAP_TOLERANCE`]), with its exact value, if it is one.
 pub fn recognise(x: f64) -> Option<(Known, f64)> {
+    recognise_within(x, SNAP_TOLERANCE)
+}
+
+/// The constant `x` is to a relative `tolerance`, with its exact value, if it is one.
+pub fn recognise_within(x: f64, tolerance: f64) -> Option<(Known, f64)> {
     if !x.is_finite() || x == 0.0 {
         return None;
     }
     for d in 1..=DECIMAL_DIGITS {
         let v = eqln_core::expr::poly::round_significant(x, d);
-        if close(x, v) {
+        if close(x, v, tolerance) {
             return Some((Known::Decimal, v));
         }
     }
-    if let Some((p, q, v)) = multiple(x, 1.0, MAX_DENOMINATOR) {
+    if let Some((p, q, v)) = multiple(x, 1.0, MAX_DENOMINATOR, tolerance) {
         if !terminates(q) {
             return Some((Known::Ratio(p, q), v));
         }
     }
-    if let Some((p, q, v)) = multiple(x, PI, MAX_DENOMINATOR) {
+    if let Some((p, q, v)) = multiple(x, PI, MAX_DENOMINATOR, tolerance) {
         return Some((Known::Pi(p, q), v));
     }
-    if let Some((p, q, v)) = multiple(x, SQRT_2, 4) {
+    if let Some((p, q, v)) = multiple(x, SQRT_2, 4, tolerance) {
         return Some((Known::Sqrt2(p, q), v));
     }
-    if let Some((p, q, v)) = multiple(x, E, 4) {
+    if let Some((p, q, v)) = multiple(x, E, 4, tolerance) {
         return Some((Known::E(p, q), v));
     }
     for a in 1..=89u32 {
         let v = sine_degrees(a);
-        if close(x.abs(), v) {
+        if close(x.abs(), v, tolerance) {
             return Some((Known::Sine(x.signum() as i64, a), x.signum() * v));
         }
     }

@@ -10,7 +10,7 @@ use eqln_core::expr::Dag;
 use std::ops::Mul;
 
 use super::form::{Form, Num, Readable};
-use super::known::{recognise, Known, SNAP_TOLERANCE};
+use super::known::{recognise, recognise_within, Known, SNAP_TOLERANCE};
 use super::proof::proven_deviation;
 
 /// A number recognised as a constant.
@@ -27,13 +27,18 @@ pub struct Snap {
 /// The form with every number that is a constant to round-off ([`recognise`]) printed as
 /// that constant, and the list of what changed.
 pub fn snapped(r: &Readable) -> (Readable, Vec<Snap>) {
+    snapped_within(r, SNAP_TOLERANCE)
+}
+
+/// [`snapped`] with numbers recognised to a relative `tolerance`.
+pub fn snapped_within(r: &Readable, tolerance: f64) -> (Readable, Vec<Snap>) {
     let mut out = r.clone();
     let mut snaps = Vec::new();
     out.for_each_num(|n| {
         if n.known.is_some() || n.value == 0.0 {
             return;
         }
-        if let Some((known, value)) = recognise(n.value) {
+        if let Some((known, value)) = recognise_within(n.value, tolerance) {
             if value != n.value || known != Known::Decimal {
                 snaps.push(Snap {
                     was: n.value,

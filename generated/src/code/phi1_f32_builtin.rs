@@ -13,7 +13,7 @@
 /// z = γ₁·exp(−(s − 0.5)²/(2·0.21²))/(0.21·√(2π))
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 1.7e-7, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 1.1e-7, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
@@ -31,9 +31,9 @@
 pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 3] {
     let v0: f32 = 0.57 - 0.17364818 * t;
     let v1: f32 = -0.41 + 0.9848077 * t;
-    let v2: f32 = 1.6835876 - 3.367175 * t;
+    let v2: f32 = -0.5 + t;
     let v3: f32 = v2 * v2;
-    let v4: f32 = -v3;
+    let v4: f32 = -11.337869 * v3;
     let v5: f32 = eqln_exp(v4);
     let v6: f32 = gamma[0] * v5;
     let v7: f32 = 1.8997252 * v6;
@@ -44,9 +44,9 @@ pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 3] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 1], t: f32) -> [f32; 3] {
-    let v0: f32 = 1.6835876 - 3.367175 * t;
+    let v0: f32 = -0.5 + t;
     let v1: f32 = v0 * v0;
-    let v2: f32 = -v1;
+    let v2: f32 = -11.337869 * v1;
     let v3: f32 = eqln_exp(v2);
     let v4: f32 = 11.337869 - 22.675737 * t;
     let v5: f32 = gamma[0] * v3 * v4;
@@ -58,9 +58,9 @@ pub fn traj_dt(gamma: &[f32; 1], t: f32) -> [f32; 3] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f32; 1], t: f32) -> [f32; 3] {
-    let v0: f32 = 1.6835876 - 3.367175 * t;
+    let v0: f32 = -0.5 + t;
     let v1: f32 = v0 * v0;
-    let v2: f32 = -v1;
+    let v2: f32 = -11.337869 * v1;
     let v3: f32 = eqln_exp(v2);
     let v4: f32 = gamma[0] * v3;
     let v5: f32 = 11.337869 - 22.675737 * t;
@@ -100,9 +100,9 @@ impl Traj {
     pub fn eval(&self, t: f32) -> [f32; 3] {
         let v0: f32 = 0.57 - 0.17364818 * t;
         let v1: f32 = -0.41 + 0.9848077 * t;
-        let v2: f32 = 1.6835876 - 3.367175 * t;
+        let v2: f32 = -0.5 + t;
         let v3: f32 = v2 * v2;
-        let v4: f32 = -v3;
+        let v4: f32 = -11.337869 * v3;
         let v5: f32 = eqln_exp(v4);
         let v6: f32 = self.state[0] * v5;
         let v7: f32 = 1.8997252 * v6;
@@ -112,9 +112,9 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = 1.6835876 - 3.367175 * t;
+        let v0: f32 = -0.5 + t;
         let v1: f32 = v0 * v0;
-        let v2: f32 = -v1;
+        let v2: f32 = -11.337869 * v1;
         let v3: f32 = eqln_exp(v2);
         let v4: f32 = 11.337869 - 22.675737 * t;
         let v5: f32 = self.state[0] * v3 * v4;
@@ -125,9 +125,9 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = 1.6835876 - 3.367175 * t;
+        let v0: f32 = -0.5 + t;
         let v1: f32 = v0 * v0;
-        let v2: f32 = -v1;
+        let v2: f32 = -11.337869 * v1;
         let v3: f32 = eqln_exp(v2);
         let v4: f32 = self.state[0] * v3;
         let v5: f32 = 11.337869 - 22.675737 * t;

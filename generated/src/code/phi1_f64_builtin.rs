@@ -13,7 +13,7 @@
 /// z = γ₁·exp(−(s − 0.5)²/(2·0.21²))/(0.21·√(2π))
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 3.3e-16, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
@@ -29,11 +29,11 @@
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 0.57 - 0.17364817766693028 * t;
+    let v0: f64 = 0.57 - 0.17364817766693033 * t;
     let v1: f64 = -0.41 + 0.984807753012208 * t;
-    let v2: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+    let v2: f64 = -0.5 + t;
     let v3: f64 = v2 * v2;
-    let v4: f64 = -v3;
+    let v4: f64 = -11.337868480725625 * v3;
     let v5: f64 = eqln_exp(v4);
     let v6: f64 = gamma[0] * v5;
     let v7: f64 = 1.8997251447687273 * v6;
@@ -44,28 +44,28 @@ pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+    let v0: f64 = -0.5 + t;
     let v1: f64 = v0 * v0;
-    let v2: f64 = -v1;
+    let v2: f64 = -11.337868480725625 * v1;
     let v3: f64 = eqln_exp(v2);
-    let v4: f64 = 11.337868480725627 - 22.675736961451253 * t;
+    let v4: f64 = 11.337868480725625 - 22.67573696145125 * t;
     let v5: f64 = gamma[0] * v3 * v4;
     let v6: f64 = 1.8997251447687273 * v5;
-    [-0.17364817766693028, 0.984807753012208, v6]
+    [-0.17364817766693033, 0.984807753012208, v6]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+    let v0: f64 = -0.5 + t;
     let v1: f64 = v0 * v0;
-    let v2: f64 = -v1;
+    let v2: f64 = -11.337868480725625 * v1;
     let v3: f64 = eqln_exp(v2);
     let v4: f64 = gamma[0] * v3;
-    let v5: f64 = 11.337868480725627 - 22.675736961451253 * t;
+    let v5: f64 = 11.337868480725625 - 22.67573696145125 * t;
     let v6: f64 = gamma[0] * v3 * v5 * v5;
-    let v7: f64 = -43.07766768183056 * v4 + 1.8997251447687273 * v6;
+    let v7: f64 = -43.077667681830555 * v4 + 1.8997251447687273 * v6;
     [0.0, 0.0, v7]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -98,11 +98,11 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = 0.57 - 0.17364817766693028 * t;
+        let v0: f64 = 0.57 - 0.17364817766693033 * t;
         let v1: f64 = -0.41 + 0.984807753012208 * t;
-        let v2: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+        let v2: f64 = -0.5 + t;
         let v3: f64 = v2 * v2;
-        let v4: f64 = -v3;
+        let v4: f64 = -11.337868480725625 * v3;
         let v5: f64 = eqln_exp(v4);
         let v6: f64 = self.state[0] * v5;
         let v7: f64 = 1.8997251447687273 * v6;
@@ -112,27 +112,27 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+        let v0: f64 = -0.5 + t;
         let v1: f64 = v0 * v0;
-        let v2: f64 = -v1;
+        let v2: f64 = -11.337868480725625 * v1;
         let v3: f64 = eqln_exp(v2);
-        let v4: f64 = 11.337868480725627 - 22.675736961451253 * t;
+        let v4: f64 = 11.337868480725625 - 22.67573696145125 * t;
         let v5: f64 = self.state[0] * v3 * v4;
         let v6: f64 = 1.8997251447687273 * v5;
-        [-0.17364817766693028, 0.984807753012208, v6]
+        [-0.17364817766693033, 0.984807753012208, v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = 1.6835875742536848 - 3.3671751485073695 * t;
+        let v0: f64 = -0.5 + t;
         let v1: f64 = v0 * v0;
-        let v2: f64 = -v1;
+        let v2: f64 = -11.337868480725625 * v1;
         let v3: f64 = eqln_exp(v2);
         let v4: f64 = self.state[0] * v3;
-        let v5: f64 = 11.337868480725627 - 22.675736961451253 * t;
+        let v5: f64 = 11.337868480725625 - 22.67573696145125 * t;
         let v6: f64 = self.state[0] * v3 * v5 * v5;
-        let v7: f64 = -43.07766768183056 * v4 + 1.8997251447687273 * v6;
+        let v7: f64 = -43.077667681830555 * v4 + 1.8997251447687273 * v6;
         [0.0, 0.0, v7]
     }
 }

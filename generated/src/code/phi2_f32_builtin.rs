@@ -15,68 +15,66 @@
 /// z = γ₁·exp(−(γ₂·s − 0.5·s + 0.5)²/(2·0.12²))/(0.12·√(2π))
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 1.9e-7, measured at export over 9261 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 1.8e-7, measured at export over 9261 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 16 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 19 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 15 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 /// - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 /// - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f32; 2], t: f32) -> [f32; 3] {
-    let v0: f32 = -0.21934092 + 0.43868184 * gamma[1];
-    let v1: f32 = t * v0;
-    let v2: f32 = 0.57 + 0.3958408 * v1;
-    let v3: f32 = 0.38170385 - 0.7634077 * gamma[1];
-    let v4: f32 = t * v3;
-    let v5: f32 = -0.41 + 1.2900155 * v4;
-    let v6: f32 = gamma[1] * t;
-    let v7: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v6;
-    let v8: f32 = v7 * v7;
-    let v9: f32 = -v8;
-    let v10: f32 = eqln_exp(v9);
-    let v11: f32 = gamma[0] * v10;
-    let v12: f32 = 3.324519 * v11;
-    [v2, v5, v12]
+    let v0: f32 = -0.5 + gamma[1];
+    let v1: f32 = v0 * t;
+    let v2: f32 = 0.57 + 0.17364818 * v1;
+    let v3: f32 = -0.41 - 0.9848077 * v1;
+    let v4: f32 = gamma[1] * t;
+    let v5: f32 = 0.5 - 0.5 * t + v4;
+    let v6: f32 = v5 * v5;
+    let v7: f32 = -34.72222 * v6;
+    let v8: f32 = eqln_exp(v7);
+    let v9: f32 = gamma[0] * v8;
+    let v10: f32 = 3.324519 * v9;
+    [v2, v3, v10]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 2], t: f32) -> [f32; 3] {
-    let v0: f32 = gamma[1] * t;
-    let v1: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v0;
-    let v2: f32 = v1 * v1;
-    let v3: f32 = -v2;
-    let v4: f32 = eqln_exp(v3);
-    let v5: f32 = -0.08682409 + 0.17364818 * gamma[1];
-    let v6: f32 = 0.49240386 - 0.9848077 * gamma[1];
-    let v7: f32 = -2.9462783 + 5.8925567 * gamma[1];
-    let v8: f32 = gamma[0] * v1 * v4 * v7;
-    let v9: f32 = -6.649038 * v8;
-    [v5, v6, v9]
+    let v0: f32 = -0.5 + gamma[1];
+    let v1: f32 = gamma[1] * t;
+    let v2: f32 = 0.5 - 0.5 * t + v1;
+    let v3: f32 = v2 * v2;
+    let v4: f32 = -34.72222 * v3;
+    let v5: f32 = eqln_exp(v4);
+    let v6: f32 = -0.08682409 + 0.17364818 * gamma[1];
+    let v7: f32 = 0.49240386 - 0.9848077 * gamma[1];
+    let v8: f32 = v0 * gamma[0] * v2 * v5;
+    let v9: f32 = -230.86937 * v8;
+    [v6, v7, v9]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f32; 2], t: f32) -> [f32; 3] {
-    let v0: f32 = gamma[1] * t;
-    let v1: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v0;
-    let v2: f32 = v1 * v1;
-    let v3: f32 = -v2;
-    let v4: f32 = eqln_exp(v3);
-    let v5: f32 = -2.9462783 + 5.8925567 * gamma[1];
-    let v6: f32 = gamma[0] * v4 * v5 * v5;
-    let v7: f32 = gamma[0] * v1 * v1 * v4 * v5 * v5;
-    let v8: f32 = -6.649038 * v6 + 13.298076 * v7;
+    let v0: f32 = -0.5 + gamma[1];
+    let v1: f32 = gamma[1] * t;
+    let v2: f32 = 0.5 - 0.5 * t + v1;
+    let v3: f32 = v2 * v2;
+    let v4: f32 = -34.72222 * v3;
+    let v5: f32 = eqln_exp(v4);
+    let v6: f32 = v0 * v0 * gamma[0] * v5;
+    let v7: f32 = v0 * v0 * gamma[0] * v2 * v2 * v5;
+    let v8: f32 = -230.86937 * v6 + 16032.596 * v7;
     [0.0, 0.0, v8]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -84,7 +82,7 @@ pub fn traj_dt2(gamma: &[f32; 2], t: f32) -> [f32; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f32; 9],
+    state: [f32; 8],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -102,59 +100,56 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f32; 2]) -> Self {
-        let v0: f32 = -0.21934092 + 0.43868184 * gamma[1];
-        let v1: f32 = 0.38170385 - 0.7634077 * gamma[1];
-        let v2: f32 = -0.08682409 + 0.17364818 * gamma[1];
-        let v3: f32 = 0.49240386 - 0.9848077 * gamma[1];
-        let v4: f32 = -2.9462783 + 5.8925567 * gamma[1];
-        let v5: f32 = gamma[0] * v4;
-        let v6: f32 = gamma[0] * v4 * v4;
-        let v7: f32 = gamma[0] * v4 * v4;
-        let state = [gamma[0], gamma[1], v0, v1, v2, v3, v5, v6, v7];
+        let v0: f32 = -0.5 + gamma[1];
+        let v1: f32 = -0.08682409 + 0.17364818 * gamma[1];
+        let v2: f32 = 0.49240386 - 0.9848077 * gamma[1];
+        let v3: f32 = v0 * gamma[0];
+        let v4: f32 = v0 * v0 * gamma[0];
+        let v5: f32 = v0 * v0 * gamma[0];
+        let state = [gamma[1], v0, gamma[0], v1, v2, v3, v4, v5];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = t * self.state[2];
-        let v1: f32 = 0.57 + 0.3958408 * v0;
-        let v2: f32 = t * self.state[3];
-        let v3: f32 = -0.41 + 1.2900155 * v2;
-        let v4: f32 = self.state[1] * t;
-        let v5: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v4;
-        let v6: f32 = v5 * v5;
-        let v7: f32 = -v6;
-        let v8: f32 = eqln_exp(v7);
-        let v9: f32 = self.state[0] * v8;
-        let v10: f32 = 3.324519 * v9;
-        [v1, v3, v10]
+        let v0: f32 = self.state[1] * t;
+        let v1: f32 = 0.57 + 0.17364818 * v0;
+        let v2: f32 = -0.41 - 0.9848077 * v0;
+        let v3: f32 = self.state[0] * t;
+        let v4: f32 = 0.5 - 0.5 * t + v3;
+        let v5: f32 = v4 * v4;
+        let v6: f32 = -34.72222 * v5;
+        let v7: f32 = eqln_exp(v6);
+        let v8: f32 = self.state[2] * v7;
+        let v9: f32 = 3.324519 * v8;
+        [v1, v2, v9]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = self.state[1] * t;
-        let v1: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v0;
+        let v0: f32 = self.state[0] * t;
+        let v1: f32 = 0.5 - 0.5 * t + v0;
         let v2: f32 = v1 * v1;
-        let v3: f32 = -v2;
+        let v3: f32 = -34.72222 * v2;
         let v4: f32 = eqln_exp(v3);
-        let v5: f32 = self.state[6] * v1 * v4;
-        let v6: f32 = -6.649038 * v5;
-        [self.state[4], self.state[5], v6]
+        let v5: f32 = self.state[5] * v1 * v4;
+        let v6: f32 = -230.86937 * v5;
+        [self.state[3], self.state[4], v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = self.state[1] * t;
-        let v1: f32 = 2.9462783 - 2.9462783 * t + 5.8925567 * v0;
+        let v0: f32 = self.state[0] * t;
+        let v1: f32 = 0.5 - 0.5 * t + v0;
         let v2: f32 = v1 * v1;
-        let v3: f32 = -v2;
+        let v3: f32 = -34.72222 * v2;
         let v4: f32 = eqln_exp(v3);
-        let v5: f32 = self.state[7] * v4;
-        let v6: f32 = self.state[8] * v1 * v1 * v4;
-        let v7: f32 = -6.649038 * v5 + 13.298076 * v6;
+        let v5: f32 = self.state[6] * v4;
+        let v6: f32 = self.state[7] * v1 * v1 * v4;
+        let v7: f32 = -230.86937 * v5 + 16032.596 * v6;
         [0.0, 0.0, v7]
     }
 }

@@ -20,63 +20,61 @@
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 16 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 19 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 15 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 15 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 10 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 /// - eval_dt: 9 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 /// - eval_dt2: 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 2], t: f64) -> [f64; 3] {
-    let v0: f64 = -0.21934092677668846 + 0.4386818535533763 * gamma[1];
-    let v1: f64 = t * v0;
-    let v2: f64 = 0.57 + 0.3958408041280004 * v1;
-    let v3: f64 = 0.3817038418093195 - 0.7634076836186391 * gamma[1];
-    let v4: f64 = t * v3;
-    let v5: f64 = -0.41 + 1.2900155109051399 * v4;
-    let v6: f64 = gamma[1] * t;
-    let v7: f64 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v6;
-    let v8: f64 = v7 * v7;
-    let v9: f64 = -v8;
-    let v10: f64 = eqln_exp(v9);
-    let v11: f64 = gamma[0] * v10;
-    let v12: f64 = 3.3245190033452725 * v11;
-    [v2, v5, v12]
+    let v0: f64 = -0.5 + gamma[1];
+    let v1: f64 = v0 * t;
+    let v2: f64 = 0.57 + 0.17364817766693033 * v1;
+    let v3: f64 = -0.41 - 0.984807753012208 * v1;
+    let v4: f64 = gamma[1] * t;
+    let v5: f64 = 0.5 - 0.5 * t + v4;
+    let v6: f64 = v5 * v5;
+    let v7: f64 = -34.72222222222222 * v6;
+    let v8: f64 = eqln_exp(v7);
+    let v9: f64 = gamma[0] * v8;
+    let v10: f64 = 3.324519003345273 * v9;
+    [v2, v3, v10]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 2], t: f64) -> [f64; 3] {
-    let v0: f64 = gamma[1] * t;
-    let v1: f64 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
-    let v2: f64 = v1 * v1;
-    let v3: f64 = -v2;
-    let v4: f64 = eqln_exp(v3);
-    let v5: f64 = -0.08682408883346521 + 0.17364817766693016 * gamma[1];
-    let v6: f64 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
-    let v7: f64 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
-    let v8: f64 = gamma[0] * v1 * v4 * v7;
-    let v9: f64 = -6.649038006690545 * v8;
-    [v5, v6, v9]
+    let v0: f64 = -0.5 + gamma[1];
+    let v1: f64 = gamma[1] * t;
+    let v2: f64 = 0.5 - 0.5 * t + v1;
+    let v3: f64 = v2 * v2;
+    let v4: f64 = -34.72222222222222 * v3;
+    let v5: f64 = eqln_exp(v4);
+    let v6: f64 = -0.08682408883346517 + 0.17364817766693033 * gamma[1];
+    let v7: f64 = 0.492403876506104 - 0.984807753012208 * gamma[1];
+    let v8: f64 = v0 * gamma[0] * v2 * v5;
+    let v9: f64 = -230.8693752323106 * v8;
+    [v6, v7, v9]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 2], t: f64) -> [f64; 3] {
-    let v0: f64 = gamma[1] * t;
-    let v1: f64 = 2.9462782549439477 - 2.9462782549439477 * t + 5.892556509887895 * v0;
-    let v2: f64 = v1 * v1;
-    let v3: f64 = -v2;
-    let v4: f64 = eqln_exp(v3);
-    let v5: f64 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
-    let v6: f64 = gamma[0] * v4 * v5 * v5;
-    let v7: f64 = gamma[0] * v1 * v1 * v4 * v5 * v5;
-    let v8: f64 = -6.649038006690545 * v6 + 13.29807601338109 * v7;
+    let v0: f64 = -0.5 + gamma[1];
+    let v1: f64 = gamma[1] * t;
+    let v2: f64 = 0.5 - 0.5 * t + v1;
+    let v3: f64 = v2 * v2;
+    let v4: f64 = -34.72222222222222 * v3;
+    let v5: f64 = eqln_exp(v4);
+    let v6: f64 = v0 * v0 * gamma[0] * v5;
+    let v7: f64 = v0 * v0 * gamma[0] * v2 * v2 * v5;
+    let v8: f64 = -230.8693752323106 * v6 + 16032.595502243792 * v7;
     [0.0, 0.0, v8]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -84,7 +82,7 @@ pub fn traj_dt2(gamma: &[f64; 2], t: f64) -> [f64; 3] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 9],
+    state: [f64; 8],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -102,62 +100,56 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 2]) -> Self {
-        let v0: f64 = -0.21934092677668846 + 0.4386818535533763 * gamma[1];
-        let v1: f64 = 0.3817038418093195 - 0.7634076836186391 * gamma[1];
-        let v2: f64 = -0.08682408883346521 + 0.17364817766693016 * gamma[1];
-        let v3: f64 = 0.49240387650610395 - 0.9848077530122081 * gamma[1];
-        let v4: f64 = -2.9462782549439477 + 5.892556509887895 * gamma[1];
-        let v5: f64 = gamma[0] * v4;
-        let v6: f64 = gamma[0] * v4 * v4;
-        let v7: f64 = gamma[0] * v4 * v4;
-        let state = [gamma[0], gamma[1], v0, v1, v2, v3, v5, v6, v7];
+        let v0: f64 = -0.5 + gamma[1];
+        let v1: f64 = -0.08682408883346517 + 0.17364817766693033 * gamma[1];
+        let v2: f64 = 0.492403876506104 - 0.984807753012208 * gamma[1];
+        let v3: f64 = v0 * gamma[0];
+        let v4: f64 = v0 * v0 * gamma[0];
+        let v5: f64 = v0 * v0 * gamma[0];
+        let state = [gamma[1], v0, gamma[0], v1, v2, v3, v4, v5];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = t * self.state[2];
-        let v1: f64 = 0.57 + 0.3958408041280004 * v0;
-        let v2: f64 = t * self.state[3];
-        let v3: f64 = -0.41 + 1.2900155109051399 * v2;
-        let v4: f64 = self.state[1] * t;
-        let v5: f64 = 2.9462782549439477 - 2.9462782549439477 * t
-            + 5.892556509887895 * v4;
-        let v6: f64 = v5 * v5;
-        let v7: f64 = -v6;
-        let v8: f64 = eqln_exp(v7);
-        let v9: f64 = self.state[0] * v8;
-        let v10: f64 = 3.3245190033452725 * v9;
-        [v1, v3, v10]
+        let v0: f64 = self.state[1] * t;
+        let v1: f64 = 0.57 + 0.17364817766693033 * v0;
+        let v2: f64 = -0.41 - 0.984807753012208 * v0;
+        let v3: f64 = self.state[0] * t;
+        let v4: f64 = 0.5 - 0.5 * t + v3;
+        let v5: f64 = v4 * v4;
+        let v6: f64 = -34.72222222222222 * v5;
+        let v7: f64 = eqln_exp(v6);
+        let v8: f64 = self.state[2] * v7;
+        let v9: f64 = 3.324519003345273 * v8;
+        [v1, v2, v9]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = self.state[1] * t;
-        let v1: f64 = 2.9462782549439477 - 2.9462782549439477 * t
-            + 5.892556509887895 * v0;
+        let v0: f64 = self.state[0] * t;
+        let v1: f64 = 0.5 - 0.5 * t + v0;
         let v2: f64 = v1 * v1;
-        let v3: f64 = -v2;
+        let v3: f64 = -34.72222222222222 * v2;
         let v4: f64 = eqln_exp(v3);
-        let v5: f64 = self.state[6] * v1 * v4;
-        let v6: f64 = -6.649038006690545 * v5;
-        [self.state[4], self.state[5], v6]
+        let v5: f64 = self.state[5] * v1 * v4;
+        let v6: f64 = -230.8693752323106 * v5;
+        [self.state[3], self.state[4], v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = self.state[1] * t;
-        let v1: f64 = 2.9462782549439477 - 2.9462782549439477 * t
-            + 5.892556509887895 * v0;
+        let v0: f64 = self.state[0] * t;
+        let v1: f64 = 0.5 - 0.5 * t + v0;
         let v2: f64 = v1 * v1;
-        let v3: f64 = -v2;
+        let v3: f64 = -34.72222222222222 * v2;
         let v4: f64 = eqln_exp(v3);
-        let v5: f64 = self.state[7] * v4;
-        let v6: f64 = self.state[8] * v1 * v1 * v4;
-        let v7: f64 = -6.649038006690545 * v5 + 13.29807601338109 * v6;
+        let v5: f64 = self.state[6] * v4;
+        let v6: f64 = self.state[7] * v1 * v1 * v4;
+        let v7: f64 = -230.8693752323106 * v5 + 16032.595502243792 * v6;
         [0.0, 0.0, v7]
     }
 }

@@ -17,79 +17,73 @@
 /// z = γ₁·exp(−((γ₂ − 0.5)·s + γ₃ + 0.5)²/(2·0.12²))/(0.12·√(2π))
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 6.5e-7, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 3.6e-7, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 20 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 19 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 17 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 11 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 10 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 /// - eval_dt: 7 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 /// - eval_dt2: 11 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f32; 3], t: f32) -> [f32; 3] {
-    let v0: f32 = 0.21940432 - 0.43880865 * gamma[1];
-    let v1: f32 = t * v0;
-    let v2: f32 = 0.57 - 0.39572644 * v1;
-    let v3: f32 = 0.38158268 - 0.76316535 * gamma[1];
-    let v4: f32 = t * v3;
-    let v5: f32 = -0.41 + 1.2904252 * v4;
-    let v6: f32 = 0.9031468 - 1.8062936 * gamma[1];
-    let v7: f32 = t * v6;
-    let v8: f32 = -2.9462783 - 5.8925567 * gamma[2] + 3.2622364 * v7;
-    let v9: f32 = v8 * v8;
-    let v10: f32 = -v9;
-    let v11: f32 = eqln_exp(v10);
-    let v12: f32 = gamma[0] * v11;
-    let v13: f32 = 3.324519 * v12;
-    [v2, v5, v13]
+    let v0: f32 = -0.5 + gamma[1];
+    let v1: f32 = v0 * t;
+    let v2: f32 = 0.57 + 0.17364818 * v1;
+    let v3: f32 = -0.41 - 0.9848077 * v1;
+    let v4: f32 = 0.5 + v1 + gamma[2];
+    let v5: f32 = v4 * v4;
+    let v6: f32 = -34.72222 * v5;
+    let v7: f32 = eqln_exp(v6);
+    let v8: f32 = gamma[0] * v7;
+    let v9: f32 = 3.324519 * v8;
+    [v2, v3, v9]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 3], t: f32) -> [f32; 3] {
-    let v0: f32 = 0.9031468 - 1.8062936 * gamma[1];
-    let v1: f32 = t * v0;
-    let v2: f32 = -2.9462783 - 5.8925567 * gamma[2] + 3.2622364 * v1;
+    let v0: f32 = -0.5 + gamma[1];
+    let v1: f32 = v0 * t;
+    let v2: f32 = 0.5 + v1 + gamma[2];
     let v3: f32 = v2 * v2;
-    let v4: f32 = -v3;
+    let v4: f32 = -34.72222 * v3;
     let v5: f32 = eqln_exp(v4);
     let v6: f32 = -0.08682409 + 0.17364818 * gamma[1];
     let v7: f32 = 0.49240386 - 0.9848077 * gamma[1];
-    let v8: f32 = 2.9462783 - 5.8925567 * gamma[1];
-    let v9: f32 = gamma[0] * v2 * v5 * v8;
-    let v10: f32 = -6.649038 * v9;
-    [v6, v7, v10]
+    let v8: f32 = v0 * gamma[0] * v2 * v5;
+    let v9: f32 = -230.86937 * v8;
+    [v6, v7, v9]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f32; 3], t: f32) -> [f32; 3] {
-    let v0: f32 = 0.9031468 - 1.8062936 * gamma[1];
-    let v1: f32 = t * v0;
-    let v2: f32 = -2.9462783 - 5.8925567 * gamma[2] + 3.2622364 * v1;
+    let v0: f32 = -0.5 + gamma[1];
+    let v1: f32 = v0 * t;
+    let v2: f32 = 0.5 + v1 + gamma[2];
     let v3: f32 = v2 * v2;
-    let v4: f32 = -v3;
+    let v4: f32 = -34.72222 * v3;
     let v5: f32 = eqln_exp(v4);
-    let v6: f32 = 2.9462783 - 5.8925567 * gamma[1];
-    let v7: f32 = gamma[0] * v5 * v6 * v6;
-    let v8: f32 = gamma[0] * v2 * v2 * v5 * v6 * v6;
-    let v9: f32 = -6.649038 * v7 + 13.298076 * v8;
-    [0.0, 0.0, v9]
+    let v6: f32 = v0 * v0 * gamma[0] * v5;
+    let v7: f32 = v0 * v0 * gamma[0] * v2 * v2 * v5;
+    let v8: f32 = -230.86937 * v6 + 16032.596 * v7;
+    [0.0, 0.0, v8]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f32; 10],
+    state: [f32; 8],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -107,61 +101,56 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f32; 3]) -> Self {
-        let v0: f32 = 0.21940432 - 0.43880865 * gamma[1];
-        let v1: f32 = 0.38158268 - 0.76316535 * gamma[1];
-        let v2: f32 = 0.9031468 - 1.8062936 * gamma[1];
-        let v3: f32 = -0.08682409 + 0.17364818 * gamma[1];
-        let v4: f32 = 0.49240386 - 0.9848077 * gamma[1];
-        let v5: f32 = 2.9462783 - 5.8925567 * gamma[1];
-        let v6: f32 = -2.9462783 - 5.8925567 * gamma[2];
-        let v7: f32 = gamma[0] * v5;
-        let v8: f32 = gamma[0] * v5 * v5;
-        let v9: f32 = gamma[0] * v5 * v5;
-        let state = [gamma[0], v0, v1, v2, v6, v3, v4, v7, v8, v9];
+        let v0: f32 = -0.5 + gamma[1];
+        let v1: f32 = -0.08682409 + 0.17364818 * gamma[1];
+        let v2: f32 = 0.49240386 - 0.9848077 * gamma[1];
+        let v3: f32 = 0.5 + gamma[2];
+        let v4: f32 = v0 * gamma[0];
+        let v5: f32 = v0 * v0 * gamma[0];
+        let v6: f32 = v0 * v0 * gamma[0];
+        let state = [v0, gamma[0], v3, v1, v2, v4, v5, v6];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = t * self.state[1];
-        let v1: f32 = 0.57 - 0.39572644 * v0;
-        let v2: f32 = t * self.state[2];
-        let v3: f32 = -0.41 + 1.2904252 * v2;
-        let v4: f32 = t * self.state[3];
-        let v5: f32 = self.state[4] + 3.2622364 * v4;
-        let v6: f32 = v5 * v5;
-        let v7: f32 = -v6;
-        let v8: f32 = eqln_exp(v7);
-        let v9: f32 = self.state[0] * v8;
-        let v10: f32 = 3.324519 * v9;
-        [v1, v3, v10]
+        let v0: f32 = self.state[0] * t;
+        let v1: f32 = 0.57 + 0.17364818 * v0;
+        let v2: f32 = -0.41 - 0.9848077 * v0;
+        let v3: f32 = self.state[2] + v0;
+        let v4: f32 = v3 * v3;
+        let v5: f32 = -34.72222 * v4;
+        let v6: f32 = eqln_exp(v5);
+        let v7: f32 = self.state[1] * v6;
+        let v8: f32 = 3.324519 * v7;
+        [v1, v2, v8]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = t * self.state[3];
-        let v1: f32 = self.state[4] + 3.2622364 * v0;
+        let v0: f32 = self.state[0] * t;
+        let v1: f32 = self.state[2] + v0;
         let v2: f32 = v1 * v1;
-        let v3: f32 = -v2;
+        let v3: f32 = -34.72222 * v2;
         let v4: f32 = eqln_exp(v3);
-        let v5: f32 = self.state[7] * v1 * v4;
-        let v6: f32 = -6.649038 * v5;
-        [self.state[5], self.state[6], v6]
+        let v5: f32 = self.state[5] * v1 * v4;
+        let v6: f32 = -230.86937 * v5;
+        [self.state[3], self.state[4], v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 3] {
-        let v0: f32 = t * self.state[3];
-        let v1: f32 = self.state[4] + 3.2622364 * v0;
+        let v0: f32 = self.state[0] * t;
+        let v1: f32 = self.state[2] + v0;
         let v2: f32 = v1 * v1;
-        let v3: f32 = -v2;
+        let v3: f32 = -34.72222 * v2;
         let v4: f32 = eqln_exp(v3);
-        let v5: f32 = self.state[8] * v4;
-        let v6: f32 = self.state[9] * v1 * v1 * v4;
-        let v7: f32 = -6.649038 * v5 + 13.298076 * v6;
+        let v5: f32 = self.state[6] * v4;
+        let v6: f32 = self.state[7] * v1 * v1 * v4;
+        let v7: f32 = -230.86937 * v5 + 16032.596 * v6;
         [0.0, 0.0, v7]
     }
 }

@@ -17,82 +17,73 @@
 /// z = γ₁·exp(−((γ₂ − 0.5)·s + γ₃ + 0.5)²/(2·0.12²))/(0.12·√(2π))
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 1.4e-15, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 1.1e-15, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 20 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 18 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 21 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 19 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
-/// - eval: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj: 12 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 17 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 11 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - eval: 10 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 /// - eval_dt: 7 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 /// - eval_dt2: 11 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 3], t: f64) -> [f64; 3] {
-    let v0: f64 = 0.21940431873757382 - 0.43880863747514803 * gamma[1];
-    let v1: f64 = t * v0;
-    let v2: f64 = 0.57 - 0.39572643479873376 * v1;
-    let v3: f64 = 0.38158266547546915 - 0.7631653309509401 * gamma[1];
-    let v4: f64 = t * v3;
-    let v5: f64 = -0.41 + 1.2904251714174335 * v4;
-    let v6: f64 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
-    let v7: f64 = t * v6;
-    let v8: f64 = -2.946278254943948 - 5.892556509887896 * gamma[2]
-        + 3.262236333151194 * v7;
-    let v9: f64 = v8 * v8;
-    let v10: f64 = -v9;
-    let v11: f64 = v10.exp();
-    let v12: f64 = gamma[0] * v11;
-    let v13: f64 = 3.3245190033452725 * v12;
-    [v2, v5, v13]
+    let v0: f64 = -0.5 + gamma[1];
+    let v1: f64 = v0 * t;
+    let v2: f64 = 0.57 + 0.17364817766693033 * v1;
+    let v3: f64 = -0.41 - 0.984807753012208 * v1;
+    let v4: f64 = 0.5 + v1 + gamma[2];
+    let v5: f64 = v4 * v4;
+    let v6: f64 = -34.72222222222222 * v5;
+    let v7: f64 = v6.exp();
+    let v8: f64 = gamma[0] * v7;
+    let v9: f64 = 3.324519003345273 * v8;
+    [v2, v3, v9]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 3], t: f64) -> [f64; 3] {
-    let v0: f64 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
-    let v1: f64 = t * v0;
-    let v2: f64 = -2.946278254943948 - 5.892556509887896 * gamma[2]
-        + 3.262236333151194 * v1;
+    let v0: f64 = -0.5 + gamma[1];
+    let v1: f64 = v0 * t;
+    let v2: f64 = 0.5 + v1 + gamma[2];
     let v3: f64 = v2 * v2;
-    let v4: f64 = -v3;
+    let v4: f64 = -34.72222222222222 * v3;
     let v5: f64 = v4.exp();
-    let v6: f64 = -0.08682408883346511 + 0.17364817766693036 * gamma[1];
-    let v7: f64 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
-    let v8: f64 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
-    let v9: f64 = gamma[0] * v2 * v5 * v8;
-    let v10: f64 = -6.649038006690545 * v9;
-    [v6, v7, v10]
+    let v6: f64 = -0.08682408883346517 + 0.17364817766693033 * gamma[1];
+    let v7: f64 = 0.492403876506104 - 0.984807753012208 * gamma[1];
+    let v8: f64 = v0 * gamma[0] * v2 * v5;
+    let v9: f64 = -230.8693752323106 * v8;
+    [v6, v7, v9]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 3], t: f64) -> [f64; 3] {
-    let v0: f64 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
-    let v1: f64 = t * v0;
-    let v2: f64 = -2.946278254943948 - 5.892556509887896 * gamma[2]
-        + 3.262236333151194 * v1;
+    let v0: f64 = -0.5 + gamma[1];
+    let v1: f64 = v0 * t;
+    let v2: f64 = 0.5 + v1 + gamma[2];
     let v3: f64 = v2 * v2;
-    let v4: f64 = -v3;
+    let v4: f64 = -34.72222222222222 * v3;
     let v5: f64 = v4.exp();
-    let v6: f64 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
-    let v7: f64 = gamma[0] * v5 * v6 * v6;
-    let v8: f64 = gamma[0] * v2 * v2 * v5 * v6 * v6;
-    let v9: f64 = -6.649038006690545 * v7 + 13.29807601338109 * v8;
-    [0.0, 0.0, v9]
+    let v6: f64 = v0 * v0 * gamma[0] * v5;
+    let v7: f64 = v0 * v0 * gamma[0] * v2 * v2 * v5;
+    let v8: f64 = -230.8693752323106 * v6 + 16032.595502243792 * v7;
+    [0.0, 0.0, v8]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 10],
+    state: [f64; 8],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -110,61 +101,56 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 3]) -> Self {
-        let v0: f64 = 0.21940431873757382 - 0.43880863747514803 * gamma[1];
-        let v1: f64 = 0.38158266547546915 - 0.7631653309509401 * gamma[1];
-        let v2: f64 = 0.9031467846162933 - 1.8062935692325872 * gamma[1];
-        let v3: f64 = -0.08682408883346511 + 0.17364817766693036 * gamma[1];
-        let v4: f64 = 0.49240387650610346 - 0.9848077530122092 * gamma[1];
-        let v5: f64 = 2.9462782549439477 - 5.892556509887897 * gamma[1];
-        let v6: f64 = -2.946278254943948 - 5.892556509887896 * gamma[2];
-        let v7: f64 = gamma[0] * v5;
-        let v8: f64 = gamma[0] * v5 * v5;
-        let v9: f64 = gamma[0] * v5 * v5;
-        let state = [gamma[0], v0, v1, v2, v6, v3, v4, v7, v8, v9];
+        let v0: f64 = -0.5 + gamma[1];
+        let v1: f64 = -0.08682408883346517 + 0.17364817766693033 * gamma[1];
+        let v2: f64 = 0.492403876506104 - 0.984807753012208 * gamma[1];
+        let v3: f64 = 0.5 + gamma[2];
+        let v4: f64 = v0 * gamma[0];
+        let v5: f64 = v0 * v0 * gamma[0];
+        let v6: f64 = v0 * v0 * gamma[0];
+        let state = [v0, gamma[0], v3, v1, v2, v4, v5, v6];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = t * self.state[1];
-        let v1: f64 = 0.57 - 0.39572643479873376 * v0;
-        let v2: f64 = t * self.state[2];
-        let v3: f64 = -0.41 + 1.2904251714174335 * v2;
-        let v4: f64 = t * self.state[3];
-        let v5: f64 = self.state[4] + 3.262236333151194 * v4;
-        let v6: f64 = v5 * v5;
-        let v7: f64 = -v6;
-        let v8: f64 = v7.exp();
-        let v9: f64 = self.state[0] * v8;
-        let v10: f64 = 3.3245190033452725 * v9;
-        [v1, v3, v10]
+        let v0: f64 = self.state[0] * t;
+        let v1: f64 = 0.57 + 0.17364817766693033 * v0;
+        let v2: f64 = -0.41 - 0.984807753012208 * v0;
+        let v3: f64 = self.state[2] + v0;
+        let v4: f64 = v3 * v3;
+        let v5: f64 = -34.72222222222222 * v4;
+        let v6: f64 = v5.exp();
+        let v7: f64 = self.state[1] * v6;
+        let v8: f64 = 3.324519003345273 * v7;
+        [v1, v2, v8]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = t * self.state[3];
-        let v1: f64 = self.state[4] + 3.262236333151194 * v0;
+        let v0: f64 = self.state[0] * t;
+        let v1: f64 = self.state[2] + v0;
         let v2: f64 = v1 * v1;
-        let v3: f64 = -v2;
+        let v3: f64 = -34.72222222222222 * v2;
         let v4: f64 = v3.exp();
-        let v5: f64 = self.state[7] * v1 * v4;
-        let v6: f64 = -6.649038006690545 * v5;
-        [self.state[5], self.state[6], v6]
+        let v5: f64 = self.state[5] * v1 * v4;
+        let v6: f64 = -230.8693752323106 * v5;
+        [self.state[3], self.state[4], v6]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 3] {
-        let v0: f64 = t * self.state[3];
-        let v1: f64 = self.state[4] + 3.262236333151194 * v0;
+        let v0: f64 = self.state[0] * t;
+        let v1: f64 = self.state[2] + v0;
         let v2: f64 = v1 * v1;
-        let v3: f64 = -v2;
+        let v3: f64 = -34.72222222222222 * v2;
         let v4: f64 = v3.exp();
-        let v5: f64 = self.state[8] * v4;
-        let v6: f64 = self.state[9] * v1 * v1 * v4;
-        let v7: f64 = -6.649038006690545 * v5 + 13.29807601338109 * v6;
+        let v5: f64 = self.state[6] * v4;
+        let v6: f64 = self.state[7] * v1 * v1 * v4;
+        let v7: f64 = -230.8693752323106 * v5 + 16032.595502243792 * v6;
         [0.0, 0.0, v7]
     }
 }

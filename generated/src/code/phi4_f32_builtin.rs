@@ -18,10 +18,10 @@
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - traj: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 1 arithmetic operation, 0 calls of sin/cos/exp/tanh/sqrt
 /// - eval: 4 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt2: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
@@ -34,10 +34,9 @@ pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 3] {
     let v2: f32 = eqln_cos(v1);
     let v3: f32 = 1.0 - v2;
     let v4: f32 = v0 * v3;
-    let v5: f32 = 0.15 + gamma[0];
-    let v6: f32 = eqln_sin(v1);
-    let v7: f32 = v5 * v6;
-    [0.0, v4, v7]
+    let v5: f32 = eqln_sin(v1);
+    let v6: f32 = v0 * v5;
+    [0.0, v4, v6]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
@@ -47,13 +46,12 @@ pub fn traj_dt(gamma: &[f32; 1], t: f32) -> [f32; 3] {
     let v0: f32 = 0.15 + gamma[0];
     let v1: f32 = 1.5707964 * t;
     let v2: f32 = eqln_cos(v1);
-    let v3: f32 = 0.15 + gamma[0];
-    let v4: f32 = eqln_sin(v1);
-    let v5: f32 = v0 * v4;
-    let v6: f32 = 1.5707964 * v5;
-    let v7: f32 = v2 * v3;
-    let v8: f32 = 1.5707964 * v7;
-    [0.0, v6, v8]
+    let v3: f32 = eqln_sin(v1);
+    let v4: f32 = v0 * v3;
+    let v5: f32 = 1.5707964 * v4;
+    let v6: f32 = v0 * v2;
+    let v7: f32 = 1.5707964 * v6;
+    [0.0, v5, v7]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
@@ -63,20 +61,19 @@ pub fn traj_dt2(gamma: &[f32; 1], t: f32) -> [f32; 3] {
     let v0: f32 = 0.15 + gamma[0];
     let v1: f32 = 1.5707964 * t;
     let v2: f32 = eqln_cos(v1);
-    let v3: f32 = 0.15 + gamma[0];
-    let v4: f32 = eqln_sin(v1);
-    let v5: f32 = v3 * v4;
-    let v6: f32 = v0 * v2;
-    let v7: f32 = 2.467401 * v6;
-    let v8: f32 = -2.467401 * v5;
-    [0.0, v7, v8]
+    let v3: f32 = eqln_sin(v1);
+    let v4: f32 = v0 * v3;
+    let v5: f32 = v0 * v2;
+    let v6: f32 = 2.467401 * v5;
+    let v7: f32 = -2.467401 * v4;
+    [0.0, v6, v7]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f32; 2],
+    state: [f32; 1],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -95,8 +92,7 @@ impl Traj {
     #[must_use]
     pub fn new(gamma: &[f32; 1]) -> Self {
         let v0: f32 = 0.15 + gamma[0];
-        let v1: f32 = 0.15 + gamma[0];
-        let state = [v0, v1];
+        let state = [v0];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
@@ -108,7 +104,7 @@ impl Traj {
         let v2: f32 = 1.0 - v1;
         let v3: f32 = self.state[0] * v2;
         let v4: f32 = eqln_sin(v0);
-        let v5: f32 = self.state[1] * v4;
+        let v5: f32 = self.state[0] * v4;
         [0.0, v3, v5]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
@@ -120,7 +116,7 @@ impl Traj {
         let v2: f32 = eqln_sin(v0);
         let v3: f32 = self.state[0] * v2;
         let v4: f32 = 1.5707964 * v3;
-        let v5: f32 = v1 * self.state[1];
+        let v5: f32 = self.state[0] * v1;
         let v6: f32 = 1.5707964 * v5;
         [0.0, v4, v6]
     }
@@ -131,7 +127,7 @@ impl Traj {
         let v0: f32 = 1.5707964 * t;
         let v1: f32 = eqln_cos(v0);
         let v2: f32 = eqln_sin(v0);
-        let v3: f32 = self.state[1] * v2;
+        let v3: f32 = self.state[0] * v2;
         let v4: f32 = self.state[0] * v1;
         let v5: f32 = 2.467401 * v4;
         let v6: f32 = -2.467401 * v3;

@@ -13,15 +13,15 @@
 /// z = (γ₁ + 0.15)·sin(π·s/2)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 3.3e-16, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 2.2e-16, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
 /// Cost per call:
-/// - traj: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - traj_dt2: 7 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 2 arithmetic operations, 0 calls of sin/cos/exp/tanh/sqrt
+/// - traj: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - traj_dt2: 6 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 1 arithmetic operation, 0 calls of sin/cos/exp/tanh/sqrt
 /// - eval: 4 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt2: 5 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
@@ -29,54 +29,51 @@
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 0.14999999999999994 + gamma[0];
+    let v0: f64 = 0.15 + gamma[0];
     let v1: f64 = 1.5707963267948966 * t;
     let v2: f64 = eqln_cos(v1);
     let v3: f64 = 1.0 - v2;
     let v4: f64 = v0 * v3;
-    let v5: f64 = 0.1500000000000001 + gamma[0];
-    let v6: f64 = eqln_sin(v1);
-    let v7: f64 = v5 * v6;
-    [0.0, v4, v7]
+    let v5: f64 = eqln_sin(v1);
+    let v6: f64 = v0 * v5;
+    [0.0, v4, v6]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 0.14999999999999994 + gamma[0];
+    let v0: f64 = 0.15 + gamma[0];
     let v1: f64 = 1.5707963267948966 * t;
     let v2: f64 = eqln_cos(v1);
-    let v3: f64 = 0.1500000000000001 + gamma[0];
-    let v4: f64 = eqln_sin(v1);
-    let v5: f64 = v0 * v4;
-    let v6: f64 = 1.5707963267948966 * v5;
-    let v7: f64 = v2 * v3;
-    let v8: f64 = 1.5707963267948966 * v7;
-    [0.0, v6, v8]
+    let v3: f64 = eqln_sin(v1);
+    let v4: f64 = v0 * v3;
+    let v5: f64 = 1.5707963267948966 * v4;
+    let v6: f64 = v0 * v2;
+    let v7: f64 = 1.5707963267948966 * v6;
+    [0.0, v5, v7]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 3] {
-    let v0: f64 = 0.14999999999999994 + gamma[0];
+    let v0: f64 = 0.15 + gamma[0];
     let v1: f64 = 1.5707963267948966 * t;
     let v2: f64 = eqln_cos(v1);
-    let v3: f64 = 0.1500000000000001 + gamma[0];
-    let v4: f64 = eqln_sin(v1);
-    let v5: f64 = v3 * v4;
-    let v6: f64 = v0 * v2;
-    let v7: f64 = 2.4674011002723395 * v6;
-    let v8: f64 = -2.4674011002723395 * v5;
-    [0.0, v7, v8]
+    let v3: f64 = eqln_sin(v1);
+    let v4: f64 = v0 * v3;
+    let v5: f64 = v0 * v2;
+    let v6: f64 = 2.4674011002723395 * v5;
+    let v7: f64 = -2.4674011002723395 * v4;
+    [0.0, v6, v7]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
 /// sub-expression that does not depend on time once, so that `eval` computes only
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 2],
+    state: [f64; 1],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -94,9 +91,8 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 1]) -> Self {
-        let v0: f64 = 0.14999999999999994 + gamma[0];
-        let v1: f64 = 0.1500000000000001 + gamma[0];
-        let state = [v0, v1];
+        let v0: f64 = 0.15 + gamma[0];
+        let state = [v0];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
@@ -108,7 +104,7 @@ impl Traj {
         let v2: f64 = 1.0 - v1;
         let v3: f64 = self.state[0] * v2;
         let v4: f64 = eqln_sin(v0);
-        let v5: f64 = self.state[1] * v4;
+        let v5: f64 = self.state[0] * v4;
         [0.0, v3, v5]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
@@ -120,7 +116,7 @@ impl Traj {
         let v2: f64 = eqln_sin(v0);
         let v3: f64 = self.state[0] * v2;
         let v4: f64 = 1.5707963267948966 * v3;
-        let v5: f64 = v1 * self.state[1];
+        let v5: f64 = self.state[0] * v1;
         let v6: f64 = 1.5707963267948966 * v5;
         [0.0, v4, v6]
     }
@@ -131,7 +127,7 @@ impl Traj {
         let v0: f64 = 1.5707963267948966 * t;
         let v1: f64 = eqln_cos(v0);
         let v2: f64 = eqln_sin(v0);
-        let v3: f64 = self.state[1] * v2;
+        let v3: f64 = self.state[0] * v2;
         let v4: f64 = self.state[0] * v1;
         let v5: f64 = 2.4674011002723395 * v4;
         let v6: f64 = -2.4674011002723395 * v3;

@@ -11,7 +11,7 @@
 /// f = −0.064·γ² − 0.112·γ·t − 0.024·t² + 0.256·γ + 0.064·t + 0.2·sin(1.4·γ + 0.8) + 1.3·σ(0.5·γ + 1.4·t) − 0.5·cos(0.15·γ − 1.2·t + 1.8)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 5.9e-7, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 7.3e-7, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
@@ -19,25 +19,25 @@
 /// - traj: 28 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
 /// - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval: 16 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 1] {
-    let v0: f32 = -3.3707964 - 0.15 * gamma[0] + 1.2 * t;
-    let v1: f32 = 0.7707963 - 1.4 * gamma[0];
-    let v2: f32 = 0.5 * gamma[0] + 1.4 * t;
-    let v3: f32 = 1.0513391 - 0.37021086 * gamma[0] - 0.55531627 * t;
-    let v4: f32 = 0.56436837 - 0.4864569 * gamma[0] - 0.121614225 * t;
-    let v5: f32 = eqln_sin(v0);
-    let v6: f32 = eqln_cos(v1);
-    let v7: f32 = eqln_sigmoid(v2);
-    let v8: f32 = v3 * v4;
-    let v9: f32 = 0.21085893 - 0.09281289 * t + 0.5 * v5 + 0.2 * v6 + 1.3 * v7
-        - 0.35537466 * v8;
+    let v0: f32 = gamma[0] * gamma[0];
+    let v1: f32 = gamma[0] * t;
+    let v2: f32 = t * t;
+    let v3: f32 = 0.8 + 1.4 * gamma[0];
+    let v4: f32 = eqln_sin(v3);
+    let v5: f32 = 0.5 * gamma[0] + 1.4 * t;
+    let v6: f32 = eqln_sigmoid(v5);
+    let v7: f32 = 1.8 + 0.15 * gamma[0] - 1.2 * t;
+    let v8: f32 = eqln_cos(v7);
+    let v9: f32 = -6.6535666e-13 + 0.256 * gamma[0] - 0.064 * v0 + 0.064 * t - 0.112 * v1
+        - 0.024 * v2 + 0.2 * v4 + 1.3 * v6 - 0.5 * v8;
     [v9]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -45,13 +45,13 @@ pub fn traj(gamma: &[f32; 1], t: f32) -> [f32; 1] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f32; 1], t: f32) -> [f32; 1] {
-    let v0: f32 = -3.3707964 - 0.15 * gamma[0] + 1.2 * t;
-    let v1: f32 = 0.5 * gamma[0] + 1.4 * t;
-    let v2: f32 = eqln_sigmoid(v1);
-    let v3: f32 = eqln_cos(v0);
-    let v4: f32 = v2 * v2;
-    let v5: f32 = 0.064 - 0.112 * gamma[0] - 0.048 * t + 1.82 * v2 + 0.6 * v3
-        - 1.82 * v4;
+    let v0: f32 = 0.5 * gamma[0] + 1.4 * t;
+    let v1: f32 = eqln_sigmoid(v0);
+    let v2: f32 = 1.8 + 0.15 * gamma[0] - 1.2 * t;
+    let v3: f32 = v1 * v1;
+    let v4: f32 = eqln_sin(v2);
+    let v5: f32 = 0.064 - 0.112 * gamma[0] - 0.048 * t + 1.82 * v1 - 1.82 * v3
+        - 0.6 * v4;
     [v5]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -59,14 +59,14 @@ pub fn traj_dt(gamma: &[f32; 1], t: f32) -> [f32; 1] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f32; 1], t: f32) -> [f32; 1] {
-    let v0: f32 = -3.3707964 - 0.15 * gamma[0] + 1.2 * t;
-    let v1: f32 = 0.5 * gamma[0] + 1.4 * t;
-    let v2: f32 = eqln_sin(v0);
-    let v3: f32 = eqln_sigmoid(v1);
-    let v4: f32 = v3 * v3;
-    let v5: f32 = 1.4 * v3 - 1.4 * v4;
-    let v6: f32 = v3 * v5;
-    let v7: f32 = -0.048 - 0.72 * v2 + 2.548 * v3 - 2.548 * v4 - 3.64 * v6;
+    let v0: f32 = 0.5 * gamma[0] + 1.4 * t;
+    let v1: f32 = eqln_sigmoid(v0);
+    let v2: f32 = 1.8 + 0.15 * gamma[0] - 1.2 * t;
+    let v3: f32 = eqln_cos(v2);
+    let v4: f32 = v1 * v1;
+    let v5: f32 = 1.4 * v1 - 1.4 * v4;
+    let v6: f32 = v1 * v5;
+    let v7: f32 = -0.048 + 2.548 * v1 + 0.72 * v3 - 2.548 * v4 - 3.64 * v6;
     [v7]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -74,7 +74,7 @@ pub fn traj_dt2(gamma: &[f32; 1], t: f32) -> [f32; 1] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f32; 6],
+    state: [f32; 5],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -92,56 +92,54 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f32; 1]) -> Self {
-        let v0: f32 = 0.7707963 - 1.4 * gamma[0];
-        let v1: f32 = eqln_cos(v0);
-        let v2: f32 = -3.3707964 - 0.15 * gamma[0];
+        let v0: f32 = gamma[0] * gamma[0];
+        let v1: f32 = 0.8 + 1.4 * gamma[0];
+        let v2: f32 = eqln_sin(v1);
         let v3: f32 = 0.5 * gamma[0];
-        let v4: f32 = 1.0513391 - 0.37021086 * gamma[0];
-        let v5: f32 = 0.56436837 - 0.4864569 * gamma[0];
-        let v6: f32 = 0.21085893 + 0.2 * v1;
-        let v7: f32 = 0.064 - 0.112 * gamma[0];
-        let state = [v2, v3, v4, v5, v6, v7];
+        let v4: f32 = 1.8 + 0.15 * gamma[0];
+        let v5: f32 = -6.6535666e-13 + 0.256 * gamma[0] - 0.064 * v0 + 0.2 * v2;
+        let v6: f32 = 0.064 - 0.112 * gamma[0];
+        let state = [gamma[0], v3, v4, v5, v6];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f32) -> [f32; 1] {
-        let v0: f32 = self.state[0] + 1.2 * t;
-        let v1: f32 = self.state[1] + 1.4 * t;
-        let v2: f32 = self.state[2] - 0.55531627 * t;
-        let v3: f32 = self.state[3] - 0.121614225 * t;
-        let v4: f32 = eqln_sin(v0);
-        let v5: f32 = eqln_sigmoid(v1);
-        let v6: f32 = v2 * v3;
-        let v7: f32 = self.state[4] - 0.09281289 * t + 0.5 * v4 + 1.3 * v5
-            - 0.35537466 * v6;
-        [v7]
+        let v0: f32 = self.state[0] * t;
+        let v1: f32 = t * t;
+        let v2: f32 = self.state[1] + 1.4 * t;
+        let v3: f32 = eqln_sigmoid(v2);
+        let v4: f32 = self.state[2] - 1.2 * t;
+        let v5: f32 = eqln_cos(v4);
+        let v6: f32 = self.state[3] + 0.064 * t - 0.112 * v0 - 0.024 * v1 + 1.3 * v3
+            - 0.5 * v5;
+        [v6]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f32) -> [f32; 1] {
-        let v0: f32 = self.state[0] + 1.2 * t;
-        let v1: f32 = self.state[1] + 1.4 * t;
-        let v2: f32 = eqln_sigmoid(v1);
-        let v3: f32 = eqln_cos(v0);
-        let v4: f32 = v2 * v2;
-        let v5: f32 = self.state[5] - 0.048 * t + 1.82 * v2 + 0.6 * v3 - 1.82 * v4;
+        let v0: f32 = self.state[1] + 1.4 * t;
+        let v1: f32 = eqln_sigmoid(v0);
+        let v2: f32 = self.state[2] - 1.2 * t;
+        let v3: f32 = v1 * v1;
+        let v4: f32 = eqln_sin(v2);
+        let v5: f32 = self.state[4] - 0.048 * t + 1.82 * v1 - 1.82 * v3 - 0.6 * v4;
         [v5]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f32) -> [f32; 1] {
-        let v0: f32 = self.state[0] + 1.2 * t;
-        let v1: f32 = self.state[1] + 1.4 * t;
-        let v2: f32 = eqln_sin(v0);
-        let v3: f32 = eqln_sigmoid(v1);
-        let v4: f32 = v3 * v3;
-        let v5: f32 = 1.4 * v3 - 1.4 * v4;
-        let v6: f32 = v3 * v5;
-        let v7: f32 = -0.048 - 0.72 * v2 + 2.548 * v3 - 2.548 * v4 - 3.64 * v6;
+        let v0: f32 = self.state[1] + 1.4 * t;
+        let v1: f32 = eqln_sigmoid(v0);
+        let v2: f32 = self.state[2] - 1.2 * t;
+        let v3: f32 = eqln_cos(v2);
+        let v4: f32 = v1 * v1;
+        let v5: f32 = 1.4 * v1 - 1.4 * v4;
+        let v6: f32 = v1 * v5;
+        let v7: f32 = -0.048 + 2.548 * v1 + 0.72 * v3 - 2.548 * v4 - 3.64 * v6;
         [v7]
     }
 }

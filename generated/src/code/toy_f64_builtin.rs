@@ -11,7 +11,7 @@
 /// f = −0.064·γ² − 0.112·γ·t − 0.024·t² + 0.256·γ + 0.064·t + 0.2·sin(1.4·γ + 0.8) + 1.3·σ(0.5·γ + 1.4·t) − 0.5·cos(0.15·γ − 1.2·t + 1.8)
 /// ```
 ///
-/// Max |traj - network| / max(1, |network|) = 1.2e-15, measured at export over 10000 grid points of the feature range x time.
+/// Max |traj - network| / max(1, |network|) = 2.2e-15, measured at export over 10000 grid points of the feature range x time.
 /// Inputs are not checked: NaN or infinite gamma or t give NaN outputs, and very large ones may give
 /// infinite or NaN outputs; export with --clamp to saturate outputs to the workspace bounds instead.
 ///
@@ -19,27 +19,26 @@
 /// - traj: 28 arithmetic operations, 3 calls of sin/cos/exp/tanh/sqrt
 /// - traj_dt: 18 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - traj_dt2: 20 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
-/// - init (once per gamma): 13 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
-/// - eval: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
+/// - init (once per gamma): 14 arithmetic operations, 1 call of sin/cos/exp/tanh/sqrt
+/// - eval: 16 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt: 13 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 /// - eval_dt2: 17 arithmetic operations, 2 calls of sin/cos/exp/tanh/sqrt
 #[inline]
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 1] {
-    let v0: f64 = -3.3707963267948964 - 0.15000000000000005 * gamma[0] + 1.2 * t;
-    let v1: f64 = 0.7707963267932816 - 1.3999999999987291 * gamma[0];
-    let v2: f64 = 0.5000000000000007 * gamma[0] + 1.4000000000000012 * t;
-    let v3: f64 = 1.0513392005760152 - 0.37021086467156145 * gamma[0]
-        - 0.5553162970083274 * t;
-    let v4: f64 = 0.5643683757060795 - 0.48645688701936274 * gamma[0]
-        - 0.12161422175480475 * t;
-    let v5: f64 = eqln_sin(v0);
-    let v6: f64 = eqln_cos(v1);
-    let v7: f64 = eqln_sigmoid(v2);
-    let v8: f64 = v3 * v4;
-    let v9: f64 = 0.21085892391193992 - 0.09281289105222146 * t + 0.5 * v5
-        + 0.20000000000053542 * v6 + 1.2999999999999992 * v7 - 0.35537466043766097 * v8;
+    let v0: f64 = gamma[0] * gamma[0];
+    let v1: f64 = gamma[0] * t;
+    let v2: f64 = t * t;
+    let v3: f64 = 0.800000000001615 + 1.3999999999987291 * gamma[0];
+    let v4: f64 = eqln_sin(v3);
+    let v5: f64 = 0.5 * gamma[0] + 1.4 * t;
+    let v6: f64 = eqln_sigmoid(v5);
+    let v7: f64 = 1.8 + 0.15 * gamma[0] - 1.2 * t;
+    let v8: f64 = eqln_cos(v7);
+    let v9: f64 = -6.653566586578563e-13 + 0.256000000000179 * gamma[0]
+        - 0.06399999999990538 * v0 + 0.064 * t - 0.112 * v1 - 0.024 * v2
+        + 0.20000000000053542 * v4 + 1.3 * v6 - 0.5 * v8;
     [v9]
 }
 /// First time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -47,13 +46,13 @@ pub fn traj(gamma: &[f64; 1], t: f64) -> [f64; 1] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 1] {
-    let v0: f64 = -3.3707963267948964 - 0.15000000000000005 * gamma[0] + 1.2 * t;
-    let v1: f64 = 0.5000000000000007 * gamma[0] + 1.4000000000000012 * t;
-    let v2: f64 = eqln_sigmoid(v1);
-    let v3: f64 = eqln_cos(v0);
-    let v4: f64 = v2 * v2;
-    let v5: f64 = 0.06400000000000011 - 0.112 * gamma[0] - 0.048000000000000015 * t
-        + 1.8200000000000005 * v2 + 0.6 * v3 - 1.8200000000000005 * v4;
+    let v0: f64 = 0.5 * gamma[0] + 1.4 * t;
+    let v1: f64 = eqln_sigmoid(v0);
+    let v2: f64 = 1.8 + 0.15 * gamma[0] - 1.2 * t;
+    let v3: f64 = v1 * v1;
+    let v4: f64 = eqln_sin(v2);
+    let v5: f64 = 0.064 - 0.112 * gamma[0] - 0.048 * t + 1.8199999999999998 * v1
+        - 1.8199999999999998 * v3 - 0.6 * v4;
     [v5]
 }
 /// Second time derivative of [`traj`] (exact, by symbolic differentiation).
@@ -61,15 +60,15 @@ pub fn traj_dt(gamma: &[f64; 1], t: f64) -> [f64; 1] {
 #[must_use]
 #[allow(clippy::approx_constant)]
 pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 1] {
-    let v0: f64 = -3.3707963267948964 - 0.15000000000000005 * gamma[0] + 1.2 * t;
-    let v1: f64 = 0.5000000000000007 * gamma[0] + 1.4000000000000012 * t;
-    let v2: f64 = eqln_sin(v0);
-    let v3: f64 = eqln_sigmoid(v1);
-    let v4: f64 = v3 * v3;
-    let v5: f64 = 1.4000000000000012 * v3 - 1.4000000000000012 * v4;
-    let v6: f64 = v3 * v5;
-    let v7: f64 = -0.048000000000000015 - 0.72 * v2 + 2.548000000000003 * v3
-        - 2.548000000000003 * v4 - 3.640000000000001 * v6;
+    let v0: f64 = 0.5 * gamma[0] + 1.4 * t;
+    let v1: f64 = eqln_sigmoid(v0);
+    let v2: f64 = 1.8 + 0.15 * gamma[0] - 1.2 * t;
+    let v3: f64 = eqln_cos(v2);
+    let v4: f64 = v1 * v1;
+    let v5: f64 = 1.4 * v1 - 1.4 * v4;
+    let v6: f64 = v1 * v5;
+    let v7: f64 = -0.048 + 2.5479999999999996 * v1 + 0.72 * v3 - 2.5479999999999996 * v4
+        - 3.6399999999999997 * v6;
     [v7]
 }
 /// [`traj`] partially evaluated on a fixed `gamma`: [`Traj::new`] computes every
@@ -77,7 +76,7 @@ pub fn traj_dt2(gamma: &[f64; 1], t: f64) -> [f64; 1] {
 /// what does (the 1 kHz loop where gamma is fixed for a whole motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Traj {
-    state: [f64; 6],
+    state: [f64; 5],
 }
 #[allow(clippy::approx_constant)]
 impl Traj {
@@ -95,58 +94,57 @@ impl Traj {
     #[inline]
     #[must_use]
     pub fn new(gamma: &[f64; 1]) -> Self {
-        let v0: f64 = 0.7707963267932816 - 1.3999999999987291 * gamma[0];
-        let v1: f64 = eqln_cos(v0);
-        let v2: f64 = -3.3707963267948964 - 0.15000000000000005 * gamma[0];
-        let v3: f64 = 0.5000000000000007 * gamma[0];
-        let v4: f64 = 1.0513392005760152 - 0.37021086467156145 * gamma[0];
-        let v5: f64 = 0.5643683757060795 - 0.48645688701936274 * gamma[0];
-        let v6: f64 = 0.21085892391193992 + 0.20000000000053542 * v1;
-        let v7: f64 = 0.06400000000000011 - 0.112 * gamma[0];
-        let state = [v2, v3, v4, v5, v6, v7];
+        let v0: f64 = gamma[0] * gamma[0];
+        let v1: f64 = 0.800000000001615 + 1.3999999999987291 * gamma[0];
+        let v2: f64 = eqln_sin(v1);
+        let v3: f64 = 0.5 * gamma[0];
+        let v4: f64 = 1.8 + 0.15 * gamma[0];
+        let v5: f64 = -6.653566586578563e-13 + 0.256000000000179 * gamma[0]
+            - 0.06399999999990538 * v0 + 0.20000000000053542 * v2;
+        let v6: f64 = 0.064 - 0.112 * gamma[0];
+        let state = [gamma[0], v3, v4, v5, v6];
         Self { state }
     }
     /// [`traj`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval(&self, t: f64) -> [f64; 1] {
-        let v0: f64 = self.state[0] + 1.2 * t;
-        let v1: f64 = self.state[1] + 1.4000000000000012 * t;
-        let v2: f64 = self.state[2] - 0.5553162970083274 * t;
-        let v3: f64 = self.state[3] - 0.12161422175480475 * t;
-        let v4: f64 = eqln_sin(v0);
-        let v5: f64 = eqln_sigmoid(v1);
-        let v6: f64 = v2 * v3;
-        let v7: f64 = self.state[4] - 0.09281289105222146 * t + 0.5 * v4
-            + 1.2999999999999992 * v5 - 0.35537466043766097 * v6;
-        [v7]
+        let v0: f64 = self.state[0] * t;
+        let v1: f64 = t * t;
+        let v2: f64 = self.state[1] + 1.4 * t;
+        let v3: f64 = eqln_sigmoid(v2);
+        let v4: f64 = self.state[2] - 1.2 * t;
+        let v5: f64 = eqln_cos(v4);
+        let v6: f64 = self.state[3] + 0.064 * t - 0.112 * v0 - 0.024 * v1 + 1.3 * v3
+            - 0.5 * v5;
+        [v6]
     }
     /// [`traj_dt`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt(&self, t: f64) -> [f64; 1] {
-        let v0: f64 = self.state[0] + 1.2 * t;
-        let v1: f64 = self.state[1] + 1.4000000000000012 * t;
-        let v2: f64 = eqln_sigmoid(v1);
-        let v3: f64 = eqln_cos(v0);
-        let v4: f64 = v2 * v2;
-        let v5: f64 = self.state[5] - 0.048000000000000015 * t + 1.8200000000000005 * v2
-            + 0.6 * v3 - 1.8200000000000005 * v4;
+        let v0: f64 = self.state[1] + 1.4 * t;
+        let v1: f64 = eqln_sigmoid(v0);
+        let v2: f64 = self.state[2] - 1.2 * t;
+        let v3: f64 = v1 * v1;
+        let v4: f64 = eqln_sin(v2);
+        let v5: f64 = self.state[4] - 0.048 * t + 1.8199999999999998 * v1
+            - 1.8199999999999998 * v3 - 0.6 * v4;
         [v5]
     }
     /// [`traj_dt2`] at time `t` for this struct's `gamma`.
     #[inline]
     #[must_use]
     pub fn eval_dt2(&self, t: f64) -> [f64; 1] {
-        let v0: f64 = self.state[0] + 1.2 * t;
-        let v1: f64 = self.state[1] + 1.4000000000000012 * t;
-        let v2: f64 = eqln_sin(v0);
-        let v3: f64 = eqln_sigmoid(v1);
-        let v4: f64 = v3 * v3;
-        let v5: f64 = 1.4000000000000012 * v3 - 1.4000000000000012 * v4;
-        let v6: f64 = v3 * v5;
-        let v7: f64 = -0.048000000000000015 - 0.72 * v2 + 2.548000000000003 * v3
-            - 2.548000000000003 * v4 - 3.640000000000001 * v6;
+        let v0: f64 = self.state[1] + 1.4 * t;
+        let v1: f64 = eqln_sigmoid(v0);
+        let v2: f64 = self.state[2] - 1.2 * t;
+        let v3: f64 = eqln_cos(v2);
+        let v4: f64 = v1 * v1;
+        let v5: f64 = 1.4 * v1 - 1.4 * v4;
+        let v6: f64 = v1 * v5;
+        let v7: f64 = -0.048 + 2.5479999999999996 * v1 + 0.72 * v3
+            - 2.5479999999999996 * v4 - 3.6399999999999997 * v6;
         [v7]
     }
 }
