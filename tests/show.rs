@@ -187,7 +187,8 @@ fn the_committed_models_print_as_their_laws() {
     );
     assert!(phi4.contains("z = (γ₁ + 0.15)·sin(π·s/2)\n"), "{phi4}");
     assert!(phi4.contains("recognised constants"), "{phi4}");
-    let toy = show("toy");
+    // The toy task's fit is the law to 1e-12 in some constants: they round to it.
+    let toy = eqln(&["show", committed("toy").to_str().unwrap(), "--digits", "4"]);
     assert!(
         toy.contains("0.2·sin(1.4·γ + 0.8)") && toy.contains("− 0.5·cos(0.15·γ − 1.2·t + 1.8)"),
         "{toy}"

@@ -286,24 +286,18 @@ fn check_finite(model: &Model, plan: &Plan, precision: Precision) -> Result<(), 
 /// own DAG: round-off.
 const FACTORED_TOLERANCE: f64 = 1e-12;
 
-/// Largest relative distance at which the code writes a number as the constant it is
-/// (`0.14999999999999994` as `0.15`): a few hundred ulps, so that the code stays the model
-/// file's function to round-off everywhere, not only over the box the proof covers. The
-/// printed equations recognise constants a thousand times further off.
-pub const CODE_SNAP_TOLERANCE: f64 = 1e-13;
-
-/// The DAG the code computes: the factored form `eqln show` prints, with only the constants
-/// that are such to [`CODE_SNAP_TOLERANCE`] recognised and no term left out, when it has
+/// The DAG the code computes: the factored form `eqln show` prints, its constants recognised
+/// and no term left out, when it has
 /// fewer DAG nodes than the network's (or as many, with a constant recognised) and is proven
 /// equal to it to round-off ([`FACTORED_TOLERANCE`]) over the feature box × time range; the
 /// network's own DAG otherwise.
 pub fn code_dag(model: &Model) -> eqln_core::expr::Dag {
     use crate::equations::{
-        proven_deviation, ranges, readable, sample_points, snapped_within, SAMPLE_POINTS,
+        proven_deviation, ranges, readable, sample_points, snapped, SAMPLE_POINTS,
     };
     let network = model_dag(model);
     let region = model.input_region();
-    let (factored, snaps) = snapped_within(&readable(&network), CODE_SNAP_TOLERANCE);
+    let (factored, snaps) = snapped(&readable(&network));
     let range = ranges(&network, &sample_points(&region, SAMPLE_POINTS));
     let close = proven_deviation(&factored, &region)
         .iter()

@@ -15,7 +15,12 @@ use std::ops::{Add, Div, Mul, Neg};
 use eqln_core::expr::Func;
 
 use super::form::{Form, Num};
-use super::known::{recognise, Known, SNAP_TOLERANCE};
+use super::known::{recognise_within, Known, SNAP_TOLERANCE};
+
+/// Largest relative distance at which a phase counts as a short decimal after quarter turns,
+/// for choosing how to write a sinusoid (an identity, whatever is chosen): looser than
+/// [`SNAP_TOLERANCE`], since nothing is replaced.
+const PHASE_TOLERANCE: f64 = 1e-10;
 
 /// How a term sorts: terms with a function last, higher degree first, then by the inputs
 /// it uses (parameters before time).
@@ -222,8 +227,10 @@ fn periodic(mut f: Func, arg: Form) -> Form {
     if !exact {
         // A phase that is a short decimal after some quarter turns (`0.2292 = 1.8 − π/2`)
         // is written with those turns, so that the decimal shows.
-        let decimal =
-            |k: f64| recognise(p - k * FRAC_PI_2).is_some_and(|(known, _)| known == Known::Decimal);
+        let decimal = |k: f64| {
+            recognise_within(p - k * FRAC_PI_2, PHASE_TOLERANCE)
+                .is_some_and(|(known, _)| known == Known::Decimal)
+        };
         let nearest = (-3..=3)
             .map(|k| quarters + f64::from(k))
             .filter(|&k| decimal(k))

@@ -1,14 +1,15 @@
-//! Constants people recognise: short decimals (0.15), simple fractions (1/3), and simple
-//! multiples of π, √2 and e. A number is recognised only when it equals the constant to
-//! round-off ([`SNAP_TOLERANCE`]); the caller then proves the whole snapped equation against
-//! the network before keeping it.
+//! Constants people recognise: short decimals (0.15), simple fractions (1/3), simple multiples
+//! of π, √2 and e, sines of whole degrees. A number is recognised only when it equals the
+//! constant to round-off ([`SNAP_TOLERANCE`]), so that the equation with the constant is the
+//! model's to round-off everywhere, and the generated code can use it too.
 
 use std::f64::consts::{E, PI, SQRT_2};
 
-/// Largest relative distance at which a number is taken for a constant: well above the
-/// round-off of a polished fit (1e-16 … 1e-12), far below what a fitted constant that merely
-/// resembles one would show.
-pub const SNAP_TOLERANCE: f64 = 1e-10;
+/// Largest relative distance at which a number is taken for a constant: a few hundred ulps,
+/// the round-off of the products and quotients the readable form computes from a network's
+/// weights. A fit whose constant is only close (a polished `0.800000000001615`) keeps its
+/// digits: the model computes those, inside the box and out.
+pub const SNAP_TOLERANCE: f64 = 1e-13;
 
 /// A recognised constant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -190,6 +191,7 @@ mod tests {
         assert_eq!(recognise(0.17364817766693028 + 1e-8), None);
         assert_eq!(recognise(1.8997251447687273), None);
         assert_eq!(recognise(0.15 + 1e-9), None);
+        assert_eq!(recognise(0.800000000001615), None);
         assert_eq!(recognise(0.0), None);
         assert_eq!(recognise(f64::NAN), None);
     }
