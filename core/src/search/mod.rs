@@ -14,6 +14,7 @@
 //! the best candidates ([`refine`], with [`swap`]), and the front and pick of each network.
 
 mod bracket;
+mod config;
 pub mod data;
 pub mod edge;
 pub mod front;
@@ -22,279 +23,37 @@ pub mod polish;
 pub mod prune;
 mod refine;
 mod seeded;
+mod shard;
 pub mod space;
 mod swap;
 
+pub use config::{SearchConfig, PAPER_UNITS, WIDE_UNITS};
+pub use shard::{
+    BracketResult, ModelHeader, Shard, ShardResult, MAX_SHARDS, SHARD_FORMAT, SHARD_VERSION,
+};
 pub use space::{Family, SearchSpace, UnitSet};
 
 use std::sync::atomic::AtomicUsize;
 use std::sync::Mutex;
 
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-use crate::data::{Demonstration, Split, Task};
+use crate::data::{Split, Task};
 use crate::domain::{Domain, Workspace};
 use crate::error::{Error, Result};
 use crate::model::{LevelFace, Model, NetworkFront, SearchRecord, SubNetwork};
-use crate::train::{InitConfig, Progress, DEFAULT_INIT, PAPER_LEARNING_RATE, PAPER_PHASE_ENDS};
-use crate::train::{DEFAULT_FINAL_LR_FRACTION, DEFAULT_HOLDOUT_EVERY, PAPER_PRUNE_THRESHOLD};
+use crate::train::Progress;
 use bracket::{run_bracket, BracketPlace, Tally};
 use data::SearchData;
 use edge::EdgeSplit;
-
-/// Value of `"format"` in a shard file.
-pub const SHARD_FORMAT: &str = "eqln-search-shard";
-/// The shard-file version this build reads and writes.
-pub const SHARD_VERSION: u64 = 2;
+use shard::{check_same_search, check_shard_contents, fingerprint, header, shard_task};
 
 /// The pick rule, as the model file states it.
 pub const PICK_RULE: &str = "per network: among the front candidates whose validation score \
     (errors below the round-off floor count as the floor) is within `pick_window` of the \
     lowest, the simplest front candidate if it is one of them, else the one with the largest \
     drop of ln(score) per added parameter from its predecessor on the front";
-
-/// Everything that determines a search (with the demonstrations, it determines the model).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SearchConfig {
-    /// The candidate space.
-    pub space: SearchSpace,
-    /// Adam epochs of every candidate (the three phases of §3.4 over them).
-    pub epochs: usize,
-    /// Mini-batch size.
-    pub batch_size: usize,
-    /// Adam learning rate.
-    pub learning_rate: f64,
-    /// Learning rate at the last epoch as a fraction of the first (phase 3 decays to it).
-    pub final_lr_fraction: f64,
-    /// End of phase 1 and of phase 2 as fractions of `epochs`.
-    pub phase_ends: [f64; 2],
-    /// Magnitude pruning threshold of phase 3.
-    pub prune_threshold: f64,
-    /// Initial weights.
-    pub init: InitConfig,
-    /// Seed of every random stream.
-    pub seed: u64,
-    /// Levenberg–Marquardt iterations per rung of the successive halving.
-    pub polish_iterations: Vec<usize>,
-    /// Each rung keeps the best `1/eta` of the candidates.
-    pub eta: usize,
-    /// Candidates per bracket that are pruned, refitted and compared across brackets.
-    pub finalists: usize,
-    /// Most samples per fitted or validation set (every k-th time step beyond it).
-    pub max_samples: usize,
-    /// Every `holdout_every`-th time step of the inner demonstrations is held out.
-    pub holdout_every: usize,
-    /// Largest contribution of a term pruning tries (fraction of the outputs' RMS).
-    pub term_tolerance: f64,
-    /// Relative growth of the validation score a pruned term may cost.
-    pub term_slack: f64,
-    /// Most terms tried per finalist.
-    pub term_attempts: usize,
-    /// Candidates within this factor of the lowest validation score compete in the pick.
-    pub pick_window: f64,
-    /// Levenberg–Marquardt iterations of each face's refit in the level check
-    /// ([`levels`]); 0 turns the check off (and is what model files written before it read
-    /// as).
-    #[serde(default)]
-    pub level_iterations: usize,
-    /// After the brackets, start every network once more from each other network's pick
-    /// ([`seeded`]); off in model files written before it.
-    #[serde(default)]
-    pub sibling_seeds: bool,
-    /// Finalists per network that symbolic refinement edits after the brackets and sibling
-    /// seeds ([`refine`]); 0 turns it off (and is what model files written before it read as).
-    #[serde(default)]
-    pub refine_candidates: usize,
-    /// Most term drops refinement tries per candidate.
-    #[serde(default)]
-    pub refine_attempts: usize,
-}
-
-/// The paper's six units (§3.2, eq. 2).
-pub const PAPER_UNITS: &[&str] = &["id", "sin", "cos", "sigmoid", "mul", "sech"];
-/// The paper's units and the wider library (`exp`, square, division, Gaussian).
-pub const WIDE_UNITS: &[&str] = &[
-    "id", "sin", "cos", "sigmoid", "mul", "sech", "exp", "square", "div", "gauss",
-];
-
-impl SearchConfig {
-    /// The `default` preset's search (docs/training.md gives the measurements behind it).
-    pub fn standard() -> SearchConfig {
-        SearchConfig {
-            space: SearchSpace {
-                unit_sets: vec![
-                    UnitSet::new(PAPER_UNITS, &[[1, 1], [2, 1], [3, 1]]),
-                    UnitSet::new(&["id", "sin", "cos", "sigmoid", "mul"], &[[1, 1], [1, 2]]),
-                    UnitSet::new(&["id", "sin", "cos", "mul"], &[[1, 1], [1, 2], [2, 1]])
-                        .with_starts(8),
-                    UnitSet::new(
-                        &["id", "mul", "exp", "square", "gauss"],
-                        &[[1, 1], [2, 1], [3, 1]],
-                    ),
-                    UnitSet::new(WIDE_UNITS, &[[1, 1], [2, 1]]),
-                    UnitSet::new(&["id", "mul", "gauss"], &[[2, 1], [3, 1]]).with_pass_through(),
-                ],
-                l1: vec![0.0, 4e-6, 4e-5, 4e-4],
-                starts: 4,
-            },
-            epochs: 3000,
-            batch_size: 150,
-            learning_rate: PAPER_LEARNING_RATE,
-            final_lr_fraction: DEFAULT_FINAL_LR_FRACTION,
-            phase_ends: PAPER_PHASE_ENDS,
-            prune_threshold: PAPER_PRUNE_THRESHOLD,
-            init: DEFAULT_INIT,
-            seed: 0,
-            polish_iterations: vec![100, 400, 1500],
-            eta: 3,
-            finalists: 1,
-            max_samples: 2000,
-            holdout_every: DEFAULT_HOLDOUT_EVERY,
-            term_tolerance: 0.01,
-            term_slack: 0.02,
-            term_attempts: 24,
-            pick_window: 1.5,
-            level_iterations: 100,
-            sibling_seeds: true,
-            refine_candidates: 3,
-            refine_attempts: 64,
-        }
-    }
-
-    /// The smaller search of `eqln demo`: one hidden layer, the paper's units with and without
-    /// sech, two L1 weights, eight starts each.
-    pub fn demo() -> SearchConfig {
-        let mut c = SearchConfig::standard();
-        c.space = SearchSpace {
-            unit_sets: vec![
-                UnitSet::new(PAPER_UNITS, &[[1, 1]]),
-                UnitSet::new(&["id", "sin", "cos", "sigmoid", "mul"], &[[1, 1]]),
-            ],
-            l1: vec![0.0, 4e-6],
-            starts: 8,
-        };
-        c
-    }
-
-    /// This configuration with the keys of a JSON object merged over it (`--config FILE`).
-    pub fn with_json_patch(self, text: &str) -> Result<SearchConfig> {
-        let bad = |reason: String| Error::InvalidConfig {
-            field: "config",
-            reason,
-        };
-        let patch: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| bad(format!("not valid JSON: {e}")))?;
-        if !patch.is_object() {
-            return Err(bad("expected a JSON object of configuration keys".into()));
-        }
-        let mut base = serde_json::to_value(&self).map_err(|e| bad(e.to_string()))?;
-        crate::train::merge_json(&mut base, patch);
-        serde_path_to_error::deserialize(base)
-            .map_err(|e| bad(format!("at {}: {}", e.path(), e.inner())))
-    }
-
-    /// Whether symbolic refinement runs ([`refine`]): it needs candidates and attempts.
-    pub fn refines(&self) -> bool {
-        self.refine_candidates > 0 && self.refine_attempts > 0
-    }
-
-    /// Checks every value.
-    pub fn check(self) -> Result<SearchConfig> {
-        let bad = |field, reason: String| Err(Error::InvalidConfig { field, reason });
-        if let Err(e) = self.space.check() {
-            return bad("space", e.0);
-        }
-        // The Adam part is checked as the trainer's configuration.
-        if let Some(family) = self.space.families().first() {
-            // The input count only sets pass-through identity units, which check() ignores.
-            bracket::train_config_for(&self, family, 0.0, 1).check()?;
-        }
-        if self.polish_iterations.is_empty() || self.polish_iterations.len() > 8 {
-            return bad("polish_iterations", "needs 1 to 8 rungs".into());
-        }
-        if self.polish_iterations.iter().any(|&n| n > 100_000) {
-            return bad("polish_iterations", "at most 100 000 per rung".into());
-        }
-        if self.eta < 2 {
-            return bad("eta", format!("{} must be at least 2", self.eta));
-        }
-        let smallest = self.space.smallest_bracket();
-        if self.finalists == 0 || self.finalists > smallest {
-            return bad(
-                "finalists",
-                format!("must be 1 to {smallest} (candidates of the smallest bracket)"),
-            );
-        }
-        if self.max_samples < 10 {
-            return bad("max_samples", "must be at least 10".into());
-        }
-        for (field, v) in [
-            ("term_tolerance", self.term_tolerance),
-            ("term_slack", self.term_slack),
-        ] {
-            if v.is_nan() || v < 0.0 {
-                return bad(field, format!("{v} is not a non-negative number"));
-            }
-        }
-        if self.level_iterations > 100_000 {
-            return bad("level_iterations", "at most 100 000".into());
-        }
-        if self.refine_candidates > 16 {
-            return bad("refine_candidates", "at most 16".into());
-        }
-        if self.refine_attempts > 10_000 {
-            return bad("refine_attempts", "at most 10 000".into());
-        }
-        if !(self.pick_window.is_finite() && self.pick_window >= 1.0) {
-            return bad(
-                "pick_window",
-                format!("{} must be at least 1", self.pick_window),
-            );
-        }
-        Ok(self)
-    }
-}
-
-/// Most shards a search is cut into (`--shard K/N` and the merge both refuse more).
-pub const MAX_SHARDS: usize = 100_000;
-
-/// Which share of the brackets a process runs: bracket `b` belongs to shard `b mod count`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Shard {
-    /// 0-based index of this share.
-    pub index: usize,
-    /// Number of shares.
-    pub count: usize,
-}
-
-impl Shard {
-    /// The whole search in one process.
-    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
-
-    /// Parses `K/N` with `0 ≤ K < N`.
-    pub fn parse(text: &str) -> std::result::Result<Shard, String> {
-        let (k, n) = text
-            .split_once('/')
-            .ok_or_else(|| format!("`{}`: expected K/N", crate::names::shown(text)))?;
-        let parse = |s: &str| s.trim().parse::<usize>().ok();
-        match (parse(k), parse(n)) {
-            (Some(index), Some(count)) if count >= 1 && index < count && count <= MAX_SHARDS => {
-                Ok(Shard { index, count })
-            }
-            _ => Err(format!(
-                "`{}`: expected K/N with 0 <= K < N <= {MAX_SHARDS}",
-                crate::names::shown(text)
-            )),
-        }
-    }
-
-    fn takes(self, bracket: usize) -> bool {
-        bracket % self.count == self.index
-    }
-}
 
 /// Progress of the whole search.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -323,84 +82,6 @@ pub struct Observer<'a> {
     /// has. The model then comes from the finished brackets, and says so. A budget makes the
     /// result depend on the machine's speed; without one (`None`) the search is deterministic.
     pub stop: Option<&'a (dyn Fn() -> bool + Sync)>,
-}
-
-/// The task as the model records it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ModelHeader {
-    /// Task name.
-    pub task: String,
-    /// Parameter names.
-    pub params: Vec<String>,
-    /// Time name.
-    pub time: String,
-    /// Output names.
-    pub outputs: Vec<String>,
-    /// Feature box.
-    pub feature_box: Vec<[f64; 2]>,
-    /// Training box.
-    pub training_box: Vec<[f64; 2]>,
-    /// Time range.
-    pub time_range: [f64; 2],
-    /// Workspace `[min, max]`, if any.
-    pub workspace: Option<[Vec<f64>; 2]>,
-}
-
-/// One bracket's finalists.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BracketResult {
-    /// Bracket index.
-    pub bracket: usize,
-    /// Its finalists, pruned and refitted.
-    pub finalists: Vec<crate::model::FrontEntry>,
-}
-
-/// What one shard of a search produced: the unit [`merge`] combines.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ShardResult {
-    /// Always [`SHARD_FORMAT`].
-    pub format: String,
-    /// Always [`SHARD_VERSION`].
-    pub version: u64,
-    /// `[index, count]`.
-    pub shard: [usize; 2],
-    /// Hash of the configuration, the network groups and the training demonstrations: shards
-    /// of different searches are refused.
-    pub fingerprint: String,
-    /// The task.
-    pub header: ModelHeader,
-    /// The configuration.
-    pub config: SearchConfig,
-    /// Model outputs per network.
-    pub groups: Vec<Vec<usize>>,
-    /// `"edge"` or `"time-steps"`.
-    pub selection: String,
-    /// Task parameters of the edge demonstrations.
-    pub edge: Vec<Vec<f64>>,
-    /// The faces of the level check.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub levels: Vec<LevelFace>,
-    /// Round-off floor of the validation score, per network.
-    pub floors: Vec<f64>,
-    /// Finalists of this shard's brackets, in bracket order.
-    pub brackets: Vec<BracketResult>,
-    /// The training demonstrations, which the merge needs for the sibling seeds; checked
-    /// against the fingerprint. (Absent in version-1 shards, which the merge refuses by their
-    /// version.)
-    #[serde(default)]
-    pub demos: Vec<Demonstration>,
-    /// Whether every bracket of the shard ran: false when a time budget ran out first. Such a
-    /// shard is not written to a file (`--time-budget` and `--shard` do not go together), so
-    /// the field is not either.
-    #[serde(skip, default = "complete_by_default")]
-    pub complete: bool,
-}
-
-fn complete_by_default() -> bool {
-    true
 }
 
 /// The search's samples of every network, with the edge split they come from.
@@ -441,44 +122,6 @@ pub fn shard_candidates(config: &SearchConfig, groups: usize, shard: Shard) -> u
         .filter(|&b| shard.takes(b))
         .map(|b| config.space.per_bracket(&families[b % families.len()]))
         .sum()
-}
-
-fn fnv(hash: &mut u64, bytes: &[u8]) {
-    for b in bytes {
-        *hash ^= u64::from(*b);
-        *hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-}
-
-fn fingerprint(task: &Task, config: &SearchConfig, groups: &[Vec<usize>]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    fnv(
-        &mut h,
-        serde_json::to_string(config).unwrap_or_default().as_bytes(),
-    );
-    fnv(&mut h, format!("{groups:?}").as_bytes());
-    for (_, demo) in task.demos_in(Split::Training) {
-        for v in demo.gamma.iter().chain(&demo.time).chain(&demo.values) {
-            fnv(&mut h, &v.to_bits().to_le_bytes());
-        }
-    }
-    format!("{h:016x}")
-}
-
-fn header(task: &Task) -> ModelHeader {
-    ModelHeader {
-        task: task.name.clone(),
-        params: task.params.clone(),
-        time: task.time.clone(),
-        outputs: task.outputs.clone(),
-        feature_box: task.domain.feature_box.clone(),
-        training_box: task.domain.training_box.clone(),
-        time_range: task.domain.time,
-        workspace: task
-            .workspace
-            .as_ref()
-            .map(|w| [w.min.clone(), w.max.clone()]),
-    }
 }
 
 /// Runs the brackets of `shard`.
@@ -772,120 +415,6 @@ fn add_refined(
     for (mine, more) in finalists.iter_mut().zip(refined) {
         mine.extend(more);
     }
-}
-
-/// Checks what the merge reads of shard files, which may come from anywhere: network groups
-/// over the header's outputs, a floor per network, and finalists whose networks have the
-/// shape of their network and finite scores.
-fn check_shard_contents(shards: &[ShardResult]) -> Result<()> {
-    for s in shards {
-        let at = |place: String, reason: String| Error::InvalidShards {
-            reason: format!("shard {}/{}: at {place}: {reason}", s.shard[0], s.shard[1]),
-        };
-        let h = &s.header;
-        s.config
-            .clone()
-            .check()
-            .map_err(|e| at("config".into(), e.to_string()))?;
-        crate::train::check_groups(&s.groups, h.outputs.len())
-            .map_err(|e| at("groups".into(), e.to_string()))?;
-        if s.floors.len() != s.groups.len() || !s.floors.iter().all(|f| f.is_finite()) {
-            return Err(at(
-                "floors".into(),
-                format!("expected {} finite numbers", s.groups.len()),
-            ));
-        }
-        let families = s.config.space.families().len().max(1);
-        let inputs = h.params.len() + 1;
-        for (i, b) in s.brackets.iter().enumerate() {
-            let Some(outputs) = s.groups.get(b.bracket / families) else {
-                return Err(at(
-                    format!("brackets[{i}].bracket"),
-                    format!("{} is not a bracket of this search", b.bracket),
-                ));
-            };
-            if b.bracket % s.shard[1] != s.shard[0] {
-                return Err(at(
-                    format!("brackets[{i}].bracket"),
-                    format!(
-                        "bracket {} belongs to shard {}/{}, not to this one",
-                        b.bracket,
-                        b.bracket % s.shard[1],
-                        s.shard[1]
-                    ),
-                ));
-            }
-            for (k, e) in b.finalists.iter().enumerate() {
-                e.check(&format!("brackets[{i}].finalists[{k}]"), outputs, inputs)
-                    .map_err(|(place, reason)| at(place, reason))?;
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Checks that every shard records the same search as the first: the same task header,
-/// configuration, networks, selection, edge and level faces, floors and training
-/// demonstrations (the fingerprint covers only some of these, and a merge reads them from the
-/// first shard alone).
-fn check_same_search(shards: &[ShardResult]) -> Result<()> {
-    let Some(first) = shards.first() else {
-        return Ok(());
-    };
-    for s in &shards[1..] {
-        let fields = [
-            ("header", s.header != first.header),
-            ("config", s.config != first.config),
-            ("groups", s.groups != first.groups),
-            ("selection", s.selection != first.selection),
-            ("edge", s.edge != first.edge),
-            ("levels", s.levels != first.levels),
-            ("floors", s.floors != first.floors),
-            ("demos", s.demos != first.demos),
-        ];
-        let differs = fields.iter().find(|(_, d)| *d).map(|(f, _)| *f);
-        if let Some(field) = differs {
-            return Err(Error::InvalidShards {
-                reason: format!(
-                    "shard {}/{}: at {field}: differs from shard {}/{} of the same search",
-                    s.shard[0], s.shard[1], first.shard[0], first.shard[1]
-                ),
-            });
-        }
-    }
-    Ok(())
-}
-
-/// The task a shard was run on, rebuilt from its header and training demonstrations and
-/// checked against its fingerprint.
-fn shard_task(meta: &ShardResult) -> Result<Task> {
-    let h = &meta.header;
-    let bad = |reason: String| Error::InvalidShards { reason };
-    let task = Task::new(
-        h.task.clone(),
-        h.params.clone(),
-        h.time.clone(),
-        h.outputs.clone(),
-        Domain {
-            feature_box: h.feature_box.clone(),
-            training_box: h.training_box.clone(),
-            time: h.time_range,
-        },
-        h.workspace.as_ref().map(|[min, max]| Workspace {
-            min: min.clone(),
-            max: max.clone(),
-        }),
-        meta.demos.clone(),
-    )
-    .map_err(|e| bad(format!("the training demonstrations of the shards: {e}")))?;
-    if task.count(Split::Training) != task.demos.len()
-        || fingerprint(&task, &meta.config, &meta.groups) != meta.fingerprint
-    {
-        return Err(bad(
-            "the training demonstrations of the shards do not match their fingerprint".into(),
-        ));
-    }
-    Ok(task)
 }
 
 /// Per network, the finalists of its brackets in `by_bracket` (indexed by bracket; missing

@@ -1,0 +1,213 @@
+//! The search's configuration: everything that, with the demonstrations, determines a search
+//! and so its model; the presets and their unit lists.
+
+use serde::{Deserialize, Serialize};
+
+use super::bracket;
+use super::space::{SearchSpace, UnitSet};
+use crate::error::{Error, Result};
+use crate::train::{InitConfig, DEFAULT_INIT, PAPER_LEARNING_RATE, PAPER_PHASE_ENDS};
+use crate::train::{DEFAULT_FINAL_LR_FRACTION, DEFAULT_HOLDOUT_EVERY, PAPER_PRUNE_THRESHOLD};
+
+/// Everything that determines a search (with the demonstrations, it determines the model).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchConfig {
+    /// The candidate space.
+    pub space: SearchSpace,
+    /// Adam epochs of every candidate (the three phases of §3.4 over them).
+    pub epochs: usize,
+    /// Mini-batch size.
+    pub batch_size: usize,
+    /// Adam learning rate.
+    pub learning_rate: f64,
+    /// Learning rate at the last epoch as a fraction of the first (phase 3 decays to it).
+    pub final_lr_fraction: f64,
+    /// End of phase 1 and of phase 2 as fractions of `epochs`.
+    pub phase_ends: [f64; 2],
+    /// Magnitude pruning threshold of phase 3.
+    pub prune_threshold: f64,
+    /// Initial weights.
+    pub init: InitConfig,
+    /// Seed of every random stream.
+    pub seed: u64,
+    /// Levenberg–Marquardt iterations per rung of the successive halving.
+    pub polish_iterations: Vec<usize>,
+    /// Each rung keeps the best `1/eta` of the candidates.
+    pub eta: usize,
+    /// Candidates per bracket that are pruned, refitted and compared across brackets.
+    pub finalists: usize,
+    /// Most samples per fitted or validation set (every k-th time step beyond it).
+    pub max_samples: usize,
+    /// Every `holdout_every`-th time step of the inner demonstrations is held out.
+    pub holdout_every: usize,
+    /// Largest contribution of a term pruning tries (fraction of the outputs' RMS).
+    pub term_tolerance: f64,
+    /// Relative growth of the validation score a pruned term may cost.
+    pub term_slack: f64,
+    /// Most terms tried per finalist.
+    pub term_attempts: usize,
+    /// Candidates within this factor of the lowest validation score compete in the pick.
+    pub pick_window: f64,
+    /// Levenberg–Marquardt iterations of each face's refit in the level check
+    /// ([`levels`]); 0 turns the check off (and is what model files written before it read
+    /// as).
+    #[serde(default)]
+    pub level_iterations: usize,
+    /// After the brackets, start every network once more from each other network's pick
+    /// ([`seeded`]); off in model files written before it.
+    #[serde(default)]
+    pub sibling_seeds: bool,
+    /// Finalists per network that symbolic refinement edits after the brackets and sibling
+    /// seeds ([`refine`]); 0 turns it off (and is what model files written before it read as).
+    #[serde(default)]
+    pub refine_candidates: usize,
+    /// Most term drops refinement tries per candidate.
+    #[serde(default)]
+    pub refine_attempts: usize,
+}
+
+/// The paper's six units (§3.2, eq. 2).
+pub const PAPER_UNITS: &[&str] = &["id", "sin", "cos", "sigmoid", "mul", "sech"];
+/// The paper's units and the wider library (`exp`, square, division, Gaussian).
+pub const WIDE_UNITS: &[&str] = &[
+    "id", "sin", "cos", "sigmoid", "mul", "sech", "exp", "square", "div", "gauss",
+];
+
+impl SearchConfig {
+    /// The `default` preset's search (docs/training.md gives the measurements behind it).
+    pub fn standard() -> SearchConfig {
+        SearchConfig {
+            space: SearchSpace {
+                unit_sets: vec![
+                    UnitSet::new(PAPER_UNITS, &[[1, 1], [2, 1], [3, 1]]),
+                    UnitSet::new(&["id", "sin", "cos", "sigmoid", "mul"], &[[1, 1], [1, 2]]),
+                    UnitSet::new(&["id", "sin", "cos", "mul"], &[[1, 1], [1, 2], [2, 1]])
+                        .with_starts(8),
+                    UnitSet::new(
+                        &["id", "mul", "exp", "square", "gauss"],
+                        &[[1, 1], [2, 1], [3, 1]],
+                    ),
+                    UnitSet::new(WIDE_UNITS, &[[1, 1], [2, 1]]),
+                    UnitSet::new(&["id", "mul", "gauss"], &[[2, 1], [3, 1]]).with_pass_through(),
+                ],
+                l1: vec![0.0, 4e-6, 4e-5, 4e-4],
+                starts: 4,
+            },
+            epochs: 3000,
+            batch_size: 150,
+            learning_rate: PAPER_LEARNING_RATE,
+            final_lr_fraction: DEFAULT_FINAL_LR_FRACTION,
+            phase_ends: PAPER_PHASE_ENDS,
+            prune_threshold: PAPER_PRUNE_THRESHOLD,
+            init: DEFAULT_INIT,
+            seed: 0,
+            polish_iterations: vec![100, 400, 1500],
+            eta: 3,
+            finalists: 1,
+            max_samples: 2000,
+            holdout_every: DEFAULT_HOLDOUT_EVERY,
+            term_tolerance: 0.01,
+            term_slack: 0.02,
+            term_attempts: 24,
+            pick_window: 1.5,
+            level_iterations: 100,
+            sibling_seeds: true,
+            refine_candidates: 3,
+            refine_attempts: 64,
+        }
+    }
+
+    /// The smaller search of `eqln demo`: one hidden layer, the paper's units with and without
+    /// sech, two L1 weights, eight starts each.
+    pub fn demo() -> SearchConfig {
+        let mut c = SearchConfig::standard();
+        c.space = SearchSpace {
+            unit_sets: vec![
+                UnitSet::new(PAPER_UNITS, &[[1, 1]]),
+                UnitSet::new(&["id", "sin", "cos", "sigmoid", "mul"], &[[1, 1]]),
+            ],
+            l1: vec![0.0, 4e-6],
+            starts: 8,
+        };
+        c
+    }
+
+    /// This configuration with the keys of a JSON object merged over it (`--config FILE`).
+    pub fn with_json_patch(self, text: &str) -> Result<SearchConfig> {
+        let bad = |reason: String| Error::InvalidConfig {
+            field: "config",
+            reason,
+        };
+        let patch: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| bad(format!("not valid JSON: {e}")))?;
+        if !patch.is_object() {
+            return Err(bad("expected a JSON object of configuration keys".into()));
+        }
+        let mut base = serde_json::to_value(&self).map_err(|e| bad(e.to_string()))?;
+        crate::train::merge_json(&mut base, patch);
+        serde_path_to_error::deserialize(base)
+            .map_err(|e| bad(format!("at {}: {}", e.path(), e.inner())))
+    }
+
+    /// Whether symbolic refinement runs ([`refine`]): it needs candidates and attempts.
+    pub fn refines(&self) -> bool {
+        self.refine_candidates > 0 && self.refine_attempts > 0
+    }
+
+    /// Checks every value.
+    pub fn check(self) -> Result<SearchConfig> {
+        let bad = |field, reason: String| Err(Error::InvalidConfig { field, reason });
+        if let Err(e) = self.space.check() {
+            return bad("space", e.0);
+        }
+        // The Adam part is checked as the trainer's configuration.
+        if let Some(family) = self.space.families().first() {
+            // The input count only sets pass-through identity units, which check() ignores.
+            bracket::train_config_for(&self, family, 0.0, 1).check()?;
+        }
+        if self.polish_iterations.is_empty() || self.polish_iterations.len() > 8 {
+            return bad("polish_iterations", "needs 1 to 8 rungs".into());
+        }
+        if self.polish_iterations.iter().any(|&n| n > 100_000) {
+            return bad("polish_iterations", "at most 100 000 per rung".into());
+        }
+        if self.eta < 2 {
+            return bad("eta", format!("{} must be at least 2", self.eta));
+        }
+        let smallest = self.space.smallest_bracket();
+        if self.finalists == 0 || self.finalists > smallest {
+            return bad(
+                "finalists",
+                format!("must be 1 to {smallest} (candidates of the smallest bracket)"),
+            );
+        }
+        if self.max_samples < 10 {
+            return bad("max_samples", "must be at least 10".into());
+        }
+        for (field, v) in [
+            ("term_tolerance", self.term_tolerance),
+            ("term_slack", self.term_slack),
+        ] {
+            if v.is_nan() || v < 0.0 {
+                return bad(field, format!("{v} is not a non-negative number"));
+            }
+        }
+        if self.level_iterations > 100_000 {
+            return bad("level_iterations", "at most 100 000".into());
+        }
+        if self.refine_candidates > 16 {
+            return bad("refine_candidates", "at most 16".into());
+        }
+        if self.refine_attempts > 10_000 {
+            return bad("refine_attempts", "at most 10 000".into());
+        }
+        if !(self.pick_window.is_finite() && self.pick_window >= 1.0) {
+            return bad(
+                "pick_window",
+                format!("{} must be at least 1", self.pick_window),
+            );
+        }
+        Ok(self)
+    }
+}
