@@ -10,7 +10,7 @@ use eqln_core::domain::Interval;
 use eqln_core::expr::{Dag, Func, Id};
 
 use super::known::Known;
-use super::outward::{next_up, outward};
+use super::outward::{self as interval, next_up, outward};
 
 /// A number of the readable form: the value printed, and an enclosure of the exact real
 /// constant for which the form equals the network identically.
@@ -30,13 +30,6 @@ pub struct Num {
     pub exact: Interval,
     /// The recognised constant (`π/2`, `3/20`), which prints instead of the digits.
     pub known: Option<Known>,
-}
-
-fn hull(v: [f64; 4]) -> Interval {
-    [
-        v.iter().copied().fold(f64::INFINITY, f64::min),
-        v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    ]
 }
 
 impl Num {
@@ -404,11 +397,9 @@ impl std::ops::Mul for Num {
                 ..other
             };
         }
-        let [a, b] = self.exact;
-        let [c, d] = other.exact;
         Num::from(
             self.value * other.value,
-            outward(hull([a * c, a * d, b * c, b * d])),
+            interval::mul(self.exact, other.exact),
         )
     }
 }
@@ -418,14 +409,10 @@ impl std::ops::Div for Num {
 
     /// `self / other`.
     fn div(self, other: Num) -> Num {
-        let [a, b] = self.exact;
-        let [c, d] = other.exact;
-        let exact = if c <= 0.0 && d >= 0.0 {
-            [f64::NEG_INFINITY, f64::INFINITY]
-        } else {
-            outward(hull([a / c, a / d, b / c, b / d]))
-        };
-        Num::from(self.value / other.value, exact)
+        Num::from(
+            self.value / other.value,
+            interval::div(self.exact, other.exact),
+        )
     }
 }
 
@@ -439,10 +426,7 @@ impl std::ops::Add for Num {
         } else if other.exact == [0.0, 0.0] {
             self.exact
         } else {
-            outward([
-                self.exact[0] + other.exact[0],
-                self.exact[1] + other.exact[1],
-            ])
+            interval::add(self.exact, other.exact)
         };
         Num::from(self.value + other.value, exact)
     }

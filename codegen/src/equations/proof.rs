@@ -18,70 +18,10 @@ use eqln_core::expr::interval::{for_each_cell, func_range, pieces_for};
 use eqln_core::expr::Func;
 
 use super::form::{Form, Num, Readable, SQRT_TAU};
-use super::outward::{next_up, outward};
+use super::outward::{add, mul, next_up, outward, powi, recip, sub};
 
 /// Grid cells a proof encloses the forms over.
 pub const PROOF_CELLS: usize = 4_096;
-
-fn sane(iv: Interval) -> Interval {
-    if iv[0].is_nan() || iv[1].is_nan() {
-        [f64::NEG_INFINITY, f64::INFINITY]
-    } else {
-        iv
-    }
-}
-
-fn add(a: Interval, b: Interval) -> Interval {
-    sane(outward([a[0] + b[0], a[1] + b[1]]))
-}
-
-fn sub(a: Interval, b: Interval) -> Interval {
-    sane(outward([a[0] - b[1], a[1] - b[0]]))
-}
-
-fn mul(a: Interval, b: Interval) -> Interval {
-    // 0·∞ is 0 here: a zero factor is exactly zero.
-    let m = |x: f64, y: f64| if x == 0.0 || y == 0.0 { 0.0 } else { x * y };
-    let p = [m(a[0], b[0]), m(a[0], b[1]), m(a[1], b[0]), m(a[1], b[1])];
-    sane(outward([
-        p.iter().copied().fold(f64::INFINITY, f64::min),
-        p.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    ]))
-}
-
-fn recip(a: Interval) -> Interval {
-    if a[0] <= 0.0 && a[1] >= 0.0 {
-        [f64::NEG_INFINITY, f64::INFINITY]
-    } else {
-        outward([1.0 / a[1], 1.0 / a[0]])
-    }
-}
-
-fn powi(a: Interval, p: i32) -> Interval {
-    if p < 0 {
-        return recip(powi(a, -p));
-    }
-    if p % 2 == 1 {
-        // Odd powers are increasing.
-        return [powi_point(a[0], p)[0], powi_point(a[1], p)[1]];
-    }
-    let top = a[0].abs().max(a[1].abs());
-    let bottom = if a[0] <= 0.0 && a[1] >= 0.0 {
-        0.0
-    } else {
-        a[0].abs().min(a[1].abs())
-    };
-    [powi_point(bottom, p)[0].max(0.0), powi_point(top, p)[1]]
-}
-
-/// `x^p`, outward-rounded.
-fn powi_point(x: f64, p: i32) -> Interval {
-    let mut acc = [1.0, 1.0];
-    for _ in 0..p {
-        acc = mul(acc, [x, x]);
-    }
-    acc
-}
 
 fn hull(a: Interval, b: Interval) -> Interval {
     [a[0].min(b[0]), a[1].max(b[1])]
