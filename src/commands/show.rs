@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::{anyhow, bail, Result};
 use eqln_codegen::equations::{
-    fewest_digits, print, print_readable, proven_deviation, ranges, sample_points,
+    fewest_digits, print, print_number, print_readable, proven_deviation, ranges, sample_points,
     sampled_deviation, shown, without_small_terms, Form, Format, Names, Num, Readable, Shown, Snap,
     SAMPLE_POINTS,
 };
@@ -108,7 +108,7 @@ fn factored(
         _ => (form, None),
     };
     notes.extend(size_notes(&form, dag, names));
-    notes.extend(snap_note(&snaps, names));
+    notes.extend(snap_note(&snaps));
     let place = describe(&names.inputs, region);
     if let Some(d) = fixed {
         notes.extend(rounding_report(
@@ -148,13 +148,13 @@ fn size_notes(form: &Readable, dag: &Dag, names: &Names) -> [String; 2] {
 }
 
 /// The recognised constants, one entry per constant with every number taken for it.
-fn snap_note(snaps: &[Snap], names: &Names) -> Option<String> {
+fn snap_note(snaps: &[Snap]) -> Option<String> {
     if snaps.is_empty() {
         return None;
     }
     let mut grouped: Vec<(String, Vec<f64>)> = Vec::new();
     for s in snaps {
-        let name = constant_text(s, names);
+        let name = constant_text(s);
         match grouped.iter_mut().find(|(n, _)| *n == name) {
             Some((_, was)) => was.push(s.was),
             None => grouped.push((name, vec![s.was])),
@@ -235,22 +235,11 @@ fn proof_report(
 }
 
 /// A recognised constant as text prints it.
-fn constant_text(s: &Snap, names: &Names) -> String {
-    let one = Readable {
-        defs: Vec::new(),
-        outputs: vec![Form::Num(
-            Num::new(s.value).printed_as(s.value, Some(s.known)),
-        )],
-    };
-    let text = print_readable(
-        &one,
-        &Names {
-            inputs: names.inputs.clone(),
-            outputs: vec![String::new()],
-        },
+fn constant_text(s: &Snap) -> String {
+    print_number(
+        Num::new(s.value).printed_as(s.value, Some(s.known)),
         Format::Text,
-    );
-    text.trim_start_matches(" = ").trim_end().to_string()
+    )
 }
 
 /// Additive terms at the top of an output.

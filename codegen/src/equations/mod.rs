@@ -15,7 +15,7 @@ pub use form::{Form, Num, Readable};
 pub use known::{recognise, recognise_within, Known, Symbol, SNAP_TOLERANCE};
 pub use proof::{proven_deviation, PROOF_CELLS};
 pub use readable::readable;
-pub use render::print_readable;
+pub use render::{print_number, print_readable};
 pub use tidy::{
     fewest_digits, ranges, sample_points, sampled_deviation, shown, snapped, snapped_within,
     without_small_terms, Shown, Snap, SAMPLE_POINTS,

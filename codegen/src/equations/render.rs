@@ -339,6 +339,21 @@ impl Renderer<'_> {
     }
 }
 
+/// One number as the printed equations write it (`π/2`, `−sin(10°)`, `0.15`).
+pub fn print_number(n: Num, format: Format) -> String {
+    let names = Names {
+        inputs: Vec::new(),
+        outputs: Vec::new(),
+    };
+    let pr = Renderer {
+        names: &names,
+        format,
+        python_inputs: Vec::new(),
+        def_names: Vec::new(),
+    };
+    pr.expr(&Form::Num(n))
+}
+
 /// Prints every output of `r`, and its definitions, in `format`.
 pub fn print_readable(r: &Readable, names: &Names, format: Format) -> String {
     let (python_inputs, python_outputs) = python_identifiers(names);
