@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use eqln_codegen::export::{export, ExportOptions, Exported, Lang};
+use eqln_codegen::files::{header_name_for, write_exported};
 use eqln_codegen::options::{MathLib, Precision};
-use eqln_core::atomic_file::{write_all_atomically, write_atomically};
 use eqln_core::model::{Model, Pick};
 
 /// Target language.
@@ -99,10 +99,7 @@ impl ExportArgs {
         };
         let output = self.output.as_ref().filter(|p| p.as_os_str() != "-");
         let header_name = match output {
-            Some(p) if !self.header_only => p
-                .with_extension("h")
-                .file_name()
-                .map(|f| f.to_string_lossy().into_owned()),
+            Some(p) if !self.header_only => header_name_for(p),
             _ => None,
         }
         .unwrap_or_else(|| format!("{}.h", self.name));
@@ -141,11 +138,6 @@ pub fn load_model(path: &Path, pick: Option<&str>) -> Result<Model> {
         .with_context(|| format!("{}: --pick {text}", path.display()))
 }
 
-fn write(path: &Path, text: &str) -> Result<()> {
-    write_atomically(path, |w| w.write_all(text.as_bytes()))
-        .with_context(|| format!("writing {}", path.display()))
-}
-
 /// Runs the export; returns the files written.
 pub fn run(args: &ExportArgs) -> Result<Vec<PathBuf>> {
     if args.header_only && args.lang != LangArg::C {
@@ -156,23 +148,11 @@ pub fn run(args: &ExportArgs) -> Result<Vec<PathBuf>> {
         .with_context(|| format!("exporting {}", args.model.display()))?;
     match args.output.as_ref().filter(|p| p.as_os_str() != "-") {
         Some(path) => {
-            let Some(h) = header else {
-                write(path, &main)?;
-                return Ok(vec![path.clone()]);
-            };
-            let hp = path.with_extension("h");
-            if hp == *path {
-                anyhow::bail!(
-                    "-o {}: the C source needs a name other than its header's",
-                    path.display()
-                );
-            }
-            // The source first: killed between the two renames, a new source beside an old
-            // header fails to compile on the pair id instead of a new header's sizes meeting
-            // an old source.
-            write_all_atomically(&[(path, main.as_bytes()), (&hp, h.as_bytes())])
-                .context("writing the C source and header")?;
-            Ok(vec![hp, path.clone()])
+            let exported = Exported { main, header };
+            write_exported(&exported, path).with_context(|| match &exported.header {
+                Some(_) => "writing the C source and header".to_string(),
+                None => format!("writing {}", path.display()),
+            })
         }
         None => {
             let mut out = std::io::stdout().lock();

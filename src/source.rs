@@ -2,10 +2,10 @@
 
 use std::path::Path;
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{bail, Context, Result};
 use eqln_core::data::csv_file::{read_demonstrations, CsvColumns};
-use eqln_core::data::{BuiltinTask, Task};
-use eqln_core::domain::{bounding_box, Domain, Interval, Workspace};
+use eqln_core::data::{task_from_demonstrations, BuiltinTask, GivenBoxes, Task};
+use eqln_core::domain::Interval;
 use eqln_core::model::Model;
 
 use crate::args::{ColumnArgs, DataArgs, TaskArg};
@@ -35,81 +35,25 @@ pub struct CsvTaskSpec<'a> {
 pub fn csv_task(spec: &CsvTaskSpec<'_>) -> Result<Task> {
     let demos = read_demonstrations(spec.path, &spec.columns)?;
     let params = &spec.columns.params;
-    let span = bounding_box(demos.iter().map(|d| d.gamma.as_slice())).unwrap_or_default();
-    let pick = |flag: &str, text: Option<&str>, default: &[Interval]| -> Result<Vec<Interval>> {
-        let given = match text {
-            Some(t) => parse_ranges(flag, t, params)?,
-            None => vec![None; params.len()],
-        };
-        Ok(given
-            .into_iter()
-            .zip(default)
-            .map(|(g, d)| g.unwrap_or(*d))
-            .collect())
+    let ranges = |flag: &str, text: Option<&str>, names: &[String]| match text {
+        Some(t) => parse_ranges(flag, t, names),
+        None => Ok(vec![None; names.len()]),
     };
-    let training_box = pick("--train-box", spec.train_box, &span)?;
-    let union: Vec<Interval> = span
-        .iter()
-        .zip(&training_box)
-        .map(|(s, t)| [s[0].min(t[0]), s[1].max(t[1])])
-        .collect();
-    let feature_box = pick("--feature-box", spec.feature_box, &union)?;
-    for (i, (f, t)) in feature_box.iter().zip(&training_box).enumerate() {
-        if t[0] < f[0] || t[1] > f[1] {
-            bail!(
-                "the training box of `{}` [{}, {}] is not inside its feature box [{}, {}]",
-                params[i],
-                t[0],
-                t[1],
-                f[0],
-                f[1]
-            );
-        }
-    }
-    let time = bounding_box(
-        demos
-            .iter()
-            .flat_map(|d| d.time.iter().map(std::slice::from_ref)),
-    )
-    .and_then(|b| b.first().copied())
-    .unwrap_or([0.0, 1.0]);
-    let workspace = match spec.workspace {
-        None => None,
-        Some(text) => {
-            let ranges = parse_ranges("--workspace", text, &spec.columns.outputs)?;
-            let mut ws = Workspace {
-                min: Vec::new(),
-                max: Vec::new(),
-            };
-            for (name, r) in spec.columns.outputs.iter().zip(ranges) {
-                let [lo, hi] =
-                    r.ok_or_else(|| anyhow!("--workspace: no bounds for output `{name}`"))?;
-                ws.min.push(lo);
-                ws.max.push(hi);
-            }
-            Some(ws)
-        }
+    let given = GivenBoxes {
+        training: ranges("--train-box", spec.train_box, params)?,
+        feature: ranges("--feature-box", spec.feature_box, params)?,
+        workspace: spec
+            .workspace
+            .map(|t| parse_ranges("--workspace", t, &spec.columns.outputs))
+            .transpose()?,
     };
     let name = spec
         .path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "csv".into());
-    let task = Task::new(
-        name,
-        params.clone(),
-        spec.columns.time.clone(),
-        spec.columns.outputs.clone(),
-        Domain {
-            feature_box,
-            training_box,
-            time,
-        },
-        workspace,
-        demos,
-    )
-    .with_context(|| format!("{}", spec.path.display()))?;
-    Ok(task)
+    task_from_demonstrations(&name, &spec.columns, demos, &given)
+        .with_context(|| format!("{}", spec.path.display()))
 }
 
 /// The task to evaluate `model` on: a built-in task with the same names, or a CSV split by the

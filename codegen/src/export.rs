@@ -12,7 +12,7 @@ use eqln_core::model::Model;
 use crate::backend::Backend;
 pub use crate::backend::Exported;
 use crate::c::CBackend;
-use crate::equations::{Format, Names};
+use crate::equations::Format;
 use crate::error::CodegenError;
 use crate::eval::run_function;
 use crate::options::{CodeOptions, Domains, MathLib, Precision, ValidOptions};
@@ -204,13 +204,11 @@ fn doc_lines(model: &Model, plan: &Plan, opts: &ExportOptions, dev: &Deviation) 
     lines.push("Equations (constants rounded to 4 significant digits or recognised, terms under 1e-7 of their sum over the feature range left out):".into());
     lines.push(String::new());
     lines.push("```text".into());
-    let shown = crate::equations::shown(&model_dag(model), &model.input_region(), Some(4), true);
-    let text = crate::equations::print_readable(
-        &shown.form,
-        &Names {
-            inputs,
-            outputs: model.outputs.clone(),
-        },
+    let text = crate::equations::model_equations(
+        model,
+        &model.input_region(),
+        Some(4),
+        true,
         Format::Text,
     );
     lines.extend(text.lines().map(str::to_string));

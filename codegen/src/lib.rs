@@ -24,6 +24,7 @@ mod error;
 pub mod escape;
 pub mod eval;
 pub mod export;
+pub mod files;
 pub mod literal;
 pub mod lower;
 pub mod macro_input;

@@ -53,6 +53,19 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// A table of demonstrations handed over in memory (the Python package's DataFrame or
+    /// arrays) is malformed or inconsistent.
+    #[error("{origin}: {}: {reason}", row_place(*row, column.as_deref()))]
+    InvalidTable {
+        /// What the table is (`demos`, a DataFrame's name).
+        origin: String,
+        /// 0-based row of the problem, when it is in one row.
+        row: Option<u64>,
+        /// Column name of the problem, when it is in one column.
+        column: Option<String>,
+        /// What is wrong.
+        reason: String,
+    },
     /// A training configuration value is out of range or inconsistent with the data.
     #[error("invalid training configuration: {field}: {reason}")]
     InvalidConfig {
@@ -111,6 +124,15 @@ pub enum Error {
         /// The names that exist.
         known: String,
     },
+}
+
+fn row_place(row: Option<u64>, column: Option<&str>) -> String {
+    match (row, column) {
+        (Some(r), Some(c)) => format!("row {r}, column `{}`", crate::names::shown(c)),
+        (Some(r), None) => format!("row {r}"),
+        (None, Some(c)) => format!("column `{}`", crate::names::shown(c)),
+        (None, None) => "columns".to_string(),
+    }
 }
 
 fn place_of(line: Option<u64>, column: Option<&str>) -> String {

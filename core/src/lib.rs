@@ -28,6 +28,7 @@ pub mod input_file;
 pub mod model;
 pub mod names;
 pub mod network;
+pub mod overrides;
 pub mod search;
 pub mod syntax;
 pub mod train;

@@ -12,10 +12,11 @@ use std::path::Path;
 use std::sync::Mutex;
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use eqln_core::data::Task;
 use eqln_core::input_file::read_capped;
 use eqln_core::model::Model;
+use eqln_core::overrides::Overrides;
 use eqln_core::search::SearchConfig;
 use eqln_core::train::{train_with_checkpoint, TrainConfig, TrainReport};
 use indicatif::MultiProgress;
@@ -26,71 +27,53 @@ const MAX_CONFIG_BYTES: u64 = 16 * 1024 * 1024;
 use crate::args::ConfigOverrides;
 use crate::progress::TrainingBar;
 
-/// Applies command-line overrides to a preset's configuration: first `--config FILE`, merged
-/// key by key, then the individual flags.
-pub fn apply_overrides(config: TrainConfig, o: &ConfigOverrides) -> Result<TrainConfig> {
-    let mut config = match &o.config {
-        None => config,
-        Some(path) => {
-            let text = read_capped(path, MAX_CONFIG_BYTES)?;
-            config.with_json_patch(&text).with_context(|| {
-                format!("{}: not a valid training configuration", path.display())
-            })?
-        }
-    };
-    if let Some(v) = o.epochs {
-        config.epochs = v;
-    }
-    if let Some(v) = o.batch_size {
-        config.batch_size = v;
-        config.penalty_samples = v;
-    }
-    if let Some(v) = o.seed {
-        config.seed = v;
-    }
-    if let Some(v) = o.restarts {
-        config.restarts = v;
-    }
-    if let Some(v) = o.lr {
-        config.learning_rate = v;
-    }
-    if let Some(v) = o.l1 {
-        config.l1 = v;
-    }
-    Ok(config)
+/// The command line's changes to a preset's configuration: first `--config FILE`, merged key
+/// by key, then the individual flags.
+fn overrides(o: &ConfigOverrides) -> Result<Overrides> {
+    Ok(Overrides {
+        patch: o
+            .config
+            .as_deref()
+            .map(|path| read_capped(path, MAX_CONFIG_BYTES))
+            .transpose()?,
+        epochs: o.epochs,
+        batch_size: o.batch_size,
+        seed: o.seed,
+        restarts: o.restarts,
+        learning_rate: o.lr,
+        l1: o.l1,
+    })
 }
 
-/// Applies command-line overrides to a search configuration: first `--config FILE`, then the
-/// flags (`--restarts` sets the starts per family and L1 weight, `--l1` the only L1 weight).
+/// A refused configuration, naming `--config FILE` when the file's keys are what is wrong.
+fn refused(e: eqln_core::Error, o: &ConfigOverrides, what: &str) -> anyhow::Error {
+    match (&e, &o.config) {
+        (
+            eqln_core::Error::InvalidConfig {
+                field: "config", ..
+            },
+            Some(path),
+        ) => anyhow::Error::new(e).context(format!(
+            "{}: not a valid {what} configuration",
+            path.display()
+        )),
+        _ => e.into(),
+    }
+}
+
+/// Applies command-line overrides to a preset's training configuration.
+pub fn apply_overrides(config: TrainConfig, o: &ConfigOverrides) -> Result<TrainConfig> {
+    overrides(o)?
+        .train(config)
+        .map_err(|e| refused(e, o, "training"))
+}
+
+/// Applies command-line overrides to a search configuration (`--restarts` sets the starts per
+/// family and L1 weight, `--l1` the only L1 weight).
 pub fn apply_search_overrides(config: SearchConfig, o: &ConfigOverrides) -> Result<SearchConfig> {
-    let mut config = match &o.config {
-        None => config,
-        Some(path) => {
-            let text = read_capped(path, MAX_CONFIG_BYTES)?;
-            config
-                .with_json_patch(&text)
-                .with_context(|| format!("{}: not a valid search configuration", path.display()))?
-        }
-    };
-    if let Some(v) = o.epochs {
-        config.epochs = v;
-    }
-    if let Some(v) = o.batch_size {
-        config.batch_size = v;
-    }
-    if let Some(v) = o.seed {
-        config.seed = v;
-    }
-    if let Some(v) = o.restarts {
-        config.space = config.space.with_starts(v);
-    }
-    if let Some(v) = o.lr {
-        config.learning_rate = v;
-    }
-    if let Some(v) = o.l1 {
-        config.space.l1 = vec![v];
-    }
-    Ok(config.check()?)
+    overrides(o)?
+        .search(config)
+        .map_err(|e| refused(e, o, "search"))
 }
 
 /// Trains with a progress bar and returns the report and the wall time in seconds.

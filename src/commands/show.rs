@@ -6,12 +6,12 @@ use std::process::ExitCode;
 
 use anyhow::{anyhow, bail, Result};
 use eqln_codegen::equations::{
-    fewest_digits, print, print_number, print_readable, proven_deviation, ranges, sample_points,
-    sampled_deviation, shown, without_small_terms, Form, Format, Names, Num, Readable, Shown, Snap,
-    SAMPLE_POINTS,
+    fewest_digits, model_equations, print, print_number, print_readable, proven_deviation, ranges,
+    sample_points, sampled_deviation, shown, without_small_terms, Form, Format, Names, Num,
+    Readable, Shown, Snap, SAMPLE_POINTS,
 };
 use eqln_core::domain::{grid_points, Interval};
-use eqln_core::expr::interval::pieces_for;
+use eqln_core::expr::interval::{pieces_for, BOUND_CELLS};
 use eqln_core::expr::poly::{expand, Expansion};
 use eqln_core::expr::{model_dag, Dag};
 use eqln_core::model::Model;
@@ -21,8 +21,6 @@ use crate::source::parse_ranges;
 
 /// Grid points per check (the rounding deviation and the sampled range of --bounds).
 const CHECK_POINTS: usize = 20_000;
-/// Sub-boxes for --bounds.
-const BOUND_CELLS: usize = 4_096;
 
 pub fn run(args: ShowArgs) -> Result<ExitCode> {
     let format = args.format.format();
@@ -367,30 +365,15 @@ fn pareto(model: &Model, args: &ShowArgs, format: Format) -> Result<ExitCode> {
                 e.l1,
                 e.start
             )?;
-            let single = Model {
-                outputs: names.clone(),
-                networks: vec![eqln_core::model::SubNetwork {
-                    outputs: (0..names.len()).collect(),
-                    network: e.network_for(inputs.len()),
-                }],
-                ..model.clone()
-            };
             let digits = match args.digits {
                 Some(Digits::Fixed(d)) => d,
                 _ => 3,
             };
-            let Shown { form, .. } = shown(
-                &model_dag(&single),
+            let text = model_equations(
+                &model.candidate(f, e),
                 &model.input_region(),
                 Some(digits),
                 !args.no_snap,
-            );
-            let text = print_readable(
-                &form,
-                &Names {
-                    inputs: inputs.clone(),
-                    outputs: names.clone(),
-                },
                 format,
             );
             // Indented for text; LaTeX and SymPy stay as they would be pasted.

@@ -16,23 +16,11 @@ use eqln_core::search::{
 };
 use eqln_core::syntax::parse_groups;
 use eqln_core::train::{Preset, TrainConfig};
-use eqln_core::units::UnitCounts;
 
 use super::{apply_overrides, apply_search_overrides, train_with_bar};
 use crate::args::TrainArgs;
 use crate::progress::SearchBars;
 use crate::source::{builtin, csv_task, CsvTaskSpec};
-
-/// Network and schedule of the paper preset for CSV tasks when the user gives none: one
-/// hidden layer of `2 x {I, sin, cos, sigma, x, sech}`, batch 150, 20 000 epochs (the paper's
-/// Table 2 values for its smaller real-robot tasks).
-fn csv_network(layers: Option<usize>, units: Option<usize>) -> NetworkPreset {
-    NetworkPreset {
-        hidden: vec![UnitCounts::uniform(units.unwrap_or(2)); layers.unwrap_or(1)],
-        batch_size: 150,
-        epochs: 20_000,
-    }
-}
 
 /// The task and, for the paper preset, its network and schedule.
 fn task_of(args: &TrainArgs) -> Result<(Task, NetworkPreset)> {
@@ -62,7 +50,10 @@ fn task_of(args: &TrainArgs) -> Result<(Task, NetworkPreset)> {
                 feature_box: args.feature_box.as_deref(),
                 workspace: args.workspace.as_deref(),
             };
-            Ok((csv_task(&spec)?, csv_network(args.layers, args.units)))
+            Ok((
+                csv_task(&spec)?,
+                NetworkPreset::for_demonstrations(args.layers, args.units),
+            ))
         }
         (None, None) => bail!("give the demonstrations with --task NAME or --csv FILE"),
     }

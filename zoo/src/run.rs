@@ -151,28 +151,13 @@ fn edge_score(model: &Model) -> Option<f64> {
 /// large), the text at 4 significant digits, and the SymPy script at full precision with
 /// recognised constants.
 fn equations(model: &Model) -> (Option<usize>, String, Option<String>) {
-    use eqln_codegen::equations::{print_readable, shown, Format, Names};
-    let dag = model_dag(model);
-    let terms = expand(&dag)
+    use eqln_codegen::equations::{model_equations, Format};
+    let terms = expand(&model_dag(model))
         .ok()
         .map(|e| e.outputs.iter().map(|p| p.terms.len()).sum());
-    let mut inputs = model.params.clone();
-    inputs.push(model.time.clone());
-    let names = Names {
-        inputs,
-        outputs: model.outputs.clone(),
-    };
     let region = model.input_region();
-    let text = print_readable(
-        &shown(&dag, &region, Some(4), true).form,
-        &names,
-        Format::Text,
-    );
-    let sympy = print_readable(
-        &shown(&dag, &region, None, true).form,
-        &names,
-        Format::Sympy,
-    );
+    let text = model_equations(model, &region, Some(4), true, Format::Text);
+    let sympy = model_equations(model, &region, None, true, Format::Sympy);
     (terms, text, Some(sympy))
 }
 

@@ -21,8 +21,10 @@ pub use tidy::{
     without_small_terms, Shown, Snap, SAMPLE_POINTS,
 };
 
+use eqln_core::domain::Interval;
 use eqln_core::expr::poly::{Atom, Expansion, Monomial, Poly};
-use eqln_core::expr::Func;
+use eqln_core::expr::{model_dag, Func};
+use eqln_core::model::Model;
 
 /// Output format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,6 +44,32 @@ pub struct Names {
     pub inputs: Vec<String>,
     /// One per output.
     pub outputs: Vec<String>,
+}
+
+impl Names {
+    /// A model's own names: its parameters and time, and its outputs.
+    pub fn of(model: &Model) -> Names {
+        let mut inputs = model.params.clone();
+        inputs.push(model.time.clone());
+        Names {
+            inputs,
+            outputs: model.outputs.clone(),
+        }
+    }
+}
+
+/// A model's equations as `eqln show` prints them (without its notes): the readable form over
+/// `region` (inputs in model order), each constant to `digits` significant digits (`None`:
+/// every digit) and recognised constants named when `snap`.
+pub fn model_equations(
+    model: &Model,
+    region: &[Interval],
+    digits: Option<usize>,
+    snap: bool,
+    format: Format,
+) -> String {
+    let Shown { form, .. } = shown(&model_dag(model), region, digits, snap);
+    print_readable(&form, &Names::of(model), format)
 }
 
 /// Terms of a polynomial in print order.

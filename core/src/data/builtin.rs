@@ -42,6 +42,19 @@ pub struct NetworkPreset {
     pub epochs: usize,
 }
 
+impl NetworkPreset {
+    /// The paper preset's network and schedule for a user's own demonstrations: `layers`
+    /// hidden layers (default 1) of `units` × {I, sin, cos, σ, ×, sech} each (default 2),
+    /// batch 150, 20 000 epochs (Table 2's values for the paper's smaller real-robot tasks).
+    pub fn for_demonstrations(layers: Option<usize>, units: Option<usize>) -> NetworkPreset {
+        NetworkPreset {
+            hidden: vec![UnitCounts::uniform(units.unwrap_or(2)); layers.unwrap_or(1)],
+            batch_size: 150,
+            epochs: 20_000,
+        }
+    }
+}
+
 /// Seed of the toy task's random time samples (ours: the paper does not give one).
 pub const TOY_DATA_SEED: u64 = 0x7079_2022;
 

@@ -1,13 +1,12 @@
 //! Demonstrations from and to CSV: one row per time sample, named columns for the task
 //! parameters, the time and the outputs, and optionally a column that names the demonstration.
 
-use std::collections::HashMap;
 use std::path::Path;
 
+use super::rows::{check_roles, finite, RowGrouping, RowProblem};
 use super::task::{Demonstration, Task};
 use crate::atomic_file::write_atomically;
 use crate::error::{Error, Result};
-use crate::names::check_name;
 
 /// Most data rows a CSV may have; more is refused rather than exhausting memory.
 pub const MAX_ROWS: usize = 5_000_000;
@@ -86,25 +85,8 @@ pub fn read_demonstrations_from<R: std::io::Read>(
             )),
         }
     };
-    let mut named: Vec<&str> = columns.params.iter().map(String::as_str).collect();
-    // Column names become model names, which end up in generated code and equations.
-    for name in columns
-        .params
-        .iter()
-        .chain([&columns.time])
-        .chain(&columns.outputs)
-    {
-        if let Err(problem) = check_name(name) {
-            return Err(err(Some(1), None, format!("column name {problem}")));
-        }
-    }
-    named.push(&columns.time);
-    named.extend(columns.outputs.iter().map(String::as_str));
-    for (i, a) in named.iter().enumerate() {
-        if named[..i].contains(a) {
-            return Err(err(None, Some(a), "named for more than one role".into()));
-        }
-    }
+    let problem = |p: RowProblem| err(p.at, p.column.as_deref(), p.reason);
+    check_roles(&columns.params, &columns.time, &columns.outputs, Some(1)).map_err(problem)?;
     let param_idx = columns
         .params
         .iter()
@@ -118,10 +100,7 @@ pub fn read_demonstrations_from<R: std::io::Read>(
         .collect::<Result<Vec<_>>>()?;
     let demo_idx = columns.demo.as_deref().map(find).transpose()?;
 
-    let mut demos: Vec<Demonstration> = Vec::new();
-    let mut first_line: Vec<u64> = Vec::new();
-    let mut by_name: HashMap<String, usize> = HashMap::new();
-    let mut current: Option<usize> = None;
+    let mut rows_in = RowGrouping::new(demo_idx.is_some(), &columns.time, "line");
     let mut rows = 0usize;
     for record in reader.records() {
         let record = record.map_err(|e| {
@@ -150,14 +129,7 @@ pub fn read_demonstrations_from<R: std::io::Read>(
                     format!("`{}` is not a number", crate::names::shown(text)),
                 )
             })?;
-            if !v.is_finite() {
-                return Err(err(
-                    Some(line),
-                    Some(name),
-                    format!("`{}` is not finite", crate::names::shown(text)),
-                ));
-            }
-            Ok(v)
+            finite(line, name, v, || crate::names::shown(text)).map_err(problem)
         };
         let gamma = param_idx
             .iter()
@@ -168,78 +140,21 @@ pub fn read_demonstrations_from<R: std::io::Read>(
             .iter()
             .map(|&i| cell(i))
             .collect::<Result<Vec<_>>>()?;
-        let target = match demo_idx {
+        let name = match demo_idx {
             Some(i) => {
-                let name = record.get(i).unwrap_or("").to_string();
+                let name = record.get(i).unwrap_or("");
                 if name.is_empty() {
                     return Err(err(Some(line), Some(&header[i]), "missing value".into()));
                 }
-                *by_name.entry(name).or_insert(demos.len())
+                Some(name)
             }
-            None => match current {
-                Some(c) if demos[c].gamma == gamma => c,
-                _ => demos.len(),
-            },
+            None => None,
         };
-        if target == demos.len() {
-            if demo_idx.is_none() {
-                if let Some(j) = demos.iter().position(|d| d.gamma == gamma) {
-                    return Err(err(
-                        Some(line),
-                        None,
-                        format!(
-                            "the demonstration with these task parameters started at line {} \
-                             and is interrupted; keep each demonstration's rows together or name \
-                             demonstrations with a demo column",
-                            first_line[j]
-                        ),
-                    ));
-                }
-            }
-            demos.push(Demonstration {
-                gamma: gamma.clone(),
-                time: Vec::new(),
-                values: Vec::new(),
-            });
-            first_line.push(line);
-        }
-        let demo = &mut demos[target];
-        if demo.gamma != gamma {
-            return Err(err(
-                Some(line),
-                None,
-                format!(
-                    "task parameters differ from those of the same demonstration at line {}",
-                    first_line[target]
-                ),
-            ));
-        }
-        if let Some(&last) = demo.time.last() {
-            if t <= last {
-                return Err(err(
-                    Some(line),
-                    Some(&columns.time),
-                    format!("time {t} does not increase (previous sample: {last})"),
-                ));
-            }
-        }
-        demo.time.push(t);
-        demo.values.extend(values);
-        current = Some(target);
+        rows_in
+            .push(line, name, &gamma, t, &values)
+            .map_err(problem)?;
     }
-    if demos.is_empty() {
-        return Err(err(None, None, "no data rows".into()));
-    }
-    for (demo, line) in demos.iter().zip(&first_line) {
-        if demo.time.len() < 2 {
-            return Err(err(
-                Some(*line),
-                None,
-                "demonstration starting here has fewer than two time steps".into(),
-            ));
-        }
-    }
-    Ok(demos)
+    rows_in.finish().map_err(problem)
 }
 
 fn csv_reason(e: &csv::Error) -> String {

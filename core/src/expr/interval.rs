@@ -226,6 +226,10 @@ pub fn for_each_cell(inputs: &[Interval], pieces: usize, mut f: impl FnMut(&[Int
     }
 }
 
+/// Sub-boxes of the guaranteed bounds a user is shown (`eqln show --bounds`, the Python
+/// package's `Model.bounds`): enough for tight enclosures in up to four inputs, in milliseconds.
+pub const BOUND_CELLS: usize = 4_096;
+
 /// Sub-boxes per dimension so that the grid has at most `budget` cells.
 pub fn pieces_for(dims: usize, budget: usize) -> usize {
     let mut k = 1usize;

@@ -244,6 +244,24 @@ impl FrontEntry {
 }
 
 impl Model {
+    /// The one-network model of front candidate `entry` of `network`: its outputs, named as in
+    /// this model, and nothing else.
+    pub fn candidate(&self, network: &NetworkFront, entry: &FrontEntry) -> Model {
+        let outputs: Vec<String> = network
+            .outputs
+            .iter()
+            .map(|&o| self.outputs[o].clone())
+            .collect();
+        Model {
+            networks: vec![SubNetwork {
+                outputs: (0..outputs.len()).collect(),
+                network: entry.network_for(self.params.len() + 1),
+            }],
+            outputs,
+            ..self.clone()
+        }
+    }
+
     /// The search record of a model trained by the `default` search, if it has one.
     pub fn search_record(&self) -> Option<SearchRecord> {
         let v = self.training.get("search")?;

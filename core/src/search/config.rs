@@ -135,19 +135,7 @@ impl SearchConfig {
 
     /// This configuration with the keys of a JSON object merged over it (`--config FILE`).
     pub fn with_json_patch(self, text: &str) -> Result<SearchConfig> {
-        let bad = |reason: String| Error::InvalidConfig {
-            field: "config",
-            reason,
-        };
-        let patch: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| bad(format!("not valid JSON: {e}")))?;
-        if !patch.is_object() {
-            return Err(bad("expected a JSON object of configuration keys".into()));
-        }
-        let mut base = serde_json::to_value(&self).map_err(|e| bad(e.to_string()))?;
-        crate::train::merge_json(&mut base, patch);
-        serde_path_to_error::deserialize(base)
-            .map_err(|e| bad(format!("at {}: {}", e.path(), e.inner())))
+        crate::overrides::json_patched(self, text)
     }
 
     /// Whether symbolic refinement runs ([`refine`]): it needs candidates and attempts.

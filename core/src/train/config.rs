@@ -114,19 +114,7 @@ impl TrainConfig {
     /// This configuration with the keys of a JSON object (`--config FILE`) merged over it, key by
     /// key (nested objects recursively); unknown keys and wrong types are refused.
     pub fn with_json_patch(self, text: &str) -> Result<TrainConfig> {
-        let bad = |reason: String| Error::InvalidConfig {
-            field: "config",
-            reason,
-        };
-        let patch: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| bad(format!("not valid JSON: {e}")))?;
-        if !patch.is_object() {
-            return Err(bad("expected a JSON object of configuration keys".into()));
-        }
-        let mut base = serde_json::to_value(&self).map_err(|e| bad(e.to_string()))?;
-        merge_json(&mut base, patch);
-        serde_path_to_error::deserialize(base)
-            .map_err(|e| bad(format!("at {}: {}", e.path(), e.inner())))
+        crate::overrides::json_patched(self, text)
     }
 
     /// The paper's numbers verbatim for a network and schedule (§3.3–3.4): constant learning
@@ -310,23 +298,6 @@ impl TrainConfig {
         }
         let f = (epoch - start) as f64 / (self.epochs - 1 - start) as f64;
         self.learning_rate * self.final_lr_fraction.powf(f)
-    }
-}
-
-/// Recursively overwrites `base` with the keys of `patch`.
-pub(crate) fn merge_json(base: &mut serde_json::Value, patch: serde_json::Value) {
-    match (base, patch) {
-        (serde_json::Value::Object(b), serde_json::Value::Object(p)) => {
-            for (k, v) in p {
-                match b.get_mut(&k) {
-                    Some(slot) if slot.is_object() && v.is_object() => merge_json(slot, v),
-                    _ => {
-                        b.insert(k, v);
-                    }
-                }
-            }
-        }
-        (b, p) => *b = p,
     }
 }
 

@@ -22,7 +22,6 @@ use crate::domain::Workspace;
 use crate::error::{Error, Result};
 use crate::evaluate::mse_per_demonstration;
 use crate::model::{Model, SubNetwork};
-pub(crate) use config::merge_json;
 pub(crate) use run::predict;
 pub(crate) use run::run as run_start;
 use run::run;
