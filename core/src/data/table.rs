@@ -34,6 +34,105 @@ pub struct Table<'a> {
     pub columns: Vec<(String, TableColumn<'a>)>,
 }
 
+/// The columns a [`CsvColumns`] names, found in a table and checked.
+struct Picked<'a> {
+    params: Vec<&'a [f64]>,
+    time: &'a [f64],
+    outputs: Vec<&'a [f64]>,
+    demo: Option<TableColumn<'a>>,
+    rows: usize,
+}
+
+impl<'a> Table<'a> {
+    /// The table's problem as an error.
+    fn error(&self, p: RowProblem) -> Error {
+        Error::InvalidTable {
+            origin: self.origin.clone(),
+            row: p.at,
+            column: p.column,
+            reason: p.reason,
+        }
+    }
+
+    fn say(&self, row: Option<u64>, column: Option<&str>, reason: String) -> Error {
+        self.error(RowProblem::new(row, column, reason))
+    }
+
+    /// The column `name`, which must appear once.
+    fn find(&self, name: &str) -> Result<TableColumn<'a>> {
+        let hits: Vec<TableColumn<'a>> = self
+            .columns
+            .iter()
+            .filter(|(n, _)| n == name)
+            .map(|(_, c)| *c)
+            .collect();
+        match hits.as_slice() {
+            [c] => Ok(*c),
+            [] => Err(self.say(
+                None,
+                Some(name),
+                format!(
+                    "no such column; the table has: {}",
+                    self.columns
+                        .iter()
+                        .map(|(n, _)| crate::names::shown(n))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )),
+            _ => Err(self.say(
+                None,
+                Some(name),
+                format!("column appears {} times in the table", hits.len()),
+            )),
+        }
+    }
+
+    /// The column `name`, which must hold numbers.
+    fn numbers(&self, name: &str) -> Result<&'a [f64]> {
+        match self.find(name)? {
+            TableColumn::Numbers(v) => Ok(v),
+            TableColumn::Labels(_) => {
+                Err(self.say(None, Some(name), "holds labels, not numbers".into()))
+            }
+        }
+    }
+
+    /// The named columns, with the names' and the lengths' checks.
+    fn pick(&self, columns: &CsvColumns) -> Result<Picked<'a>> {
+        check_roles(&columns.params, &columns.time, &columns.outputs, None)
+            .map_err(|p| self.error(p))?;
+        let many = |names: &[String]| -> Result<Vec<&'a [f64]>> {
+            names.iter().map(|c| self.numbers(c)).collect()
+        };
+        let picked = Picked {
+            params: many(&columns.params)?,
+            time: self.numbers(&columns.time)?,
+            outputs: many(&columns.outputs)?,
+            demo: columns.demo.as_deref().map(|d| self.find(d)).transpose()?,
+            rows: 0,
+        };
+        let rows = picked.time.len();
+        if rows > MAX_ROWS {
+            return Err(self.say(None, None, format!("more than {MAX_ROWS} data rows")));
+        }
+        for (name, column) in &self.columns {
+            if column.len() != rows {
+                return Err(self.say(
+                    None,
+                    Some(name),
+                    format!(
+                        "has {} rows, the time column `{}` has {rows}",
+                        column.len(),
+                        crate::names::shown(&columns.time)
+                    ),
+                ));
+            }
+        }
+        Ok(Picked { rows, ..picked })
+    }
+}
+
 /// Reads demonstrations from `table`, taking the columns `columns` names.
 ///
 /// The checks are those of [`super::csv_file::read_demonstrations`]: every named column
@@ -41,107 +140,30 @@ pub struct Table<'a> {
 /// and rising strictly in time, at least two time steps per demonstration; and every column as
 /// long as the first.
 pub fn read_table(table: &Table<'_>, columns: &CsvColumns) -> Result<Vec<Demonstration>> {
-    let err = |p: RowProblem| Error::InvalidTable {
-        origin: table.origin.clone(),
-        row: p.at,
-        column: p.column,
-        reason: p.reason,
-    };
-    let say = |row: Option<u64>, column: Option<&str>, reason: String| {
-        err(RowProblem::new(row, column, reason))
-    };
-    check_roles(&columns.params, &columns.time, &columns.outputs, None).map_err(err)?;
-    let find = |name: &str| -> Result<TableColumn<'_>> {
-        let hits: Vec<&TableColumn<'_>> = table
-            .columns
-            .iter()
-            .filter(|(n, _)| n == name)
-            .map(|(_, c)| c)
-            .collect();
-        match hits.as_slice() {
-            [c] => Ok(**c),
-            [] => Err(say(
-                None,
-                Some(name),
-                format!(
-                    "no such column; the table has: {}",
-                    table
-                        .columns
-                        .iter()
-                        .map(|(n, _)| crate::names::shown(n))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            )),
-            _ => Err(say(
-                None,
-                Some(name),
-                format!("column appears {} times in the table", hits.len()),
-            )),
-        }
-    };
-    let numbers = |name: &str| -> Result<&[f64]> {
-        match find(name)? {
-            TableColumn::Numbers(v) => Ok(v),
-            TableColumn::Labels(_) => {
-                Err(say(None, Some(name), "holds labels, not numbers".into()))
-            }
-        }
-    };
-    let params = columns
-        .params
-        .iter()
-        .map(|c| numbers(c))
-        .collect::<Result<Vec<_>>>()?;
-    let time = numbers(&columns.time)?;
-    let outputs = columns
-        .outputs
-        .iter()
-        .map(|c| numbers(c))
-        .collect::<Result<Vec<_>>>()?;
-    let demo = columns.demo.as_deref().map(find).transpose()?;
-    let rows = time.len();
-    if rows > MAX_ROWS {
-        return Err(say(None, None, format!("more than {MAX_ROWS} data rows")));
-    }
-    for (name, column) in &table.columns {
-        if column.len() != rows {
-            return Err(say(
-                None,
-                Some(name),
-                format!(
-                    "has {} rows, the time column `{}` has {rows}",
-                    column.len(),
-                    crate::names::shown(&columns.time)
-                ),
-            ));
-        }
-    }
+    let err = |p: RowProblem| table.error(p);
+    let picked = table.pick(columns)?;
     let cell = |row: usize, name: &str, column: &[f64]| {
         let v = column[row];
         finite(row as u64, name, v, || v.to_string()).map_err(err)
     };
     let demo_name = columns.demo.as_deref().unwrap_or_default();
-    let mut grouping = RowGrouping::new(demo.is_some(), &columns.time, "row");
+    let mut grouping = RowGrouping::new(picked.demo.is_some(), &columns.time, "row");
     let (mut gamma, mut values) = (Vec::new(), Vec::new());
-    for row in 0..rows {
+    for row in 0..picked.rows {
         gamma.clear();
         values.clear();
-        for (name, column) in columns.params.iter().zip(&params) {
+        for (name, column) in columns.params.iter().zip(&picked.params) {
             gamma.push(cell(row, name, column)?);
         }
-        let t = cell(row, &columns.time, time)?;
-        for (name, column) in columns.outputs.iter().zip(&outputs) {
+        let t = cell(row, &columns.time, picked.time)?;
+        for (name, column) in columns.outputs.iter().zip(&picked.outputs) {
             values.push(cell(row, name, column)?);
         }
         let owned;
-        let label = match demo {
+        let label = match picked.demo {
             Some(TableColumn::Labels(labels)) if labels[row].is_empty() => {
-                return Err(say(
-                    Some(row as u64),
-                    Some(demo_name),
-                    "missing value".into(),
-                ));
+                let reason = "missing value".to_string();
+                return Err(table.say(Some(row as u64), Some(demo_name), reason));
             }
             Some(TableColumn::Labels(labels)) => Some(labels[row].as_str()),
             // Numbers name demonstrations as well as labels do.

@@ -97,20 +97,22 @@ impl FrontEntry {
         network_from_file(&self.network, inputs)
     }
 
-    /// A front entry for a network producing `outputs`.
-    #[allow(clippy::too_many_arguments)]
+    /// A front entry for `network`, which produces `outputs`, as `measured`.
     pub(crate) fn new(
         outputs: &[usize],
         network: &crate::network::Network,
-        score: f64,
-        edge_mse: Option<f64>,
-        level_mse: Option<f64>,
-        steps_mse: f64,
-        training_mse: f64,
-        family: String,
-        l1: f64,
-        start: usize,
+        measured: Measured,
     ) -> FrontEntry {
+        let Measured {
+            score,
+            edge_mse,
+            level_mse,
+            steps_mse,
+            training_mse,
+            family,
+            l1,
+            start,
+        } = measured;
         FrontEntry {
             complexity: network.nonzero_count(),
             score,
@@ -122,6 +124,36 @@ impl FrontEntry {
             l1,
             start,
             network: super::file::network_to_file(outputs, network),
+        }
+    }
+}
+
+/// What a front entry records of a candidate besides its network (see [`FrontEntry`]'s fields).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Measured {
+    pub score: f64,
+    pub edge_mse: Option<f64>,
+    pub level_mse: Option<f64>,
+    pub steps_mse: f64,
+    pub training_mse: f64,
+    pub family: String,
+    pub l1: f64,
+    pub start: usize,
+}
+
+impl Measured {
+    /// Every error `score`, from family `family` (for tests of what ranks candidates).
+    #[cfg(test)]
+    pub(crate) fn scored(score: f64, family: &str) -> Measured {
+        Measured {
+            score,
+            edge_mse: None,
+            level_mse: None,
+            steps_mse: score,
+            training_mse: score,
+            family: family.into(),
+            l1: 0.0,
+            start: 0,
         }
     }
 }

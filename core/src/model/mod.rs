@@ -9,6 +9,7 @@ mod validate;
 
 pub use bounded_json::MAX_META_VALUES;
 pub use file::{FORMAT_NAME, FORMAT_VERSION, MAX_FILE_BYTES};
+pub(crate) use front::Measured;
 pub use front::{FrontEntry, LevelFace, NetworkFront, Pick, SearchRecord};
 pub use validate::{MAX_LAYERS, MAX_LAYER_WIDTH};
 

@@ -21,7 +21,7 @@ use super::space::Family;
 use super::SearchConfig;
 use crate::data::Samples;
 use crate::domain::Domain;
-use crate::model::FrontEntry;
+use crate::model::{FrontEntry, Measured};
 use crate::network::{BatchWorkspace, Network};
 use crate::train::loss::mse;
 use crate::train::{Outcome, Progress, TrainConfig, TrainData};
@@ -346,16 +346,15 @@ pub(super) fn finish_pruned(
         &PolishConfig::with_iterations(last),
     );
     let training_mse = mse_on(&refit.network, &data.all);
-    FrontEntry::new(
-        finalist.outputs,
-        &refit.network,
+    let measured = Measured {
         score,
         edge_mse,
         level_mse,
         steps_mse,
         training_mse,
-        finalist.family.clone(),
-        finalist.l1,
-        finalist.start,
-    )
+        family: finalist.family.clone(),
+        l1: finalist.l1,
+        start: finalist.start,
+    };
+    FrontEntry::new(finalist.outputs, &refit.network, measured)
 }

@@ -206,6 +206,7 @@ pub(super) fn refined_finalists(
 mod tests {
     use super::*;
     use crate::data::Samples;
+    use crate::model::Measured;
     use crate::network::Architecture;
     use crate::units::UnitCounts;
 
@@ -328,18 +329,7 @@ mod tests {
             outputs: 1,
         });
         let entry = |score: f64, complexity: usize| {
-            let mut e = FrontEntry::new(
-                &[0],
-                &net,
-                score,
-                None,
-                None,
-                score,
-                score,
-                "f".into(),
-                0.0,
-                0,
-            );
+            let mut e = FrontEntry::new(&[0], &net, Measured::scored(score, "f"));
             e.complexity = complexity;
             e
         };

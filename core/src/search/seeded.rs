@@ -133,6 +133,7 @@ pub(super) fn seeded_finalists(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Measured;
     use crate::network::Architecture;
     use crate::units::UnitCounts;
 
@@ -257,9 +258,8 @@ mod tests {
         let mut y = Network::zeros(z.architecture().clone());
         let out = *y.shapes().last().unwrap();
         y.params_mut()[out.bias] = 0.2;
-        let entry = |o: usize, net: &Network| {
-            FrontEntry::new(&[o], net, 0.0, None, None, 0.0, 0.0, "hand".into(), 0.0, 0)
-        };
+        let entry =
+            |o: usize, net: &Network| FrontEntry::new(&[o], net, Measured::scored(0.0, "hand"));
         let (ez, ey) = (entry(0, &z), entry(1, &y));
         let siblings = [
             Sibling {
