@@ -8,7 +8,7 @@ use std::process::Command;
 
 use eqln_codegen::export::{export, ExportOptions, Lang};
 use eqln_codegen::options::{MathLib, Precision};
-use eqln_core::model::random::random_model;
+use eqln_core::expr::random::random_model;
 use eqln_core::model::Model;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -10,7 +10,7 @@ use eqln_core::baselines::gmr::Gmr;
 use eqln_core::baselines::gp::{Gp, GpConfig};
 use eqln_core::baselines::tpgmm::{FramedDemonstration, TpGmm, TpGmmConfig};
 use eqln_core::data::{BuiltinTask, Split, Task};
-use eqln_core::train::loss;
+use eqln_core::evaluate;
 
 /// The mean over `split`'s demonstrations of each one's MSE under `predict`.
 fn mse(task: &Task, split: Split, predict: &dyn Fn(&[f64]) -> Vec<f64>) -> f64 {
@@ -26,7 +26,7 @@ fn mse(task: &Task, split: Split, predict: &dyn Fn(&[f64]) -> Vec<f64>) -> f64 {
                     predict(&x)
                 })
                 .collect();
-            loss::mse(&pred, &demo.values)
+            evaluate::mse(&pred, &demo.values)
         })
         .collect();
     per_demo.iter().sum::<f64>() / per_demo.len().max(1) as f64
@@ -80,7 +80,7 @@ fn main() {
                             .demos_in(split)
                             .map(|(_, demo)| {
                                 let pred = model.reproduce_demo(&points, demo).unwrap_or_default();
-                                loss::mse(&pred, &demo.values)
+                                evaluate::mse(&pred, &demo.values)
                             })
                             .collect();
                         per.iter().sum::<f64>() / per.len().max(1) as f64
@@ -112,7 +112,7 @@ fn main() {
                                 let start = [(d.time[0], d.value(0, outputs))];
                                 let pred =
                                     model.predict(&start, &d.gamma, &d.time).unwrap_or_default();
-                                loss::mse(&pred, &d.values)
+                                evaluate::mse(&pred, &d.values)
                             })
                             .collect();
                         per.iter().sum::<f64>() / per.len().max(1) as f64

@@ -2,7 +2,19 @@
 
 use crate::data::{Split, Task};
 use crate::model::Model;
-use crate::train::loss::mse;
+
+/// Mean squared error over every sample and output (the figure reported as "MSE").
+pub fn mse(pred: &[f64], target: &[f64]) -> f64 {
+    if pred.is_empty() {
+        return 0.0;
+    }
+    let sum: f64 = pred
+        .iter()
+        .zip(target)
+        .map(|(p, t)| (p - t) * (p - t))
+        .sum();
+    sum / pred.len() as f64
+}
 
 /// The error of a model on one demonstration.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]

@@ -25,6 +25,7 @@ mod error;
 pub mod evaluate;
 pub mod expr;
 pub mod input_file;
+pub mod json_patch;
 pub mod model;
 pub mod names;
 pub mod network;

@@ -2,8 +2,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use eqln_core::expr::random::random_model;
 use eqln_core::expr::{model_dag, Node};
-use eqln_core::model::random::random_model;
 use eqln_core::model::Model;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -8,7 +8,7 @@ use eqln_codegen::options::{MathLib, Precision};
 use eqln_codegen::schedule::Plan;
 use eqln_core::expr::model_dag;
 use eqln_core::expr::poly::expand;
-use eqln_core::model::random::random_model;
+use eqln_core::expr::random::random_model;
 use libfuzzer_sys::fuzz_target;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -7,10 +7,10 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use eqln_codegen::equations::{print_readable, shown, Format, Names};
 use eqln_core::data::{BuiltinTask, Split};
+use eqln_core::evaluate::mse;
 use eqln_core::evaluate::mse_per_demonstration;
 use eqln_core::expr::model_dag;
 use eqln_core::search::{search, shard_candidates, Observer, SearchConfig, Shard};
-use eqln_core::train::loss::mse;
 
 use super::apply_search_overrides;
 use super::train::{print_means, print_picks};

@@ -2,8 +2,8 @@
 //! random models (its value equals the DAG's; the proven bound holds and is tight).
 
 use eqln_core::domain::{grid_points, Interval};
+use eqln_core::expr::random::random_model;
 use eqln_core::expr::{model_dag, Dag, Func, Id};
-use eqln_core::model::random::random_model;
 use rand::SeedableRng;
 
 use super::*;

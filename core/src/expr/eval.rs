@@ -99,7 +99,7 @@ impl Dag {
 #[cfg(test)]
 mod tests {
     use crate::expr::model_dag;
-    use crate::model::random::random_model;
+    use crate::expr::random::random_model;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 

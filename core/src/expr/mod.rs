@@ -13,6 +13,7 @@ mod eval;
 mod from_network;
 pub mod interval;
 pub mod poly;
+pub mod random;
 
 pub use from_network::model_dag;
 

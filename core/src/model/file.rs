@@ -2,15 +2,14 @@
 
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use super::front::SearchRecord;
+use super::wire::{network_from_file, network_to_file, DomainFile, ModelFile, WorkspaceFile};
 use super::{validate, Model, SubNetwork};
 use crate::atomic_file::write_atomically;
-use crate::domain::{Domain, Interval, Workspace};
+use crate::domain::{Domain, Workspace};
 use crate::error::{Error, Result};
-use crate::network::Network;
-use crate::units::UnitCounts;
 
 /// Value of the `"format"` key.
 pub const FORMAT_NAME: &str = "eqln-model";
@@ -18,66 +17,6 @@ pub const FORMAT_NAME: &str = "eqln-model";
 pub const FORMAT_VERSION: u64 = 1;
 /// Largest model file accepted, in bytes (a 1x three-layer model is a few kB).
 pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
-
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct ModelFile {
-    pub format: String,
-    pub version: u64,
-    pub params: Vec<String>,
-    pub time: String,
-    pub outputs: Vec<String>,
-    pub domain: DomainFile,
-    pub workspace: Option<WorkspaceFile>,
-    pub networks: Vec<NetworkFile>,
-    #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
-    pub training: serde_json::Value,
-    #[serde(
-        default,
-        skip_serializing_if = "serde_json::Value::is_null",
-        deserialize_with = "super::bounded_json::bounded_value"
-    )]
-    pub meta: serde_json::Value,
-}
-
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct DomainFile {
-    pub feature_box: Vec<Interval>,
-    pub training_box: Vec<Interval>,
-    pub time: Interval,
-}
-
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct WorkspaceFile {
-    pub min: Vec<f64>,
-    pub max: Vec<f64>,
-}
-
-/// One network as the model file writes it.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct NetworkFile {
-    pub outputs: Vec<usize>,
-    pub hidden: Vec<HiddenFile>,
-    pub output: LinearFile,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct HiddenFile {
-    pub units: UnitCounts,
-    pub weights: Vec<Vec<f64>>,
-    pub bias: Vec<f64>,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct LinearFile {
-    pub weights: Vec<Vec<f64>>,
-    pub bias: Vec<f64>,
-}
 
 /// Just enough of a file to report a wrong format or version before anything else.
 #[derive(Deserialize)]
@@ -200,26 +139,6 @@ fn strip_position(message: &str) -> String {
     }
 }
 
-/// The network a (validated) network record describes; `inputs` counts parameters and time.
-pub(crate) fn network_from_file(net: &NetworkFile, inputs: usize) -> Network {
-    let arch = crate::network::Architecture {
-        inputs,
-        hidden: net.hidden.iter().map(|h| h.units).collect(),
-        outputs: net.outputs.len(),
-    };
-    let mut params = Vec::with_capacity(arch.parameter_count());
-    for layer in &net.hidden {
-        params.extend(layer.weights.iter().flatten());
-        params.extend(&layer.bias);
-    }
-    params.extend(net.output.weights.iter().flatten());
-    params.extend(&net.output.bias);
-    match Network::from_params(arch, params) {
-        Some(n) => n,
-        None => unreachable!("validated model has consistent parameter counts"),
-    }
-}
-
 fn from_file(file: ModelFile) -> Model {
     let inputs = file.params.len() + 1;
     let networks = file
@@ -246,37 +165,6 @@ fn from_file(file: ModelFile) -> Model {
         networks,
         training: file.training,
         meta: file.meta,
-    }
-}
-
-/// The record of one network producing the model outputs `outputs`.
-pub(crate) fn network_to_file(outputs: &[usize], net: &Network) -> NetworkFile {
-    let layer = |l: usize| {
-        let s = net.shapes()[l];
-        (
-            (0..s.rows).map(|r| net.weight_row(l, r).to_vec()).collect(),
-            net.bias(l).to_vec(),
-        )
-    };
-    let hidden = net
-        .architecture()
-        .hidden
-        .iter()
-        .enumerate()
-        .map(|(l, units)| {
-            let (weights, bias) = layer(l);
-            HiddenFile {
-                units: *units,
-                weights,
-                bias,
-            }
-        })
-        .collect();
-    let (weights, bias) = layer(net.architecture().hidden.len());
-    NetworkFile {
-        outputs: outputs.to_vec(),
-        hidden,
-        output: LinearFile { weights, bias },
     }
 }
 

@@ -7,8 +7,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::file::{network_from_file, NetworkFile};
 use super::validate::network_shapes;
+use super::wire::{network_from_file, network_to_file, NetworkFile};
 use super::{Model, SubNetwork};
 use crate::error::{Error, Result};
 
@@ -123,7 +123,7 @@ impl FrontEntry {
             family,
             l1,
             start,
-            network: super::file::network_to_file(outputs, network),
+            network: network_to_file(outputs, network),
         }
     }
 }

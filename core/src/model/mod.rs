@@ -4,8 +4,8 @@
 mod bounded_json;
 mod file;
 mod front;
-pub mod random;
 mod validate;
+mod wire;
 
 pub use bounded_json::MAX_META_VALUES;
 pub use file::{FORMAT_NAME, FORMAT_VERSION, MAX_FILE_BYTES};

@@ -1,7 +1,7 @@
 //! Checks that a parsed model file is consistent: names (the rule of [`crate::names`]), boxes, unit counts against matrix
 //! shapes, output coverage, finite numbers, and size limits. Each failure is `(place, reason)`.
 
-use super::file::{ModelFile, NetworkFile};
+use super::wire::{ModelFile, NetworkFile};
 use crate::domain::Interval;
 use crate::names::{check_name, quoted};
 

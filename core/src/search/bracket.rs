@@ -19,11 +19,10 @@ use super::polish::{nonzero_mask, polish, PolishConfig};
 use super::prune::{prune, PruneConfig};
 use super::space::Family;
 use super::SearchConfig;
-use crate::data::Samples;
 use crate::domain::Domain;
 use crate::model::{FrontEntry, Measured};
-use crate::network::{BatchWorkspace, Network};
-use crate::train::loss::mse;
+use crate::network::Network;
+use crate::train::mse_on;
 use crate::train::{Outcome, Progress, TrainConfig, TrainData};
 
 /// What a bracket reports while it runs.
@@ -60,15 +59,6 @@ impl Tally<'_> {
         };
         (self.report)(done, best);
     }
-}
-
-/// MSE of `net` on `samples` (0 for no samples).
-pub(super) fn mse_on(net: &Network, samples: &Samples) -> f64 {
-    if samples.is_empty() {
-        return 0.0;
-    }
-    let mut ws = BatchWorkspace::new(net, 256);
-    mse(&crate::train::predict(net, samples, &mut ws), &samples.y)
 }
 
 /// A candidate during the halving.

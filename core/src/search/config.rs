@@ -135,7 +135,7 @@ impl SearchConfig {
 
     /// This configuration with the keys of a JSON object merged over it (`--config FILE`).
     pub fn with_json_patch(self, text: &str) -> Result<SearchConfig> {
-        crate::overrides::json_patched(self, text)
+        crate::json_patch::json_patched(self, text)
     }
 
     /// Whether symbolic refinement runs ([`refine`]): it needs candidates and attempts.

@@ -24,11 +24,11 @@
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::bracket::mse_on;
 use super::edge::EdgeSplit;
 use super::polish::{nonzero_mask, polish, PolishConfig};
 use crate::data::{Samples, Split, Task};
 use crate::network::Network;
+use crate::train::mse_on;
 
 /// Relative size of the random move of every free constant before the refit.
 pub const PERTURBATION: f64 = 0.01;

@@ -16,8 +16,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::data::Samples;
+use crate::evaluate::mse;
 use crate::network::{BatchWorkspace, Network};
-use crate::train::loss::mse;
 
 /// When polishing stops.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -114,7 +114,7 @@ impl TrainConfig {
     /// This configuration with the keys of a JSON object (`--config FILE`) merged over it, key by
     /// key (nested objects recursively); unknown keys and wrong types are refused.
     pub fn with_json_patch(self, text: &str) -> Result<TrainConfig> {
-        crate::overrides::json_patched(self, text)
+        crate::json_patch::json_patched(self, text)
     }
 
     /// The paper's numbers verbatim for a network and schedule (§3.3–3.4): constant learning

@@ -48,16 +48,3 @@ pub fn l1_term(params: &[f64], lambda: f64, grad: &mut [f64]) -> f64 {
     }
     lambda * sum
 }
-
-/// Mean squared error over every sample and output (the figure reported as "MSE").
-pub fn mse(pred: &[f64], target: &[f64]) -> f64 {
-    if pred.is_empty() {
-        return 0.0;
-    }
-    let sum: f64 = pred
-        .iter()
-        .zip(target)
-        .map(|(p, t)| (p - t) * (p - t))
-        .sum();
-    sum / pred.len() as f64
-}

@@ -22,9 +22,9 @@ use crate::domain::Workspace;
 use crate::error::{Error, Result};
 use crate::evaluate::mse_per_demonstration;
 use crate::model::{Model, SubNetwork};
-pub(crate) use run::predict;
 pub(crate) use run::run as run_start;
 use run::run;
+pub(crate) use run::{mse_on, predict};
 
 /// A progress report, sent every 0.5 % of the epochs of every start.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -6,10 +6,11 @@ use rand_chacha::ChaCha8Rng;
 
 use super::adam::Adam;
 use super::config::TrainConfig;
-use super::loss::{data_term, l1_term, mse, penalty_term};
+use super::loss::{data_term, l1_term, penalty_term};
 use super::{HistoryPoint, Progress};
 use crate::data::Samples;
 use crate::domain::{Domain, Workspace};
+use crate::evaluate::mse;
 use crate::network::{Architecture, BatchWorkspace, Network};
 
 /// What one network is trained on.
@@ -75,6 +76,15 @@ pub(crate) fn initial_network(
         }
     }
     net
+}
+
+/// MSE of `net` on `samples` (0 for no samples).
+pub(crate) fn mse_on(net: &Network, samples: &Samples) -> f64 {
+    if samples.is_empty() {
+        return 0.0;
+    }
+    let mut ws = BatchWorkspace::new(net, 256);
+    mse(&predict(net, samples, &mut ws), &samples.y)
 }
 
 /// Network outputs for every sample, computed in chunks through a batch workspace.

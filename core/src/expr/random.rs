@@ -8,8 +8,8 @@
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-use super::{Model, SubNetwork};
 use crate::domain::Domain;
+use crate::model::{Model, SubNetwork};
 use crate::network::{Architecture, Network};
 use crate::units::{UnitCounts, UnitKind};
 
@@ -31,7 +31,7 @@ pub fn random_model(rng: &mut ChaCha8Rng) -> Model {
 }
 
 fn moderate(m: &Model) -> bool {
-    let dag = crate::expr::model_dag(m);
+    let dag = super::model_dag(m);
     let region = vec![[-3.0, 3.0]; m.params.len() + 1];
     crate::domain::grid_points(&region, 7).iter().all(|x| {
         dag.node_values(x)
