@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
@@ -84,3 +86,15 @@ def test_float64_columns_are_handed_over_without_a_copy():
     assert np.shares_memory(_numbers("t", frame["t"].to_numpy()), frame["t"].to_numpy())
     strided = np.linspace(0.0, 1.0, 22)[::2]
     assert _numbers("t", strided).flags.c_contiguous  # copied once, to a layout Rust can read
+
+
+def test_a_tqdm_bar_shows_the_search_to_its_end(quick, capsys):
+    if os.environ.get("CI") == "true":
+        import tqdm  # noqa: F401  (.ci/run installs it: the bar must be tested there)
+    else:
+        pytest.importorskip("tqdm", reason="SKIPPED LOUDLY: tqdm is not installed")
+    eqln.fit(eqln.dataset("toy"), **eqln.task_spec("toy"), config=quick, progress=True)
+    err = capsys.readouterr().err
+    assert "eqln default" in err and "candidate" in err, err[-500:]
+    done = [line for line in err.replace("\r", "\n").splitlines() if "100%" in line]
+    assert done, err[-500:]
