@@ -13,7 +13,17 @@ pub const MAX_LAYERS: usize = 64;
 type Failure = (String, String);
 
 pub(super) fn model_file(f: &ModelFile) -> Result<(), Failure> {
-    let fail = |place: &str, reason: String| Err((place.to_string(), reason));
+    model_names(f)?;
+    model_domain(f)?;
+    model_networks(f)
+}
+
+fn fail<T>(place: &str, reason: String) -> Result<T, Failure> {
+    Err((place.to_string(), reason))
+}
+
+/// Every name valid, and none both an input and an output.
+fn model_names(f: &ModelFile) -> Result<(), Failure> {
     names("params", &f.params, true)?;
     names("outputs", &f.outputs, false)?;
     if let Err(problem) = check_name(&f.time) {
@@ -33,6 +43,12 @@ pub(super) fn model_file(f: &ModelFile) -> Result<(), Failure> {
             );
         }
     }
+    Ok(())
+}
+
+/// The boxes one interval per parameter, the training box inside the feature box, and the
+/// workspace one ordered pair of finite bounds per output.
+fn model_domain(f: &ModelFile) -> Result<(), Failure> {
     let n = f.params.len();
     let d = f.outputs.len();
     for (key, b) in [
@@ -77,6 +93,14 @@ pub(super) fn model_file(f: &ModelFile) -> Result<(), Failure> {
             }
         }
     }
+    Ok(())
+}
+
+/// At least one network; together they produce every output exactly once, each with layer
+/// shapes that fit its unit counts.
+fn model_networks(f: &ModelFile) -> Result<(), Failure> {
+    let n = f.params.len();
+    let d = f.outputs.len();
     if f.networks.is_empty() {
         return fail("networks", "no networks".into());
     }

@@ -124,6 +124,10 @@ pub fn shard_candidates(config: &SearchConfig, groups: usize, shard: Shard) -> u
         .sum()
 }
 
+/// Validation scores below this fraction of the mean square of a network's validation outputs
+/// count as equal: the relative MSE of round-off in f64 (the front's `floor`).
+pub const ROUND_OFF_FLOOR: f64 = 1e-16;
+
 /// Runs the brackets of `shard`.
 pub fn run_shard(
     task: &Task,
@@ -142,22 +146,9 @@ pub fn run_shard(
         });
     }
     let (split, data) = search_data(task, &config, &groups);
-    let floors: Vec<f64> = data
-        .iter()
-        .map(|d| {
-            let v = if d.edge.is_empty() { &d.steps } else { &d.edge };
-            let mean_sq = v.y.iter().map(|y| y * y).sum::<f64>() / v.y.len().max(1) as f64;
-            1e-16 * mean_sq.max(f64::MIN_POSITIVE)
-        })
-        .collect();
+    let floors = round_off_floors(&data);
     let families = config.space.families();
-    // Family-major order, so that under a time budget every network gets its first families
-    // before any gets its last; results are put back in bracket order below.
-    let (nf, ng) = (families.len(), groups.len());
-    let brackets: Vec<usize> = (0..nf)
-        .flat_map(|f| (0..ng).map(move |g| g * nf + f))
-        .filter(|&b| shard.takes(b))
-        .collect();
+    let brackets = bracket_order(families.len(), groups.len(), shard);
     let total = shard_candidates(&config, groups.len(), shard);
     let done = AtomicUsize::new(0);
     let best = Mutex::new(f64::INFINITY);
@@ -174,8 +165,79 @@ pub fn run_shard(
         total,
         best: f64::INFINITY,
     });
+    let mut result = shard_record(task, &config, &groups, shard, split.as_ref(), &data, floors);
+    let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
+    let started: Vec<std::sync::atomic::AtomicBool> = (0..groups.len())
+        .map(|_| std::sync::atomic::AtomicBool::new(false))
+        .collect();
+    let checkpoint = observer.checkpoint.filter(|_| shard == Shard::WHOLE);
+    let results: Vec<Option<BracketResult>> = brackets
+        .par_iter()
+        .map(|&b| {
+            let (g, f) = (b / families.len(), b % families.len());
+            let place = BracketPlace {
+                group: g,
+                family_index: f,
+                family: &families[f],
+                domain: &task.domain,
+                floor: result.floors[g],
+                outputs: &groups[g],
+            };
+            // Out of time, a bracket still runs if it is its network's first, so that every
+            // network has a candidate.
+            if started[g].swap(true, std::sync::atomic::Ordering::Relaxed) && tally.out_of_time() {
+                return None;
+            }
+            let done = BracketResult {
+                bracket: b,
+                finalists: run_bracket(&data[g], &place, &config, &tally),
+            };
+            if let Some(save) = checkpoint {
+                let slots = groups.len() * families.len();
+                save_checkpoint(&result, &finished, &done, slots, save);
+            }
+            Some(done)
+        })
+        .collect();
+    result.complete = results.iter().all(Option::is_some);
+    let mut results: Vec<BracketResult> = results.into_iter().flatten().collect();
+    results.sort_by_key(|r| r.bracket);
+    result.brackets = results;
+    Ok(result)
+}
+
+/// Per network, the score below which validation errors are round-off
+/// ([`ROUND_OFF_FLOOR`] of the mean square of its validation outputs).
+fn round_off_floors(data: &[SearchData]) -> Vec<f64> {
+    data.iter()
+        .map(|d| {
+            let v = if d.edge.is_empty() { &d.steps } else { &d.edge };
+            let mean_sq = v.y.iter().map(|y| y * y).sum::<f64>() / v.y.len().max(1) as f64;
+            ROUND_OFF_FLOOR * mean_sq.max(f64::MIN_POSITIVE)
+        })
+        .collect()
+}
+
+/// The brackets `shard` runs, family-major, so that under a time budget every network gets its
+/// first families before any gets its last (results are put back in bracket order).
+fn bracket_order(families: usize, groups: usize, shard: Shard) -> Vec<usize> {
+    (0..families)
+        .flat_map(|f| (0..groups).map(move |g| g * families + f))
+        .filter(|&b| shard.takes(b))
+        .collect()
+}
+
+/// The shard's result before its brackets: what it searched, on what, how it validates.
+fn shard_record(
+    task: &Task,
+    config: &SearchConfig,
+    groups: &[Vec<usize>],
+    shard: Shard,
+    split: Option<&EdgeSplit>,
+    data: &[SearchData],
+    floors: Vec<f64>,
+) -> ShardResult {
     let edge = split
-        .as_ref()
         .map(|s| {
             s.edge
                 .iter()
@@ -196,11 +258,11 @@ pub fn run_shard(
             .collect(),
         _ => Vec::new(),
     };
-    let mut result = ShardResult {
+    ShardResult {
         format: SHARD_FORMAT.into(),
         version: SHARD_VERSION,
         shard: [shard.index, shard.count],
-        fingerprint: fingerprint(task, &config, &groups),
+        fingerprint: fingerprint(task, config, groups),
         header: header(task),
         selection: if split.is_some() {
             "edge"
@@ -209,67 +271,41 @@ pub fn run_shard(
         }
         .into(),
         config: config.clone(),
-        groups: groups.clone(),
+        groups: groups.to_vec(),
         edge,
         levels,
-        floors: floors.clone(),
+        floors,
         brackets: Vec::new(),
         demos: task
             .demos_in(Split::Training)
             .map(|(_, d)| d.clone())
             .collect(),
         complete: true,
+    }
+}
+
+/// Adds the bracket `done` to the `finished` ones and passes the model they give to `save`,
+/// once every network has a finished bracket.
+fn save_checkpoint(
+    result: &ShardResult,
+    finished: &Mutex<Vec<BracketResult>>,
+    done: &BracketResult,
+    slots: usize,
+    save: &(dyn Fn(&Model) + Sync),
+) {
+    let mut all = match finished.lock() {
+        Ok(f) => f,
+        Err(poisoned) => poisoned.into_inner(),
     };
-    let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
-    let started: Vec<std::sync::atomic::AtomicBool> = (0..groups.len())
-        .map(|_| std::sync::atomic::AtomicBool::new(false))
-        .collect();
-    let checkpoint = observer.checkpoint.filter(|_| shard == Shard::WHOLE);
-    let results: Vec<Option<BracketResult>> = brackets
-        .par_iter()
-        .map(|&b| {
-            let (g, f) = (b / families.len(), b % families.len());
-            let place = BracketPlace {
-                group: g,
-                family_index: f,
-                family: &families[f],
-                domain: &task.domain,
-                floor: floors[g],
-                outputs: &groups[g],
-            };
-            // Out of time, a bracket still runs if it is its network's first, so that every
-            // network has a candidate.
-            if started[g].swap(true, std::sync::atomic::Ordering::Relaxed) && tally.out_of_time() {
-                return None;
-            }
-            let done = BracketResult {
-                bracket: b,
-                finalists: run_bracket(&data[g], &place, &config, &tally),
-            };
-            if let Some(save) = checkpoint {
-                let mut all = match finished.lock() {
-                    Ok(f) => f,
-                    Err(poisoned) => poisoned.into_inner(),
-                };
-                all.push(done.clone());
-                let mut slots: Vec<Option<&BracketResult>> =
-                    vec![None; groups.len() * families.len()];
-                for r in all.iter() {
-                    slots[r.bracket] = Some(r);
-                }
-                if let Ok(mut model) = assemble(&result, bracket_finalists(&result, &slots)) {
-                    model.training = json!({ "checkpoint": true, "finished_brackets": all.len() });
-                    save(&model);
-                }
-            }
-            Some(done)
-        })
-        .collect();
-    result.complete = results.iter().all(Option::is_some);
-    let mut results: Vec<BracketResult> = results.into_iter().flatten().collect();
-    results.sort_by_key(|r| r.bracket);
-    result.brackets = results;
-    Ok(result)
+    all.push(done.clone());
+    let mut by_bracket: Vec<Option<&BracketResult>> = vec![None; slots];
+    for r in all.iter() {
+        by_bracket[r.bracket] = Some(r);
+    }
+    if let Ok(mut model) = assemble(result, bracket_finalists(result, &by_bracket)) {
+        model.training = json!({ "checkpoint": true, "finished_brackets": all.len() });
+        save(&model);
+    }
 }
 
 /// Combines the shards of one search into its model: per network, the finalists of every

@@ -146,6 +146,48 @@ pub fn train_with_checkpoint(
     let mut restarts = Vec::with_capacity(groups.len());
     let mut selected = Vec::with_capacity(groups.len());
     for (g, columns) in groups.iter().enumerate() {
+        // Checkpoints need every network, so they come during the last one.
+        let watch = (g + 1 == groups.len()).then_some(checkpoint);
+        let run = NetworkRun {
+            task,
+            config: &config,
+            index: g,
+            columns,
+        };
+        let (sub, summaries, best) = run.train(&networks, progress, watch)?;
+        networks.push(sub);
+        restarts.push(summaries);
+        selected.push(best);
+    }
+    let mut model = task_model(task, networks, serde_json::Value::Null);
+    model.training = training_record(task, &config, &model, &restarts, &selected);
+    Ok(TrainReport {
+        model,
+        restarts,
+        selected,
+    })
+}
+
+/// One network of a training run: the outputs it produces.
+struct NetworkRun<'a> {
+    task: &'a Task,
+    config: &'a TrainConfig,
+    /// Its index among the run's networks.
+    index: usize,
+    columns: &'a [usize],
+}
+
+impl NetworkRun<'_> {
+    /// Runs every start in parallel; returns the selected one, every start's summary and the
+    /// selected index. With `checkpoint`, each finished start that improves the selection is
+    /// passed on as a model, after the `earlier` networks.
+    fn train(
+        &self,
+        earlier: &[SubNetwork],
+        progress: &(dyn Fn(&Progress) + Sync),
+        checkpoint: Option<&(dyn Fn(&Model) + Sync)>,
+    ) -> Result<(SubNetwork, Vec<RestartSummary>, usize)> {
+        let (task, config, columns) = (self.task, self.config, self.columns);
         let (fit, holdout) = Samples::training_split(task, columns, config.holdout_every);
         if fit.is_empty() {
             return Err(Error::InvalidTask {
@@ -162,49 +204,32 @@ pub fn train_with_checkpoint(
             holdout: &holdout,
             domain: &task.domain,
             workspace: workspace.as_ref(),
-            network: g,
+            network: self.index,
         };
-        let last_group = g + 1 == groups.len();
-        // Finished starts of this network so far, and the earlier networks' choices.
+        // Finished starts of this network so far, and the selection among them.
         let finished: std::sync::Mutex<(Vec<RestartSummary>, Option<usize>)> =
             std::sync::Mutex::new((Vec::new(), None));
-        let earlier = &networks;
         let results: Vec<_> = (0..config.restarts)
             .into_par_iter()
             .map(|r| {
-                let res = run(&data, &config, r, progress);
-                if last_group {
+                let res = run(&data, config, r, progress);
+                if let Some(checkpoint) = checkpoint {
                     let mut guard = match finished.lock() {
                         Ok(g) => g,
                         Err(poisoned) => poisoned.into_inner(),
                     };
                     let (done, best) = &mut *guard;
-                    done.push(RestartSummary {
-                        restart: r,
-                        outcome: res.outcome,
-                        fit_mse: res.fit_mse,
-                        holdout_mse: res.holdout_mse,
-                        nonzero: res.network.nonzero_count(),
-                        history: Vec::new(),
-                    });
+                    done.push(summary(r, &res, Vec::new()));
                     let now = select(done);
                     if now == Some(r) && now != *best {
                         *best = now;
-                        let mut nets: Vec<SubNetwork> = earlier.clone();
+                        let mut nets: Vec<SubNetwork> = earlier.to_vec();
                         nets.push(SubNetwork {
-                            outputs: columns.clone(),
+                            outputs: columns.to_vec(),
                             network: res.network.clone(),
                         });
-                        checkpoint(&Model {
-                            params: task.params.clone(),
-                            time: task.time.clone(),
-                            outputs: task.outputs.clone(),
-                            domain: task.domain.clone(),
-                            workspace: task.workspace.clone(),
-                            networks: nets,
-                            training: json!({ "checkpoint": true, "finished_starts": done.len() }),
-                            meta: json!({ "tool": "eqln", "version": env!("CARGO_PKG_VERSION") }),
-                        });
+                        let training = json!({ "checkpoint": true, "finished_starts": done.len() });
+                        checkpoint(&task_model(task, nets, training));
                     }
                 }
                 res
@@ -213,55 +238,62 @@ pub fn train_with_checkpoint(
         let summaries: Vec<RestartSummary> = results
             .iter()
             .enumerate()
-            .map(|(r, res)| RestartSummary {
-                restart: r,
-                outcome: res.outcome,
-                fit_mse: res.fit_mse,
-                holdout_mse: res.holdout_mse,
-                nonzero: res.network.nonzero_count(),
-                history: res.history.clone(),
-            })
+            .map(|(r, res)| summary(r, res, res.history.clone()))
             .collect();
         let Some(best) = select(&summaries) else {
-            let (restart, epoch, loss) = summaries
-                .iter()
-                .find_map(|s| match s.outcome {
-                    Outcome::Diverged { epoch, loss } => Some((s.restart, epoch, loss)),
-                    Outcome::Completed => None,
-                })
-                .unwrap_or((0, 0, f64::NAN));
-            return Err(Error::Diverged {
-                epoch,
-                restart,
-                loss,
-            });
+            return Err(diverged(&summaries));
         };
         let Some(result) = results.into_iter().nth(best) else {
             unreachable!("selected start {best} exists");
         };
-        networks.push(SubNetwork {
-            outputs: columns.clone(),
+        let sub = SubNetwork {
+            outputs: columns.to_vec(),
             network: result.network,
-        });
-        restarts.push(summaries);
-        selected.push(best);
+        };
+        Ok((sub, summaries, best))
     }
-    let mut model = Model {
+}
+
+/// Start `restart`'s summary, with `history`.
+fn summary(restart: usize, res: &run::RunResult, history: Vec<HistoryPoint>) -> RestartSummary {
+    RestartSummary {
+        restart,
+        outcome: res.outcome,
+        fit_mse: res.fit_mse,
+        holdout_mse: res.holdout_mse,
+        nonzero: res.network.nonzero_count(),
+        history,
+    }
+}
+
+/// The error when no start finished: the first start's divergence.
+fn diverged(summaries: &[RestartSummary]) -> Error {
+    let (restart, epoch, loss) = summaries
+        .iter()
+        .find_map(|s| match s.outcome {
+            Outcome::Diverged { epoch, loss } => Some((s.restart, epoch, loss)),
+            Outcome::Completed => None,
+        })
+        .unwrap_or((0, 0, f64::NAN));
+    Error::Diverged {
+        epoch,
+        restart,
+        loss,
+    }
+}
+
+/// A model of `task` made of `networks`, with the `training` record.
+fn task_model(task: &Task, networks: Vec<SubNetwork>, training: serde_json::Value) -> Model {
+    Model {
         params: task.params.clone(),
         time: task.time.clone(),
         outputs: task.outputs.clone(),
         domain: task.domain.clone(),
         workspace: task.workspace.clone(),
         networks,
-        training: serde_json::Value::Null,
+        training,
         meta: json!({ "tool": "eqln", "version": env!("CARGO_PKG_VERSION") }),
-    };
-    model.training = training_record(task, &config, &model, &restarts, &selected);
-    Ok(TrainReport {
-        model,
-        restarts,
-        selected,
-    })
+    }
 }
 
 /// Checks that `groups` produce every one of `d` outputs exactly once.
