@@ -273,7 +273,11 @@ fn printed_size_follows_the_dag() {
     // The committed models and, where present, the law zoo's saved models.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut models: Vec<PathBuf> = TASKS.iter().map(|t| committed(t)).collect();
-    for dir in ["docs/zoo/runs/2-refinement/test-clean"] {
+    for dir in [
+        "docs/zoo/dev-clean-full",
+        "docs/zoo/test-clean-full",
+        "docs/zoo/runs/2-refinement/test-clean",
+    ] {
         if let Ok(entries) = std::fs::read_dir(root.join(dir)) {
             models.extend(
                 entries

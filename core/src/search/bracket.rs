@@ -134,7 +134,7 @@ fn restart_of(place: &BracketPlace<'_>, index: usize) -> usize {
 }
 
 /// The level score of candidate `restart` of a bracket, where the level check applies.
-fn level_of(
+pub(super) fn level_of(
     net: &Network,
     data: &SearchData,
     config: &SearchConfig,
@@ -148,7 +148,7 @@ fn level_of(
 }
 
 /// The score a candidate ranks by: its validation score, or its level score where larger.
-fn ranked(score: f64, level: Option<f64>) -> f64 {
+pub(super) fn ranked(score: f64, level: Option<f64>) -> f64 {
     level.map_or(score, |l| score.max(l))
 }
 

@@ -65,6 +65,15 @@ pub struct SearchConfig {
     /// Most term drops refinement tries per candidate.
     #[serde(default)]
     pub refine_attempts: usize,
+    /// The simplest points of each network's front that symbolic refinement then tries to
+    /// multiply a term of by an input ([`refine`]); 0 turns it off (and is what model files
+    /// written before it read as).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub multiply_candidates: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// The paper's six units (§3.2, eq. 2).
@@ -115,6 +124,7 @@ impl SearchConfig {
             sibling_seeds: true,
             refine_candidates: 3,
             refine_attempts: 64,
+            multiply_candidates: 3,
         }
     }
 
@@ -130,6 +140,8 @@ impl SearchConfig {
             l1: vec![0.0, 4e-6],
             starts: 8,
         };
+        // The demo's one-layer toy search keeps its 26 s; products are for the full search.
+        c.multiply_candidates = 0;
         c
     }
 
@@ -141,6 +153,11 @@ impl SearchConfig {
     /// Whether symbolic refinement runs ([`refine`]): it needs candidates and attempts.
     pub fn refines(&self) -> bool {
         self.refine_candidates > 0 && self.refine_attempts > 0
+    }
+
+    /// Whether refinement's products with an input run ([`refine`]).
+    pub fn multiplies(&self) -> bool {
+        self.multiply_candidates > 0 && self.refine_attempts > 0
     }
 
     /// Checks every value.
@@ -186,6 +203,9 @@ impl SearchConfig {
         }
         if self.refine_candidates > 16 {
             return bad("refine_candidates", "at most 16".into());
+        }
+        if self.multiply_candidates > 16 {
+            return bad("multiply_candidates", "at most 16".into());
         }
         if self.refine_attempts > 10_000 {
             return bad("refine_attempts", "at most 10 000".into());

@@ -11,7 +11,8 @@
 //!
 //! The stages, in order: [`run_shard`] (the brackets, [`bracket`]), then in [`merge`] the
 //! bracket finalists of every shard, the sibling seeds ([`seeded`]), symbolic refinement of
-//! the best candidates ([`refine`], with [`swap`]), and the front and pick of each network.
+//! the best candidates ([`refine`], with [`swap`]) and of the simplest ones (products with an
+//! input, [`multiply`]), and the front and pick of each network.
 
 mod bracket;
 mod config;
@@ -19,6 +20,7 @@ pub mod data;
 pub mod edge;
 pub mod front;
 pub mod levels;
+mod multiply;
 pub mod polish;
 pub mod prune;
 mod refine;
@@ -377,7 +379,8 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     let config = &first.config;
     let seeds = config.sibling_seeds && first.groups.len() > 1;
     let refines = config.refines();
-    if !seeds && !refines {
+    let multiplies = config.multiplies();
+    if !seeds && !refines && !multiplies {
         return assemble(first, finalists);
     }
     let (_, data) = search_data(&task, config, &first.groups);
@@ -386,8 +389,12 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
         // No finite candidate for some network: assemble says so.
         return assemble(first, finalists);
     }
-    if refines {
-        add_refined(first, &mut finalists, &data, inputs, families);
+    let passes = [
+        (refines, refine::Edits::Swaps),
+        (multiplies, refine::Edits::Products),
+    ];
+    for (_, edits) in passes.into_iter().filter(|(on, _)| *on) {
+        add_refined(first, &mut finalists, &data, inputs, families, edits);
     }
     assemble(first, finalists)
 }
@@ -427,14 +434,15 @@ fn add_sibling_seeds(
     true
 }
 
-/// Stage 3 of the merge: every network's refined candidates ([`refine`]) added to its
-/// finalists.
+/// Stages 3 and 4 of the merge: every network's refined candidates ([`refine`]) added to its
+/// finalists, first those of the drops and swaps, then those of the products with an input.
 fn add_refined(
     first: &ShardResult,
     finalists: &mut [Vec<crate::model::FrontEntry>],
     data: &[SearchData],
     inputs: usize,
     families: usize,
+    edits: refine::Edits,
 ) {
     let networks: Vec<refine::Refinable<'_>> = first
         .groups
@@ -447,7 +455,7 @@ fn add_refined(
             finalists: &finalists[g],
         })
         .collect();
-    let refined = refine::refined_finalists(&networks, &first.config, inputs, families);
+    let refined = refine::refined_finalists(&networks, &first.config, inputs, families, edits);
     for (mine, more) in finalists.iter_mut().zip(refined) {
         mine.extend(more);
     }

@@ -65,6 +65,31 @@ pub fn nonzero_mask(net: &Network) -> Vec<bool> {
     net.params().iter().map(|&p| p != 0.0).collect()
 }
 
+/// The best of `trials` (each a network and its free parameters), every one polished on
+/// `samples` and then scored by `score`: that score and the network. Scores below `floor`
+/// count as the floor, and the first of equal scores wins, so that the result does not depend
+/// on the thread count. `None` if no trial has a finite score.
+pub(crate) fn best_polished(
+    trials: Vec<(Network, Vec<bool>)>,
+    samples: &Samples,
+    config: &PolishConfig,
+    score: &(dyn Fn(&Network) -> f64 + Sync),
+    floor: f64,
+) -> Option<(f64, Network)> {
+    use rayon::prelude::*;
+    let scored: Vec<(f64, Network)> = trials
+        .into_par_iter()
+        .map(|(trial, mask)| {
+            let p = polish(&trial, &mask, samples, config);
+            (score(&p.network), p.network)
+        })
+        .collect();
+    scored
+        .into_iter()
+        .filter(|(s, _)| s.is_finite())
+        .min_by(|a, b| a.0.max(floor).total_cmp(&b.0.max(floor)))
+}
+
 /// Squared error of `net` over `samples` (sum over samples and outputs).
 fn sse(net: &Network, samples: &Samples, ws: &mut BatchWorkspace) -> f64 {
     let pred = crate::train::predict(net, samples, ws);

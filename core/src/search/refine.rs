@@ -18,13 +18,24 @@
 //! where the pick weighs it by the same rule as the rest. Nothing here knows the task: the
 //! candidates are ranked by the training demonstrations' validation score only.
 //!
+//! Then the `multiply_candidates` simplest points of each network's front (everything found
+//! so far, refined candidates included) try a product with an input ([`super::multiply`]):
+//! every term of the output, and the whole output, times every input, each polished; the
+//! best is kept if it at least halves the score, and the drops run again. That is for the
+//! near miss that writes `γ₁·f(…)` as a difference of two nearly equal terms, or as a
+//! function of γ₁ that matches only at the training grid's levels; so these edits are judged
+//! with the level check where it applies, the drops and swaps by the validation score only.
+//! The simplest points, not the best-scoring ones, because such a near miss is simple (two
+//! terms) while the best-scoring candidates are the deep networks that fit everything.
+//!
 //! Refinement needs every bracket's result, so it runs where the shards are merged.
 
 use rayon::prelude::*;
 
-use super::bracket::{finish_pruned, Finalist};
+use super::bracket::{finish_pruned, level_of, ranked, score_of, Finalist};
 use super::data::SearchData;
-use super::polish::{nonzero_mask, polish, PolishConfig};
+use super::multiply::{multiply_edit, simplest};
+use super::polish::{best_polished, nonzero_mask, polish, PolishConfig};
 use super::prune::{prune, PruneConfig};
 use super::swap::{live_units, one_input_kinds, swapped};
 use super::SearchConfig;
@@ -37,6 +48,15 @@ const SWAP_GAIN: f64 = 0.5;
 
 /// Rounds of swaps, each followed by term drops.
 const SWAP_ROUNDS: usize = 2;
+
+/// Which edits a refinement pass makes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Edits {
+    /// Term drops and unit swaps, on the best-scoring finalists.
+    Swaps,
+    /// Products with an input, on the simplest points of the front.
+    Products,
+}
 
 /// The best of at most `budget` unit swaps of `net`, each polished: its validation score, the
 /// network, and the number of swaps tried. `None` if no swap has a finite score.
@@ -55,19 +75,15 @@ fn best_swap(
         .take(budget)
         .collect();
     let tried = trials.len();
-    let scored: Vec<(f64, Network)> = trials
-        .into_par_iter()
-        .map(|trial| {
-            let p = polish(&trial, &nonzero_mask(&trial), &data.fit, polish_config);
-            (super::bracket::score_of(&p.network, data), p.network)
+    let trials = trials
+        .into_iter()
+        .map(|t| {
+            let mask = nonzero_mask(&t);
+            (t, mask)
         })
         .collect();
-    // The first of equal scores, so that the result does not depend on the thread count.
-    scored
-        .into_iter()
-        .filter(|(s, _)| s.is_finite())
-        .min_by(|a, b| a.0.max(floor).total_cmp(&b.0.max(floor)))
-        .map(|(s, n)| (s, n, tried))
+    let score = |n: &Network| score_of(n, data);
+    best_polished(trials, &data.fit, polish_config, &score, floor).map(|(s, n)| (s, n, tried))
 }
 
 /// The edits of one candidate: term drops, then rounds of the best unit swap followed by
@@ -141,22 +157,30 @@ pub(super) fn refined_finalists(
     config: &SearchConfig,
     inputs: usize,
     families: usize,
+    edits: Edits,
 ) -> Vec<Vec<FrontEntry>> {
-    if !config.refines() {
+    let runs = match edits {
+        Edits::Swaps => config.refines(),
+        Edits::Products => config.multiplies(),
+    };
+    if !runs {
         return vec![Vec::new(); networks.len()];
     }
     let jobs: Vec<(usize, usize, usize)> = networks
         .iter()
         .enumerate()
         .flat_map(|(g, n)| {
-            chosen(n.finalists, n.floor, config.refine_candidates)
-                .into_iter()
-                .enumerate()
-                .map(move |(rank, i)| (g, rank, i))
+            match edits {
+                Edits::Swaps => chosen(n.finalists, n.floor, config.refine_candidates),
+                Edits::Products => simplest(n.finalists, n.floor, config.multiply_candidates),
+            }
+            .into_iter()
+            .enumerate()
+            .map(move |(rank, i)| (g, rank, i))
         })
         .collect();
     let last = config.polish_iterations.last().copied().unwrap_or(0);
-    let edits = PruneConfig {
+    let drops = PruneConfig {
         tolerance: f64::INFINITY,
         slack: config.term_slack,
         max_attempts: config.refine_attempts,
@@ -179,15 +203,29 @@ pub(super) fn refined_finalists(
             if !fitted.mse.is_finite() {
                 return (g, None);
             }
-            let Some(edited) = edit(fitted.network, n.data, n.floor, config, &edits) else {
+            let (stream, label) = match edits {
+                Edits::Swaps => (families + 1, "refined"),
+                Edits::Products => (families + 2, "multiplied"),
+            };
+            let edited = match edits {
+                Edits::Swaps => edit(fitted.network, n.data, n.floor, config, &drops),
+                Edits::Products => {
+                    let judge = |net: &Network| {
+                        let level = level_of(net, n.data, config, (stream << 16) + rank);
+                        ranked(score_of(net, n.data), level)
+                    };
+                    multiply_edit(fitted.network, n.data, n.floor, config, &drops, &judge)
+                }
+            };
+            let Some(edited) = edited else {
                 // Nothing changed: the finalist is already on the front as it is.
                 return (g, None);
             };
             let finalist = Finalist {
                 outputs: n.outputs,
                 floor: n.floor,
-                restart: ((families + 1) << 16) + rank,
-                family: format!("{}, refined", source.family),
+                restart: (stream << 16) + rank,
+                family: format!("{}, {label}", source.family),
                 l1: source.l1,
                 start: source.start,
             };
@@ -204,6 +242,7 @@ pub(super) fn refined_finalists(
 
 #[cfg(test)]
 mod tests {
+    use super::super::multiply::best_product;
     use super::*;
     use crate::data::Samples;
     use crate::model::Measured;
@@ -244,6 +283,21 @@ mod tests {
     }
 
     const FLOOR: f64 = 1e-26;
+
+    /// A front entry of a one-unit network with `score` and `complexity`.
+    fn entry(score: f64, complexity: usize) -> FrontEntry {
+        let net = Network::zeros(Architecture {
+            inputs: 2,
+            hidden: vec![UnitCounts {
+                id: 1,
+                ..UnitCounts::default()
+            }],
+            outputs: 1,
+        });
+        let mut e = FrontEntry::new(&[0], &net, Measured::scored(score, "f"));
+        e.complexity = complexity;
+        e
+    }
 
     #[test]
     fn a_large_term_that_another_one_cancels_is_dropped() {
@@ -319,20 +373,62 @@ mod tests {
     }
 
     #[test]
-    fn the_candidates_are_the_lowest_scores_simplest_first_at_the_floor() {
-        let net = Network::zeros(Architecture {
+    fn a_product_with_an_input_turns_a_finite_difference_into_the_law() {
+        // y = g·sin(3t), written as the zoo's dev half showed it: two sinusoids of t whose
+        // difference is a finite difference in g, 1000·sin(3t + 0.001·g − π/2) + 1000·cos(3t).
+        let law = |g: f64, t: f64| g * (3.0 * t).sin();
+        let d = data(&law);
+        let arch = Architecture {
             inputs: 2,
             hidden: vec![UnitCounts {
-                id: 1,
+                sin: 1,
+                cos: 1,
                 ..UnitCounts::default()
             }],
             outputs: 1,
-        });
-        let entry = |score: f64, complexity: usize| {
-            let mut e = FrontEntry::new(&[0], &net, Measured::scored(score, "f"));
-            e.complexity = complexity;
-            e
         };
+        #[rustfmt::skip]
+        let params = vec![
+            0.001, 3.0, // sin: 0.001·g + 3t
+            0.0, 3.0, // cos: 3t
+            -std::f64::consts::FRAC_PI_2, 0.0, // biases
+            1000.0, 1000.0, // output weights
+            0.0,
+        ];
+        let net = Network::from_params(arch, params).unwrap();
+        let near = super::super::bracket::score_of(&net, &d);
+        assert!(near > 1e-9 && near < 1e-2, "{near:e}");
+        let config = SearchConfig::standard();
+        let judge = |n: &Network| score_of(n, &d);
+        let polish_config = PolishConfig::with_iterations(300);
+        let (score, _, tried) = best_product(&net, 64, &d, FLOOR, &polish_config, &judge).unwrap();
+        // Two terms (with and without the rest) and the whole output, times two inputs.
+        assert_eq!(tried, 10);
+        assert!(score < FLOOR, "{score:e}");
+        let edited = multiply_edit(net, &d, FLOOR, &config, &drops(&config), &judge).unwrap();
+        let score = super::super::bracket::score_of(&edited, &d);
+        assert!(score < FLOOR, "{score:e}");
+        // The law is 3 parameters (the product's weights on g and sin, sin's on t) and the
+        // output weight; the drops leave little more.
+        assert!(edited.nonzero_count() <= 8, "{}", edited.nonzero_count());
+    }
+
+    #[test]
+    fn the_simplest_front_points_are_the_product_candidates() {
+        // Front: (2, 1e-3), (5, 1e-6), (9, 1e-30); (6, 1e-4) is dominated.
+        let finalists = vec![
+            entry(1e-30, 9),
+            entry(1e-4, 6),
+            entry(1e-3, 2),
+            entry(f64::NAN, 1),
+            entry(1e-6, 5),
+        ];
+        assert_eq!(simplest(&finalists, 1e-26, 2), vec![2, 4]);
+        assert_eq!(simplest(&finalists, 1e-26, 9), vec![2, 4, 0]);
+    }
+
+    #[test]
+    fn the_candidates_are_the_lowest_scores_simplest_first_at_the_floor() {
         let finalists = vec![
             entry(1e-3, 3),
             entry(1e-30, 9),
