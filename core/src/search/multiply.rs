@@ -23,7 +23,7 @@
 //! check included: see docs/training.md, step 8.
 
 use super::data::SearchData;
-use super::polish::{best_polished, PolishConfig};
+use super::polish::{best_polished, nonzero_mask, PolishConfig};
 use super::prune::{prune, PruneConfig};
 use super::SearchConfig;
 use crate::model::FrontEntry;
@@ -200,7 +200,7 @@ pub(super) fn multiplied(
             None => 1.0,
         };
     }
-    let mut mask: Vec<bool> = out.params().iter().map(|&p| p != 0.0).collect();
+    let mut mask = nonzero_mask(&out);
     for s in &new_shapes[..depth + 1] {
         mask[s.bias_range()].iter_mut().for_each(|f| *f = true);
     }
