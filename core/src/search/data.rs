@@ -123,6 +123,21 @@ impl SearchData {
     }
 }
 
+/// The search's samples of every network, with the edge split they come from.
+pub(super) fn search_data(
+    task: &Task,
+    groups: &[Vec<usize>],
+    holdout_every: usize,
+    max_samples: usize,
+) -> (Option<EdgeSplit>, Vec<SearchData>) {
+    let split = SearchData::edge_split(task);
+    let data = groups
+        .iter()
+        .map(|cols| SearchData::new(task, split.as_ref(), cols, holdout_every, max_samples))
+        .collect();
+    (split, data)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,303 @@
+//! Stages 2 to 5 of the search, after every shard has run: the shards checked against each
+//! other ([`merge`]), the bracket finalists of every network, the sibling seeds, symbolic
+//! refinement, and the front and pick of each network ([`assemble`]).
+
+use serde_json::json;
+
+use super::data::{search_data, SearchData};
+use super::shard::{check_same_search, check_shard_contents, shard_task};
+use super::shard::{BracketResult, ShardResult, MAX_SHARDS, SHARD_FORMAT, SHARD_VERSION};
+use super::{front, refine, seeded, SearchConfig, PICK_RULE};
+use crate::domain::{Domain, Workspace};
+use crate::error::{Error, Result};
+use crate::model::{Model, NetworkFront, SearchRecord, SubNetwork};
+
+/// Combines the shards of one search into its model: per network, the finalists of every
+/// bracket in bracket order, their Pareto front and the pick.
+pub fn merge(shards: &[ShardResult]) -> Result<Model> {
+    let bad = |reason: String| Error::InvalidShards { reason };
+    let Some(first) = shards.first() else {
+        return Err(bad("no shards".into()));
+    };
+    let count = first.shard[1];
+    // Checked before anything is sized by it: the count comes from the file.
+    if count == 0 || count > MAX_SHARDS {
+        return Err(bad(format!(
+            "shard {}/{count}: a search has 1 to {MAX_SHARDS} shards",
+            first.shard[0]
+        )));
+    }
+    let mut seen = vec![false; count];
+    for s in shards {
+        if s.format != SHARD_FORMAT || s.version != SHARD_VERSION {
+            return Err(bad(format!(
+                "shard {}/{} is not a version-{SHARD_VERSION} eqln search shard",
+                s.shard[0], s.shard[1]
+            )));
+        }
+        if s.fingerprint != first.fingerprint || s.shard[1] != count {
+            return Err(bad(format!(
+                "shard {}/{} belongs to another search (fingerprint {}, expected {} of {count} shards)",
+                s.shard[0], s.shard[1], s.fingerprint, first.fingerprint
+            )));
+        }
+        let k = s.shard[0];
+        if k >= count || std::mem::replace(&mut seen[k], true) {
+            return Err(bad(format!(
+                "shard {k}/{count} is given twice or out of range"
+            )));
+        }
+    }
+    if let Some(k) = seen.iter().position(|s| !s) {
+        return Err(bad(format!("shard {k}/{count} is missing")));
+    }
+    check_shard_contents(shards)?;
+    // The first shard's demonstrations are the ones its fingerprint names, and every other
+    // shard records the same search.
+    let task = shard_task(first)?;
+    check_same_search(shards)?;
+    let families = first.config.space.families().len();
+    let mut by_bracket: Vec<Option<&BracketResult>> = vec![None; first.groups.len() * families];
+    for s in shards {
+        for b in &s.brackets {
+            // check_shard_contents: every bracket is this search's and belongs to its shard.
+            if let Some(slot) = by_bracket.get_mut(b.bracket) {
+                if slot.replace(b).is_some() {
+                    return Err(bad(format!("bracket {} is given twice", b.bracket)));
+                }
+            }
+        }
+    }
+    let complete = shards.iter().all(|s| s.complete);
+    if let Some(b) = by_bracket.iter().position(Option::is_none) {
+        if complete {
+            return Err(bad(format!("bracket {b} is in no shard")));
+        }
+    }
+    let mut finalists = bracket_finalists(first, &by_bracket);
+    if !complete {
+        return assemble_partial(first, finalists, &by_bracket);
+    }
+    let config = &first.config;
+    let seeds = config.sibling_seeds && first.groups.len() > 1;
+    let refines = config.refines();
+    let multiplies = config.multiplies();
+    if !seeds && !refines && !multiplies {
+        return assemble(first, finalists);
+    }
+    let (_, data) = search_data(
+        &task,
+        &first.groups,
+        config.holdout_every,
+        config.max_samples,
+    );
+    let inputs = first.header.params.len() + 1;
+    if seeds && !add_sibling_seeds(first, &mut finalists, &data, inputs, families) {
+        // No finite candidate for some network: assemble says so.
+        return assemble(first, finalists);
+    }
+    let passes = [
+        (refines, refine::Edits::Swaps),
+        (multiplies, refine::Edits::Products),
+    ];
+    for (_, edits) in passes.into_iter().filter(|(on, _)| *on) {
+        add_refined(first, &mut finalists, &data, inputs, families, edits);
+    }
+    assemble(first, finalists)
+}
+
+/// Stage 2 of the merge: every network's sibling seeds ([`seeded`]) added to its finalists.
+/// False, with nothing added, if some network has no finite candidate to seed from.
+fn add_sibling_seeds(
+    first: &ShardResult,
+    finalists: &mut [Vec<crate::model::FrontEntry>],
+    data: &[SearchData],
+    inputs: usize,
+    families: usize,
+) -> bool {
+    let mut siblings = Vec::with_capacity(first.groups.len());
+    for (g, outputs) in first.groups.iter().enumerate() {
+        let Some((_, picked)) = pick_among(&finalists[g], first.floors[g], &first.config) else {
+            return false;
+        };
+        let entry = &finalists[g][picked];
+        siblings.push(seeded::Sibling {
+            data: &data[g],
+            outputs,
+            names: outputs
+                .iter()
+                .map(|&o| first.header.outputs[o].as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+            floor: first.floors[g],
+            picked: entry,
+            network: entry.network_for(inputs),
+        });
+    }
+    let seeds = seeded::seeded_finalists(&siblings, &first.config, families);
+    for (mine, more) in finalists.iter_mut().zip(seeds) {
+        mine.extend(more);
+    }
+    true
+}
+
+/// Stages 3 and 4 of the merge: every network's refined candidates ([`refine`]) added to its
+/// finalists, first those of the drops and swaps, then those of the products with an input.
+fn add_refined(
+    first: &ShardResult,
+    finalists: &mut [Vec<crate::model::FrontEntry>],
+    data: &[SearchData],
+    inputs: usize,
+    families: usize,
+    edits: refine::Edits,
+) {
+    let networks: Vec<refine::Refinable<'_>> = first
+        .groups
+        .iter()
+        .enumerate()
+        .map(|(g, outputs)| refine::Refinable {
+            data: &data[g],
+            outputs,
+            floor: first.floors[g],
+            finalists: &finalists[g],
+        })
+        .collect();
+    let refined = refine::refined_finalists(&networks, &first.config, inputs, families, edits);
+    for (mine, more) in finalists.iter_mut().zip(refined) {
+        mine.extend(more);
+    }
+}
+
+/// Per network, the finalists of its brackets in `by_bracket` (indexed by bracket; missing
+/// ones are skipped), in bracket order.
+pub(super) fn bracket_finalists(
+    meta: &ShardResult,
+    by_bracket: &[Option<&BracketResult>],
+) -> Vec<Vec<crate::model::FrontEntry>> {
+    let families = meta.config.space.families().len();
+    (0..meta.groups.len())
+        .map(|g| {
+            by_bracket[g * families..(g + 1) * families]
+                .iter()
+                .flatten()
+                .flat_map(|b| b.finalists.iter().cloned())
+                .collect()
+        })
+        .collect()
+}
+
+/// The Pareto front of `finalists` (indices) and the position of the pick in it.
+fn pick_among(
+    finalists: &[crate::model::FrontEntry],
+    floor: f64,
+    config: &SearchConfig,
+) -> Option<(Vec<usize>, usize)> {
+    let points: Vec<front::Point> = finalists
+        .iter()
+        .map(|e| front::Point {
+            complexity: e.complexity,
+            error: e.score,
+        })
+        .collect();
+    let on_front = front::front(&points, floor);
+    let picked = front::pick(&points, &on_front, floor, config.pick_window)?;
+    Some((on_front, picked))
+}
+
+/// The model of every network's `finalists`, with the search's metadata from `meta`.
+pub(super) fn assemble(
+    meta: &ShardResult,
+    finalists: Vec<Vec<crate::model::FrontEntry>>,
+) -> Result<Model> {
+    let h = &meta.header;
+    let inputs = h.params.len() + 1;
+    let mut fronts = Vec::new();
+    let mut networks = Vec::new();
+    for (g, (outputs, finalists)) in meta.groups.iter().zip(finalists).enumerate() {
+        let floor = meta.floors[g];
+        let Some((on_front, picked)) = pick_among(&finalists, floor, &meta.config) else {
+            return Err(Error::InvalidTask {
+                task: h.task.clone(),
+                reason: format!(
+                    "every candidate for the network of `{}` failed: its training diverged \
+                     (the loss stopped being finite) or its validation error was not finite; \
+                     a lower learning rate may help",
+                    h.outputs[outputs[0]]
+                ),
+            });
+        };
+        let entries: Vec<crate::model::FrontEntry> =
+            on_front.iter().map(|&i| finalists[i].clone()).collect();
+        let position = on_front.iter().position(|&i| i == picked).unwrap_or(0);
+        networks.push(SubNetwork {
+            outputs: outputs.clone(),
+            network: entries[position].network_for(inputs),
+        });
+        fronts.push(NetworkFront {
+            outputs: outputs.clone(),
+            finalists: finalists.len(),
+            floor,
+            picked: position,
+            front: entries,
+        });
+    }
+    let record = SearchRecord {
+        selection: meta.selection.clone(),
+        edge: meta.edge.clone(),
+        levels: meta.levels.clone(),
+        rule: PICK_RULE.into(),
+        networks: fronts,
+    };
+    Ok(Model {
+        params: h.params.clone(),
+        time: h.time.clone(),
+        outputs: h.outputs.clone(),
+        domain: Domain {
+            feature_box: h.feature_box.clone(),
+            training_box: h.training_box.clone(),
+            time: h.time_range,
+        },
+        workspace: h.workspace.as_ref().map(|[min, max]| Workspace {
+            min: min.clone(),
+            max: max.clone(),
+        }),
+        networks,
+        training: json!({
+            "preset": "default",
+            "task": h.task,
+            "config": meta.config,
+            "search": record,
+        }),
+        meta: json!({ "tool": "eqln", "version": env!("CARGO_PKG_VERSION") }),
+    })
+}
+
+/// The model of a search whose time budget ran out: the finished brackets' finalists, without
+/// the sibling seeds (they start from every network's pick, which needs all brackets), and a
+/// record of what ran. Refused with a clear reason if some network has no finished bracket.
+fn assemble_partial(
+    meta: &ShardResult,
+    finalists: Vec<Vec<crate::model::FrontEntry>>,
+    by_bracket: &[Option<&BracketResult>],
+) -> Result<Model> {
+    if let Some(g) = finalists.iter().position(Vec::is_empty) {
+        let name = &meta.header.outputs[meta.groups[g][0]];
+        return Err(Error::InvalidTask {
+            task: meta.header.task.clone(),
+            reason: format!(
+                "the time budget ran out before any candidate for the network of `{}` was \
+                 finished; give more time",
+                crate::names::shown(name)
+            ),
+        });
+    }
+    let mut model = assemble(meta, finalists)?;
+    let finished = by_bracket.iter().flatten().count();
+    if let Some(obj) = model.training.as_object_mut() {
+        obj.insert(
+            "time_budget".into(),
+            json!({ "finished_brackets": finished, "brackets": by_bracket.len() }),
+        );
+    }
+    Ok(model)
+}

@@ -1,0 +1,223 @@
+//! Stage 1 of the search: the brackets of one shard ([`run_shard`]), each trained, polished,
+//! pruned and scored on its own, with the progress tally, the round-off floors and the record
+//! of what the shard searched that [`super::merge`] checks.
+
+use std::sync::atomic::AtomicUsize;
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+use serde_json::json;
+
+use super::bracket::{run_bracket, BracketPlace, Tally};
+use super::data::{search_data, SearchData};
+use super::edge::EdgeSplit;
+use super::merge::{assemble, bracket_finalists};
+use super::shard::{
+    fingerprint, header, BracketResult, Shard, ShardResult, SHARD_FORMAT, SHARD_VERSION,
+};
+use super::{Observer, SearchConfig, SearchProgress};
+use crate::data::{Split, Task};
+use crate::error::{Error, Result};
+use crate::model::{LevelFace, Model};
+
+/// The networks of a search: `groups`, or one network per output when it is empty.
+pub fn network_groups(task: &Task, groups: &[Vec<usize>]) -> Vec<Vec<usize>> {
+    if groups.is_empty() {
+        (0..task.outputs.len()).map(|o| vec![o]).collect()
+    } else {
+        groups.to_vec()
+    }
+}
+
+/// Candidates one shard trains, over all its brackets.
+pub fn shard_candidates(config: &SearchConfig, groups: usize, shard: Shard) -> usize {
+    let families = config.space.families();
+    (0..groups * families.len())
+        .filter(|&b| shard.takes(b))
+        .map(|b| config.space.per_bracket(&families[b % families.len()]))
+        .sum()
+}
+
+/// Validation scores below this fraction of the mean square of a network's validation outputs
+/// count as equal: the relative MSE of round-off in f64 (the front's `floor`).
+pub const ROUND_OFF_FLOOR: f64 = 1e-16;
+
+/// Runs the brackets of `shard`.
+pub fn run_shard(
+    task: &Task,
+    config: &SearchConfig,
+    groups: &[Vec<usize>],
+    shard: Shard,
+    observer: &Observer<'_>,
+) -> Result<ShardResult> {
+    let config = config.clone().check()?;
+    let groups = network_groups(task, groups);
+    crate::train::check_groups(&groups, task.outputs.len())?;
+    if task.count(Split::Training) == 0 {
+        return Err(Error::InvalidTask {
+            task: task.name.clone(),
+            reason: "no training demonstrations".into(),
+        });
+    }
+    let (split, data) = search_data(task, &groups, config.holdout_every, config.max_samples);
+    let floors = round_off_floors(&data);
+    let families = config.space.families();
+    let brackets = bracket_order(families.len(), groups.len(), shard);
+    let total = shard_candidates(&config, groups.len(), shard);
+    let done = AtomicUsize::new(0);
+    let best = Mutex::new(f64::INFINITY);
+    let report = |done: usize, best: f64| (observer.search)(&SearchProgress { done, total, best });
+    let tally = Tally {
+        done: &done,
+        best: &best,
+        report: &report,
+        training: observer.training,
+        stop: observer.stop,
+    };
+    (observer.search)(&SearchProgress {
+        done: 0,
+        total,
+        best: f64::INFINITY,
+    });
+    let mut result = shard_record(task, &config, &groups, shard, split.as_ref(), &data, floors);
+    let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
+    let started: Vec<std::sync::atomic::AtomicBool> = (0..groups.len())
+        .map(|_| std::sync::atomic::AtomicBool::new(false))
+        .collect();
+    let checkpoint = observer.checkpoint.filter(|_| shard == Shard::WHOLE);
+    let results: Vec<Option<BracketResult>> = brackets
+        .par_iter()
+        .map(|&b| {
+            let (g, f) = (b / families.len(), b % families.len());
+            let place = BracketPlace {
+                group: g,
+                family_index: f,
+                family: &families[f],
+                domain: &task.domain,
+                floor: result.floors[g],
+                outputs: &groups[g],
+            };
+            // Out of time, a bracket still runs if it is its network's first, so that every
+            // network has a candidate.
+            if started[g].swap(true, std::sync::atomic::Ordering::Relaxed) && tally.out_of_time() {
+                return None;
+            }
+            let done = BracketResult {
+                bracket: b,
+                finalists: run_bracket(&data[g], &place, &config, &tally),
+            };
+            if let Some(save) = checkpoint {
+                let slots = groups.len() * families.len();
+                save_checkpoint(&result, &finished, &done, slots, save);
+            }
+            Some(done)
+        })
+        .collect();
+    result.complete = results.iter().all(Option::is_some);
+    let mut results: Vec<BracketResult> = results.into_iter().flatten().collect();
+    results.sort_by_key(|r| r.bracket);
+    result.brackets = results;
+    Ok(result)
+}
+
+/// Per network, the score below which validation errors are round-off
+/// ([`ROUND_OFF_FLOOR`] of the mean square of its validation outputs).
+fn round_off_floors(data: &[SearchData]) -> Vec<f64> {
+    data.iter()
+        .map(|d| {
+            let v = if d.edge.is_empty() { &d.steps } else { &d.edge };
+            let mean_sq = v.y.iter().map(|y| y * y).sum::<f64>() / v.y.len().max(1) as f64;
+            ROUND_OFF_FLOOR * mean_sq.max(f64::MIN_POSITIVE)
+        })
+        .collect()
+}
+
+/// The brackets `shard` runs, family-major, so that under a time budget every network gets its
+/// first families before any gets its last (results are put back in bracket order).
+fn bracket_order(families: usize, groups: usize, shard: Shard) -> Vec<usize> {
+    (0..families)
+        .flat_map(|f| (0..groups).map(move |g| g * families + f))
+        .filter(|&b| shard.takes(b))
+        .collect()
+}
+
+/// The shard's result before its brackets: what it searched, on what, how it validates.
+fn shard_record(
+    task: &Task,
+    config: &SearchConfig,
+    groups: &[Vec<usize>],
+    shard: Shard,
+    split: Option<&EdgeSplit>,
+    data: &[SearchData],
+    floors: Vec<f64>,
+) -> ShardResult {
+    let edge = split
+        .map(|s| {
+            s.edge
+                .iter()
+                .map(|&i| task.demos[i].gamma.clone())
+                .collect()
+        })
+        .unwrap_or_default();
+    // Recorded only where the check runs; every network has the same faces.
+    let levels = match data.first() {
+        Some(d) if config.level_iterations > 0 => d
+            .faces
+            .iter()
+            .map(|f| LevelFace {
+                param: f.param,
+                level: f.level,
+                demos: f.demos,
+            })
+            .collect(),
+        _ => Vec::new(),
+    };
+    ShardResult {
+        format: SHARD_FORMAT.into(),
+        version: SHARD_VERSION,
+        shard: [shard.index, shard.count],
+        fingerprint: fingerprint(task, config, groups),
+        header: header(task),
+        selection: if split.is_some() {
+            "edge"
+        } else {
+            "time-steps"
+        }
+        .into(),
+        config: config.clone(),
+        groups: groups.to_vec(),
+        edge,
+        levels,
+        floors,
+        brackets: Vec::new(),
+        demos: task
+            .demos_in(Split::Training)
+            .map(|(_, d)| d.clone())
+            .collect(),
+        complete: true,
+    }
+}
+
+/// Adds the bracket `done` to the `finished` ones and passes the model they give to `save`,
+/// once every network has a finished bracket.
+fn save_checkpoint(
+    result: &ShardResult,
+    finished: &Mutex<Vec<BracketResult>>,
+    done: &BracketResult,
+    slots: usize,
+    save: &(dyn Fn(&Model) + Sync),
+) {
+    let mut all = match finished.lock() {
+        Ok(f) => f,
+        Err(poisoned) => poisoned.into_inner(),
+    };
+    all.push(done.clone());
+    let mut by_bracket: Vec<Option<&BracketResult>> = vec![None; slots];
+    for r in all.iter() {
+        by_bracket[r.bracket] = Some(r);
+    }
+    if let Ok(mut model) = assemble(result, bracket_finalists(result, &by_bracket)) {
+        model.training = json!({ "checkpoint": true, "finished_brackets": all.len() });
+        save(&model);
+    }
+}
