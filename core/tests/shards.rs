@@ -1,17 +1,19 @@
 //! Shard files are untrusted input (issue 28, defects 4 and 8): a merge of crafted shards —
 //! any shard index or count, bracket index, floor or header — returns an error naming the
 //! problem, never panics, never allocates by a count it read, and never accepts a shard that
-//! differs from the search it claims to belong to.
+//! differs from the search it claims to belong to. And the merge of honest shards, written
+//! out and read back, is the whole search's model bit for bit.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use eqln_core::data::BuiltinTask;
-use eqln_core::search::{merge, run_shard, Observer, SearchConfig, Shard, ShardResult};
+use eqln_core::model::Model;
+use eqln_core::search::{merge, run_shard, search, Observer, SearchConfig, Shard, ShardResult};
 use proptest::prelude::*;
 
-/// Two shards of a tiny search of Φ4 (two families per network, a few epochs).
-fn two_shards() -> Vec<ShardResult> {
-    let task = BuiltinTask::Phi4.task();
+/// A tiny search of Φ4 (two families per network, a few epochs), with or without the merge's
+/// sibling seeds (refinement stays on).
+fn config(sibling_seeds: bool) -> SearchConfig {
     let mut config = SearchConfig::standard()
         .with_json_patch(
             r#"{"space": {"unit_sets": [{"units": ["id", "sin", "mul"], "shapes": [[1, 1], [2, 1]]}],
@@ -19,16 +21,98 @@ fn two_shards() -> Vec<ShardResult> {
                 "term_attempts": 1}"#,
         )
         .unwrap();
-    config.sibling_seeds = false;
-    let observer = Observer {
-        search: &|_| {},
-        training: &|_| {},
-        checkpoint: None,
-        stop: None,
-    };
-    (0..2)
-        .map(|k| run_shard(&task, &config, &[], Shard { index: k, count: 2 }, &observer).unwrap())
+    config.sibling_seeds = sibling_seeds;
+    config
+}
+
+const QUIET: Observer<'static> = Observer {
+    search: &|_| {},
+    training: &|_| {},
+    checkpoint: None,
+    stop: None,
+};
+
+/// The shards of `config`'s search of Φ4, cut `count` ways.
+fn shards(config: &SearchConfig, count: usize) -> Vec<ShardResult> {
+    let task = BuiltinTask::Phi4.task();
+    (0..count)
+        .map(|k| run_shard(&task, config, &[], Shard { index: k, count }, &QUIET).unwrap())
         .collect()
+}
+
+/// Two shards of the tiny search without sibling seeds.
+fn two_shards() -> Vec<ShardResult> {
+    shards(&config(false), 2)
+}
+
+/// Per network, the lowest validation score on its front, scores below the round-off floor
+/// counted as the floor (as the front counts them).
+fn best_scores(model: &Model) -> Vec<f64> {
+    let search = &model.training["search"]["networks"];
+    search
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| {
+            let floor = n["floor"].as_f64().unwrap();
+            n["front"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|e| e["score"].as_f64().unwrap().max(floor))
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect()
+}
+
+/// Per network, how many finalists competed for its front.
+fn finalists(model: &Model) -> Vec<u64> {
+    let search = &model.training["search"]["networks"];
+    search
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n["finalists"].as_u64().unwrap())
+        .collect()
+}
+
+#[test]
+fn shards_written_out_and_read_back_merge_to_the_whole_search_bit_for_bit() {
+    let config = config(true);
+    let whole = search(&BuiltinTask::Phi4.task(), &config, &[], &QUIET).unwrap();
+    let read: Vec<ShardResult> = shards(&config, 3)
+        .iter()
+        .map(|s| serde_json::from_str(&serde_json::to_string(s).unwrap()).unwrap())
+        .collect();
+    assert_eq!(merge(&read).unwrap().to_json(), whole.to_json());
+}
+
+#[test]
+fn the_sibling_seeds_only_add_finalists_and_never_lose_the_best_score() {
+    // Refinement off in both, so that the finalists differ by the seeds alone.
+    let alone = |seeds: bool| {
+        let mut c = config(seeds);
+        c.refine_candidates = 0;
+        c.multiply_candidates = 0;
+        merge(&shards(&c, 2)).unwrap()
+    };
+    let (without, with) = (alone(false), alone(true));
+    let (more, fewer) = (finalists(&with), finalists(&without));
+    assert_eq!(more.len(), 3, "Φ4's three networks");
+    assert!(
+        more.iter().zip(&fewer).all(|(w, o)| w >= o),
+        "{more:?} against {fewer:?}"
+    );
+    assert!(
+        more.iter().sum::<u64>() > fewer.iter().sum(),
+        "no seed was added: {more:?}"
+    );
+    for (w, o) in best_scores(&with).iter().zip(best_scores(&without)) {
+        assert!(
+            *w <= o,
+            "the best score got worse with the seeds: {w:e} against {o:e}"
+        );
+    }
 }
 
 /// One way to tamper with a shard.
@@ -109,10 +193,15 @@ proptest! {
     /// not read, changes nothing); it never panics.
     #[test]
     fn a_tampered_shard_is_refused_without_panicking((k, t) in tamper()) {
+        // Built once per thread: a merge runs the refinement, too slow to repeat per case.
         thread_local! {
-            static SHARDS: Vec<ShardResult> = two_shards();
+            static SHARDS: (Vec<ShardResult>, Model) = {
+                let shards = two_shards();
+                let model = merge(&shards).unwrap();
+                (shards, model)
+            };
         }
-        let (mut shards, model) = SHARDS.with(|s| (s.clone(), merge(s).unwrap()));
+        let (mut shards, model) = SHARDS.with(|(s, m)| (s.clone(), m.clone()));
         if !apply(&mut shards[k], &t) {
             return Ok(());
         }

@@ -5,80 +5,32 @@
 use serde_json::json;
 
 use super::data::{search_data, SearchData};
-use super::shard::{check_same_search, check_shard_contents, shard_task};
-use super::shard::{BracketResult, ShardResult, MAX_SHARDS, SHARD_FORMAT, SHARD_VERSION};
+use super::shard::{check_same_search, check_shard_contents, check_shard_set, shard_task};
+use super::shard::{BracketResult, ShardResult};
 use super::{front, refine, seeded, SearchConfig, PICK_RULE};
+use crate::data::Task;
 use crate::domain::{Domain, Workspace};
 use crate::error::{Error, Result};
 use crate::model::{Model, NetworkFront, SearchRecord, SubNetwork};
 
 /// Combines the shards of one search into its model: per network, the finalists of every
 /// bracket in bracket order, their Pareto front and the pick.
+///
+/// The stages: [`gathered_brackets`] (the shards checked against each other), the sibling
+/// seeds, refinement (drops and swaps, then products), [`assemble`].
 pub fn merge(shards: &[ShardResult]) -> Result<Model> {
-    let bad = |reason: String| Error::InvalidShards { reason };
-    let Some(first) = shards.first() else {
-        return Err(bad("no shards".into()));
-    };
-    let count = first.shard[1];
-    // Checked before anything is sized by it: the count comes from the file.
-    if count == 0 || count > MAX_SHARDS {
-        return Err(bad(format!(
-            "shard {}/{count}: a search has 1 to {MAX_SHARDS} shards",
-            first.shard[0]
-        )));
-    }
-    let mut seen = vec![false; count];
-    for s in shards {
-        if s.format != SHARD_FORMAT || s.version != SHARD_VERSION {
-            return Err(bad(format!(
-                "shard {}/{} is not a version-{SHARD_VERSION} eqln search shard",
-                s.shard[0], s.shard[1]
-            )));
-        }
-        if s.fingerprint != first.fingerprint || s.shard[1] != count {
-            return Err(bad(format!(
-                "shard {}/{} belongs to another search (fingerprint {}, expected {} of {count} shards)",
-                s.shard[0], s.shard[1], s.fingerprint, first.fingerprint
-            )));
-        }
-        let k = s.shard[0];
-        if k >= count || std::mem::replace(&mut seen[k], true) {
-            return Err(bad(format!(
-                "shard {k}/{count} is given twice or out of range"
-            )));
-        }
-    }
-    if let Some(k) = seen.iter().position(|s| !s) {
-        return Err(bad(format!("shard {k}/{count} is missing")));
-    }
-    check_shard_contents(shards)?;
-    // The first shard's demonstrations are the ones its fingerprint names, and every other
-    // shard records the same search.
-    let task = shard_task(first)?;
-    check_same_search(shards)?;
-    let families = first.config.space.families().len();
-    let mut by_bracket: Vec<Option<&BracketResult>> = vec![None; first.groups.len() * families];
-    for s in shards {
-        for b in &s.brackets {
-            // check_shard_contents: every bracket is this search's and belongs to its shard.
-            if let Some(slot) = by_bracket.get_mut(b.bracket) {
-                if slot.replace(b).is_some() {
-                    return Err(bad(format!("bracket {} is given twice", b.bracket)));
-                }
-            }
-        }
-    }
-    let complete = shards.iter().all(|s| s.complete);
-    if let Some(b) = by_bracket.iter().position(Option::is_none) {
-        if complete {
-            return Err(bad(format!("bracket {b} is in no shard")));
-        }
-    }
+    let Gathered {
+        first,
+        task,
+        by_bracket,
+        complete,
+    } = gathered_brackets(shards)?;
     let mut finalists = bracket_finalists(first, &by_bracket);
     if !complete {
         return assemble_partial(first, finalists, &by_bracket);
     }
     let config = &first.config;
+    let families = config.space.families().len();
     let seeds = config.sibling_seeds && first.groups.len() > 1;
     let refines = config.refines();
     let multiplies = config.multiplies();
@@ -104,6 +56,57 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
         add_refined(first, &mut finalists, &data, inputs, families, edits);
     }
     assemble(first, finalists)
+}
+
+/// What the shards of one search hold once checked against each other.
+struct Gathered<'a> {
+    /// The first shard: its record stands for the search's.
+    first: &'a ShardResult,
+    /// The task its demonstrations make (the fingerprint names them).
+    task: Task,
+    /// Every bracket's result, indexed by bracket (`None` where a budget stopped it).
+    by_bracket: Vec<Option<&'a BracketResult>>,
+    /// Whether every shard ran all of its brackets.
+    complete: bool,
+}
+
+/// Stage 1 of the merge: the shards checked to be every shard of one search, each once, with
+/// contents that match their header, and their brackets put in bracket order.
+fn gathered_brackets(shards: &[ShardResult]) -> Result<Gathered<'_>> {
+    let bad = |reason: String| Error::InvalidShards { reason };
+    let Some(first) = shards.first() else {
+        return Err(bad("no shards".into()));
+    };
+    check_shard_set(shards)?;
+    check_shard_contents(shards)?;
+    // The first shard's demonstrations are the ones its fingerprint names, and every other
+    // shard records the same search.
+    let task = shard_task(first)?;
+    check_same_search(shards)?;
+    let families = first.config.space.families().len();
+    let mut by_bracket: Vec<Option<&BracketResult>> = vec![None; first.groups.len() * families];
+    for s in shards {
+        for b in &s.brackets {
+            // check_shard_contents: every bracket is this search's and belongs to its shard.
+            if let Some(slot) = by_bracket.get_mut(b.bracket) {
+                if slot.replace(b).is_some() {
+                    return Err(bad(format!("bracket {} is given twice", b.bracket)));
+                }
+            }
+        }
+    }
+    let complete = shards.iter().all(|s| s.complete);
+    if let Some(b) = by_bracket.iter().position(Option::is_none) {
+        if complete {
+            return Err(bad(format!("bracket {b} is in no shard")));
+        }
+    }
+    Ok(Gathered {
+        first,
+        task,
+        by_bracket,
+        complete,
+    })
 }
 
 /// Stage 2 of the merge: every network's sibling seeds ([`seeded`]) added to its finalists.

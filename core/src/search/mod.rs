@@ -9,10 +9,16 @@
 //! at each other, so that a shard of them can run anywhere ([`run_shard`]) and [`merge`] gives
 //! the result of the whole search bit for bit.
 //!
-//! The stages, in order: [`run_shard`] (the brackets, [`bracket`]), then in [`merge`] the
-//! bracket finalists of every shard, the sibling seeds ([`seeded`]), symbolic refinement of
-//! the best candidates ([`refine`], with [`swap`]) and of the simplest ones (products with an
-//! input, [`multiply`]), and the front and pick of each network.
+//! The stages, in order:
+//!
+//! 1. [`run_shard`] ([`run`]): the brackets of one shard, each trained, polished, pruned and
+//!    scored on its own ([`bracket`]);
+//! 2. [`merge`] ([`merge`](mod@merge)): the shards checked against each other and their
+//!    bracket finalists gathered per network;
+//! 3. the sibling seeds ([`seeded`]);
+//! 4. symbolic refinement of the best candidates (drops and swaps, [`refine`] with [`swap`])
+//!    and of the simplest ones (products with an input, [`multiply`]);
+//! 5. the front and pick of each network, and the model (`assemble`).
 
 mod bracket;
 mod config;

@@ -169,6 +169,48 @@ pub(super) fn header(task: &Task) -> ModelHeader {
     }
 }
 
+/// The shards are of one format and version, of one search by their fingerprint and count,
+/// and are every shard of it, each once.
+pub(super) fn check_shard_set(shards: &[ShardResult]) -> Result<()> {
+    let bad = |reason: String| Error::InvalidShards { reason };
+    let Some(first) = shards.first() else {
+        return Err(bad("no shards".into()));
+    };
+    let count = first.shard[1];
+    // Checked before anything is sized by it: the count comes from the file.
+    if count == 0 || count > MAX_SHARDS {
+        return Err(bad(format!(
+            "shard {}/{count}: a search has 1 to {MAX_SHARDS} shards",
+            first.shard[0]
+        )));
+    }
+    let mut seen = vec![false; count];
+    for s in shards {
+        if s.format != SHARD_FORMAT || s.version != SHARD_VERSION {
+            return Err(bad(format!(
+                "shard {}/{} is not a version-{SHARD_VERSION} eqln search shard",
+                s.shard[0], s.shard[1]
+            )));
+        }
+        if s.fingerprint != first.fingerprint || s.shard[1] != count {
+            return Err(bad(format!(
+                "shard {}/{} belongs to another search (fingerprint {}, expected {} of {count} shards)",
+                s.shard[0], s.shard[1], s.fingerprint, first.fingerprint
+            )));
+        }
+        let k = s.shard[0];
+        if k >= count || std::mem::replace(&mut seen[k], true) {
+            return Err(bad(format!(
+                "shard {k}/{count} is given twice or out of range"
+            )));
+        }
+    }
+    if let Some(k) = seen.iter().position(|s| !s) {
+        return Err(bad(format!("shard {k}/{count} is missing")));
+    }
+    Ok(())
+}
+
 /// Checks what the merge reads of shard files, which may come from anywhere: network groups
 /// over the header's outputs, a floor per network, and finalists whose networks have the
 /// shape of their network and finite scores.
