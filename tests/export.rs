@@ -173,10 +173,12 @@ struct Case {
 
 /// What a driver prints per point: traj, eval, then (f64 only) traj_dt, eval_dt, traj_dt2,
 /// eval_dt2 and traj at t−2h, t−h, t+h, t+2h; vectors separated by `|`.
-fn rust_arm(k: usize, c: &Case) -> String {
+/// The Rust driver's function for case `k`. One function per case, never inlined: one
+/// `main` holding every case made a single function so large that rustc took 50 s on it.
+fn rust_case(k: usize, c: &Case) -> String {
     let (n, ty) = (c.model.params.len(), c.variant.ty());
     let mut s = format!(
-        "{k} => {{ let g: [{ty}; {n}] = core::array::from_fn(|i| x[i] as {ty}); let t = x[{n}] as {ty}; \
+        "#[inline(never)]\nfn case_{k}(x: &[f64]) {{ let g: [{ty}; {n}] = core::array::from_fn(|i| x[i] as {ty}); let t = x[{n}] as {ty}; \
          let s = m{k}::Traj::new(&g); let mut out = vec![m{k}::traj(&g, t).to_vec(), s.eval(t).to_vec()];"
     );
     if c.variant.precision == Precision::F64 {
@@ -379,7 +381,8 @@ fn generated_rust_and_c_equal_the_network() {
         let rs = export(&c.model, &c.variant.options(Lang::Rust, "traj")).unwrap();
         std::fs::write(d.join(format!("m{k}.rs")), rs.main).unwrap();
         main.push_str(&format!("mod m{k} {{ include!(\"m{k}.rs\"); }}\n"));
-        arms.push_str(&rust_arm(k, c));
+        main.push_str(&rust_case(k, c));
+        arms.push_str(&format!("{k} => case_{k}(&x), "));
 
         let name = format!("traj_{k}");
         let cc = export(&c.model, &c.variant.options(Lang::C, &name)).unwrap();
