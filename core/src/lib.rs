@@ -18,7 +18,6 @@
 #![deny(missing_docs)]
 
 pub mod atomic_file;
-pub mod baselines;
 pub mod data;
 pub mod domain;
 mod error;

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use eqln_codegen::equations::{print_readable, shown, Format, Names};
+use eqln_core::data::builtin::TOY_GROUND_TRUTH;
 use eqln_core::data::{BuiltinTask, Split};
 use eqln_core::evaluate::mse;
 use eqln_core::evaluate::mse_per_demonstration;
@@ -17,11 +18,6 @@ use super::train::{print_means, print_picks};
 use crate::args::DemoArgs;
 use crate::export::{ExportArgs, LangArg};
 use crate::progress::SearchBars;
-
-/// The toy function of the paper's §3.5 (eq. 7), printed like the learned one.
-pub const GROUND_TRUTH: &str = "f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t \
-                            − 0.5·cos(1.2·t − 0.15·γ − 1.8) − 0.2·sin(−1.4·γ − 0.8) \
-                            + 1.3·σ(1.4·t + 0.5·γ)";
 
 pub fn run(args: DemoArgs) -> Result<ExitCode> {
     let kind = BuiltinTask::Toy;
@@ -77,7 +73,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
     let shown = shown(&model_dag(&model), &model.input_region(), Some(3), true);
     let learned = print_readable(&shown.form, &names, Format::Text);
     say!("\nlearned (3 significant digits): {}", learned.trim_end());
-    say!("ground truth (§3.5, eq. 7):      {GROUND_TRUTH}");
+    say!("ground truth (§3.5, eq. 7):      {TOY_GROUND_TRUTH}");
     let mut written = vec![model_path.clone()];
     for (lang, file) in [(LangArg::Rust, "traj.rs"), (LangArg::C, "traj.c")] {
         let mut export = ExportArgs::new(model_path.clone(), lang, Some(args.out.join(file)));

@@ -7,8 +7,6 @@ use std::process::Command;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use eqln_core::baselines::gp::{Gp, GpConfig};
-use eqln_core::baselines::mlp::mlp_config;
 use eqln_core::data::{NetworkPreset, Split};
 use eqln_core::expr::model_dag;
 use eqln_core::expr::poly::expand;
@@ -16,6 +14,8 @@ use eqln_core::model::Model;
 use eqln_core::search::{search, Observer, SearchConfig};
 use eqln_core::train::{train, TrainConfig};
 use eqln_core::units::UnitCounts;
+use eqln_reproduce::baselines::gp::{Gp, GpConfig};
+use eqln_reproduce::baselines::mlp::mlp_config;
 use serde::{Deserialize, Serialize};
 
 use crate::data::{law_data, relative_far_mse, LawData};

@@ -328,6 +328,11 @@ impl BuiltinTask {
     }
 }
 
+/// The toy function of the paper's §3.5 (eq. 7), printed like a learned one.
+pub const TOY_GROUND_TRUTH: &str = "f = −0.112·γ·t − 0.064·γ² − 0.024·t² + 0.256·γ + 0.064·t \
+                            − 0.5·cos(1.2·t − 0.15·γ − 1.8) − 0.2·sin(−1.4·γ − 0.8) \
+                            + 1.3·σ(1.4·t + 0.5·γ)";
+
 /// The toy function of §3.5, eq. 7.
 pub fn toy(t: f64, g: f64) -> f64 {
     -0.024 * t * t - 0.064 * g * g + 0.064 * t - 0.112 * g * t + 0.256 * g

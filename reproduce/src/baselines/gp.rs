@@ -12,8 +12,8 @@
 
 use nalgebra::{Cholesky, DMatrix, Dyn};
 
-use crate::error::{Error, Result};
-use crate::train::Adam;
+use eqln_core::train::Adam;
+use eqln_core::{Error, Result};
 
 /// How a [`Gp`] is fitted.
 #[derive(Clone, Debug, PartialEq)]

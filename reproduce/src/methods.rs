@@ -3,12 +3,12 @@
 
 use std::time::Instant;
 
+use crate::baselines::cnmp::{Cnmp, CnmpConfig, LossPoint, PAPER_LAYERS, PAPER_WIDTH};
+use crate::baselines::gmr::Gmr;
+use crate::baselines::gp::{Gp, GpConfig};
+use crate::baselines::mlp::{mlp_config, MLP_LAYERS, MLP_MAX_RESTARTS, MLP_WIDTH};
+use crate::baselines::tpgmm::{FramedDemonstration, TpGmm, TpGmmConfig};
 use anyhow::{Context, Result};
-use eqln_core::baselines::cnmp::{Cnmp, CnmpConfig, LossPoint, PAPER_LAYERS, PAPER_WIDTH};
-use eqln_core::baselines::gmr::Gmr;
-use eqln_core::baselines::gp::{Gp, GpConfig};
-use eqln_core::baselines::mlp::{mlp_config, MLP_LAYERS, MLP_MAX_RESTARTS, MLP_WIDTH};
-use eqln_core::baselines::tpgmm::{FramedDemonstration, TpGmm, TpGmmConfig};
 use eqln_core::data::{BuiltinTask, Demonstration, FramePoint, Split, Task};
 use eqln_core::model::Model;
 use eqln_core::search::{SearchConfig, SearchSpace, UnitSet};
@@ -221,6 +221,8 @@ pub struct FitContext<'a> {
     pub quiet: bool,
     /// Where training bars are drawn.
     pub bars: &'a MultiProgress,
+    /// How TP-EQLN is trained.
+    pub trainers: &'a dyn crate::Trainers,
 }
 
 fn schedule(mut config: TrainConfig, ctx: &FitContext) -> TrainConfig {
@@ -278,7 +280,7 @@ fn without_gamma(task: &Task) -> Task {
 
 /// `[γ, t] → outputs` rows of the training demonstrations.
 fn train(task: &Task, config: &TrainConfig, ctx: &FitContext) -> Result<Model> {
-    let (report, _) = super::super::train_in(ctx.bars, task, config, ctx.quiet)?;
+    let (report, _) = ctx.trainers.train(ctx.bars, task, config, ctx.quiet)?;
     Ok(report.model)
 }
 
@@ -317,8 +319,9 @@ pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64
     };
     let fitted = match method {
         Method::TpEqln(Preset::Default) => {
-            let (model, _) =
-                super::super::search_in(ctx.bars, task, &search_config(ctx), ctx.quiet)?;
+            let (model, _) = ctx
+                .trainers
+                .search(ctx.bars, task, &search_config(ctx), ctx.quiet)?;
             Fitted::Network(model)
         }
         Method::TpEqln(preset) => {

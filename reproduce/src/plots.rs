@@ -9,8 +9,8 @@
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
+use crate::baselines::cnmp::LossPoint;
 use anyhow::{anyhow, Context, Result};
-use eqln_core::baselines::cnmp::LossPoint;
 use eqln_core::data::Task;
 use eqln_core::model::{Model, SearchRecord};
 use plotters::coord::Shift;
@@ -19,7 +19,7 @@ use plotters::prelude::*;
 use super::methods::Method;
 use super::score::{distance_outside, Case, Region, Scored};
 
-static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 const FAMILY: &str = "sans-serif";
 
 fn register_font() {

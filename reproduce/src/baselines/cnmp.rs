@@ -14,11 +14,11 @@
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::data::Demonstration;
-use crate::error::{Error, Result};
-use crate::network::{Architecture, BatchWorkspace, Network};
-use crate::train::Adam;
-use crate::units::UnitCounts;
+use eqln_core::data::Demonstration;
+use eqln_core::network::{Architecture, BatchWorkspace, Network};
+use eqln_core::train::Adam;
+use eqln_core::units::UnitCounts;
+use eqln_core::{Error, Result};
 
 /// Units per layer of the encoder and the decoder (§4: "4 layers with 128 units per layer").
 pub const PAPER_WIDTH: usize = 128;

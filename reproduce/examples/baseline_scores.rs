@@ -3,14 +3,14 @@
 //! versions of the baselines' numerics can be compared digit by digit. TP-GMM is given every
 //! demonstration's frames, the extrapolation ones too, as in the paper.
 //!
-//! `cargo run --release -p eqln-core --example baseline_scores`
+//! `cargo run --release -p eqln-reproduce --example baseline_scores`
 
-use eqln_core::baselines::cnmp::{Cnmp, CnmpConfig};
-use eqln_core::baselines::gmr::Gmr;
-use eqln_core::baselines::gp::{Gp, GpConfig};
-use eqln_core::baselines::tpgmm::{FramedDemonstration, TpGmm, TpGmmConfig};
 use eqln_core::data::{BuiltinTask, Split, Task};
 use eqln_core::evaluate;
+use eqln_reproduce::baselines::cnmp::{Cnmp, CnmpConfig};
+use eqln_reproduce::baselines::gmr::Gmr;
+use eqln_reproduce::baselines::gp::{Gp, GpConfig};
+use eqln_reproduce::baselines::tpgmm::{FramedDemonstration, TpGmm, TpGmmConfig};
 
 /// The mean over `split`'s demonstrations of each one's MSE under `predict`.
 fn mse(task: &Task, split: Split, predict: &dyn Fn(&[f64]) -> Vec<f64>) -> f64 {

@@ -2,7 +2,7 @@
 //! movement learning and retrieval", 2016), the paper's first rival (§4).
 //!
 //! Each demonstration comes with the origins of its reference frames (translations: the paper
-//! gives TP-GMM the frames' positions, [`crate::data::FramePoint`]). The samples `[t, ξ(t)]` are
+//! gives TP-GMM the frames' positions, [`eqln_core::data::FramePoint`]). The samples `[t, ξ(t)]` are
 //! seen from every frame, `[t, ξ(t) − o_j]`, and one mixture is fitted by EM with, per
 //! component, a mean and a covariance in each frame; a sample's likelihood under a component is
 //! the product over frames. A new motion is retrieved for new frame origins by moving each
@@ -11,9 +11,9 @@
 
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 
-use crate::data::frames::{origins, FramePoint};
-use crate::data::Demonstration;
-use crate::error::{Error, Result};
+use eqln_core::data::frames::{origins, FramePoint};
+use eqln_core::data::Demonstration;
+use eqln_core::{Error, Result};
 
 /// The paper's number of components (§4: "For TP-GMM we used 30 Gaussian components").
 pub const PAPER_COMPONENTS: usize = 30;

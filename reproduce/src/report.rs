@@ -3,9 +3,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use crate::baselines::cnmp::LossPoint;
 use anyhow::{Context, Result};
 use eqln_codegen::equations::{print_readable, shown, Format, Names};
-use eqln_core::baselines::cnmp::LossPoint;
 use eqln_core::data::{BuiltinTask, Task};
 use eqln_core::expr::model_dag;
 use eqln_core::model::Model;
@@ -192,7 +192,7 @@ pub fn render(results: &[TaskResult], quick: bool, noise: &str, wall_seconds: f6
                  put a frame at; CNMP (§4) 4×128 encoder and decoder, Adam at 1e-4, {CNMP_STEPS} \
                  steps instead of the paper's 3·10⁶, each reproduction conditioned on the \
                  demonstration's start point)",
-                starts = eqln_core::baselines::mlp::MLP_MAX_RESTARTS
+                starts = crate::baselines::mlp::MLP_MAX_RESTARTS
             )
         },
         BEYOND_MARGIN * 100.0
@@ -213,7 +213,7 @@ pub fn render(results: &[TaskResult], quick: bool, noise: &str, wall_seconds: f6
                     body,
                     "\nLearned (TP-EQLN, default preset, 3 significant digits): `{eq}`\n\n\
                      Ground truth (§3.5, eq. 7): `{}`",
-                    super::super::demo::GROUND_TRUTH
+                    eqln_core::data::builtin::TOY_GROUND_TRUTH
                 );
             }
         }

@@ -2,7 +2,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use eqln_core::baselines::gmr::Gmr;
+use eqln_reproduce::baselines::gmr::Gmr;
 
 #[test]
 fn gmr_regresses_a_smooth_two_input_function() {

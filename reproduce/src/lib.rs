@@ -1,3 +1,6 @@
+//! `eqln-reproduce`, the research harness: the rivals and baselines TP-EQLN is compared with
+//! ([`baselines`]), and `eqln reproduce`'s comparison ([`run`]).
+//!
 //! `eqln reproduce`: the paper's comparison on the built-in tasks, on the same splits — TP-EQLN
 //! with both presets, EQLN without the task parameter (the paper's Fig. 5), the activation
 //! ablation of §3.6, the paper's two rivals (TP-GMM and CNMP) and three baselines of ours (GMR,
@@ -5,26 +8,68 @@
 //! and on demonstrations further out than the paper's range, written as a Markdown report with
 //! plots and a CSV of every score.
 
+pub mod baselines;
 mod methods;
 mod plots;
 mod report;
 mod score;
 mod structure;
 
-use std::process::ExitCode;
+use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use eqln_core::data::BuiltinTask;
+use eqln_core::data::{BuiltinTask, Task};
+use eqln_core::model::Model;
+use eqln_core::search::SearchConfig;
+use eqln_core::train::{TrainConfig, TrainReport};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::args::ReproduceArgs;
 use methods::{FitContext, Method};
 use report::TaskResult;
+
+/// How the harness trains TP-EQLN: the command gives its own trainers, which draw their
+/// progress bars below the harness's.
+pub trait Trainers: Sync {
+    /// Trains `config` on `task`; the report and the wall time in seconds.
+    fn train(
+        &self,
+        bars: &MultiProgress,
+        task: &Task,
+        config: &TrainConfig,
+        quiet: bool,
+    ) -> Result<(TrainReport, f64)>;
+    /// Runs the default preset's search; the model and the wall time in seconds.
+    fn search(
+        &self,
+        bars: &MultiProgress,
+        task: &Task,
+        config: &SearchConfig,
+        quiet: bool,
+    ) -> Result<(Model, f64)>;
+}
+
+/// What `eqln reproduce` runs (its command-line flags).
+#[derive(Clone, Debug)]
+pub struct ReproduceArgs {
+    /// The built-in tasks to run.
+    pub tasks: Vec<BuiltinTask>,
+    /// A short schedule (300 epochs, 2 starts): a smoke test, not the paper's numbers.
+    pub quick: bool,
+    /// Folder for the report and the models.
+    pub out: PathBuf,
+    /// Seed of every method (default: each preset's).
+    pub seed: Option<u64>,
+    /// Seeded Gaussian noise on the training outputs: `auto` or a standard deviation.
+    pub noise: Option<String>,
+    /// Do not show progress bars.
+    pub quiet: bool,
+}
 
 fn run_task(
     kind: BuiltinTask,
     args: &ReproduceArgs,
+    trainers: &dyn Trainers,
     bars: &MultiProgress,
     overall: &ProgressBar,
 ) -> Result<TaskResult> {
@@ -37,6 +82,7 @@ fn run_task(
         seed: args.seed,
         quiet: args.quiet,
         bars,
+        trainers,
     };
     let mut scored = Vec::new();
     let mut default_model = None;
@@ -132,7 +178,7 @@ fn noise_sigma(kind: BuiltinTask, text: Option<&str>) -> Result<f64> {
 
 /// The task with seeded Gaussian noise of `sigma` added to its training demonstrations'
 /// outputs (the extrapolation demonstrations are only scored on, against the clean cases).
-fn add_noise(mut task: eqln_core::data::Task, sigma: f64) -> eqln_core::data::Task {
+fn add_noise(mut task: Task, sigma: f64) -> Task {
     use rand::{RngExt, SeedableRng};
     if sigma == 0.0 {
         return task;
@@ -155,9 +201,10 @@ fn add_noise(mut task: eqln_core::data::Task, sigma: f64) -> eqln_core::data::Ta
 /// Seed of `--noise`.
 const NOISE_SEED: u64 = 0x006e_015e;
 
-/// Runs the comparison on the chosen tasks and writes the report.
-pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
-    let kinds: Vec<BuiltinTask> = args.task.kinds();
+/// Runs the comparison on the chosen tasks and writes the report; returns the report's text
+/// and where it was written.
+pub fn run(args: ReproduceArgs, trainers: &dyn Trainers) -> Result<(String, PathBuf)> {
+    let kinds: Vec<BuiltinTask> = args.tasks.clone();
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     let start = Instant::now();
@@ -174,7 +221,7 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     );
     let mut results = Vec::new();
     for kind in kinds {
-        results.push(run_task(kind, &args, &bars, &overall)?);
+        results.push(run_task(kind, &args, trainers, &bars, &overall)?);
     }
     overall.finish_and_clear();
     let noise = match args.noise.as_deref() {
@@ -190,7 +237,5 @@ pub fn run(args: ReproduceArgs) -> Result<ExitCode> {
     let path = args.out.join("report.md");
     eqln_core::atomic_file::write_atomically(&path, |w| w.write_all(text.as_bytes()))
         .with_context(|| format!("writing {}", path.display()))?;
-    say!("{text}");
-    say!("report written to {}", path.display());
-    Ok(ExitCode::SUCCESS)
+    Ok((text, path))
 }

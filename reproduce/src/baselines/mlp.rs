@@ -3,8 +3,8 @@
 //! but without what makes TP-EQLN an equation learner — no L1 phase, no pruning, no
 //! workspace penalty.
 
-use crate::train::{InitConfig, TrainConfig};
-use crate::units::UnitCounts;
+use eqln_core::train::{InitConfig, TrainConfig};
+use eqln_core::units::UnitCounts;
 
 /// Units in each hidden layer of the MLP baseline (two layers): about three times TP-EQLN's
 /// parameters on the Φ tasks, so capacity is not what holds it back.
@@ -42,8 +42,8 @@ pub fn mlp_config(base: &TrainConfig) -> TrainConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::BuiltinTask;
-    use crate::train::Preset;
+    use eqln_core::data::BuiltinTask;
+    use eqln_core::train::Preset;
 
     #[test]
     fn keeps_the_schedule_and_drops_the_regularisers() {
