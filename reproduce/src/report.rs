@@ -315,3 +315,129 @@ pub fn write_scores_csv(dir: &Path, task: &Task, cases: &[Case], scored: &[Score
     eqln_core::atomic_file::write_atomically(&path, |out| out.write_all(&bytes))
         .with_context(|| format!("writing {}", path.display()))
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use eqln_core::units::UnitKind;
+
+    use super::*;
+    use crate::score::cases;
+
+    /// A fake method on `cases` whose MSE in each region is `per_region` (training,
+    /// extrapolation, beyond, far).
+    fn fake(method: Method, cases: &[Case], per_region: [f64; 4], seconds: f64) -> Scored {
+        let mse = cases
+            .iter()
+            .map(|c| per_region[Region::ALL.iter().position(|r| *r == c.region).unwrap()])
+            .collect();
+        Scored {
+            method,
+            label: method.label(false),
+            seconds,
+            predictions: vec![Vec::new(); cases.len()],
+            mse,
+            highest_point: vec![0.0; cases.len()],
+        }
+    }
+
+    /// The toy task with TP-EQLN (default), the GP (a rival: lower than ours on the
+    /// extrapolation split only) and an ablation (not a rival, and lower everywhere).
+    fn result() -> TaskResult {
+        let kind = BuiltinTask::Toy;
+        let cases = cases(kind, &kind.task());
+        let scored = vec![
+            fake(
+                Method::TpEqln(Preset::Default),
+                &cases,
+                [1e-6, 1e-5, 1e-4, 1e-3],
+                2.0,
+            ),
+            fake(Method::Gp, &cases, [1e-7, 1e-6, 1e-3, 1e-2], 0.5),
+            fake(
+                Method::Ablation(UnitKind::Cos),
+                &cases,
+                [1e-9, 1e-9, 1e-9, 1e-9],
+                1.0,
+            ),
+        ];
+        TaskResult {
+            kind,
+            cases,
+            scored,
+            figures: Figures {
+                trajectories: "toy-trajectories.png".into(),
+                mse: "toy-mse.png".into(),
+                pareto: String::new(),
+                cnmp_loss: String::new(),
+            },
+            default_model: None,
+            structure: Vec::new(),
+            cnmp_curve: None,
+        }
+    }
+
+    #[test]
+    fn every_region_is_scored_by_its_own_cases() {
+        let r = result();
+        for (region, want) in Region::ALL.iter().zip([1e-6, 1e-5, 1e-4, 1e-3]) {
+            assert!(r.cases.iter().any(|c| c.region == *region), "{region:?}");
+            let mean = r.scored[0].mean_mse(&r.cases, *region);
+            assert!((mean - want).abs() <= 1e-12 * want, "{region:?}: {mean:e}");
+        }
+    }
+
+    #[test]
+    fn the_table_has_one_row_per_method_with_its_four_scores_and_time() {
+        let mut out = String::new();
+        table(&mut out, &result());
+        let rows: Vec<&str> = out.lines().collect();
+        assert_eq!(rows.len(), 2 + 3, "{out}");
+        assert_eq!(
+            rows[2],
+            "| TP-EQLN (default preset) | 1.00e-6 | 1.00e-5 | 1.00e-4 | 1.00e-3 | 2.0 |"
+        );
+        assert_eq!(
+            rows[3],
+            "| GP (RBF, ARD) | 1.00e-7 | 1.00e-6 | 1.00e-3 | 1.00e-2 | 0.5 |"
+        );
+    }
+
+    #[test]
+    fn the_verdict_counts_rivals_only_and_says_a_loss_plainly() {
+        let mut out = String::new();
+        let (beaten, total) = verdict(&mut out, &result());
+        // The GP on three sets; the ablation is not a rival.
+        assert_eq!((beaten, total), (2, 3), "{out}");
+        let gp = out.lines().find(|l| l.starts_with("| GP")).unwrap();
+        assert_eq!(
+            gp,
+            "| GP (RBF, ARD) | 1.00e-6 / 1.00e-5 (1.00e-1×) | **no** | \
+             1.00e-3 / 1.00e-4 (1.00e1×) | yes | 1.00e-2 / 1.00e-3 (1.00e1×) | yes |"
+        );
+        assert!(!out.contains("without cos"), "{out}");
+    }
+
+    #[test]
+    fn the_report_summarises_each_task_against_its_best_rival() {
+        let text = render(&[result()], true, "the noise-free ground truth", 12.0);
+        assert!(text.starts_with("# eqln reproduce\n"), "{text}");
+        assert!(text.contains("`--quick`"), "{text}");
+        assert!(
+            text.contains(
+                "| toy | 1.00e-5 | 1.00e-6 (GP (RBF, ARD)) | 1.00e-4 | 1.00e-3 (GP (RBF, ARD)) \
+                 | 1.00e-3 | 1.00e-2 (GP (RBF, ARD)) | 2 of 3 | 0 of 0 outputs |"
+            ),
+            "{text}"
+        );
+        assert!(
+            text.contains("![toy trajectories](toy-trajectories.png)"),
+            "{text}"
+        );
+        // No front and no CNMP: neither figure is linked.
+        assert!(!text.contains("Pareto fronts of"), "{text}");
+        assert!(!text.contains("CNMP training loss]"), "{text}");
+        assert!(text.trim_end().ends_with("Wall time: 12 s."), "{text}");
+    }
+}
