@@ -161,6 +161,83 @@ fn structure(out: &mut String, r: &TaskResult) {
     }
 }
 
+/// The schedule every method ran, as the report states it.
+fn schedule(quick: bool) -> String {
+    if quick {
+        "`--quick` (a two-family search of 300 epochs, the trainers at 300 epochs and 2 \
+         starts; GMR and TP-GMM with 5 components, GMR in 20 EM steps; the GP fitted on 150 \
+         samples in 30 steps; CNMP 300 steps): a smoke test, not the paper's numbers"
+            .to_string()
+    } else {
+        format!(
+            "full (TP-EQLN default: the structure search of docs/training.md; the paper \
+             preset: the Table 2 network and epochs; the ablation and the network without \
+             γ: the Table 2 network and epochs with eqln's schedule and at most {starts} \
+             starts; MLP 2×16 tanh on the same schedule with at most {starts} starts; GP \
+             hyper-parameters by 120 Adam steps on 500 samples, conditioned on 2 000; GMR 30 \
+             components, 100 EM steps; TP-GMM (§4) 30 components by EM from a time-based \
+             start, frames at the beginning, the highest point and the end of Φ1–Φ3 and at \
+             the beginning and end of Φ4, not run on the toy task, which has no positions to \
+             put a frame at; CNMP (§4) 4×128 encoder and decoder, Adam at 1e-4, {CNMP_STEPS} \
+             steps instead of the paper's 3·10⁶, each reproduction conditioned on the \
+             demonstration's start point)",
+            starts = crate::baselines::mlp::MLP_MAX_RESTARTS
+        )
+    }
+}
+
+/// One task's section: its table, verdict, structure, equation and figures; the verdict's
+/// count of rivals beaten and of comparisons.
+fn task_section(body: &mut String, r: &TaskResult) -> (usize, usize) {
+    let _ = writeln!(body, "## {}\n", r.kind.name());
+    table(body, r);
+    body.push('\n');
+    let (beaten, total) = verdict(body, r);
+    structure(body, r);
+    if let (BuiltinTask::Toy, Some(model)) = (r.kind, &r.default_model) {
+        if let Some(eq) = equation(model) {
+            let _ = writeln!(
+                body,
+                "\nLearned (TP-EQLN, default preset, 3 significant digits): `{eq}`\n\n\
+                 Ground truth (§3.5, eq. 7): `{}`",
+                eqln_core::data::builtin::TOY_GROUND_TRUTH
+            );
+        }
+    }
+    let _ = writeln!(
+        body,
+        "\n![{0} trajectories]({1})\n\n![{0} MSE per γ]({2})\n",
+        r.kind.name(),
+        r.figures.trajectories,
+        r.figures.mse
+    );
+    if !r.figures.pareto.is_empty() {
+        let _ = writeln!(
+            body,
+            "![{0} Pareto fronts of TP-EQLN default]({1})\n",
+            r.kind.name(),
+            r.figures.pareto
+        );
+    }
+    if !r.figures.cnmp_loss.is_empty() {
+        if let Some([before, last]) = r.cnmp_curve.as_deref().and_then(last_fifths) {
+            let _ = writeln!(
+                body,
+                "CNMP's training loss (mean negative log-likelihood per target output, \
+                 standardised units): {last:.3} over the last fifth of its steps, {before:.3} \
+                 over the fifth before.\n"
+            );
+        }
+        let _ = writeln!(
+            body,
+            "![{0} CNMP training loss]({1})\n",
+            r.kind.name(),
+            r.figures.cnmp_loss
+        );
+    }
+    (beaten, total)
+}
+
 /// The whole report.
 pub fn render(results: &[TaskResult], quick: bool, noise: &str, wall_seconds: f64) -> String {
     let mut out = String::from("# eqln reproduce\n\n");
@@ -174,27 +251,7 @@ pub fn render(results: &[TaskResult], quick: bool, noise: &str, wall_seconds: f6
          ground truth stays inside the workspace (`BuiltinTask::far`). Scores are against the \
          noise-free ground truth. MSE is over time steps and outputs, averaged over a set's \
          demonstrations. `fit s` is the fit's wall time.\n",
-        if quick {
-            "`--quick` (a two-family search of 300 epochs, the trainers at 300 epochs and 2 \
-             starts; GMR and TP-GMM with 5 components, GMR in 20 EM steps; the GP fitted on 150 \
-             samples in 30 steps; CNMP 300 steps): a smoke test, not the paper's numbers"
-                .to_string()
-        } else {
-            format!(
-                "full (TP-EQLN default: the structure search of docs/training.md; the paper \
-                 preset: the Table 2 network and epochs; the ablation and the network without \
-                 γ: the Table 2 network and epochs with eqln's schedule and at most {starts} \
-                 starts; MLP 2×16 tanh on the same schedule with at most {starts} starts; GP \
-                 hyper-parameters by 120 Adam steps on 500 samples, conditioned on 2 000; GMR 30 \
-                 components, 100 EM steps; TP-GMM (§4) 30 components by EM from a time-based \
-                 start, frames at the beginning, the highest point and the end of Φ1–Φ3 and at \
-                 the beginning and end of Φ4, not run on the toy task, which has no positions to \
-                 put a frame at; CNMP (§4) 4×128 encoder and decoder, Adam at 1e-4, {CNMP_STEPS} \
-                 steps instead of the paper's 3·10⁶, each reproduction conditioned on the \
-                 demonstration's start point)",
-                starts = crate::baselines::mlp::MLP_MAX_RESTARTS
-            )
-        },
+        schedule(quick),
         BEYOND_MARGIN * 100.0
     );
     let mut summary = String::from(
@@ -202,52 +259,7 @@ pub fn render(results: &[TaskResult], quick: bool, noise: &str, wall_seconds: f6
     );
     let mut body = String::new();
     for r in results {
-        let _ = writeln!(body, "## {}\n", r.kind.name());
-        table(&mut body, r);
-        body.push('\n');
-        let (beaten, total) = verdict(&mut body, r);
-        structure(&mut body, r);
-        if let (BuiltinTask::Toy, Some(model)) = (r.kind, &r.default_model) {
-            if let Some(eq) = equation(model) {
-                let _ = writeln!(
-                    body,
-                    "\nLearned (TP-EQLN, default preset, 3 significant digits): `{eq}`\n\n\
-                     Ground truth (§3.5, eq. 7): `{}`",
-                    eqln_core::data::builtin::TOY_GROUND_TRUTH
-                );
-            }
-        }
-        let _ = writeln!(
-            body,
-            "\n![{0} trajectories]({1})\n\n![{0} MSE per γ]({2})\n",
-            r.kind.name(),
-            r.figures.trajectories,
-            r.figures.mse
-        );
-        if !r.figures.pareto.is_empty() {
-            let _ = writeln!(
-                body,
-                "![{0} Pareto fronts of TP-EQLN default]({1})\n",
-                r.kind.name(),
-                r.figures.pareto
-            );
-        }
-        if !r.figures.cnmp_loss.is_empty() {
-            if let Some([before, last]) = r.cnmp_curve.as_deref().and_then(last_fifths) {
-                let _ = writeln!(
-                    body,
-                    "CNMP's training loss (mean negative log-likelihood per target output, \
-                     standardised units): {last:.3} over the last fifth of its steps, {before:.3} \
-                     over the fifth before.\n"
-                );
-            }
-            let _ = writeln!(
-                body,
-                "![{0} CNMP training loss]({1})\n",
-                r.kind.name(),
-                r.figures.cnmp_loss
-            );
-        }
+        let (beaten, total) = task_section(&mut body, r);
         let ours = r
             .scored
             .iter()
