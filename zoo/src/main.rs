@@ -112,6 +112,93 @@ struct RunArgs {
     out: PathBuf,
 }
 
+/// The laws a run takes: the half's, the `--quick` subset, the `--laws` named (each checked
+/// to exist) and the `--shard`'s share, in the zoo's order.
+fn chosen_laws(
+    half: HalfArg,
+    named: Option<&str>,
+    quick: bool,
+    shard: Option<&str>,
+) -> Result<Vec<laws::Law>> {
+    let mut chosen: Vec<laws::Law> = laws::all()
+        .into_iter()
+        .filter(|l| match half {
+            HalfArg::Dev => l.half == Half::Dev,
+            HalfArg::Test => l.half == Half::Test,
+            HalfArg::All => true,
+        })
+        .collect();
+    if quick {
+        chosen.retain(|l| QUICK_LAWS.contains(&l.name));
+    }
+    if let Some(list) = named {
+        let names: Vec<&str> = list.split(',').map(str::trim).collect();
+        for n in &names {
+            if !laws::all().iter().any(|l| l.name == *n) {
+                bail!(
+                    "no law named `{}` (eqln-zoo list)",
+                    eqln_core::names::shown(n)
+                );
+            }
+        }
+        chosen.retain(|l| names.contains(&l.name));
+    }
+    if let Some(text) = shard {
+        let s =
+            eqln_core::search::Shard::parse(text).map_err(|e| anyhow::anyhow!("--shard {e}"))?;
+        chosen = chosen
+            .into_iter()
+            .enumerate()
+            .filter(|(i, _)| i % s.count == s.index)
+            .map(|(_, l)| l)
+            .collect();
+    }
+    Ok(chosen)
+}
+
+/// Writes a law variant's result and model file into `out` and prints its line.
+fn save_and_print(
+    out: &Path,
+    law: &laws::Law,
+    noisy: bool,
+    result: &LawResult,
+    model: &eqln_core::model::Model,
+) -> Result<()> {
+    let stem = format!("{}-{}", law.name, if noisy { "noisy" } else { "clean" });
+    let file = out.join(format!("{stem}.json"));
+    let model_text = model.to_json();
+    eqln_core::atomic_file::write_atomically(&out.join(format!("{stem}.model.json")), |w| {
+        w.write_all(model_text.as_bytes())
+    })?;
+    let text = serde_json::to_string_pretty(&result)? + "\n";
+    eqln_core::atomic_file::write_atomically(&file, |w| w.write_all(text.as_bytes()))?;
+    println!(
+        "{:<28} {:<6} {} far {:.1e} (GP {}, MLP {}, Operon {}) {:.0} s",
+        law.name,
+        if noisy { "noisy" } else { "clean" },
+        if result.eqln.recovered {
+            "recovered"
+        } else {
+            "         "
+        },
+        result.eqln.far_relative,
+        result
+            .gp
+            .as_ref()
+            .map_or("–".into(), |m| format!("{:.1e}", m.far_relative)),
+        result
+            .mlp
+            .as_ref()
+            .map_or("–".into(), |m| format!("{:.1e}", m.far_relative)),
+        result
+            .operon
+            .as_ref()
+            .map_or("–".into(), |o| format!("{:.1e}", o.picked.far_relative)),
+        result.eqln.seconds
+    );
+    Ok(())
+}
+
 fn run(args: RunArgs) -> Result<()> {
     let RunArgs {
         half,
@@ -132,39 +219,7 @@ fn run(args: RunArgs) -> Result<()> {
             l.name
         );
     }
-    let mut chosen: Vec<laws::Law> = laws::all()
-        .into_iter()
-        .filter(|l| match half {
-            HalfArg::Dev => l.half == Half::Dev,
-            HalfArg::Test => l.half == Half::Test,
-            HalfArg::All => true,
-        })
-        .collect();
-    if quick {
-        chosen.retain(|l| QUICK_LAWS.contains(&l.name));
-    }
-    if let Some(list) = laws.as_deref() {
-        let names: Vec<&str> = list.split(',').map(str::trim).collect();
-        for n in &names {
-            if !laws::all().iter().any(|l| l.name == *n) {
-                bail!(
-                    "no law named `{}` (eqln-zoo list)",
-                    eqln_core::names::shown(n)
-                );
-            }
-        }
-        chosen.retain(|l| names.contains(&l.name));
-    }
-    if let Some(text) = shard.as_deref() {
-        let s =
-            eqln_core::search::Shard::parse(text).map_err(|e| anyhow::anyhow!("--shard {e}"))?;
-        chosen = chosen
-            .into_iter()
-            .enumerate()
-            .filter(|(i, _)| i % s.count == s.index)
-            .map(|(_, l)| l)
-            .collect();
-    }
+    let chosen = chosen_laws(half, laws.as_deref(), quick, shard.as_deref())?;
     let mut search = if quick {
         SearchConfig::demo()
     } else {
@@ -218,39 +273,7 @@ fn run(args: RunArgs) -> Result<()> {
             if let Some(script) = &srbench {
                 result.symbolic = run::srbench_check(&result, law, script)?;
             }
-            let stem = format!("{}-{}", law.name, if noisy { "noisy" } else { "clean" });
-            let file = out.join(format!("{stem}.json"));
-            let model_text = model.to_json();
-            eqln_core::atomic_file::write_atomically(
-                &out.join(format!("{stem}.model.json")),
-                |w| w.write_all(model_text.as_bytes()),
-            )?;
-            let text = serde_json::to_string_pretty(&result)? + "\n";
-            eqln_core::atomic_file::write_atomically(&file, |w| w.write_all(text.as_bytes()))?;
-            println!(
-                "{:<28} {:<6} {} far {:.1e} (GP {}, MLP {}, Operon {}) {:.0} s",
-                law.name,
-                if noisy { "noisy" } else { "clean" },
-                if result.eqln.recovered {
-                    "recovered"
-                } else {
-                    "         "
-                },
-                result.eqln.far_relative,
-                result
-                    .gp
-                    .as_ref()
-                    .map_or("–".into(), |m| format!("{:.1e}", m.far_relative)),
-                result
-                    .mlp
-                    .as_ref()
-                    .map_or("–".into(), |m| format!("{:.1e}", m.far_relative)),
-                result
-                    .operon
-                    .as_ref()
-                    .map_or("–".into(), |o| format!("{:.1e}", o.picked.far_relative)),
-                result.eqln.seconds
-            );
+            save_and_print(out, law, noisy, &result, &model)?;
         }
     }
     Ok(())
