@@ -44,6 +44,164 @@ pub struct Gmr {
     log_norm: Vec<f64>,
 }
 
+/// The joint mixture over `[inputs, outputs]` that EM refines.
+struct Mixture {
+    /// Per component: its weight π_k.
+    weights: Vec<f64>,
+    /// Per component: its mean.
+    means: Vec<Vec<f64>>,
+    /// Per component: its covariance (d × d, row-major).
+    covs: Vec<Vec<f64>>,
+    /// The dimension d of a row.
+    d: usize,
+}
+
+impl Mixture {
+    /// `k` components at distinct random rows (seeded), each with the data's variances
+    /// shrunk by `k^(2/d)`, and equal weights.
+    fn initial(rows: &[Vec<f64>], var: &[f64], k: usize, seed: u64) -> Mixture {
+        let (n, d) = (rows.len(), var.len());
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut means: Vec<Vec<f64>> = Vec::with_capacity(k);
+        let mut picked = Vec::new();
+        while means.len() < k {
+            let i = rng.random_range(0..n);
+            if !picked.contains(&i) || picked.len() >= n {
+                picked.push(i);
+                means.push(rows[i].clone());
+            }
+        }
+        let init_scale = 1.0 / (k as f64).powf(2.0 / d.max(1) as f64);
+        let covs: Vec<Vec<f64>> = (0..k)
+            .map(|_| {
+                let mut c = vec![0.0; d * d];
+                for j in 0..d {
+                    c[j * d + j] = var[j] * init_scale;
+                }
+                c
+            })
+            .collect();
+        Mixture {
+            weights: vec![1.0 / k as f64; k],
+            means,
+            covs,
+            d,
+        }
+    }
+
+    /// The E step: every row's responsibilities (`resp[i * k + c]`), computed in log space.
+    fn e_step(&self, rows: &[Vec<f64>], resp: &mut [f64]) {
+        let (k, d) = (self.weights.len(), self.d);
+        let factors: Vec<Option<(Cholesky<f64, Dyn>, f64)>> = self
+            .covs
+            .iter()
+            .map(|c| {
+                factor(c, d).map(|chol| {
+                    let ld = chol.ln_determinant();
+                    (chol, ld)
+                })
+            })
+            .collect();
+        for (i, r) in rows.iter().enumerate() {
+            let mut best = f64::NEG_INFINITY;
+            for c in 0..k {
+                let lp = match &factors[c] {
+                    Some((chol, ld)) => {
+                        let diff: Vec<f64> =
+                            r.iter().zip(&self.means[c]).map(|(a, b)| a - b).collect();
+                        self.weights[c].ln() - 0.5 * ld - 0.5 * mahalanobis(chol, &diff)
+                    }
+                    None => f64::NEG_INFINITY,
+                };
+                resp[i * k + c] = lp;
+                best = best.max(lp);
+            }
+            let mut total = 0.0;
+            for c in 0..k {
+                let w = (resp[i * k + c] - best).exp();
+                resp[i * k + c] = w;
+                total += w;
+            }
+            for c in 0..k {
+                resp[i * k + c] /= total.max(f64::MIN_POSITIVE);
+            }
+        }
+    }
+
+    /// The M step: weights, means and regularised covariances from the responsibilities.
+    fn m_step(&mut self, rows: &[Vec<f64>], var: &[f64], resp: &[f64]) {
+        let (n, k, d) = (rows.len(), self.weights.len(), self.d);
+        for c in 0..k {
+            let nk: f64 = (0..n).map(|i| resp[i * k + c]).sum::<f64>().max(1e-12);
+            self.weights[c] = nk / n as f64;
+            let mu: Vec<f64> = (0..d)
+                .map(|j| (0..n).map(|i| resp[i * k + c] * rows[i][j]).sum::<f64>() / nk)
+                .collect();
+            let mut cov = vec![0.0; d * d];
+            for (i, r) in rows.iter().enumerate() {
+                let w = resp[i * k + c];
+                for a in 0..d {
+                    for b in 0..=a {
+                        cov[a * d + b] += w * (r[a] - mu[a]) * (r[b] - mu[b]);
+                    }
+                }
+            }
+            for a in 0..d {
+                for b in 0..=a {
+                    let v = cov[a * d + b] / nk;
+                    cov[a * d + b] = v;
+                    cov[b * d + a] = v;
+                }
+                cov[a * d + a] += REGULARISATION * var[a];
+            }
+            self.means[c] = mu;
+            self.covs[c] = cov;
+        }
+    }
+
+    /// The regression of the outputs on the first `dx` dimensions: per component, the
+    /// factored input block, the gain and the log normaliser.
+    fn conditioned(self, var: &[f64], dx: usize) -> Gmr {
+        let (k, d) = (self.weights.len(), self.d);
+        let covs = &self.covs;
+        let mut chol_xx = Vec::with_capacity(k);
+        let mut gain = Vec::with_capacity(k);
+        let mut log_norm = Vec::with_capacity(k);
+        let dy = d - dx;
+        for c in 0..k {
+            let sxx: Vec<f64> = (0..dx * dx)
+                .map(|i| covs[c][(i / dx) * d + i % dx])
+                .collect();
+            // A collapsed block falls back to the data's own variances.
+            let chol = factor(&sxx, dx)
+                .or_else(|| {
+                    Cholesky::new(DMatrix::from_diagonal(&DVector::from_column_slice(
+                        &var[..dx],
+                    )))
+                })
+                .unwrap_or_else(|| Cholesky::new_unchecked(DMatrix::identity(dx, dx)));
+            // gain row o = Σ_yx[o] Σ_xx⁻¹ = solve(Σ_xx, Σ_xy[:, o])ᵀ
+            let mut g = vec![0.0; dy * dx];
+            for o in 0..dy {
+                let col = DVector::from_iterator(dx, (0..dx).map(|a| covs[c][(dx + o) * d + a]));
+                let x = chol.solve(&col);
+                g[o * dx..(o + 1) * dx].copy_from_slice(x.as_slice());
+            }
+            log_norm.push(self.weights[c].max(1e-300).ln() - 0.5 * chol.ln_determinant());
+            chol_xx.push(chol);
+            gain.push(g);
+        }
+        Gmr {
+            inputs: dx,
+            weights: self.weights,
+            means: self.means,
+            chol_xx,
+            gain,
+            log_norm,
+        }
+    }
+}
+
 impl Gmr {
     /// Fits `components` Gaussians to the rows `inputs[i] ++ outputs[i]` with `iterations`
     /// EM steps from means at distinct random samples (seeded, so deterministic).
@@ -73,127 +231,13 @@ impl Gmr {
                     .max(1e-12)
             })
             .collect();
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut means: Vec<Vec<f64>> = Vec::with_capacity(k);
-        let mut picked = Vec::new();
-        while means.len() < k {
-            let i = rng.random_range(0..n);
-            if !picked.contains(&i) || picked.len() >= n {
-                picked.push(i);
-                means.push(rows[i].clone());
-            }
-        }
-        let init_scale = 1.0 / (k as f64).powf(2.0 / d.max(1) as f64);
-        let mut covs: Vec<Vec<f64>> = (0..k)
-            .map(|_| {
-                let mut c = vec![0.0; d * d];
-                for j in 0..d {
-                    c[j * d + j] = var[j] * init_scale;
-                }
-                c
-            })
-            .collect();
-        let mut weights = vec![1.0 / k as f64; k];
+        let mut mixture = Mixture::initial(&rows, &var, k, seed);
         let mut resp = vec![0.0; n * k];
         for _ in 0..iterations {
-            // E step: responsibilities in log space.
-            let factors: Vec<Option<(Cholesky<f64, Dyn>, f64)>> = covs
-                .iter()
-                .map(|c| {
-                    factor(c, d).map(|chol| {
-                        let ld = chol.ln_determinant();
-                        (chol, ld)
-                    })
-                })
-                .collect();
-            for (i, r) in rows.iter().enumerate() {
-                let mut best = f64::NEG_INFINITY;
-                for c in 0..k {
-                    let lp = match &factors[c] {
-                        Some((chol, ld)) => {
-                            let diff: Vec<f64> =
-                                r.iter().zip(&means[c]).map(|(a, b)| a - b).collect();
-                            weights[c].ln() - 0.5 * ld - 0.5 * mahalanobis(chol, &diff)
-                        }
-                        None => f64::NEG_INFINITY,
-                    };
-                    resp[i * k + c] = lp;
-                    best = best.max(lp);
-                }
-                let mut total = 0.0;
-                for c in 0..k {
-                    let w = (resp[i * k + c] - best).exp();
-                    resp[i * k + c] = w;
-                    total += w;
-                }
-                for c in 0..k {
-                    resp[i * k + c] /= total.max(f64::MIN_POSITIVE);
-                }
-            }
-            // M step.
-            for c in 0..k {
-                let nk: f64 = (0..n).map(|i| resp[i * k + c]).sum::<f64>().max(1e-12);
-                weights[c] = nk / n as f64;
-                let mu: Vec<f64> = (0..d)
-                    .map(|j| (0..n).map(|i| resp[i * k + c] * rows[i][j]).sum::<f64>() / nk)
-                    .collect();
-                let mut cov = vec![0.0; d * d];
-                for (i, r) in rows.iter().enumerate() {
-                    let w = resp[i * k + c];
-                    for a in 0..d {
-                        for b in 0..=a {
-                            cov[a * d + b] += w * (r[a] - mu[a]) * (r[b] - mu[b]);
-                        }
-                    }
-                }
-                for a in 0..d {
-                    for b in 0..=a {
-                        let v = cov[a * d + b] / nk;
-                        cov[a * d + b] = v;
-                        cov[b * d + a] = v;
-                    }
-                    cov[a * d + a] += REGULARISATION * var[a];
-                }
-                means[c] = mu;
-                covs[c] = cov;
-            }
+            mixture.e_step(&rows, &mut resp);
+            mixture.m_step(&rows, &var, &resp);
         }
-        // Conditioning pieces.
-        let mut chol_xx = Vec::with_capacity(k);
-        let mut gain = Vec::with_capacity(k);
-        let mut log_norm = Vec::with_capacity(k);
-        let dy = d - dx;
-        for c in 0..k {
-            let sxx: Vec<f64> = (0..dx * dx)
-                .map(|i| covs[c][(i / dx) * d + i % dx])
-                .collect();
-            // A collapsed block falls back to the data's own variances.
-            let chol = factor(&sxx, dx)
-                .or_else(|| {
-                    Cholesky::new(DMatrix::from_diagonal(&DVector::from_column_slice(
-                        &var[..dx],
-                    )))
-                })
-                .unwrap_or_else(|| Cholesky::new_unchecked(DMatrix::identity(dx, dx)));
-            // gain row o = Σ_yx[o] Σ_xx⁻¹ = solve(Σ_xx, Σ_xy[:, o])ᵀ
-            let mut g = vec![0.0; dy * dx];
-            for o in 0..dy {
-                let col = DVector::from_iterator(dx, (0..dx).map(|a| covs[c][(dx + o) * d + a]));
-                let x = chol.solve(&col);
-                g[o * dx..(o + 1) * dx].copy_from_slice(x.as_slice());
-            }
-            log_norm.push(weights[c].max(1e-300).ln() - 0.5 * chol.ln_determinant());
-            chol_xx.push(chol);
-            gain.push(g);
-        }
-        Gmr {
-            inputs: dx,
-            weights,
-            means,
-            chol_xx,
-            gain,
-            log_norm,
-        }
+        mixture.conditioned(&var, dx)
     }
 
     /// `E[outputs | inputs = x]`.
