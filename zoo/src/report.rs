@@ -97,6 +97,77 @@ fn percent(a: usize, b: usize) -> String {
 }
 
 /// The Markdown report of `results`.
+/// One summary row: a half's variant.
+fn summary_row(out: &mut String, half: Half, noisy: bool, s: &Summary) {
+    let _ = writeln!(
+        out,
+        "| {} | {} | {} | {} | {} | {} | {} | {} | {:.0} s / {:.0} s |",
+        half.name(),
+        if noisy { "noisy" } else { "noise-free" },
+        s.laws,
+        percent(s.recovered, s.laws),
+        if s.checked == 0 {
+            "not run".to_string()
+        } else {
+            percent(s.symbolic, s.checked)
+        },
+        if s.operon_ran == 0 {
+            "not run".to_string()
+        } else {
+            percent(s.operon_recovered, s.operon_ran)
+        },
+        percent(s.at_most_best_rival, s.with_rival),
+        if noisy {
+            percent(s.noisy_at_floor, s.noisy_expressible)
+        } else {
+            "–".into()
+        },
+        s.median_seconds,
+        s.max_seconds
+    );
+}
+
+/// One law variant's row of its half's table.
+fn law_row(out: &mut String, r: &LawResult) {
+    let rel = |m: Option<&MethodResult>| m.map_or("–".into(), |m| sci(m.far_relative));
+    let best = match best_rival(r) {
+        Some((_, v)) if r.eqln.far_relative <= v.max(crate::run::RECOVERED) => "eqln",
+        Some((name, _)) => name,
+        None => "–",
+    };
+    let _ = writeln!(
+        out,
+        "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} s{} |",
+        r.law,
+        if r.noisy { "noisy" } else { "clean" },
+        if r.expressible { "yes" } else { "no" },
+        if r.eqln.recovered { "**yes**" } else { "no" },
+        match r.symbolic {
+            Some(true) => "yes",
+            Some(false) => "no",
+            None => "–",
+        },
+        sci(r.eqln.far_relative),
+        rel(r.gp.as_ref()),
+        rel(r.mlp.as_ref()),
+        r.operon.as_ref().map_or("–".into(), |o| format!(
+            "{} ({}/{} seeds rec.)",
+            sci(o.picked.far_relative),
+            o.seeds_recovered,
+            o.seeds
+        )),
+        best,
+        r.eqln_extras.edge_score.map_or("–".into(), sci),
+        r.eqln_extras.terms.map_or("–".into(), |t| t.to_string()),
+        r.eqln.seconds,
+        if r.eqln_extras.stopped_early {
+            " (budget)"
+        } else {
+            ""
+        }
+    );
+}
+
 pub fn render(results: &[LawResult], title: &str) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "# {title}\n");
@@ -126,33 +197,7 @@ pub fn render(results: &[LawResult], title: &str) -> String {
             if rows.is_empty() {
                 continue;
             }
-            let s = summary(&rows);
-            let _ = writeln!(
-                out,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {:.0} s / {:.0} s |",
-                half.name(),
-                if noisy { "noisy" } else { "noise-free" },
-                s.laws,
-                percent(s.recovered, s.laws),
-                if s.checked == 0 {
-                    "not run".to_string()
-                } else {
-                    percent(s.symbolic, s.checked)
-                },
-                if s.operon_ran == 0 {
-                    "not run".to_string()
-                } else {
-                    percent(s.operon_recovered, s.operon_ran)
-                },
-                percent(s.at_most_best_rival, s.with_rival),
-                if noisy {
-                    percent(s.noisy_at_floor, s.noisy_expressible)
-                } else {
-                    "–".into()
-                },
-                s.median_seconds,
-                s.max_seconds
-            );
+            summary_row(&mut out, half, noisy, &summary(&rows));
         }
     }
     for half in [Half::Dev, Half::Test] {
@@ -167,43 +212,7 @@ pub fn render(results: &[LawResult], title: &str) -> String {
         );
         let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for r in rows {
-            let rel = |m: Option<&MethodResult>| m.map_or("–".into(), |m| sci(m.far_relative));
-            let best = match best_rival(r) {
-                Some((_, v)) if r.eqln.far_relative <= v.max(crate::run::RECOVERED) => "eqln",
-                Some((name, _)) => name,
-                None => "–",
-            };
-            let _ = writeln!(
-                out,
-                "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} s{} |",
-                r.law,
-                if r.noisy { "noisy" } else { "clean" },
-                if r.expressible { "yes" } else { "no" },
-                if r.eqln.recovered { "**yes**" } else { "no" },
-                match r.symbolic {
-                    Some(true) => "yes",
-                    Some(false) => "no",
-                    None => "–",
-                },
-                sci(r.eqln.far_relative),
-                rel(r.gp.as_ref()),
-                rel(r.mlp.as_ref()),
-                r.operon.as_ref().map_or("–".into(), |o| format!(
-                    "{} ({}/{} seeds rec.)",
-                    sci(o.picked.far_relative),
-                    o.seeds_recovered,
-                    o.seeds
-                )),
-                best,
-                r.eqln_extras.edge_score.map_or("–".into(), sci),
-                r.eqln_extras.terms.map_or("–".into(), |t| t.to_string()),
-                r.eqln.seconds,
-                if r.eqln_extras.stopped_early {
-                    " (budget)"
-                } else {
-                    ""
-                }
-            );
+            law_row(&mut out, r);
         }
     }
     out
