@@ -306,8 +306,6 @@ pub fn generate(
         c_header_name(header_name)?;
     }
     let p = CSyntax::new(opts);
-    let (name, ty) = (&opts.name, p.ty);
-    let upper = name.to_uppercase();
     let protos = Prototypes::new(plan, &p);
     let tables = tables(plan, &p)?;
     let (storage, helper_storage) = if header_only {
@@ -316,6 +314,59 @@ pub fn generate(
         (Storage::External, Storage::Static)
     };
 
+    let parts = Parts {
+        plan,
+        opts,
+        p: &p,
+        protos: &protos,
+        tables: &tables,
+        storage,
+        helper_storage,
+    };
+    let h = header(&parts, header_only)?;
+    if header_only {
+        return Ok(CFiles {
+            header: h.finish(),
+            source: None,
+        });
+    }
+
+    let c = source(&parts, header_name)?;
+    let (header, source) = (h.finish(), c.finish());
+    let id = pair_id(&header, &source);
+    Ok(CFiles {
+        header: header.replace(PAIR_PLACEHOLDER, &id),
+        source: Some(source.replace(PAIR_PLACEHOLDER, &id)),
+    })
+}
+
+/// What both files of a C export are written from.
+struct Parts<'a> {
+    plan: &'a Plan,
+    opts: &'a ValidOptions,
+    p: &'a CSyntax<'a>,
+    protos: &'a Prototypes,
+    tables: &'a [Table],
+    /// Of the functions the export exports.
+    storage: Storage,
+    /// Of the math helpers.
+    helper_storage: Storage,
+}
+
+/// The header: guard, pair id, sizes, the state type, the tables' declarations and the
+/// prototypes; with `header_only`, every definition too.
+fn header(parts: &Parts<'_>, header_only: bool) -> Result<CWriter, CodegenError> {
+    let Parts {
+        plan,
+        opts,
+        p,
+        protos,
+        tables,
+        storage,
+        helper_storage,
+    } = *parts;
+    let (name, ty) = (&opts.name, p.ty);
+    let upper = name.to_uppercase();
     let guard = format!("EQLN_{upper}_H");
     let pair = format!("EQLN_{upper}_PAIR");
     let mut h = CWriter::new();
@@ -351,7 +402,7 @@ pub fn generate(
     h.line(&format!("{ty} s[{}];", plan.state_len().max(1)));
     h.close_with(&format!(" {name}_state;"));
     h.blank();
-    for t in &tables {
+    for t in tables {
         h.comment(t.doc);
         if header_only {
             h.line(&format!("static const {ty} {} = {};", t.decl, t.value));
@@ -361,8 +412,8 @@ pub fn generate(
     }
     h.blank();
     if header_only {
-        support(&mut h, plan, &p, helper_storage)?;
-        definitions(&mut h, plan, &p, &protos, storage)?;
+        support(&mut h, plan, p, helper_storage)?;
+        definitions(&mut h, plan, p, protos, storage)?;
     } else {
         for proto in protos.all() {
             h.line(&format!("{proto};"));
@@ -372,13 +423,24 @@ pub fn generate(
         h.line(l);
     }
     h.line(&format!("#endif /* {guard} */"));
-    if header_only {
-        return Ok(CFiles {
-            header: h.finish(),
-            source: None,
-        });
-    }
+    Ok(h)
+}
 
+/// The source: the pair check against its header, the tables' definitions, the helpers and
+/// every definition.
+fn source(parts: &Parts<'_>, header_name: &str) -> Result<CWriter, CodegenError> {
+    let Parts {
+        plan,
+        opts,
+        p,
+        protos,
+        tables,
+        storage,
+        helper_storage,
+    } = *parts;
+    let ty = p.ty;
+    let upper = opts.name.to_uppercase();
+    let pair = format!("EQLN_{upper}_PAIR");
     let mut c = CWriter::new();
     file_comment(&mut c, &opts.doc);
     c.line(&format!("#include \"{header_name}\""));
@@ -392,18 +454,13 @@ pub fn generate(
     c.blank();
     c.line(includes(opts.math));
     c.blank();
-    for t in &tables {
+    for t in tables {
         c.line(&format!("const {ty} {} = {};", t.decl, t.value));
     }
     c.blank();
-    support(&mut c, plan, &p, helper_storage)?;
-    definitions(&mut c, plan, &p, &protos, storage)?;
-    let (header, source) = (h.finish(), c.finish());
-    let id = pair_id(&header, &source);
-    Ok(CFiles {
-        header: header.replace(PAIR_PLACEHOLDER, &id),
-        source: Some(source.replace(PAIR_PLACEHOLDER, &id)),
-    })
+    support(&mut c, plan, p, helper_storage)?;
+    definitions(&mut c, plan, p, protos, storage)?;
+    Ok(c)
 }
 
 /// Stands for the pair id until both files are complete (no generated text contains it).
