@@ -159,6 +159,46 @@ pub(super) fn run_bracket(
     config: &SearchConfig,
     tally: &Tally<'_>,
 ) -> Vec<FrontEntry> {
+    let mut live = first_rung(data, place, config, tally);
+    // Later rungs: keep the best 1/eta, polish further (none once the time budget is out: the
+    // rung-0 leaders go straight to the finish).
+    for &iterations in config.polish_iterations.iter().skip(1) {
+        if tally.out_of_time() {
+            break;
+        }
+        live = later_rung(live, iterations, data, place, config, tally);
+    }
+    order(&mut live, place.floor);
+    let keep = config.finalists.min(live.len());
+    for gone in live.drain(keep..) {
+        tally.decided(1, gone.score);
+    }
+    live.retain(|c| c.score.is_finite());
+    live.into_par_iter()
+        .map(|c| {
+            let finalist = Finalist {
+                outputs: place.outputs,
+                floor: place.floor,
+                restart: restart_of(place, c.index),
+                family: place.family.label(),
+                l1: c.l1,
+                start: c.start,
+            };
+            let entry = finish(&c.network, data, config, &finalist);
+            tally.decided(1, entry.score);
+            entry
+        })
+        .collect()
+}
+
+/// Rung 0: every candidate of the bracket trained and polished; the ones whose training did
+/// not complete are decided here.
+fn first_rung(
+    data: &SearchData,
+    place: &BracketPlace<'_>,
+    config: &SearchConfig,
+    tally: &Tally<'_>,
+) -> Vec<Live> {
     let per = config.space.per_bracket(place.family);
     let starts = place.family.starts;
     let train_data = TrainData {
@@ -168,9 +208,8 @@ pub(super) fn run_bracket(
         workspace: None,
         network: place.group,
     };
-    // Rung 0: train and polish every candidate.
     let first = config.polish_iterations.first().copied().unwrap_or(0);
-    let mut live: Vec<Live> = (0..per)
+    (0..per)
         .into_par_iter()
         .filter_map(|index| {
             let (li, start) = (index / starts, index % starts);
@@ -198,73 +237,59 @@ pub(super) fn run_bracket(
                 score,
             })
         })
-        .collect();
-    let order = |live: &mut Vec<Live>| {
-        live.sort_by(|a, b| {
-            a.score
-                .max(place.floor)
-                .total_cmp(&b.score.max(place.floor))
-                .then(a.network.nonzero_count().cmp(&b.network.nonzero_count()))
-                .then(a.index.cmp(&b.index))
-        })
-    };
-    // Later rungs: keep the best 1/eta, polish further (none once the time budget is out: the
-    // rung-0 leaders go straight to the finish).
-    for &iterations in config.polish_iterations.iter().skip(1) {
-        if tally.out_of_time() {
-            break;
-        }
-        order(&mut live);
-        let keep = live
-            .len()
-            .div_ceil(config.eta.max(2))
-            .max(config.finalists)
-            .min(live.len());
-        for gone in live.drain(keep..) {
-            tally.decided(1, gone.score);
-        }
-        live = live
-            .into_par_iter()
-            .map(|c| {
-                let p = polish(
-                    &c.network,
-                    &nonzero_mask(&c.network),
-                    &data.fit,
-                    &PolishConfig::with_iterations(iterations),
-                );
-                // From the second rung on, where the candidates have nearly converged, the
-                // level check joins the ranking (rung 0's fits are too rough for it).
-                let score = ranked(
-                    score_of(&p.network, data),
-                    level_of(&p.network, data, config, restart_of(place, c.index)),
-                );
-                Live {
-                    network: p.network,
-                    score,
-                    ..c
-                }
-            })
-            .collect();
-    }
-    order(&mut live);
-    let keep = config.finalists.min(live.len());
+        .collect()
+}
+
+/// Best first by score (below the floor counted as the floor), then fewer parameters, then
+/// the candidate's index.
+fn order(live: &mut [Live], floor: f64) {
+    live.sort_by(|a, b| {
+        a.score
+            .max(floor)
+            .total_cmp(&b.score.max(floor))
+            .then(a.network.nonzero_count().cmp(&b.network.nonzero_count()))
+            .then(a.index.cmp(&b.index))
+    })
+}
+
+/// A later rung: the best `1/eta` of `live` (at least `finalists`) kept and polished for
+/// `iterations` more, ranked with the level check; the rest are decided here.
+fn later_rung(
+    mut live: Vec<Live>,
+    iterations: usize,
+    data: &SearchData,
+    place: &BracketPlace<'_>,
+    config: &SearchConfig,
+    tally: &Tally<'_>,
+) -> Vec<Live> {
+    order(&mut live, place.floor);
+    let keep = live
+        .len()
+        .div_ceil(config.eta.max(2))
+        .max(config.finalists)
+        .min(live.len());
     for gone in live.drain(keep..) {
         tally.decided(1, gone.score);
     }
-    live.retain(|c| c.score.is_finite());
     live.into_par_iter()
         .map(|c| {
-            let finalist = Finalist {
-                outputs: place.outputs,
-                floor: place.floor,
-                restart: restart_of(place, c.index),
-                family: place.family.label(),
-                l1: c.l1,
-                start: c.start,
-            };
-            let entry = finish(&c.network, data, config, &finalist);
-            tally.decided(1, entry.score);
-            entry
+            let p = polish(
+                &c.network,
+                &nonzero_mask(&c.network),
+                &data.fit,
+                &PolishConfig::with_iterations(iterations),
+            );
+            // From the second rung on, where the candidates have nearly converged, the
+            // level check joins the ranking (rung 0's fits are too rough for it).
+            let score = ranked(
+                score_of(&p.network, data),
+                level_of(&p.network, data, config, restart_of(place, c.index)),
+            );
+            Live {
+                network: p.network,
+                score,
+                ..c
+            }
         })
         .collect()
 }
