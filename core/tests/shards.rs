@@ -48,32 +48,23 @@ fn two_shards() -> Vec<ShardResult> {
 /// Per network, the lowest validation score on its front, scores below the round-off floor
 /// counted as the floor (as the front counts them).
 fn best_scores(model: &Model) -> Vec<f64> {
-    let search = &model.training["search"]["networks"];
-    search
-        .as_array()
-        .unwrap()
+    let record = model.search_record().unwrap();
+    record
+        .networks
         .iter()
         .map(|n| {
-            let floor = n["floor"].as_f64().unwrap();
-            n["front"]
-                .as_array()
-                .unwrap()
+            n.front
                 .iter()
-                .map(|e| e["score"].as_f64().unwrap().max(floor))
+                .map(|e| e.score.max(n.floor))
                 .fold(f64::INFINITY, f64::min)
         })
         .collect()
 }
 
 /// Per network, how many finalists competed for its front.
-fn finalists(model: &Model) -> Vec<u64> {
-    let search = &model.training["search"]["networks"];
-    search
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|n| n["finalists"].as_u64().unwrap())
-        .collect()
+fn finalists(model: &Model) -> Vec<usize> {
+    let record = model.search_record().unwrap();
+    record.networks.iter().map(|n| n.finalists).collect()
 }
 
 #[test]
@@ -104,7 +95,7 @@ fn the_sibling_seeds_only_add_finalists_and_never_lose_the_best_score() {
         "{more:?} against {fewer:?}"
     );
     assert!(
-        more.iter().sum::<u64>() > fewer.iter().sum(),
+        more.iter().sum::<usize>() > fewer.iter().sum(),
         "no seed was added: {more:?}"
     );
     for (w, o) in best_scores(&with).iter().zip(best_scores(&without)) {

@@ -362,8 +362,7 @@ fn header(parts: &Parts<'_>, header_only: bool) -> Result<CWriter, CodegenError>
         p,
         protos,
         tables,
-        storage,
-        helper_storage,
+        ..
     } = *parts;
     let (name, ty) = (&opts.name, p.ty);
     let upper = name.to_uppercase();
@@ -412,8 +411,7 @@ fn header(parts: &Parts<'_>, header_only: bool) -> Result<CWriter, CodegenError>
     }
     h.blank();
     if header_only {
-        support(&mut h, plan, p, helper_storage)?;
-        definitions(&mut h, plan, p, protos, storage)?;
+        parts.bodies(&mut h)?;
     } else {
         for proto in protos.all() {
             h.line(&format!("{proto};"));
@@ -429,18 +427,8 @@ fn header(parts: &Parts<'_>, header_only: bool) -> Result<CWriter, CodegenError>
 /// The source: the pair check against its header, the tables' definitions, the helpers and
 /// every definition.
 fn source(parts: &Parts<'_>, header_name: &str) -> Result<CWriter, CodegenError> {
-    let Parts {
-        plan,
-        opts,
-        p,
-        protos,
-        tables,
-        storage,
-        helper_storage,
-    } = *parts;
-    let ty = p.ty;
-    let upper = opts.name.to_uppercase();
-    let pair = format!("EQLN_{upper}_PAIR");
+    let (opts, ty) = (parts.opts, parts.p.ty);
+    let pair = format!("EQLN_{}_PAIR", opts.name.to_uppercase());
     let mut c = CWriter::new();
     file_comment(&mut c, &opts.doc);
     c.line(&format!("#include \"{header_name}\""));
@@ -454,13 +442,20 @@ fn source(parts: &Parts<'_>, header_name: &str) -> Result<CWriter, CodegenError>
     c.blank();
     c.line(includes(opts.math));
     c.blank();
-    for t in tables {
+    for t in parts.tables {
         c.line(&format!("const {ty} {} = {};", t.decl, t.value));
     }
     c.blank();
-    support(&mut c, plan, p, helper_storage)?;
-    definitions(&mut c, plan, p, protos, storage)?;
+    parts.bodies(&mut c)?;
     Ok(c)
+}
+
+impl Parts<'_> {
+    /// The math helpers and every function's definition, into `w`.
+    fn bodies(&self, w: &mut CWriter) -> Result<(), CodegenError> {
+        support(w, self.plan, self.p, self.helper_storage)?;
+        definitions(w, self.plan, self.p, self.protos, self.storage)
+    }
 }
 
 /// Stands for the pair id until both files are complete (no generated text contains it).
