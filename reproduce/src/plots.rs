@@ -480,7 +480,7 @@ impl Figure for ParetoFronts<'_> {
             chart
                 .configure_mesh()
                 .x_desc("non-zero parameters")
-                .y_desc(format!("{} MSE", self.record.selection))
+                .y_desc(format!("{} MSE", self.record.score_name()))
                 .label_style((FAMILY, 12))
                 .y_label_formatter(&|v| format!("{v:.0e}"))
                 .draw()?;

@@ -311,10 +311,12 @@ fn pareto(model: &Model, args: &ShowArgs, format: Format) -> Result<ExitCode> {
         out,
         "selection on {} ({}); rule: {}",
         record.selection,
-        if record.edge.is_empty() {
-            "held-out time steps".to_string()
-        } else {
-            format!("{} held-out edge demonstrations", record.edge.len())
+        match (record.selection.as_str(), record.edge.len()) {
+            (_, 0) => "held-out time steps".to_string(),
+            ("vertices", n) => format!(
+                "{n} hull vertices held out one at a time, refitted on the rest; the worst, or the held-out time steps where larger"
+            ),
+            (_, n) => format!("{n} held-out edge demonstrations"),
         },
         record.rule
     )?;
@@ -351,9 +353,14 @@ fn pareto(model: &Model, args: &ShowArgs, format: Format) -> Result<ExitCode> {
             let edge = e
                 .edge_mse
                 .map_or_else(|| "-".to_string(), |v| format!("{v:.3e}"));
+            let check = if record.selection == "vertices" {
+                "vertex-fold"
+            } else {
+                "level"
+            };
             let level = e
                 .level_mse
-                .map_or_else(String::new, |v| format!(", level MSE {v:.3e}"));
+                .map_or_else(String::new, |v| format!(", {check} MSE {v:.3e}"));
             writeln!(
                 out,
                 "{} {k}: {} parameters, edge MSE {edge}{level}, time-step MSE {:.3e}, training MSE {:.3e}; {}, L1 {}, start {}",

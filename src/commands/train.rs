@@ -301,7 +301,7 @@ pub fn print_picks(model: &Model) -> Result<()> {
             f.front.len(),
             f.finalists,
             e.complexity,
-            record.selection,
+            record.score_name(),
             e.score,
             e.family,
             e.l1

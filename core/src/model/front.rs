@@ -13,15 +13,17 @@ use super::{Model, SubNetwork};
 use crate::error::{Error, Result};
 
 /// The values of [`SearchRecord::selection`].
-pub const SELECTIONS: [&str; 2] = ["edge", "time-steps"];
+pub const SELECTIONS: [&str; 3] = ["edge", "vertices", "time-steps"];
 
 /// The `training.search` record of a model trained by the `default` search.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SearchRecord {
-    /// Which score selected: `"edge"` (held-out edge demonstrations) or `"time-steps"`.
+    /// Which score selected: `"edge"` (held-out edge demonstrations), `"vertices"` (no edge
+    /// split: the hull vertices held out one at a time) or `"time-steps"`.
     pub selection: String,
-    /// Task parameters of the edge demonstrations that were held out (empty for time steps).
+    /// Task parameters of the edge demonstrations that were held out, together or (for
+    /// `"vertices"`) one at a time (empty for time steps).
     pub edge: Vec<Vec<f64>>,
     /// The faces of the level check (empty where it does not apply).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -73,8 +75,9 @@ pub struct FrontEntry {
     pub score: f64,
     /// MSE on the held-out edge demonstrations, if there were any.
     pub edge_mse: Option<f64>,
-    /// The level check's score (worst face MSE after a perturbed refit on the rest), where
-    /// the check applies.
+    /// The level check's score (worst face MSE after a perturbed refit on the rest), or with
+    /// `"vertices"` selection the worst vertex fold's MSE after a refit on the rest; where
+    /// either applies.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub level_mse: Option<f64>,
     /// MSE on the held-out time steps of the inner demonstrations.
@@ -201,6 +204,14 @@ fn finite(v: f64) -> bool {
 }
 
 impl SearchRecord {
+    /// What the front's scores are, for labels: `edge`, `vertex-fold` or `time-steps`.
+    pub fn score_name(&self) -> &str {
+        match self.selection.as_str() {
+            "vertices" => "vertex-fold",
+            other => other,
+        }
+    }
+
     /// Checks the record against the model it belongs to; failures are `(place, reason)`
     /// relative to `training.search`.
     pub(super) fn check(&self, model: &Model) -> std::result::Result<(), (String, String)> {

@@ -228,7 +228,16 @@ fn first_rung(
                 &data.fit,
                 &PolishConfig::with_iterations(first),
             );
-            let score = score_of(&polished.network, data);
+            // Without an edge the time steps measure interpolation only, which cannot rank
+            // structures under noise; the vertex folds then rank from the first rung.
+            let score = if data.edge.is_empty() {
+                ranked(
+                    score_of(&polished.network, data),
+                    level_of(&polished.network, data, config, restart),
+                )
+            } else {
+                score_of(&polished.network, data)
+            };
             Some(Live {
                 index,
                 l1,

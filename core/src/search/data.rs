@@ -17,7 +17,8 @@ pub struct SearchData {
     pub edge: Samples,
     /// Every time step of every training demonstration: what the finalists are refitted to.
     pub all: Samples,
-    /// The faces of the level check (empty when the edge sees every parameter).
+    /// The faces of the level check: the levels the edge cannot see, or without an edge the
+    /// vertex folds (empty when neither applies).
     pub faces: Vec<Face>,
 }
 
@@ -91,7 +92,7 @@ impl SearchData {
             |demos: &[usize], keep: &dyn Fn(usize) -> bool| capped(demos, keep, max_samples);
         let faces = face_demos(task, split)
             .into_iter()
-            .map(|(param, level, face)| {
+            .map(|(held, face)| {
                 let rest: Vec<usize> = training
                     .iter()
                     .copied()
@@ -100,8 +101,7 @@ impl SearchData {
                 // A quarter of the cap: the check refits every face of every ranked candidate.
                 let small = (max_samples / 4).max(10);
                 Face {
-                    param,
-                    level,
+                    held,
                     demos: face.len(),
                     rest: capped(&rest, &every, small),
                     face: capped(&face, &every, small),

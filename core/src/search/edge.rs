@@ -108,59 +108,102 @@ pub fn hull_vertices(points: &[Vec<f64>]) -> Vec<usize> {
         .collect()
 }
 
+/// The training demonstrations grouped by distinct γ, and which groups are hull vertices.
+struct Hull {
+    /// Training demonstration indices, grouped by distinct γ (in order of first appearance).
+    groups: Vec<Vec<usize>>,
+    /// Indices into `groups` of the hull's vertices.
+    vertices: Vec<usize>,
+}
+
+impl Hull {
+    fn of(task: &Task) -> Hull {
+        let boxes = &task.domain.training_box;
+        let scaled = |g: &[f64]| -> Vec<f64> {
+            g.iter()
+                .zip(boxes)
+                .map(|(v, [lo, hi])| if hi > lo { (v - lo) / (hi - lo) } else { 0.0 })
+                .collect()
+        };
+        let mut distinct: Vec<&[f64]> = Vec::new();
+        let mut groups: Vec<Vec<usize>> = Vec::new();
+        for (i, demo) in task.demos_in(Split::Training) {
+            let g = demo.gamma.as_slice();
+            match distinct
+                .iter()
+                .position(|d| d.iter().zip(g).all(|(a, b)| a == b))
+            {
+                Some(k) => groups[k].push(i),
+                None => {
+                    distinct.push(g);
+                    groups.push(vec![i]);
+                }
+            }
+        }
+        let points: Vec<Vec<f64>> = distinct.iter().map(|g| scaled(g)).collect();
+        Hull {
+            vertices: hull_vertices(&points),
+            groups,
+        }
+    }
+}
+
 /// The edge split of a task's training demonstrations, or `None` when holding out the hull
 /// vertices would leave fewer distinct γ than it takes to span the parameters (`n + 1`), or
-/// the task has no parameters: then selection falls back to held-out time steps alone.
+/// the task has no parameters: then selection falls back to [`vertex_folds`] or, without
+/// those, to held-out time steps alone.
 pub fn edge_split(task: &Task) -> Option<EdgeSplit> {
     let n = task.params.len();
     if n == 0 {
         return None;
     }
-    let training: Vec<usize> = task.demos_in(Split::Training).map(|(i, _)| i).collect();
-    let boxes = &task.domain.training_box;
-    let scaled = |g: &[f64]| -> Vec<f64> {
-        g.iter()
-            .zip(boxes)
-            .map(|(v, [lo, hi])| if hi > lo { (v - lo) / (hi - lo) } else { 0.0 })
-            .collect()
-    };
-    // Distinct γ, in order of first appearance.
-    let mut distinct: Vec<Vec<f64>> = Vec::new();
-    let mut which: Vec<usize> = Vec::with_capacity(training.len());
-    for &i in &training {
-        let g = &task.demos[i].gamma;
-        match distinct
-            .iter()
-            .position(|d| d.iter().zip(g).all(|(a, b)| a == b))
-        {
-            Some(k) => which.push(k),
-            None => {
-                which.push(distinct.len());
-                distinct.push(g.clone());
-            }
-        }
-    }
-    let points: Vec<Vec<f64>> = distinct.iter().map(|g| scaled(g)).collect();
-    let vertices = hull_vertices(&points);
-    if distinct.len() - vertices.len() < n + 1 {
+    let hull = Hull::of(task);
+    if hull.groups.len() - hull.vertices.len() < n + 1 {
         return None;
     }
     let mut split = EdgeSplit {
         inner: Vec::new(),
         edge: Vec::new(),
     };
-    for (&i, k) in training.iter().zip(&which) {
-        if vertices.contains(k) {
-            split.edge.push(i);
+    for (k, group) in hull.groups.iter().enumerate() {
+        let side = if hull.vertices.contains(&k) {
+            &mut split.edge
         } else {
-            split.inner.push(i);
-        }
+            &mut split.inner
+        };
+        side.extend(group);
     }
+    split.inner.sort_unstable();
+    split.edge.sort_unstable();
     Some(split)
 }
 
+/// Most vertices [`vertex_folds`] holds out: each one costs a refit of every ranked candidate.
+pub const MAX_VERTEX_FOLDS: usize = 8;
+
+/// Where the edge cannot be held out all at once (too few inner γ: a 2 × 2 × 2 cube is all
+/// corners), the hull vertices held out one at a time: each fold is one vertex's
+/// demonstrations, and the rest must still span the parameters (`n + 1` distinct γ). Empty
+/// where there is an edge split, no parameter, or too few distinct γ. At most
+/// [`MAX_VERTEX_FOLDS`], spread evenly over the vertices.
+pub fn vertex_folds(task: &Task) -> Vec<Vec<usize>> {
+    let n = task.params.len();
+    if n == 0 || edge_split(task).is_some() {
+        return Vec::new();
+    }
+    let hull = Hull::of(task);
+    if hull.groups.len() < n + 2 {
+        return Vec::new();
+    }
+    let v = hull.vertices.len();
+    let folds = v.min(MAX_VERTEX_FOLDS);
+    (0..folds)
+        .map(|f| hull.groups[hull.vertices[f * v / folds]].clone())
+        .collect()
+}
+
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::data::BuiltinTask;
 
@@ -220,6 +263,56 @@ mod tests {
             s.edge.contains(&7),
             "both copies on the same side"
         );
+    }
+
+    /// `task` with only the training demonstrations `keep` still in training.
+    fn only(mut task: Task, keep: &[usize]) -> Task {
+        for (i, s) in task.splits.iter_mut().enumerate() {
+            if !keep.contains(&i) && *s == Split::Training {
+                *s = Split::Extrapolation;
+            }
+        }
+        task
+    }
+
+    /// Φ3's training demonstrations at the corners of its training cube.
+    pub(crate) fn phi3_corners() -> Task {
+        let task = BuiltinTask::Phi3.task();
+        let b = task.domain.training_box.clone();
+        let corners: Vec<usize> = task
+            .demos_in(Split::Training)
+            .filter(|(_, d)| {
+                d.gamma
+                    .iter()
+                    .zip(&b)
+                    .all(|(v, [lo, hi])| v == lo || v == hi)
+            })
+            .map(|(i, _)| i)
+            .collect();
+        only(task, &corners)
+    }
+
+    #[test]
+    fn a_cube_of_corners_is_held_out_one_vertex_at_a_time() {
+        let cube = phi3_corners();
+        assert_eq!(cube.demos_in(Split::Training).count(), 8);
+        assert_eq!(edge_split(&cube), None, "every γ is a vertex");
+        let folds = vertex_folds(&cube);
+        assert_eq!(folds.len(), 8);
+        let mut held: Vec<usize> = folds.iter().flatten().copied().collect();
+        held.sort_unstable();
+        let all: Vec<usize> = cube.demos_in(Split::Training).map(|(i, _)| i).collect();
+        assert_eq!(held, all, "each corner once");
+        // Where there is an edge, no folds.
+        for t in [BuiltinTask::Toy, BuiltinTask::Phi2, BuiltinTask::Phi3] {
+            assert!(vertex_folds(&t.task()).is_empty());
+        }
+        // Three γ on a line: the two ends in turn; two γ: the rest cannot span, no folds.
+        let toy = BuiltinTask::Toy.task();
+        let first: Vec<usize> = toy.demos_in(Split::Training).map(|(i, _)| i).collect();
+        let three = only(toy.clone(), &first[..3]);
+        assert_eq!(vertex_folds(&three), vec![vec![first[0]], vec![first[2]]]);
+        assert!(vertex_folds(&only(toy, &first[..2])).is_empty());
     }
 
     #[test]

@@ -20,11 +20,15 @@
 //! levels, and every edge demonstration's level also held by an inner demonstration. A line of
 //! γ (the edge holds out its two ends), or scattered γ whose values are all distinct, has none,
 //! and the check is off.
+//!
+//! Where there is no edge at all (every γ a vertex, as on a 2 × 2 × 2 cube), the same
+//! machinery holds out the vertices one at a time ([`Held::Vertex`]), without the perturbation:
+//! plain leave-one-out, the only extrapolation those demonstrations hold (docs/training.md).
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::edge::EdgeSplit;
+use super::edge::{vertex_folds, EdgeSplit};
 use super::polish::{nonzero_mask, polish, PolishConfig};
 use crate::data::{Samples, Split, Task};
 use crate::network::Network;
@@ -36,13 +40,30 @@ pub const PERTURBATION: f64 = 0.01;
 /// Levels of one parameter closer than this fraction of its training range are one level.
 const SAME_LEVEL: f64 = 1e-9;
 
-/// One face: the demonstrations at an outer level of a parameter, and the rest.
+/// What a face holds out.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Held {
+    /// The demonstrations at an outer level of a parameter the edge cannot see.
+    Level {
+        /// Which parameter.
+        param: usize,
+        /// Its level on this face (the lowest or the highest of its training levels).
+        level: f64,
+    },
+    /// One hull vertex's demonstrations, where there is no edge split
+    /// ([`vertex_folds`](super::edge::vertex_folds)).
+    Vertex {
+        /// Its task parameters.
+        gamma: Vec<f64>,
+    },
+}
+
+/// One face: the demonstrations held out (an outer level of a parameter, or one hull vertex),
+/// and the rest.
 #[derive(Clone, Debug)]
 pub struct Face {
-    /// Which parameter.
-    pub param: usize,
-    /// Its level on this face (the lowest or the highest of its training levels).
-    pub level: f64,
+    /// What it holds out.
+    pub held: Held,
     /// Demonstrations on the face.
     pub demos: usize,
     /// The other training demonstrations (what the perturbed candidate is refitted to).
@@ -51,11 +72,18 @@ pub struct Face {
     pub face: Samples,
 }
 
-/// The faces' demonstration indices: `(param, level, face demos)` for every parameter the edge
-/// cannot see, its lowest level first. The level is the first face demonstration's value.
-pub fn face_demos(task: &Task, split: Option<&EdgeSplit>) -> Vec<(usize, f64, Vec<usize>)> {
+/// The faces' demonstration indices: for every parameter the edge cannot see, its lowest
+/// level first (the level is the first face demonstration's value); without an edge split,
+/// the vertex folds.
+pub fn face_demos(task: &Task, split: Option<&EdgeSplit>) -> Vec<(Held, Vec<usize>)> {
     let Some(split) = split else {
-        return Vec::new();
+        return vertex_folds(task)
+            .into_iter()
+            .map(|fold| {
+                let gamma = task.demos[fold[0]].gamma.clone();
+                (Held::Vertex { gamma }, fold)
+            })
+            .collect();
     };
     let training: Vec<usize> = task.demos_in(Split::Training).map(|(i, _)| i).collect();
     let mut out = Vec::new();
@@ -90,7 +118,8 @@ pub fn face_demos(task: &Task, split: Option<&EdgeSplit>) -> Vec<(usize, f64, Ve
                 .copied()
                 .filter(|&k| same(task.demos[k].gamma[j], end))
                 .collect();
-            out.push((j, task.demos[face[0]].gamma[j], face));
+            let level = task.demos[face[0]].gamma[j];
+            out.push((Held::Level { param: j, level }, face));
         }
     }
     out
@@ -109,8 +138,13 @@ pub fn level_score(net: &Network, faces: &[Face], iterations: usize, seed: u64) 
         let mix = 0x9e37_79b9_7f4a_7c15u64.wrapping_mul(f as u64 + 1);
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ mix);
         let mut moved = net.clone();
-        for p in moved.params_mut().iter_mut().filter(|p| **p != 0.0) {
-            *p *= 1.0 + PERTURBATION * rng.random_range(-1.0..1.0);
+        // A vertex fold is plain leave-one-out: its rest already moves the fit (the held-out
+        // demonstrations' residuals are gone), and a perturbation would only cost the law its
+        // round-off on noise-free data, where time steps and the floor already rank.
+        if matches!(face.held, Held::Level { .. }) {
+            for p in moved.params_mut().iter_mut().filter(|p| **p != 0.0) {
+                *p *= 1.0 + PERTURBATION * rng.random_range(-1.0..1.0);
+            }
         }
         let refit = polish(&moved, &mask, &face.rest, &config);
         let s = mse_on(&refit.network, &face.face);
@@ -190,6 +224,78 @@ mod tests {
     }
 
     #[test]
+    fn a_vertex_fold_is_leave_one_out() {
+        // Φ3's eight corners (no edge split) with z replaced by γ₃.
+        let mut task = crate::search::edge::tests::phi3_corners();
+        for demo in &mut task.demos {
+            let g3 = demo.gamma[2];
+            for row in demo.values.chunks_mut(3) {
+                row[2] = g3;
+            }
+        }
+        let data = SearchData::new(&task, None, &[2], 10, 2000);
+        assert_eq!(data.faces.len(), 8);
+        assert!(data
+            .faces
+            .iter()
+            .all(|f| matches!(f.held, Held::Vertex { .. }) && f.demos == 1));
+        let law = one_unit(
+            UnitCounts {
+                id: 1,
+                ..UnitCounts::default()
+            },
+            [2.0, 0.1, 0.5, -0.05],
+        );
+        // Unperturbed: the law keeps its round-off (a 1 % move of its constants, as the level
+        // faces make, would leave it near 1e-8 after the refit).
+        let score = level_score(&law, &data.faces, 100, 1).unwrap();
+        assert!(score < 1e-26, "the law: {score:e}");
+        // With noise on every sample, a flexible fit of all eight corners leans on each
+        // corner's noise; refitted without a corner, it predicts that corner worse than the
+        // law does.
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for demo in &mut task.demos {
+            for row in demo.values.chunks_mut(3) {
+                row[2] += 0.01 * rng.random_range(-1.0..1.0);
+            }
+        }
+        let data = SearchData::new(&task, None, &[2], 10, 2000);
+        let fitted = |net: &Network| {
+            polish(
+                net,
+                &nonzero_mask(net),
+                &data.all,
+                &PolishConfig::with_iterations(500),
+            )
+            .network
+        };
+        let law = fitted(&law);
+        let counts = UnitCounts {
+            id: 1,
+            sin: 1,
+            mul: 1,
+            ..UnitCounts::default()
+        };
+        let mut flexible = Network::zeros(crate::network::Architecture {
+            inputs: 4,
+            hidden: vec![counts.clone(), counts],
+            outputs: 1,
+        });
+        for p in flexible.params_mut() {
+            *p = rng.random_range(-1.0..1.0);
+        }
+        let flexible = fitted(&flexible);
+        let (l, f) = (
+            level_score(&law, &data.faces, 100, 1).unwrap(),
+            level_score(&flexible, &data.faces, 100, 1).unwrap(),
+        );
+        // Both fit the eight corners alike (3.3e-5); held out in turn, 3.7e-5 against 4.3e-4.
+        let (fit_law, fit_flexible) = (mse_on(&law, &data.all), mse_on(&flexible, &data.all));
+        assert!(fit_flexible < 1.1 * fit_law, "{fit_law:e} {fit_flexible:e}");
+        assert!(f > 4.0 * l, "law {l:e}, flexible {f:e}");
+    }
+
+    #[test]
     fn faces_only_where_the_edge_shares_its_levels() {
         // A line of γ: the edge holds out its two ends, which no inner demonstration shares.
         for t in [BuiltinTask::Toy, BuiltinTask::Phi1, BuiltinTask::Phi4] {
@@ -200,10 +306,13 @@ mod tests {
         let task = BuiltinTask::Phi3.task();
         let faces = face_demos(&task, edge_split(&task).as_ref());
         assert_eq!(faces.len(), 6);
-        for (f, (j, level, demos)) in faces.iter().enumerate() {
+        for (f, (held, demos)) in faces.iter().enumerate() {
+            let &Held::Level { param: j, level } = held else {
+                panic!("a level face: {held:?}");
+            };
             assert_eq!(demos.len(), 9);
-            assert_eq!(*level, task.demos[demos[0]].gamma[*j]);
-            let [lo, hi] = task.domain.training_box[*j];
+            assert_eq!(level, task.demos[demos[0]].gamma[j]);
+            let [lo, hi] = task.domain.training_box[j];
             let want = if f % 2 == 1 { hi } else { lo };
             assert!((level - want).abs() < 1e-12, "{level} {want}");
         }
@@ -211,6 +320,6 @@ mod tests {
         let task = BuiltinTask::Phi2.task();
         let faces = face_demos(&task, edge_split(&task).as_ref());
         assert_eq!(faces.len(), 4);
-        assert!(faces.iter().all(|(_, _, d)| d.len() == 4));
+        assert!(faces.iter().all(|(_, d)| d.len() == 4));
     }
 }

@@ -11,6 +11,7 @@ use serde_json::json;
 use super::bracket::{run_bracket, BracketPlace, Tally};
 use super::data::{search_data, SearchData};
 use super::edge::EdgeSplit;
+use super::levels::Held;
 use super::merge::{assemble, bracket_finalists};
 use super::shard::{
     fingerprint, header, BracketResult, Shard, ShardResult, SHARD_FORMAT, SHARD_VERSION,
@@ -151,26 +152,39 @@ fn shard_record(
     data: &[SearchData],
     floors: Vec<f64>,
 ) -> ShardResult {
-    let edge = split
-        .map(|s| {
+    // Recorded only where the check runs; every network has the same faces.
+    let faces = match data.first() {
+        Some(d) if config.level_iterations > 0 => d.faces.as_slice(),
+        _ => &[],
+    };
+    let levels = faces
+        .iter()
+        .filter_map(|f| match f.held {
+            Held::Level { param, level } => Some(LevelFace {
+                param,
+                level,
+                demos: f.demos,
+            }),
+            Held::Vertex { .. } => None,
+        })
+        .collect();
+    let vertices: Vec<Vec<f64>> = faces
+        .iter()
+        .filter_map(|f| match &f.held {
+            Held::Vertex { gamma } => Some(gamma.clone()),
+            Held::Level { .. } => None,
+        })
+        .collect();
+    let (selection, edge) = match split {
+        Some(s) => (
+            "edge",
             s.edge
                 .iter()
                 .map(|&i| task.demos[i].gamma.clone())
-                .collect()
-        })
-        .unwrap_or_default();
-    // Recorded only where the check runs; every network has the same faces.
-    let levels = match data.first() {
-        Some(d) if config.level_iterations > 0 => d
-            .faces
-            .iter()
-            .map(|f| LevelFace {
-                param: f.param,
-                level: f.level,
-                demos: f.demos,
-            })
-            .collect(),
-        _ => Vec::new(),
+                .collect(),
+        ),
+        None if !vertices.is_empty() => ("vertices", vertices),
+        None => ("time-steps", Vec::new()),
     };
     ShardResult {
         format: SHARD_FORMAT.into(),
@@ -178,12 +192,7 @@ fn shard_record(
         shard: [shard.index, shard.count],
         fingerprint: fingerprint(task, config, groups),
         header: header(task),
-        selection: if split.is_some() {
-            "edge"
-        } else {
-            "time-steps"
-        }
-        .into(),
+        selection: selection.into(),
         config: config.clone(),
         groups: groups.to_vec(),
         edge,
