@@ -278,7 +278,7 @@ mod tests {
         };
         let mut flexible = Network::zeros(crate::network::Architecture {
             inputs: 4,
-            hidden: vec![counts.clone(), counts],
+            hidden: vec![counts, counts],
             outputs: 1,
         });
         for p in flexible.params_mut() {
