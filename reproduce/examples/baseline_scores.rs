@@ -8,9 +8,10 @@
 use eqln_core::data::{BuiltinTask, Split, Task};
 use eqln_core::evaluate;
 use eqln_reproduce::baselines::cnmp::{Cnmp, CnmpConfig};
-use eqln_reproduce::baselines::gmr::Gmr;
+use eqln_reproduce::baselines::gmr::{Gmr, GmrConfig};
 use eqln_reproduce::baselines::gp::{Gp, GpConfig};
 use eqln_reproduce::baselines::tpgmm::{FramedDemonstration, TpGmm, TpGmmConfig};
+use eqln_reproduce::baselines::{Baseline, TrainingData};
 
 /// The mean over `split`'s demonstrations of each one's MSE under `predict`.
 fn mse(task: &Task, split: Split, predict: &dyn Fn(&[f64]) -> Vec<f64>) -> f64 {
@@ -45,7 +46,7 @@ fn main() {
         }
         let task = kind.task();
         let (x, y) = task.rows(Split::Training);
-        match Gp::fit(&x, &y, &GpConfig::default()) {
+        match Gp::fit_rows(&x, &y, &GpConfig::default()) {
             Ok(gp) => {
                 let f = |q: &[f64]| gp.predict(q);
                 println!(
@@ -58,7 +59,7 @@ fn main() {
             }
             Err(e) => println!("{:5} GP  failed: {e}", kind.name()),
         }
-        let gmr = Gmr::fit(&x, &y, 30, 100, 0);
+        let gmr = Gmr::fit_rows(&x, &y, &GmrConfig::default());
         let f = |q: &[f64]| gmr.predict(q);
         println!(
             "{:5} GMR training {:.15e}  extrapolation {:.15e}",
@@ -73,7 +74,7 @@ fn main() {
                 .filter_map(|(_, demo)| FramedDemonstration::new(demo, &points, outputs))
                 .collect();
             let start = std::time::Instant::now();
-            match TpGmm::fit(&framed, outputs, TpGmmConfig::default()) {
+            match TpGmm::fit_framed(&framed, outputs, TpGmmConfig::default()) {
                 Ok(model) => {
                     let score = |split| {
                         let per: Vec<f64> = task
@@ -99,11 +100,11 @@ fn main() {
         }
         if cnmp_steps > 0 {
             let outputs = task.outputs.len();
-            let demos: Vec<_> = task.demos_in(Split::Training).map(|(_, d)| d).collect();
+            let data = TrainingData::of(&task);
             let start = std::time::Instant::now();
             let mut config = CnmpConfig::paper_network(cnmp_steps);
             config.targets = targets.unwrap_or(config.targets);
-            match Cnmp::fit(&demos, outputs, &config) {
+            match Cnmp::fit(&data, &config) {
                 Ok(model) => {
                     let score = |split| {
                         let per: Vec<f64> = task

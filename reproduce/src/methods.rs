@@ -4,22 +4,19 @@
 use std::time::Instant;
 
 use crate::baselines::cnmp::{Cnmp, CnmpConfig, LossPoint, PAPER_LAYERS, PAPER_WIDTH};
-use crate::baselines::gmr::Gmr;
+use crate::baselines::gmr::{Gmr, GmrConfig};
 use crate::baselines::gp::{Gp, GpConfig};
 use crate::baselines::mlp::{mlp_config, MLP_LAYERS, MLP_MAX_RESTARTS, MLP_WIDTH};
-use crate::baselines::tpgmm::{FramedDemonstration, TpGmm, TpGmmConfig};
+use crate::baselines::tpgmm::{FramedConfig, FramedTpGmm, TpGmmConfig};
+use crate::baselines::{Baseline, Predictor, TrainingData};
 use anyhow::{Context, Result};
-use eqln_core::data::{BuiltinTask, Demonstration, FramePoint, Split, Task};
+use eqln_core::data::{BuiltinTask, Demonstration, Task};
 use eqln_core::model::Model;
 use eqln_core::search::{SearchConfig, SearchSpace, UnitSet};
 use eqln_core::train::{Preset, TrainConfig};
 use eqln_core::units::UnitKind;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 
-/// The paper's TP-GMM uses 30 components (§4).
-pub const GMR_COMPONENTS: usize = 30;
-/// EM steps of the GMR baseline (ours).
-pub const GMR_ITERATIONS: usize = 100;
 /// CNMP's training steps here (ours; the paper's 3·10⁶ would take 33 minutes per task on this
 /// machine): what fits `--task all` in its 50-minute budget. The loss-curve figures of
 /// docs/results.md show how flat the loss is by then.
@@ -138,64 +135,36 @@ pub enum Fitted {
     Network(Model),
     /// A network that sees `t` only.
     TimeOnly(Model),
-    /// A Gaussian process on `[γ, t]`.
-    Gp(Box<Gp>),
-    /// A Gaussian mixture on `[γ, t, outputs]`.
-    Gmr(Gmr),
-    /// A TP-GMM with the frames it reads from each demonstration.
-    TpGmm(Box<TpGmm>, Vec<FramePoint>),
-    /// A CNMP, which reads the start point of each demonstration.
-    Cnmp(Box<Cnmp>),
+    /// One of the rivals that are not networks.
+    Rival(Box<dyn Predictor + Send>),
 }
 
 impl Fitted {
-    /// The prediction at task parameters `gamma` and time `t`, for the methods that need
-    /// nothing but those.
-    fn predict(&self, gamma: &[f64], t: f64, outputs: usize) -> Vec<f64> {
-        let joined = || {
-            let mut q = gamma.to_vec();
-            q.push(t);
-            q
-        };
-        match self {
-            Fitted::Network(m) => m.predict(gamma, t),
-            Fitted::TimeOnly(m) => m.predict(&[], t),
-            Fitted::Gp(gp) => gp.predict(&joined()),
-            Fitted::Gmr(gmr) => gmr.predict(&joined()),
-            Fitted::TpGmm(..) | Fitted::Cnmp(_) => vec![f64::NAN; outputs],
-        }
-    }
-
     /// Predictions for every time step of `demo` (`outputs` values each), flattened like its
     /// values. TP-GMM reads the demonstration's frames and CNMP its start point, as in the
     /// paper; a demonstration without them gets NaN.
     pub fn predict_demo(&self, demo: &Demonstration, outputs: usize) -> Vec<f64> {
-        let missing = || vec![f64::NAN; demo.len() * outputs];
-        match self {
-            Fitted::TpGmm(model, points) => {
-                model.reproduce_demo(points, demo).unwrap_or_else(missing)
-            }
-            Fitted::Cnmp(model) => {
-                if demo.is_empty() {
-                    return missing();
-                }
-                let start = [(demo.time[0], demo.value(0, outputs))];
-                model
-                    .predict(&start, &demo.gamma, &demo.time)
-                    .unwrap_or_else(missing)
-            }
-            _ => demo
-                .time
+        let network = |m: &Model, gamma: &[f64]| -> Vec<f64> {
+            demo.time
                 .iter()
-                .flat_map(|&t| self.predict(&demo.gamma, t, outputs))
-                .collect(),
+                .flat_map(|&t| {
+                    let y = m.predict(gamma, t);
+                    debug_assert_eq!(y.len(), outputs);
+                    y
+                })
+                .collect()
+        };
+        match self {
+            Fitted::Network(m) => network(m, &demo.gamma),
+            Fitted::TimeOnly(m) => network(m, &[]),
+            Fitted::Rival(r) => r.predict_demo(demo),
         }
     }
 
     /// CNMP's training-loss curve.
     pub fn loss_curve(&self) -> Option<&[LossPoint]> {
         match self {
-            Fitted::Cnmp(model) => Some(model.loss_curve()),
+            Fitted::Rival(r) => r.loss_curve(),
             _ => None,
         }
     }
@@ -204,7 +173,7 @@ impl Fitted {
     pub fn model(&self) -> Option<&Model> {
         match self {
             Fitted::Network(m) | Fitted::TimeOnly(m) => Some(m),
-            _ => None,
+            Fitted::Rival(_) => None,
         }
     }
 }
@@ -241,7 +210,8 @@ fn gmr_schedule(quick: bool) -> (usize, usize) {
     if quick {
         (5, 20)
     } else {
-        (GMR_COMPONENTS, GMR_ITERATIONS)
+        let d = GmrConfig::default();
+        (d.components, d.iterations)
     }
 }
 
@@ -309,6 +279,7 @@ pub fn search_config(ctx: &FitContext) -> SearchConfig {
 /// Fits `method` on the training split of `task`; returns the predictor and the seconds taken.
 pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64)> {
     let start = Instant::now();
+    let data = TrainingData::of(task);
     let default = || schedule(TrainConfig::for_task(Preset::Default, ctx.kind), ctx);
     // The ablation and the network without γ get the MLP's cap on starts: they are measured
     // against the search, not tuned, and it keeps `--task all` inside its time budget.
@@ -338,34 +309,34 @@ pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64
         }
         Method::Mlp => Fitted::Network(train(task, &mlp_config(&default()), ctx)?),
         Method::Gp => {
-            let (x, y) = task.rows(Split::Training);
-            let gp = Gp::fit(&x, &y, &gp_config(ctx.quick))
+            let gp = Gp::fit(&data, &gp_config(ctx.quick))
                 .with_context(|| format!("fitting the Gaussian process on {}", task.name))?;
-            Fitted::Gp(Box::new(gp))
+            Fitted::Rival(Box::new(gp))
         }
         Method::Gmr => {
-            let (x, y) = task.rows(Split::Training);
-            let (k, iterations) = gmr_schedule(ctx.quick);
-            Fitted::Gmr(Gmr::fit(&x, &y, k, iterations, ctx.seed.unwrap_or(0)))
+            let (components, iterations) = gmr_schedule(ctx.quick);
+            let config = GmrConfig {
+                components,
+                iterations,
+                seed: ctx.seed.unwrap_or(0),
+            };
+            let gmr = Gmr::fit(&data, &config)
+                .with_context(|| format!("fitting GMR on {}", task.name))?;
+            Fitted::Rival(Box::new(gmr))
         }
         Method::TpGmm => {
-            let points = ctx.kind.tp_gmm_frames().unwrap_or_default();
-            let outputs = task.outputs.len();
-            let framed: Vec<FramedDemonstration> = task
-                .demos_in(Split::Training)
-                .filter_map(|(_, demo)| FramedDemonstration::new(demo, &points, outputs))
-                .collect();
-            let config = TpGmmConfig {
-                components: gmr_schedule(ctx.quick).0,
-                ..TpGmmConfig::default()
+            let config = FramedConfig {
+                frames: ctx.kind.tp_gmm_frames().unwrap_or_default(),
+                mixture: TpGmmConfig {
+                    components: gmr_schedule(ctx.quick).0,
+                    ..TpGmmConfig::default()
+                },
             };
-            let model = TpGmm::fit(&framed, outputs, config)
+            let model = FramedTpGmm::fit(&data, &config)
                 .with_context(|| format!("fitting TP-GMM on {}", task.name))?;
-            Fitted::TpGmm(Box::new(model), points)
+            Fitted::Rival(Box::new(model))
         }
         Method::Cnmp => {
-            let demos: Vec<&Demonstration> =
-                task.demos_in(Split::Training).map(|(_, d)| d).collect();
             let config = CnmpConfig {
                 seed: ctx.seed.unwrap_or(0),
                 ..CnmpConfig::paper_network(cnmp_steps(ctx.quick))
@@ -379,13 +350,12 @@ pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64
                 ProgressStyle::with_template("  CNMP {bar:30} {pos}/{len} steps {eta}")
                     .unwrap_or_else(|_| ProgressStyle::default_bar()),
             );
-            let model = Cnmp::fit_with_progress(&demos, task.outputs.len(), &config, &mut |s| {
-                bar.set_position(s as u64)
-            })
-            .with_context(|| format!("training CNMP on {}", task.name));
+            let model =
+                Cnmp::fit_with_progress(&data, &config, &mut |s| bar.set_position(s as u64))
+                    .with_context(|| format!("training CNMP on {}", task.name));
             bar.finish_and_clear();
             ctx.bars.remove(&bar);
-            Fitted::Cnmp(Box::new(model?))
+            Fitted::Rival(Box::new(model?))
         }
     };
     Ok((fitted, start.elapsed().as_secs_f64()))

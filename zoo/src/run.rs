@@ -16,6 +16,7 @@ use eqln_core::train::{train, TrainConfig};
 use eqln_core::units::UnitCounts;
 use eqln_reproduce::baselines::gp::{Gp, GpConfig};
 use eqln_reproduce::baselines::mlp::mlp_config;
+use eqln_reproduce::baselines::{Baseline, TrainingData};
 use serde::{Deserialize, Serialize};
 
 use crate::data::{law_data, relative_far_mse, LawData};
@@ -217,8 +218,8 @@ fn run_eqln(data: &LawData, opts: &RunOptions<'_>) -> Result<(MethodResult, Eqln
 
 fn run_gp(data: &LawData) -> Result<MethodResult> {
     let start = Instant::now();
-    let (x, y) = data.task.rows(Split::Training);
-    let gp = Gp::fit(&x, &y, &GpConfig::default()).context("fitting the GP")?;
+    let gp =
+        Gp::fit(&TrainingData::of(&data.task), &GpConfig::default()).context("fitting the GP")?;
     let seconds = start.elapsed().as_secs_f64();
     Ok(scored(data, seconds, &|g, t| {
         let mut row = g.to_vec();

@@ -20,6 +20,8 @@ use eqln_core::train::Adam;
 use eqln_core::units::UnitCounts;
 use eqln_core::{Error, Result};
 
+use super::{Baseline, Predictor, TrainingData};
+
 /// Units per layer of the encoder and the decoder (§4: "4 layers with 128 units per layer").
 pub const PAPER_WIDTH: usize = 128;
 /// Layers of the encoder and of the decoder (§4). The encoder's last layer is its linear
@@ -281,20 +283,13 @@ impl Cnmp {
         })
     }
 
-    /// Trains a CNMP on `demos` (each with `outputs` outputs) for `config.steps` steps. Each
-    /// step takes one demonstration at random, 1 to [`MAX_OBSERVATIONS`] of its samples as
-    /// observations and `config.targets` as targets. Deterministic for a seed.
-    pub fn fit(demos: &[&Demonstration], outputs: usize, config: &CnmpConfig) -> Result<Cnmp> {
-        Cnmp::fit_with_progress(demos, outputs, config, &mut |_| {})
-    }
-
-    /// [`Cnmp::fit`], calling `progress` with the steps taken at every loss-curve point.
+    /// [`Baseline::fit`], calling `progress` with the steps taken at every loss-curve point.
     pub fn fit_with_progress(
-        demos: &[&Demonstration],
-        outputs: usize,
+        data: &TrainingData<'_>,
         config: &CnmpConfig,
         progress: &mut dyn FnMut(usize),
     ) -> Result<Cnmp> {
+        let (demos, outputs) = (data.demos.as_slice(), data.outputs);
         let mut model = Cnmp::new(demos, outputs, config)?;
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed ^ 0x636e_6d70);
         let mut buffers = model.buffers(MAX_OBSERVATIONS, config.targets);
@@ -530,6 +525,34 @@ impl Cnmp {
     }
 }
 
+impl Predictor for Cnmp {
+    /// Conditioned on `demo`'s start point, as the paper's reproduction is.
+    fn predict_demo(&self, demo: &Demonstration) -> Vec<f64> {
+        let missing = || vec![f64::NAN; demo.len() * self.outputs];
+        if demo.is_empty() {
+            return missing();
+        }
+        let start = [(demo.time[0], demo.value(0, self.outputs))];
+        self.predict(&start, &demo.gamma, &demo.time)
+            .unwrap_or_else(missing)
+    }
+
+    fn loss_curve(&self) -> Option<&[LossPoint]> {
+        Some(Cnmp::loss_curve(self))
+    }
+}
+
+impl Baseline for Cnmp {
+    type Config = CnmpConfig;
+
+    /// Trains a CNMP for `config.steps` steps. Each step takes one demonstration at random, 1
+    /// to [`MAX_OBSERVATIONS`] of its samples as observations and `config.targets` as
+    /// targets. Deterministic for a seed.
+    fn fit(data: &TrainingData<'_>, config: &CnmpConfig) -> Result<Cnmp> {
+        Cnmp::fit_with_progress(data, config, &mut |_| {})
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -593,7 +616,10 @@ mod tests {
     #[test]
     fn training_lowers_the_loss_and_fits_the_demonstrations() {
         let demos: Vec<Demonstration> = [0.1, 0.3, 0.5, 0.7].map(demo).to_vec();
-        let refs: Vec<&Demonstration> = demos.iter().collect();
+        let data = TrainingData {
+            demos: demos.iter().collect(),
+            outputs: 2,
+        };
         let config = CnmpConfig {
             width: 32,
             layers: 3,
@@ -602,8 +628,8 @@ mod tests {
             targets: 16,
             seed: 1,
         };
-        let model = Cnmp::fit(&refs, 2, &config).expect("trains");
-        let curve = model.loss_curve();
+        let model = <Cnmp as Baseline>::fit(&data, &config).expect("trains");
+        let curve = Cnmp::loss_curve(&model);
         assert_eq!(curve.last().map(|p| p.step), Some(3000));
         assert!(
             curve[curve.len() - 1].loss < curve[0].loss - 1.0,
@@ -621,5 +647,10 @@ mod tests {
             / pred.len() as f64;
         assert!(mse < 1e-2, "MSE {mse}");
         assert_eq!(model.predict(&[], &d.gamma, &d.time), None);
+        assert_eq!(
+            model.predict_demo(d),
+            pred,
+            "the start point is read from the demonstration"
+        );
     }
 }

@@ -10,6 +10,11 @@ use rand_chacha::ChaCha8Rng;
 
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
 
+use eqln_core::data::Demonstration;
+use eqln_core::{Error, Result};
+
+use super::{pointwise, Baseline, Predictor, TrainingData};
+
 /// Added to every covariance diagonal, relative to the data's variance in that dimension, so
 /// that no component collapses onto a few samples.
 const REGULARISATION: f64 = 1e-6;
@@ -202,16 +207,43 @@ impl Mixture {
     }
 }
 
+/// How GMR is fitted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GmrConfig {
+    /// Gaussian components.
+    pub components: usize,
+    /// EM steps.
+    pub iterations: usize,
+    /// Seed of the initial means.
+    pub seed: u64,
+}
+
+/// Components of the GMR baseline: as many as the paper's TP-GMM (§4: 30).
+pub const COMPONENTS: usize = super::tpgmm::PAPER_COMPONENTS;
+/// EM steps of the GMR baseline (ours).
+pub const ITERATIONS: usize = 100;
+
+impl Default for GmrConfig {
+    /// [`COMPONENTS`], [`ITERATIONS`], seed 0.
+    fn default() -> GmrConfig {
+        GmrConfig {
+            components: COMPONENTS,
+            iterations: ITERATIONS,
+            seed: 0,
+        }
+    }
+}
+
 impl Gmr {
-    /// Fits `components` Gaussians to the rows `inputs[i] ++ outputs[i]` with `iterations`
-    /// EM steps from means at distinct random samples (seeded, so deterministic).
-    pub fn fit(
-        inputs: &[Vec<f64>],
-        outputs: &[Vec<f64>],
-        components: usize,
-        iterations: usize,
-        seed: u64,
-    ) -> Gmr {
+    /// Fits `config.components` Gaussians to the rows `inputs[i] ++ outputs[i]` with
+    /// `config.iterations` EM steps from means at distinct random samples (seeded, so
+    /// deterministic).
+    pub fn fit_rows(inputs: &[Vec<f64>], outputs: &[Vec<f64>], config: &GmrConfig) -> Gmr {
+        let GmrConfig {
+            components,
+            iterations,
+            seed,
+        } = *config;
         let n = inputs.len();
         let dx = inputs.first().map_or(0, Vec::len);
         let d = dx + outputs.first().map_or(0, Vec::len);
@@ -264,5 +296,25 @@ impl Gmr {
             }
         }
         y
+    }
+}
+
+impl Predictor for Gmr {
+    fn predict_demo(&self, demo: &Demonstration) -> Vec<f64> {
+        pointwise(demo, |row| self.predict(row))
+    }
+}
+
+impl Baseline for Gmr {
+    type Config = GmrConfig;
+
+    fn fit(data: &TrainingData<'_>, config: &GmrConfig) -> Result<Gmr> {
+        let (x, y) = data.rows();
+        if x.is_empty() || data.outputs == 0 {
+            return Err(Error::Mismatch {
+                reason: "GMR needs training samples with at least one output".into(),
+            });
+        }
+        Ok(Gmr::fit_rows(&x, &y, config))
     }
 }

@@ -12,8 +12,11 @@
 
 use nalgebra::{Cholesky, DMatrix, Dyn};
 
+use eqln_core::data::Demonstration;
 use eqln_core::train::Adam;
 use eqln_core::{Error, Result};
+
+use super::{pointwise, Baseline, Predictor, TrainingData};
 
 /// How a [`Gp`] is fitted.
 #[derive(Clone, Debug, PartialEq)]
@@ -220,7 +223,7 @@ fn likelihood_and_gradient(
 
 impl Gp {
     /// Fits the process to `inputs[i] → outputs[i]`. Deterministic: no random starts.
-    pub fn fit(inputs: &[Vec<f64>], outputs: &[Vec<f64>], config: &GpConfig) -> Result<Gp> {
+    pub fn fit_rows(inputs: &[Vec<f64>], outputs: &[Vec<f64>], config: &GpConfig) -> Result<Gp> {
         let bad = |reason: String| Error::InvalidConfig {
             field: "gaussian process",
             reason,
@@ -339,6 +342,21 @@ impl Gp {
     }
 }
 
+impl Predictor for Gp {
+    fn predict_demo(&self, demo: &Demonstration) -> Vec<f64> {
+        pointwise(demo, |row| self.predict(row))
+    }
+}
+
+impl Baseline for Gp {
+    type Config = GpConfig;
+
+    fn fit(data: &TrainingData<'_>, config: &GpConfig) -> Result<Gp> {
+        let (x, y) = data.rows();
+        Gp::fit_rows(&x, &y, config)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -392,7 +410,7 @@ mod tests {
             .map(|i| vec![(i % 20) as f64 / 19.0 * 4.0 - 2.0, (i / 20) as f64 / 9.0])
             .collect();
         let outputs: Vec<Vec<f64>> = inputs.iter().map(|x| vec![x[0].sin()]).collect();
-        let gp = Gp::fit(&inputs, &outputs, &GpConfig::default());
+        let gp = Gp::fit_rows(&inputs, &outputs, &GpConfig::default());
         let gp = match gp {
             Ok(gp) => gp,
             Err(e) => panic!("fit failed: {e}"),

@@ -15,6 +15,8 @@ use eqln_core::data::frames::{origins, FramePoint};
 use eqln_core::data::Demonstration;
 use eqln_core::{Error, Result};
 
+use super::{Baseline, Predictor, TrainingData};
+
 /// The paper's number of components (§4: "For TP-GMM we used 30 Gaussian components").
 pub const PAPER_COMPONENTS: usize = 30;
 /// Most EM steps (ours); EM stops earlier once the mean log-likelihood gains less than
@@ -104,7 +106,7 @@ fn log_density(f: &Factor, x: &DVector<f64>, mean: &DVector<f64>) -> f64 {
 impl TpGmm {
     /// Fits the mixture to `demos` by EM, from components that split the time range into
     /// equal parts (the usual time-based start, deterministic).
-    pub fn fit(
+    pub fn fit_framed(
         demos: &[FramedDemonstration],
         outputs: usize,
         config: TpGmmConfig,
@@ -326,6 +328,53 @@ impl TpGmm {
     }
 }
 
+/// TP-GMM as a rival: the frames it reads from every demonstration, and the mixture fitted in
+/// them.
+#[derive(Clone, Debug)]
+pub struct FramedTpGmm {
+    /// Where its frames are in a demonstration.
+    pub frames: Vec<FramePoint>,
+    /// The mixture.
+    pub model: TpGmm,
+}
+
+/// How [`FramedTpGmm`] is fitted: its frames (TP-GMM's own input, besides the demonstrations)
+/// and the mixture's configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FramedConfig {
+    /// Where the frames are in each demonstration.
+    pub frames: Vec<FramePoint>,
+    /// The mixture.
+    pub mixture: TpGmmConfig,
+}
+
+impl Predictor for FramedTpGmm {
+    /// The motion for the frames read from `demo`, as the paper gives TP-GMM the frames of the
+    /// demonstrations it reproduces.
+    fn predict_demo(&self, demo: &Demonstration) -> Vec<f64> {
+        self.model
+            .reproduce_demo(&self.frames, demo)
+            .unwrap_or_else(|| vec![f64::NAN; demo.len() * self.model.outputs])
+    }
+}
+
+impl Baseline for FramedTpGmm {
+    type Config = FramedConfig;
+
+    /// Fits on the demonstrations whose frames are all defined.
+    fn fit(data: &TrainingData<'_>, config: &FramedConfig) -> Result<FramedTpGmm> {
+        let framed: Vec<FramedDemonstration> = data
+            .demos
+            .iter()
+            .filter_map(|demo| FramedDemonstration::new(demo, &config.frames, data.outputs))
+            .collect();
+        Ok(FramedTpGmm {
+            model: TpGmm::fit_framed(&framed, data.outputs, config.mixture)?,
+            frames: config.frames.clone(),
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -378,7 +427,7 @@ mod tests {
             components: 10,
             iterations: 100,
         };
-        let model = TpGmm::fit(&framed_demos, 3, config).expect("fits");
+        let model = TpGmm::fit_framed(&framed_demos, 3, config).expect("fits");
         let new = translated([0.5, -0.7, 0.9]);
         let new_frames = framed(&new).origins;
         let got = model
@@ -416,8 +465,8 @@ mod tests {
         let b = translated([0.1; 3]);
         let mut fb = framed(&b);
         fb.origins.pop();
-        let err = TpGmm::fit(&[framed(&a), fb], 3, TpGmmConfig::default());
+        let err = TpGmm::fit_framed(&[framed(&a), fb], 3, TpGmmConfig::default());
         assert!(matches!(err, Err(Error::Mismatch { .. })), "{err:?}");
-        assert!(TpGmm::fit(&[], 3, TpGmmConfig::default()).is_err());
+        assert!(TpGmm::fit_framed(&[], 3, TpGmmConfig::default()).is_err());
     }
 }
