@@ -1,5 +1,6 @@
 //! A law's demonstrations, as a user would record them: a grid of 5–10 task parameters in the
-//! training box (the middle third of the feature box), 40 time steps each, optionally with
+//! training box (the middle third of the feature box), or the sparse design's fewest that span
+//! it, 40 time steps each, optionally with
 //! Gaussian noise of 1 % of each output's training range; and the far set, whose task
 //! parameters lie up to the training box's width outside it (the rest of the feature box),
 //! noise-free, on which extrapolation is scored.
@@ -27,12 +28,33 @@ pub struct LawData {
     pub sigma: Vec<f64>,
 }
 
-/// Training levels per parameter: 7 for one parameter, 3×3 for two, 2×2×2 for three.
-fn levels(params: usize) -> usize {
-    match params {
-        1 => 7,
-        2 => 3,
-        _ => 2,
+/// How the training demonstrations are placed in the training box.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Design {
+    /// 7 levels of one parameter, 3 × 3 of two, 2 × 2 × 2 of three (5–10 demonstrations, as in
+    /// the paper).
+    #[default]
+    Grid,
+    /// The fewest a user might record: 3 levels of one parameter, the 4 corners of two, the 8
+    /// of three. No hull vertex can be held out with enough left to fit, so there is no edge.
+    Sparse,
+}
+
+impl Design {
+    /// Whether this is the grid (what result files written before designs existed hold).
+    pub fn is_grid(&self) -> bool {
+        *self == Design::Grid
+    }
+
+    /// Training levels per parameter.
+    fn levels(self, params: usize) -> usize {
+        match (self, params) {
+            (Design::Grid, 1) => 7,
+            (Design::Grid, 2) => 3,
+            (Design::Sparse, 1) => 3,
+            _ => 2,
+        }
     }
 }
 
@@ -77,11 +99,11 @@ pub fn training_box(law: &Law) -> Vec<[f64; 2]> {
     vec![[lo + w, hi - w]; law.params]
 }
 
-/// The law's data; `noisy` adds the noise with a seed derived from the law's name.
-pub fn law_data(law: &Law, noisy: bool) -> anyhow::Result<LawData> {
+/// The law's data in `design`; `noisy` adds the noise with a seed derived from the law's name.
+pub fn law_data(law: &Law, noisy: bool, design: Design) -> anyhow::Result<LawData> {
     let train_box = training_box(law);
     let feature_box = vec![law.feature_box; law.params];
-    let mut demos: Vec<Demonstration> = grid(&train_box, levels(law.params))
+    let mut demos: Vec<Demonstration> = grid(&train_box, design.levels(law.params))
         .into_iter()
         .map(|g| demonstration(law, g))
         .collect();
@@ -195,4 +217,27 @@ pub fn relative_far_mse(
     // NaN (a model that fails) is the worst there is.
     let worst = |v: f64| if v.is_nan() { f64::INFINITY } else { v };
     (worst(mse), worst(rel))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use eqln_core::data::Split;
+    use eqln_core::search::edge::{edge_split, vertex_folds};
+
+    #[test]
+    fn the_grid_has_an_edge_and_the_sparse_design_holds_its_vertices_out_in_turn() {
+        for law in crate::laws::all() {
+            let grid = law_data(&law, false, Design::Grid).unwrap().task;
+            let sparse = law_data(&law, true, Design::Sparse).unwrap().task;
+            let count = |t: &Task| t.demos_in(Split::Training).count();
+            assert_eq!(count(&sparse), [3, 4, 8][law.params - 1], "{}", law.name);
+            // Every γ a vertex, but the middle of three on a line.
+            let folds = vertex_folds(&sparse).len();
+            assert_eq!(folds, [2, 4, 8][law.params - 1], "{}", law.name);
+            assert!(edge_split(&sparse).is_none(), "{}", law.name);
+            // The grid: an edge wherever two levels per parameter leave inner γ.
+            assert_eq!(edge_split(&grid).is_some(), law.params < 3, "{}", law.name);
+        }
+    }
 }

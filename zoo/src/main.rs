@@ -2,7 +2,8 @@
 //! half (docs/results.md, "The law zoo").
 //!
 //! `eqln-zoo run --half dev --out zoo-out` runs every law of a half (noise-free and noisy) and
-//! writes one result file per law variant; `eqln-zoo report zoo-out` renders the report and
+//! writes one result file per law variant (`--design sparse`: the fewest demonstrations that
+//! span the training box, which leave no edge); `eqln-zoo report zoo-out` renders the report and
 //! the plot from whatever result files are there, so runs can be split over processes or
 //! machines (`--laws`, `--shard K/N`, GNU parallel) and reported together.
 
@@ -18,6 +19,7 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use eqln_core::search::SearchConfig;
 
+use data::Design;
 use laws::Half;
 use run::{run_law, LawResult, RunOptions};
 
@@ -57,6 +59,12 @@ enum Variant {
     Noisy,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum DesignArg {
+    Grid,
+    Sparse,
+}
+
 /// The laws `quick` runs: one Feynman, one benchmark, one robot skill, all on dev.
 const QUICK_LAWS: [&str; 3] = ["feynman-I.39.1", "keijzer-13", "robot-approach"];
 
@@ -91,6 +99,10 @@ struct RunArgs {
     /// Noise-free only, or noisy only (default: both).
     #[arg(long)]
     variant: Option<Variant>,
+    /// Where the training demonstrations are: the grid (7, 3 × 3 or 2 × 2 × 2), or the sparse
+    /// design's fewest that span the box (3, 2 × 2 or 2 × 2 × 2), which leaves no edge.
+    #[arg(long, value_enum, default_value = "grid")]
+    design: DesignArg,
     /// Seconds of eqln's search per law variant (anytime; default: none).
     #[arg(long)]
     time_budget: Option<f64>,
@@ -160,11 +172,14 @@ fn chosen_laws(
 fn save_and_print(
     out: &Path,
     law: &laws::Law,
-    noisy: bool,
     result: &LawResult,
     model: &eqln_core::model::Model,
 ) -> Result<()> {
-    let stem = format!("{}-{}", law.name, if noisy { "noisy" } else { "clean" });
+    let variant = if result.noisy { "noisy" } else { "clean" };
+    let stem = match result.design {
+        Design::Grid => format!("{}-{variant}", law.name),
+        Design::Sparse => format!("{}-{variant}-sparse", law.name),
+    };
     let file = out.join(format!("{stem}.json"));
     let model_text = model.to_json();
     eqln_core::atomic_file::write_atomically(&out.join(format!("{stem}.model.json")), |w| {
@@ -173,9 +188,13 @@ fn save_and_print(
     let text = serde_json::to_string_pretty(&result)? + "\n";
     eqln_core::atomic_file::write_atomically(&file, |w| w.write_all(text.as_bytes()))?;
     println!(
-        "{:<28} {:<6} {} far {:.1e} (GP {}, MLP {}, Operon {}) {:.0} s",
+        "{:<28} {:<13} {} far {:.1e} (GP {}, MLP {}, Operon {}) {:.0} s",
         law.name,
-        if noisy { "noisy" } else { "clean" },
+        if result.design.is_grid() {
+            variant.to_string()
+        } else {
+            format!("{variant}, sparse")
+        },
         if result.eqln.recovered {
             "recovered"
         } else {
@@ -205,6 +224,7 @@ fn run(args: RunArgs) -> Result<()> {
         laws,
         shard,
         variant,
+        design,
         time_budget,
         quick,
         no_operon,
@@ -266,14 +286,18 @@ fn run(args: RunArgs) -> Result<()> {
         Some(Variant::Noisy) => vec![true],
         None => vec![false, true],
     };
+    let design = match design {
+        DesignArg::Grid => Design::Grid,
+        DesignArg::Sparse => Design::Sparse,
+    };
     for law in &chosen {
         for &noisy in &variants {
             let (mut result, model) =
-                run_law(law, noisy, &opts).with_context(|| format!("law {}", law.name))?;
+                run_law(law, noisy, design, &opts).with_context(|| format!("law {}", law.name))?;
             if let Some(script) = &srbench {
                 result.symbolic = run::srbench_check(&result, law, script)?;
             }
-            save_and_print(out, law, noisy, &result, &model)?;
+            save_and_print(out, law, &result, &model)?;
         }
     }
     Ok(())

@@ -7,6 +7,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 
+use crate::data::Design;
 use crate::laws::Half;
 use crate::run::{LawResult, MethodResult};
 
@@ -97,13 +98,23 @@ fn percent(a: usize, b: usize) -> String {
 }
 
 /// The Markdown report of `results`.
+/// A variant's name in the tables: `clean` (or `noise-free`) or `noisy`, and `, sparse` for
+/// the sparse design.
+fn variant_name(noisy: bool, design: Design, clean: &str) -> String {
+    let noise = if noisy { "noisy" } else { clean };
+    match design {
+        Design::Grid => noise.to_string(),
+        Design::Sparse => format!("{noise}, sparse"),
+    }
+}
+
 /// One summary row: a half's variant.
-fn summary_row(out: &mut String, half: Half, noisy: bool, s: &Summary) {
+fn summary_row(out: &mut String, half: Half, (noisy, design): (bool, Design), s: &Summary) {
     let _ = writeln!(
         out,
         "| {} | {} | {} | {} | {} | {} | {} | {} | {:.0} s / {:.0} s |",
         half.name(),
-        if noisy { "noisy" } else { "noise-free" },
+        variant_name(noisy, design, "noise-free"),
         s.laws,
         percent(s.recovered, s.laws),
         if s.checked == 0 {
@@ -139,7 +150,7 @@ fn law_row(out: &mut String, r: &LawResult) {
         out,
         "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.1} s{} |",
         r.law,
-        if r.noisy { "noisy" } else { "clean" },
+        variant_name(r.noisy, r.design, "clean"),
         if r.expressible { "yes" } else { "no" },
         if r.eqln.recovered { "**yes**" } else { "no" },
         match r.symbolic {
@@ -189,15 +200,17 @@ pub fn render(results: &[LawResult], title: &str) -> String {
     );
     let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|");
     for half in [Half::Dev, Half::Test] {
-        for noisy in [false, true] {
-            let rows: Vec<&LawResult> = results
-                .iter()
-                .filter(|r| r.half == half && r.noisy == noisy)
-                .collect();
-            if rows.is_empty() {
-                continue;
+        for design in [Design::Grid, Design::Sparse] {
+            for noisy in [false, true] {
+                let rows: Vec<&LawResult> = results
+                    .iter()
+                    .filter(|r| r.half == half && r.noisy == noisy && r.design == design)
+                    .collect();
+                if rows.is_empty() {
+                    continue;
+                }
+                summary_row(&mut out, half, (noisy, design), &summary(&rows));
             }
-            summary_row(&mut out, half, noisy, &summary(&rows));
         }
     }
     for half in [Half::Dev, Half::Test] {

@@ -19,7 +19,7 @@ use eqln_reproduce::baselines::mlp::mlp_config;
 use eqln_reproduce::baselines::{Baseline, TrainingData};
 use serde::{Deserialize, Serialize};
 
-use crate::data::{law_data, relative_far_mse, LawData};
+use crate::data::{law_data, relative_far_mse, Design, LawData};
 use crate::laws::{Half, Law, Source};
 
 /// A law counts as recovered when its far MSE relative to the output's variance is at most
@@ -95,6 +95,9 @@ pub struct LawResult {
     pub expressible: bool,
     /// The noisy variant.
     pub noisy: bool,
+    /// Where the training demonstrations are (absent: the grid).
+    #[serde(default, skip_serializing_if = "Design::is_grid")]
+    pub design: Design,
     /// Mean noise variance over outputs (0 noise-free).
     pub noise_variance: f64,
     /// eqln `default`.
@@ -343,10 +346,14 @@ fn run_operon(data: &LawData, script: &Path, seeds: usize, seconds: f64) -> Resu
     })
 }
 
-/// Every method on one law variant.
 /// Every method on one law variant, and eqln's model.
-pub fn run_law(law: &Law, noisy: bool, opts: &RunOptions<'_>) -> Result<(LawResult, Model)> {
-    let data = law_data(law, noisy)?;
+pub fn run_law(
+    law: &Law,
+    noisy: bool,
+    design: Design,
+    opts: &RunOptions<'_>,
+) -> Result<(LawResult, Model)> {
+    let data = law_data(law, noisy, design)?;
     let (eqln, extras, model) = run_eqln(&data, opts)?;
     let gp = if opts.baselines {
         Some(run_gp(&data)?)
@@ -371,6 +378,7 @@ pub fn run_law(law: &Law, noisy: bool, opts: &RunOptions<'_>) -> Result<(LawResu
         formula: law.formula.into(),
         expressible: law.expressible,
         noisy,
+        design,
         noise_variance,
         eqln,
         eqln_extras: extras,
