@@ -57,50 +57,10 @@ pub fn read_demonstrations_from<R: std::io::Read>(
         .headers()
         .map_err(|e| err(Some(1), None, csv_reason(&e)))?
         .clone();
-    let find = |name: &str| -> Result<usize> {
-        let hits: Vec<usize> = header
-            .iter()
-            .enumerate()
-            .filter(|(_, h)| *h == name)
-            .map(|(i, _)| i)
-            .collect();
-        match hits.as_slice() {
-            [i] => Ok(*i),
-            [] => Err(err(
-                Some(1),
-                Some(name),
-                format!(
-                    "no such column; the header has: {}",
-                    header
-                        .iter()
-                        .map(crate::names::shown)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            )),
-            _ => Err(err(
-                Some(1),
-                Some(name),
-                format!("column appears {} times in the header", hits.len()),
-            )),
-        }
-    };
     let problem = |p: RowProblem| err(p.at, p.column.as_deref(), p.reason);
     check_roles(&columns.params, &columns.time, &columns.outputs, Some(1)).map_err(problem)?;
-    let param_idx = columns
-        .params
-        .iter()
-        .map(|c| find(c))
-        .collect::<Result<Vec<_>>>()?;
-    let time_idx = find(&columns.time)?;
-    let out_idx = columns
-        .outputs
-        .iter()
-        .map(|c| find(c))
-        .collect::<Result<Vec<_>>>()?;
-    let demo_idx = columns.demo.as_deref().map(find).transpose()?;
-
-    let mut rows_in = RowGrouping::new(demo_idx.is_some(), &columns.time, "line");
+    let at = ColumnIndices::find(&header, columns, &err)?;
+    let mut rows_in = RowGrouping::new(at.demo.is_some(), &columns.time, "line");
     let mut rows = 0usize;
     for record in reader.records() {
         let record = record.map_err(|e| {
@@ -116,45 +76,129 @@ pub fn read_demonstrations_from<R: std::io::Read>(
                 format!("more than {MAX_ROWS} data rows"),
             ));
         }
-        let cell = |idx: usize| -> Result<f64> {
-            let name = &header[idx];
-            let text = record.get(idx).unwrap_or("");
-            if text.is_empty() {
-                return Err(err(Some(line), Some(name), "missing value".into()));
-            }
-            let v: f64 = text.parse().map_err(|_| {
-                err(
-                    Some(line),
-                    Some(name),
-                    format!("`{}` is not a number", crate::names::shown(text)),
-                )
-            })?;
-            finite(line, name, v, || crate::names::shown(text)).map_err(problem)
+        let row = Row {
+            record: &record,
+            header: &header,
+            line,
         };
-        let gamma = param_idx
-            .iter()
-            .map(|&i| cell(i))
-            .collect::<Result<Vec<_>>>()?;
-        let t = cell(time_idx)?;
-        let values = out_idx
-            .iter()
-            .map(|&i| cell(i))
-            .collect::<Result<Vec<_>>>()?;
-        let name = match demo_idx {
-            Some(i) => {
-                let name = record.get(i).unwrap_or("");
-                if name.is_empty() {
-                    return Err(err(Some(line), Some(&header[i]), "missing value".into()));
-                }
-                Some(name)
-            }
-            None => None,
+        let cells = |idx: &[usize]| -> Result<Vec<f64>> {
+            idx.iter().map(|&i| row.cell(i, &err)).collect()
         };
+        let gamma = cells(&at.params)?;
+        let t = row.cell(at.time, &err)?;
+        let values = cells(&at.outputs)?;
+        let name = at.demo.map(|i| row.name(i, &err)).transpose()?;
         rows_in
             .push(line, name, &gamma, t, &values)
             .map_err(problem)?;
     }
     rows_in.finish().map_err(problem)
+}
+
+/// How [`read_demonstrations_from`] builds an error: line, column, reason.
+type ErrorAt<'a> = &'a dyn Fn(Option<u64>, Option<&str>, String) -> Error;
+
+/// Where each role's columns are in the header.
+struct ColumnIndices {
+    params: Vec<usize>,
+    time: usize,
+    outputs: Vec<usize>,
+    demo: Option<usize>,
+}
+
+impl ColumnIndices {
+    /// The header positions of `columns`, each of which must appear exactly once.
+    fn find(
+        header: &csv::StringRecord,
+        columns: &CsvColumns,
+        err: ErrorAt<'_>,
+    ) -> Result<ColumnIndices> {
+        let find = |name: &str| column_index(header, name, err);
+        Ok(ColumnIndices {
+            params: columns
+                .params
+                .iter()
+                .map(|c| find(c))
+                .collect::<Result<Vec<_>>>()?,
+            time: find(&columns.time)?,
+            outputs: columns
+                .outputs
+                .iter()
+                .map(|c| find(c))
+                .collect::<Result<Vec<_>>>()?,
+            demo: columns.demo.as_deref().map(find).transpose()?,
+        })
+    }
+}
+
+/// The position of `name` in the header, which must hold it exactly once.
+fn column_index(header: &csv::StringRecord, name: &str, err: ErrorAt<'_>) -> Result<usize> {
+    let hits: Vec<usize> = header
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| *h == name)
+        .map(|(i, _)| i)
+        .collect();
+    match hits.as_slice() {
+        [i] => Ok(*i),
+        [] => Err(err(
+            Some(1),
+            Some(name),
+            format!(
+                "no such column; the header has: {}",
+                header
+                    .iter()
+                    .map(crate::names::shown)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        )),
+        _ => Err(err(
+            Some(1),
+            Some(name),
+            format!("column appears {} times in the header", hits.len()),
+        )),
+    }
+}
+
+/// One data row, with what its errors name.
+struct Row<'a> {
+    record: &'a csv::StringRecord,
+    header: &'a csv::StringRecord,
+    line: u64,
+}
+
+impl<'a> Row<'a> {
+    /// The finite number in column `idx`.
+    fn cell(&self, idx: usize, err: ErrorAt<'_>) -> Result<f64> {
+        let name = &self.header[idx];
+        let text = self.record.get(idx).unwrap_or("");
+        if text.is_empty() {
+            return Err(err(Some(self.line), Some(name), "missing value".into()));
+        }
+        let v: f64 = text.parse().map_err(|_| {
+            err(
+                Some(self.line),
+                Some(name),
+                format!("`{}` is not a number", crate::names::shown(text)),
+            )
+        })?;
+        finite(self.line, name, v, || crate::names::shown(text))
+            .map_err(|p| err(p.at, p.column.as_deref(), p.reason))
+    }
+
+    /// The non-empty demonstration name in column `idx`.
+    fn name(&self, idx: usize, err: ErrorAt<'_>) -> Result<&'a str> {
+        let name = self.record.get(idx).unwrap_or("");
+        if name.is_empty() {
+            return Err(err(
+                Some(self.line),
+                Some(&self.header[idx]),
+                "missing value".into(),
+            ));
+        }
+        Ok(name)
+    }
 }
 
 fn csv_reason(e: &csv::Error) -> String {
