@@ -29,6 +29,7 @@ pub mod literal;
 pub mod lower;
 pub mod macro_input;
 pub mod options;
+pub mod outline;
 pub mod range;
 pub mod reserved;
 pub mod runtime;

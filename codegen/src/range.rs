@@ -18,6 +18,7 @@ use eqln_core::expr::Func;
 
 use crate::lower::{lower, Join, Lowered, Term};
 use crate::options::Precision;
+use crate::outline::ORDERS;
 use crate::schedule::{Function, Op, Operand, Plan};
 
 /// Most interval operations one proof performs: the grid of sub-boxes gets coarser for larger
@@ -199,12 +200,12 @@ fn check_cell(plan: &Plan, cell: &[Interval], arith: Arithmetic) -> Result<(), O
         .map_err(at("traj"))?;
     let (gamma, t) = inputs.split_at(plan.params);
     let t = t.first().copied().unwrap_or([0.0, 0.0]);
-    for (f, name) in plan.direct.iter().zip(["traj", "traj_dt", "traj_dt2"]) {
-        run(f, gamma, t, &[], arith).map_err(at(name))?;
+    for (f, order) in plan.direct.iter().zip(ORDERS) {
+        run(f, gamma, t, &[], arith).map_err(at(order.generic))?;
     }
     let state = run(&plan.init, gamma, t, &[], arith).map_err(at("init"))?;
-    for (f, name) in plan.staged.iter().zip(["eval", "eval_dt", "eval_dt2"]) {
-        run(f, gamma, t, &state, arith).map_err(at(name))?;
+    for (f, order) in plan.staged.iter().zip(ORDERS) {
+        run(f, gamma, t, &state, arith).map_err(at(order.eval))?;
     }
     Ok(())
 }

@@ -13,6 +13,7 @@
 //! prefix). Every derived identifier is checked against the same lists.
 
 use crate::error::CodegenError;
+use crate::outline::DERIVED_SUFFIXES;
 
 /// Most characters of a function name.
 pub const MAX_FUNCTION_NAME: usize = 64;
@@ -463,22 +464,10 @@ pub fn struct_name(name: &str) -> String {
 /// Every identifier the backends derive from `name`: the functions and tables of both
 /// languages, the C state type, and the Rust struct.
 fn derived(name: &str) -> Vec<String> {
-    let suffixes = [
-        "",
-        "_dt",
-        "_dt2",
-        "_state",
-        "_init",
-        "_eval",
-        "_eval_dt",
-        "_eval_dt2",
-        "_training_box",
-        "_feature_box",
-        "_time",
-        "_workspace",
-        "_in_training_domain",
-    ];
-    let mut all: Vec<String> = suffixes.iter().map(|s| format!("{name}{s}")).collect();
+    let mut all: Vec<String> = DERIVED_SUFFIXES
+        .iter()
+        .map(|s| format!("{name}{s}"))
+        .collect();
     all.push(struct_name(name));
     all
 }

@@ -13,6 +13,7 @@ use crate::backend::{Backend, Exported};
 use crate::error::CodegenError;
 use crate::escape::{c_comment, c_header_name};
 use crate::options::{MathLib, Precision, ValidOptions};
+use crate::outline::ORDERS;
 use crate::runtime::{builtin_sections, needed};
 use crate::schedule::{Function, Operand, Plan};
 use syntax::CSyntax;
@@ -20,9 +21,6 @@ use writer::{CWriter, Storage};
 
 const BUILTIN_F64: &str = include_str!("../math/builtin_f64.c");
 const BUILTIN_F32: &str = include_str!("../math/builtin_f32.c");
-
-/// Suffixes of the direct functions and of the `eval` functions, by derivative order.
-const ORDERS: [&str; 3] = ["", "_dt", "_dt2"];
 
 /// The generated C: a header and, unless header-only, a source file.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -59,14 +57,15 @@ impl Prototypes {
         Prototypes {
             direct: ORDERS[..plan.direct.len()]
                 .iter()
-                .map(|o| format!("void {name}{o}({gamma}, {ty} t, {ty} out[{dim}])"))
+                .map(|o| format!("void {}({gamma}, {ty} t, {ty} out[{dim}])", o.direct(name)))
                 .collect(),
             init: format!("void {name}_init({name}_state *state, {gamma})"),
             staged: ORDERS[..plan.staged.len()]
                 .iter()
                 .map(|o| {
                     format!(
-                        "void {name}_eval{o}(const {name}_state *state, {ty} t, {ty} out[{dim}])"
+                        "void {name}_{}(const {name}_state *state, {ty} t, {ty} out[{dim}])",
+                        o.eval
                     )
                 })
                 .collect(),
@@ -175,19 +174,8 @@ fn definitions(
     storage: Storage,
 ) -> Result<(), CodegenError> {
     let name = &p.opts.name;
-    let what = [
-        "",
-        "First time derivative of ",
-        "Second time derivative of ",
-    ];
     for (order, f) in plan.direct.iter().enumerate() {
-        let comment = match order {
-            0 => String::new(),
-            _ => format!(
-                "{}{name} (exact, by symbolic differentiation).",
-                what[order]
-            ),
-        };
+        let comment = ORDERS[order].derivative_doc(name).unwrap_or_default();
         let head = (comment.as_str(), storage, protos.direct[order].as_str());
         function(w, p, head, (f, "gamma", order))?;
     }
@@ -205,8 +193,8 @@ fn definitions(
     })?;
     for (order, f) in plan.staged.iter().enumerate() {
         let comment = format!(
-            "{name}{} at time t for the gamma given to {name}_init.",
-            ORDERS[order]
+            "{} at time t for the gamma given to {name}_init.",
+            ORDERS[order].direct(name)
         );
         let head = (comment.as_str(), storage, protos.staged[order].as_str());
         function(w, p, head, (f, "state", order))?;

@@ -16,6 +16,7 @@ use crate::backend::{Backend, Exported};
 use crate::error::CodegenError;
 use crate::escape::rust_doc;
 use crate::options::{struct_name, MathLib, Precision, ValidOptions};
+use crate::outline::ORDERS;
 use crate::runtime::{builtin_sections, needed};
 use crate::schedule::{Operand, Plan};
 use syntax::RustSyntax;
@@ -26,41 +27,68 @@ const BUILTIN_F32: &str = include_str!("../math/builtin_f32.rs");
 /// Items and trailing built-in math text of the generated file.
 fn items(plan: &Plan, opts: &ValidOptions) -> Result<Parts, CodegenError> {
     let p = RustSyntax::new(opts);
+    let strukt = Ident::new(&struct_name(&opts.name), Span::call_site());
+    let mut out = direct_functions(&p, plan, opts, &strukt)?;
+    out.extend(partially_evaluated(&p, plan, opts, &strukt)?);
+    let consts = support::constants(&p, plan, &strukt)?;
+    let needs = needed(plan, opts.math);
+    let helpers = support::helpers(&p, &needs);
+    let math = match (opts.math, opts.precision) {
+        (MathLib::Std, _) => String::new(),
+        (MathLib::Builtin, Precision::F64) => {
+            builtin_sections(BUILTIN_F64, "// eqln:section", &needs)
+        }
+        (MathLib::Builtin, Precision::F32) => {
+            builtin_sections(BUILTIN_F32, "// eqln:section", &needs)
+        }
+    };
+    Ok(Parts {
+        items: out,
+        consts,
+        helpers,
+        math,
+    })
+}
+
+/// What every output of a function of derivative order `order` passes through: with `clamp`,
+/// the function itself saturates at the workspace and its derivatives are finite.
+type Wrap<'a> = Option<Box<dyn Fn(usize, TokenStream) -> TokenStream + 'a>>;
+
+fn wrap_for<'a>(opts: &ValidOptions, order: usize, strukt: &'a Ident) -> Wrap<'a> {
+    match (opts.clamp, order) {
+        (false, _) => None,
+        (true, 0) => Some(Box::new(move |i: usize, e: TokenStream| {
+            let i = Literal::usize_unsuffixed(i);
+            quote!(eqln_saturate(#e, #strukt::WORKSPACE[#i]))
+        })),
+        (true, _) => Some(Box::new(
+            |_: usize, e: TokenStream| quote!(eqln_finite_or_zero(#e)),
+        )),
+    }
+}
+
+/// `traj`, `traj_dt`, `traj_dt2`: each output as a function of `gamma` and `t`.
+fn direct_functions(
+    p: &RustSyntax,
+    plan: &Plan,
+    opts: &ValidOptions,
+    strukt: &Ident,
+) -> Result<TokenStream, CodegenError> {
     let ty = &p.ty;
     let n = Literal::usize_unsuffixed(plan.params);
     let dim = Literal::usize_unsuffixed(plan.outputs());
-    let k = Literal::usize_unsuffixed(plan.state_len());
-    let strukt = Ident::new(&struct_name(&opts.name), Span::call_site());
-    let suffixes = ["", "_dt", "_dt2"];
-    let what = ["", "First time derivative of", "Second time derivative of"];
-
-    let saturate = |i: usize, e: TokenStream| {
-        let i = Literal::usize_unsuffixed(i);
-        quote!(eqln_saturate(#e, #strukt::WORKSPACE[#i]))
-    };
-    let finite = |_: usize, e: TokenStream| quote!(eqln_finite_or_zero(#e));
-    // Outputs pass through a clamp helper with `clamp`: saturated values, finite derivatives.
-    let wrap_for = |order: usize| -> Option<&dyn Fn(usize, TokenStream) -> TokenStream> {
-        match (opts.clamp, order) {
-            (false, _) => None,
-            (true, 0) => Some(&saturate),
-            (true, _) => Some(&finite),
-        }
-    };
-
     let mut out = TokenStream::new();
     for (order, f) in plan.direct.iter().enumerate() {
-        let fname = Ident::new(
-            &format!("{}{}", opts.name, suffixes[order]),
-            Span::call_site(),
-        );
-        let body = p.body(f, wrap_for(order))?;
+        let fname = Ident::new(&ORDERS[order].direct(&opts.name), Span::call_site());
+        let body = p.body(f, wrap_for(opts, order, strukt).as_deref())?;
         let unused_gamma =
             (!f.reads(|o| matches!(o, Operand::Param(_)))).then(|| quote!(let _ = gamma;));
         let unused_t = (!f.reads(|o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
-        let doc: Vec<String> = if order == 0 {
+        let doc: Vec<String> = match ORDERS[order].derivative_doc(&format!("[`{}`]", opts.name)) {
+            Some(sentence) => vec![format!(" {sentence}")],
             // The doc lines hold the model's names and file name: untrusted text.
-            opts.doc
+            None => opts
+                .doc
                 .iter()
                 .map(|l| {
                     if l.is_empty() {
@@ -69,12 +97,7 @@ fn items(plan: &Plan, opts: &ValidOptions) -> Result<Parts, CodegenError> {
                         format!(" {}", rust_doc(l))
                     }
                 })
-                .collect()
-        } else {
-            vec![format!(
-                " {} [`{}`] (exact, by symbolic differentiation).",
-                what[order], opts.name
-            )]
+                .collect(),
         };
         out.extend(quote! {
             #(#[doc = #doc])*
@@ -88,8 +111,21 @@ fn items(plan: &Plan, opts: &ValidOptions) -> Result<Parts, CodegenError> {
             }
         });
     }
+    Ok(out)
+}
 
-    // The partially evaluated form.
+/// The struct that holds what does not depend on time, with `new`, the `eval`s and the
+/// training-domain check.
+fn partially_evaluated(
+    p: &RustSyntax,
+    plan: &Plan,
+    opts: &ValidOptions,
+    strukt: &Ident,
+) -> Result<TokenStream, CodegenError> {
+    let ty = &p.ty;
+    let n = Literal::usize_unsuffixed(plan.params);
+    let dim = Literal::usize_unsuffixed(plan.outputs());
+    let k = Literal::usize_unsuffixed(plan.state_len());
     let init_body = {
         let lines = p.statements(&plan.init)?;
         let outs = plan
@@ -103,23 +139,14 @@ fn items(plan: &Plan, opts: &ValidOptions) -> Result<Parts, CodegenError> {
         quote!(#unused #(#lines)* let state = [#(#outs),*]; Self { state })
     };
     let mut methods = Vec::new();
-    let eval_names = ["eval", "eval_dt", "eval_dt2"];
-    let eval_docs = [
-        format!(" [`{}`] at time `t` for this struct's `gamma`.", opts.name),
-        format!(
-            " [`{}_dt`] at time `t` for this struct's `gamma`.",
-            opts.name
-        ),
-        format!(
-            " [`{}_dt2`] at time `t` for this struct's `gamma`.",
-            opts.name
-        ),
-    ];
     for (order, f) in plan.staged.iter().enumerate() {
-        let m = Ident::new(eval_names[order], Span::call_site());
-        let body = p.body(f, wrap_for(order))?;
+        let m = Ident::new(ORDERS[order].eval, Span::call_site());
+        let body = p.body(f, wrap_for(opts, order, strukt).as_deref())?;
         let unused_t = (!f.reads(|o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
-        let doc = &eval_docs[order];
+        let doc = format!(
+            " [`{}`] at time `t` for this struct's `gamma`.",
+            ORDERS[order].direct(&opts.name)
+        );
         methods.push(quote! {
             #[doc = #doc]
             #[inline]
@@ -130,7 +157,6 @@ fn items(plan: &Plan, opts: &ValidOptions) -> Result<Parts, CodegenError> {
             }
         });
     }
-    let consts = support::constants(&p, plan, &strukt)?;
     let struct_doc = [
         format!(
             " [`{}`] partially evaluated on a fixed `gamma`: [`{}::new`] computes every",
@@ -139,7 +165,7 @@ fn items(plan: &Plan, opts: &ValidOptions) -> Result<Parts, CodegenError> {
         " sub-expression that does not depend on time once, so that `eval` computes only".into(),
         " what does (the 1 kHz loop where gamma is fixed for a whole motion).".into(),
     ];
-    out.extend(quote! {
+    Ok(quote! {
         #(#[doc = #struct_doc])*
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct #strukt {
@@ -170,23 +196,6 @@ fn items(plan: &Plan, opts: &ValidOptions) -> Result<Parts, CodegenError> {
 
             #(#methods)*
         }
-    });
-    let needs = needed(plan, opts.math);
-    let helpers = support::helpers(&p, &needs);
-    let math = match (opts.math, opts.precision) {
-        (MathLib::Std, _) => String::new(),
-        (MathLib::Builtin, Precision::F64) => {
-            builtin_sections(BUILTIN_F64, "// eqln:section", &needs)
-        }
-        (MathLib::Builtin, Precision::F32) => {
-            builtin_sections(BUILTIN_F32, "// eqln:section", &needs)
-        }
-    };
-    Ok(Parts {
-        items: out,
-        consts,
-        helpers,
-        math,
     })
 }
 
