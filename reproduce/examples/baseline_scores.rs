@@ -10,27 +10,90 @@ use eqln_core::evaluate;
 use eqln_reproduce::baselines::cnmp::{Cnmp, CnmpConfig};
 use eqln_reproduce::baselines::gmr::{Gmr, GmrConfig};
 use eqln_reproduce::baselines::gp::{Gp, GpConfig};
-use eqln_reproduce::baselines::tpgmm::{FramedDemonstration, TpGmm, TpGmmConfig};
-use eqln_reproduce::baselines::{Baseline, TrainingData};
+use eqln_reproduce::baselines::tpgmm::{FramedConfig, FramedTpGmm, TpGmmConfig};
+use eqln_reproduce::baselines::{Baseline, Predictor, TrainingData};
 
-/// The mean over `split`'s demonstrations of each one's MSE under `predict`.
-fn mse(task: &Task, split: Split, predict: &dyn Fn(&[f64]) -> Vec<f64>) -> f64 {
+/// The mean over `split`'s demonstrations of each one's MSE under `rival`.
+fn mse(task: &Task, split: Split, rival: &dyn Predictor) -> f64 {
     let per_demo: Vec<f64> = task
         .demos_in(split)
-        .map(|(_, demo)| {
-            let pred: Vec<f64> = demo
-                .time
-                .iter()
-                .flat_map(|&t| {
-                    let mut x = demo.gamma.clone();
-                    x.push(t);
-                    predict(&x)
-                })
-                .collect();
-            evaluate::mse(&pred, &demo.values)
-        })
+        .map(|(_, demo)| evaluate::mse(&rival.predict_demo(demo), &demo.values))
         .collect();
     per_demo.iter().sum::<f64>() / per_demo.len().max(1) as f64
+}
+
+/// `TASK METHOD training … extrapolation …`, and what follows.
+fn line(task: &Task, method: &str, rival: &dyn Predictor, tail: &str) {
+    println!(
+        "{:5} {method} training {:.15e}  extrapolation {:.15e}{tail}",
+        task.name,
+        mse(task, Split::Training, rival),
+        mse(task, Split::Extrapolation, rival)
+    );
+}
+
+fn gp(task: &Task, data: &TrainingData<'_>) {
+    match Gp::fit(data, &GpConfig::default()) {
+        Ok(gp) => line(
+            task,
+            "GP ",
+            &gp,
+            &format!("  log likelihood {:.15e}", gp.log_likelihood()),
+        ),
+        Err(e) => println!("{:5} GP  failed: {e}", task.name),
+    }
+}
+
+fn gmr(task: &Task, data: &TrainingData<'_>) {
+    match Gmr::fit(data, &GmrConfig::default()) {
+        Ok(gmr) => line(task, "GMR", &gmr, ""),
+        Err(e) => println!("{:5} GMR failed: {e}", task.name),
+    }
+}
+
+fn tp_gmm(task: &Task, data: &TrainingData<'_>, kind: BuiltinTask) {
+    let Some(frames) = kind.tp_gmm_frames() else {
+        return;
+    };
+    let start = std::time::Instant::now();
+    let config = FramedConfig {
+        frames,
+        mixture: TpGmmConfig::default(),
+    };
+    match FramedTpGmm::fit(data, &config) {
+        Ok(model) => {
+            let tail = format!(
+                "  ({} EM steps, {:.1} s)",
+                model.model.iterations(),
+                start.elapsed().as_secs_f64()
+            );
+            line(task, "TP-GMM", &model, &tail);
+        }
+        Err(e) => println!("{:5} TP-GMM failed: {e}", task.name),
+    }
+}
+
+fn cnmp(task: &Task, data: &TrainingData<'_>, steps: usize, targets: Option<usize>) {
+    let start = std::time::Instant::now();
+    let mut config = CnmpConfig::paper_network(steps);
+    config.targets = targets.unwrap_or(config.targets);
+    match Cnmp::fit(data, &config) {
+        Ok(model) => {
+            let curve = model.loss_curve();
+            let losses: Vec<String> = curve
+                .iter()
+                .step_by((curve.len() / 10).max(1))
+                .map(|p| format!("{}:{:.3}", p.step, p.loss))
+                .collect();
+            let tail = format!(
+                "  ({steps} steps, {:.1} s; loss {})",
+                start.elapsed().as_secs_f64(),
+                losses.join(" ")
+            );
+            line(task, "CNMP", &model, &tail);
+        }
+        Err(e) => println!("{:5} CNMP failed: {e}", task.name),
+    }
 }
 
 fn main() {
@@ -45,96 +108,12 @@ fn main() {
             continue;
         }
         let task = kind.task();
-        let (x, y) = task.rows(Split::Training);
-        match Gp::fit_rows(&x, &y, &GpConfig::default()) {
-            Ok(gp) => {
-                let f = |q: &[f64]| gp.predict(q);
-                println!(
-                    "{:5} GP  training {:.15e}  extrapolation {:.15e}  log likelihood {:.15e}",
-                    kind.name(),
-                    mse(&task, Split::Training, &f),
-                    mse(&task, Split::Extrapolation, &f),
-                    gp.log_likelihood()
-                );
-            }
-            Err(e) => println!("{:5} GP  failed: {e}", kind.name()),
-        }
-        let gmr = Gmr::fit_rows(&x, &y, &GmrConfig::default());
-        let f = |q: &[f64]| gmr.predict(q);
-        println!(
-            "{:5} GMR training {:.15e}  extrapolation {:.15e}",
-            kind.name(),
-            mse(&task, Split::Training, &f),
-            mse(&task, Split::Extrapolation, &f)
-        );
-        if let Some(points) = kind.tp_gmm_frames() {
-            let outputs = task.outputs.len();
-            let framed: Vec<FramedDemonstration> = task
-                .demos_in(Split::Training)
-                .filter_map(|(_, demo)| FramedDemonstration::new(demo, &points, outputs))
-                .collect();
-            let start = std::time::Instant::now();
-            match TpGmm::fit_framed(&framed, outputs, TpGmmConfig::default()) {
-                Ok(model) => {
-                    let score = |split| {
-                        let per: Vec<f64> = task
-                            .demos_in(split)
-                            .map(|(_, demo)| {
-                                let pred = model.reproduce_demo(&points, demo).unwrap_or_default();
-                                evaluate::mse(&pred, &demo.values)
-                            })
-                            .collect();
-                        per.iter().sum::<f64>() / per.len().max(1) as f64
-                    };
-                    println!(
-                        "{:5} TP-GMM training {:.15e}  extrapolation {:.15e}  ({} EM steps, {:.1} s)",
-                        kind.name(),
-                        score(Split::Training),
-                        score(Split::Extrapolation),
-                        model.iterations(),
-                        start.elapsed().as_secs_f64()
-                    );
-                }
-                Err(e) => println!("{:5} TP-GMM failed: {e}", kind.name()),
-            }
-        }
+        let data = TrainingData::of(&task);
+        gp(&task, &data);
+        gmr(&task, &data);
+        tp_gmm(&task, &data, kind);
         if cnmp_steps > 0 {
-            let outputs = task.outputs.len();
-            let data = TrainingData::of(&task);
-            let start = std::time::Instant::now();
-            let mut config = CnmpConfig::paper_network(cnmp_steps);
-            config.targets = targets.unwrap_or(config.targets);
-            match Cnmp::fit(&data, &config) {
-                Ok(model) => {
-                    let score = |split| {
-                        let per: Vec<f64> = task
-                            .demos_in(split)
-                            .map(|(_, d)| {
-                                let start = [(d.time[0], d.value(0, outputs))];
-                                let pred =
-                                    model.predict(&start, &d.gamma, &d.time).unwrap_or_default();
-                                evaluate::mse(&pred, &d.values)
-                            })
-                            .collect();
-                        per.iter().sum::<f64>() / per.len().max(1) as f64
-                    };
-                    let curve = model.loss_curve();
-                    let tail: Vec<String> = curve
-                        .iter()
-                        .step_by((curve.len() / 10).max(1))
-                        .map(|p| format!("{}:{:.3}", p.step, p.loss))
-                        .collect();
-                    println!(
-                        "{:5} CNMP training {:.15e}  extrapolation {:.15e}  ({cnmp_steps} steps, {:.1} s; loss {})",
-                        kind.name(),
-                        score(Split::Training),
-                        score(Split::Extrapolation),
-                        start.elapsed().as_secs_f64(),
-                        tail.join(" ")
-                    );
-                }
-                Err(e) => println!("{:5} CNMP failed: {e}", kind.name()),
-            }
+            cnmp(&task, &data, cnmp_steps, targets);
         }
     }
 }
