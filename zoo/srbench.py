@@ -40,7 +40,13 @@ def snapped(expr):
         if abs(float(f)) < tol:
             table[f] = sp.Integer(0)
         else:
-            table[f] = sp.nsimplify(f, [sp.pi, sp.E], tolerance=tol, rational=False)
+            try:
+                table[f] = sp.nsimplify(f, [sp.pi, sp.E], tolerance=tol, rational=False)
+            except (AssertionError, ValueError, ZeroDivisionError, OverflowError):
+                # mpmath's identification gives up on some floats (it asserts a non-zero
+                # tolerance); such a constant stays as computed, which can only make the
+                # check stricter.
+                pass
     return expr.xreplace(table)
 
 

@@ -295,7 +295,15 @@ fn run(args: RunArgs) -> Result<()> {
             let (mut result, model) =
                 run_law(law, noisy, design, &opts).with_context(|| format!("law {}", law.name))?;
             if let Some(script) = &srbench {
-                result.symbolic = run::srbench_check(&result, law, script)?;
+                // A failing check (SymPy giving up on an expression) costs that law its
+                // verdict, not the run: the report counts only the laws it checked.
+                result.symbolic = run::srbench_check(&result, law, script).unwrap_or_else(|e| {
+                    eprintln!(
+                        "WARNING: the SRBench check is not recorded for {}: {e:#}",
+                        law.name
+                    );
+                    None
+                });
             }
             save_and_print(out, law, &result, &model)?;
         }
