@@ -140,18 +140,14 @@ pub enum Fitted {
 }
 
 impl Fitted {
-    /// Predictions for every time step of `demo` (`outputs` values each), flattened like its
-    /// values. TP-GMM reads the demonstration's frames and CNMP its start point, as in the
-    /// paper; a demonstration without them gets NaN.
-    pub fn predict_demo(&self, demo: &Demonstration, outputs: usize) -> Vec<f64> {
+    /// Predictions for every time step of `demo`, flattened like its values. TP-GMM reads the
+    /// demonstration's frames and CNMP its start point, as in the paper; a demonstration
+    /// without them gets NaN.
+    pub fn predict_demo(&self, demo: &Demonstration) -> Vec<f64> {
         let network = |m: &Model, gamma: &[f64]| -> Vec<f64> {
             demo.time
                 .iter()
-                .flat_map(|&t| {
-                    let y = m.predict(gamma, t);
-                    debug_assert_eq!(y.len(), outputs);
-                    y
-                })
+                .flat_map(|&t| m.predict(gamma, t))
                 .collect()
         };
         match self {

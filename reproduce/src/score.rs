@@ -99,10 +99,7 @@ pub fn score(
     cases: &[Case],
     outputs: usize,
 ) -> Scored {
-    let predictions: Vec<Vec<f64>> = cases
-        .iter()
-        .map(|c| fitted.predict_demo(&c.demo, outputs))
-        .collect();
+    let predictions: Vec<Vec<f64>> = cases.iter().map(|c| fitted.predict_demo(&c.demo)).collect();
     let mse = cases
         .iter()
         .zip(&predictions)

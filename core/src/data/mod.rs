@@ -14,4 +14,4 @@ pub use builtin::{BuiltinTask, NetworkPreset};
 pub use frames::FramePoint;
 pub use given::{task_from_demonstrations, GivenBoxes};
 pub use samples::Samples;
-pub use task::{Demonstration, Split, Task};
+pub use task::{rows_of, Demonstration, Split, Task};

@@ -196,16 +196,25 @@ impl Task {
     /// Every sample of one split as a regression row: inputs `[gamma…, t]` and the outputs
     /// (what the baselines fit).
     pub fn rows(&self, split: Split) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-        let d = self.outputs.len();
-        let (mut x, mut y) = (Vec::new(), Vec::new());
-        for (_, demo) in self.demos_in(split) {
-            for (i, &t) in demo.time.iter().enumerate() {
-                let mut row = demo.gamma.clone();
-                row.push(t);
-                x.push(row);
-                y.push(demo.values[i * d..(i + 1) * d].to_vec());
-            }
-        }
-        (x, y)
+        rows_of(self.demos_in(split).map(|(_, d)| d), self.outputs.len())
     }
+}
+
+/// Every sample of `demos` (each with `outputs` outputs) as a regression row: inputs
+/// `[gamma…, t]` and the outputs, demonstration after demonstration.
+pub fn rows_of<'a>(
+    demos: impl IntoIterator<Item = &'a Demonstration>,
+    outputs: usize,
+) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let d = outputs;
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for demo in demos {
+        for (i, &t) in demo.time.iter().enumerate() {
+            let mut row = demo.gamma.clone();
+            row.push(t);
+            x.push(row);
+            y.push(demo.values[i * d..(i + 1) * d].to_vec());
+        }
+    }
+    (x, y)
 }

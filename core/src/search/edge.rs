@@ -117,6 +117,12 @@ struct Hull {
 }
 
 impl Hull {
+    /// Whether holding out every vertex leaves the `n + 1` distinct γ that span `n`
+    /// parameters.
+    fn has_edge(&self, n: usize) -> bool {
+        self.groups.len() - self.vertices.len() > n
+    }
+
     fn of(task: &Task) -> Hull {
         let boxes = &task.domain.training_box;
         let scaled = |g: &[f64]| -> Vec<f64> {
@@ -158,7 +164,7 @@ pub fn edge_split(task: &Task) -> Option<EdgeSplit> {
         return None;
     }
     let hull = Hull::of(task);
-    if hull.groups.len() - hull.vertices.len() < n + 1 {
+    if !hull.has_edge(n) {
         return None;
     }
     let mut split = EdgeSplit {
@@ -188,11 +194,11 @@ pub const MAX_VERTEX_FOLDS: usize = 8;
 /// [`MAX_VERTEX_FOLDS`], spread evenly over the vertices.
 pub fn vertex_folds(task: &Task) -> Vec<Vec<usize>> {
     let n = task.params.len();
-    if n == 0 || edge_split(task).is_some() {
+    if n == 0 {
         return Vec::new();
     }
     let hull = Hull::of(task);
-    if hull.groups.len() < n + 2 {
+    if hull.has_edge(n) || hull.groups.len() < n + 2 {
         return Vec::new();
     }
     let v = hull.vertices.len();

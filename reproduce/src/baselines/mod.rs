@@ -12,7 +12,7 @@ pub mod gp;
 pub mod mlp;
 pub mod tpgmm;
 
-use eqln_core::data::{Demonstration, Split, Task};
+use eqln_core::data::{rows_of, Demonstration, Split, Task};
 use eqln_core::Result;
 
 /// What a rival is fitted to: a task's training demonstrations.
@@ -35,17 +35,7 @@ impl<'a> TrainingData<'a> {
 
     /// One `[γ, t] → outputs` row per time step, demonstration after demonstration.
     pub fn rows(&self) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-        let d = self.outputs;
-        let (mut x, mut y) = (Vec::new(), Vec::new());
-        for demo in &self.demos {
-            for (i, &t) in demo.time.iter().enumerate() {
-                let mut row = demo.gamma.clone();
-                row.push(t);
-                x.push(row);
-                y.push(demo.values[i * d..(i + 1) * d].to_vec());
-            }
-        }
-        (x, y)
+        rows_of(self.demos.iter().copied(), self.outputs)
     }
 }
 
