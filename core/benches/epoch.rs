@@ -10,13 +10,13 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use eqln_core::data::{BuiltinTask, Samples};
-use eqln_core::train::{Preset, TrainConfig, TrainData, Trainer};
+use eqln_core::train::{TrainConfig, TrainData, Trainer};
 
 fn bench_task(c: &mut Criterion, kind: BuiltinTask) {
     let task = kind.task();
-    let mut config = TrainConfig::for_task(Preset::Paper, kind);
+    let mut config = TrainConfig::paper_for_task(kind);
     // A very long schedule keeps every measured epoch in the phase we ask for.
-    config.epochs = 1 << 40;
+    config.schedule.epochs = 1 << 40;
     let columns: Vec<usize> = (0..task.outputs.len()).collect();
     let (fit, holdout) = Samples::training_split(&task, &columns, 0);
     let data = TrainData {
@@ -31,7 +31,7 @@ fn bench_task(c: &mut Criterion, kind: BuiltinTask) {
     let mut trainer = Trainer::new(&data, &config, 0);
     group.bench_function("phase1", |b| b.iter(|| trainer.epoch()));
     let mut phase2 = config.clone();
-    phase2.phase_ends = [0.0, 1.0];
+    phase2.schedule.phase_ends = [0.0, 1.0];
     let mut trainer = Trainer::new(&data, &phase2, 0);
     group.bench_function("phase2_l1", |b| b.iter(|| trainer.epoch()));
     group.finish();

@@ -18,10 +18,51 @@ pub fn json_patched<T: Serialize + DeserializeOwned>(value: T, text: &str) -> Re
     if !patch.is_object() {
         return Err(bad("expected a JSON object of configuration keys".into()));
     }
-    let mut base = serde_json::to_value(&value).map_err(|e| bad(e.to_string()))?;
-    merge_json(&mut base, patch);
-    serde_path_to_error::deserialize(base)
-        .map_err(|e| bad(format!("at {}: {}", e.path(), e.inner())))
+    let base = serde_json::to_value(&value).map_err(|e| bad(e.to_string()))?;
+    let mut merged = base.clone();
+    merge_json(&mut merged, patch.clone());
+    serde_path_to_error::deserialize::<_, T>(merged).map_err(|e| {
+        let path = e.path().to_string();
+        let path = if path == "." {
+            // Keys of a flattened part (a configuration's schedule) reach serde without their
+            // path: the culprit is the first patch key that fails alone.
+            culprit::<T>(&base, &patch, "").unwrap_or(path)
+        } else {
+            path
+        };
+        bad(format!("at {path}: {}", e.inner()))
+    })
+}
+
+/// The dotted path of the first key of `patch` that, merged alone over `base`, makes it fail
+/// to read as a `T` (descending into objects); `None` if none fails alone.
+fn culprit<T: DeserializeOwned>(
+    base: &serde_json::Value,
+    patch: &serde_json::Value,
+    prefix: &str,
+) -> Option<String> {
+    let serde_json::Value::Object(keys) = patch else {
+        return None;
+    };
+    for (k, v) in keys {
+        let path = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        let mut alone = serde_json::Value::Object(serde_json::Map::new());
+        let mut slot = &mut alone;
+        for part in path.split('.') {
+            slot = &mut slot[part];
+        }
+        *slot = v.clone();
+        let mut merged = base.clone();
+        merge_json(&mut merged, alone);
+        if serde_json::from_value::<T>(merged).is_err() {
+            return culprit::<T>(base, v, &path).or(Some(path));
+        }
+    }
+    None
 }
 
 /// Recursively overwrites `base` with the keys of `patch`.

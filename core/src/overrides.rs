@@ -35,10 +35,10 @@ impl Overrides {
             Some(text) => json_patched(config, text)?,
         };
         if let Some(v) = self.epochs {
-            config.epochs = v;
+            config.schedule.epochs = v;
         }
         if let Some(v) = self.batch_size {
-            config.batch_size = v;
+            config.schedule.batch_size = v;
             config.penalty_samples = v;
         }
         if let Some(v) = self.seed {
@@ -48,7 +48,7 @@ impl Overrides {
             config.restarts = v;
         }
         if let Some(v) = self.learning_rate {
-            config.learning_rate = v;
+            config.schedule.learning_rate = v;
         }
         if let Some(v) = self.l1 {
             config.l1 = v;
@@ -63,10 +63,10 @@ impl Overrides {
             Some(text) => json_patched(config, text)?,
         };
         if let Some(v) = self.epochs {
-            config.epochs = v;
+            config.schedule.epochs = v;
         }
         if let Some(v) = self.batch_size {
-            config.batch_size = v;
+            config.schedule.batch_size = v;
         }
         if let Some(v) = self.seed {
             config.seed = v;
@@ -75,7 +75,7 @@ impl Overrides {
             config.space = config.space.with_starts(v);
         }
         if let Some(v) = self.learning_rate {
-            config.learning_rate = v;
+            config.schedule.learning_rate = v;
         }
         if let Some(v) = self.l1 {
             config.space.l1 = vec![v];
@@ -96,7 +96,7 @@ mod tests {
             ..Overrides::default()
         };
         let c = o.search(SearchConfig::standard()).unwrap();
-        assert_eq!((c.epochs, c.seed), (11, 9));
+        assert_eq!((c.schedule.epochs, c.seed), (11, 9));
         let o = Overrides {
             batch_size: Some(40),
             l1: Some(0.5),
@@ -104,7 +104,10 @@ mod tests {
         };
         let base = TrainConfig::paper(&crate::data::NetworkPreset::for_demonstrations(None, None));
         let c = o.train(base).unwrap();
-        assert_eq!((c.batch_size, c.penalty_samples, c.l1), (40, 40, 0.5));
+        assert_eq!(
+            (c.schedule.batch_size, c.penalty_samples, c.l1),
+            (40, 40, 0.5)
+        );
     }
 
     #[test]
@@ -112,7 +115,23 @@ mod tests {
         let e = json_patched(SearchConfig::standard(), r#"{"epochs": "x"}"#)
             .unwrap_err()
             .to_string();
-        assert!(e.contains("at epochs"), "{e}");
+        assert!(e.contains("at epochs: invalid type"), "{e}");
+        for (patch, place) in [
+            (r#"{"init": {"weight_gain": "x"}}"#, "at init.weight_gain: "),
+            (r#"{"epoch": 3}"#, "at epoch: unknown field"),
+            (r#"{"space": {"starts": -1}}"#, "at space.starts: "),
+        ] {
+            let e = json_patched(SearchConfig::standard(), patch)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(place), "{patch}: {e}");
+            let base =
+                TrainConfig::paper(&crate::data::NetworkPreset::for_demonstrations(None, None));
+            if !patch.contains("space") {
+                let e = json_patched(base, patch).unwrap_err().to_string();
+                assert!(e.contains(place), "{patch}: {e}");
+            }
+        }
         let e = json_patched(SearchConfig::standard(), "[1]")
             .unwrap_err()
             .to_string();

@@ -179,10 +179,10 @@ fn interval_bounds_enclose_dense_samples() {
 fn interval_bounds_enclose_every_built_in_task_model() {
     use eqln_core::data::BuiltinTask;
     use eqln_core::domain::grid_points;
-    use eqln_core::train::{train, Preset, TrainConfig};
+    use eqln_core::train::{train, TrainConfig};
     for task in BuiltinTask::ALL {
-        let mut config = TrainConfig::for_task(Preset::Default, task);
-        config.epochs = 60;
+        let mut config = TrainConfig::tuned_for_task(task);
+        config.schedule.epochs = 60;
         config.restarts = 1;
         let model = train(&task.task(), &config, &[], &|_| {}).unwrap().model;
         let dag = model_dag(&model);

@@ -7,7 +7,7 @@ use std::path::Path;
 use eqln_core::data::BuiltinTask;
 use eqln_core::model::Model;
 use eqln_core::network::{Architecture, Network};
-use eqln_core::train::{train, Preset, TrainConfig};
+use eqln_core::train::{train, TrainConfig};
 use eqln_core::units::UnitCounts;
 use eqln_core::Error;
 use rand::{RngExt, SeedableRng};
@@ -17,8 +17,8 @@ fn small_model() -> Model {
     static MODEL: std::sync::OnceLock<Model> = std::sync::OnceLock::new();
     MODEL
         .get_or_init(|| {
-            let mut config = TrainConfig::for_task(Preset::Default, BuiltinTask::Phi1);
-            config.epochs = 8;
+            let mut config = TrainConfig::tuned_for_task(BuiltinTask::Phi1);
+            config.schedule.epochs = 8;
             config.restarts = 2;
             train(&BuiltinTask::Phi1.task(), &config, &[], &|_| {})
                 .unwrap()
@@ -327,7 +327,7 @@ fn searched_model() -> Model {
         l1: vec![0.0, 4e-4],
         starts: 1,
     };
-    config.epochs = 30;
+    config.schedule.epochs = 30;
     config.polish_iterations = vec![5, 10];
     config.term_attempts = 2;
     let observer = Observer {

@@ -4,12 +4,12 @@
 
 use eqln_core::data::{BuiltinTask, Samples, Split};
 use eqln_core::evaluate::mse_per_demonstration;
-use eqln_core::train::{train, Preset, TrainConfig, TrainData, Trainer};
+use eqln_core::train::{train, TrainConfig, TrainData, Trainer};
 use eqln_core::Error;
 
 fn short(task: BuiltinTask, epochs: usize, restarts: usize) -> TrainConfig {
-    let mut c = TrainConfig::for_task(Preset::Default, task);
-    c.epochs = epochs;
+    let mut c = TrainConfig::tuned_for_task(task);
+    c.schedule.epochs = epochs;
     c.restarts = restarts;
     c
 }
@@ -28,15 +28,15 @@ fn phase_three_prunes_below_threshold_and_pruned_stay_zero() {
     };
     let mut trainer = Trainer::new(&data, &config, 0);
     let mut pruned: Vec<bool> = Vec::new();
-    for epoch in 0..config.epochs {
+    for epoch in 0..config.schedule.epochs {
         trainer.epoch();
-        if config.phase(epoch) < 3 {
+        if config.schedule.phase(epoch) < 3 {
             continue;
         }
         let params = trainer.network().params();
         for (i, &p) in params.iter().enumerate() {
             assert!(
-                p == 0.0 || p.abs() >= config.prune_threshold,
+                p == 0.0 || p.abs() >= config.schedule.prune_threshold,
                 "epoch {epoch}: parameter {i} = {p} survives below the threshold"
             );
         }
@@ -79,7 +79,7 @@ fn result_does_not_depend_on_the_number_of_threads() {
 fn diverging_run_is_an_error_naming_the_epoch() {
     let task = BuiltinTask::Phi1.task();
     let mut config = short(BuiltinTask::Phi1, 30, 2);
-    config.learning_rate = 1e150;
+    config.schedule.learning_rate = 1e150;
     match train(&task, &config, &[], &|_| {}) {
         Err(Error::Diverged { epoch, .. }) => {
             let msg = train(&task, &config, &[], &|_| {}).unwrap_err().to_string();

@@ -3,14 +3,14 @@
 #![no_main]
 
 use eqln_core::data::BuiltinTask;
-use eqln_core::train::{Preset, TrainConfig};
+use eqln_core::train::TrainConfig;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let base = TrainConfig::for_task(Preset::Default, BuiltinTask::Phi1);
+    let base = TrainConfig::tuned_for_task(BuiltinTask::Phi1);
     if let Ok(config) = base.with_json_patch(text) {
         let _ = config.check();
     }

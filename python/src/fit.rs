@@ -229,7 +229,7 @@ fn train_with(
     tracker: &Tracker,
 ) -> eqln_core::Result<eqln_core::model::Model> {
     let starts = groups.len().max(1) * config.restarts;
-    let total = starts * config.epochs;
+    let total = starts * config.schedule.epochs;
     let epochs: Vec<AtomicUsize> = (0..starts).map(|_| AtomicUsize::new(0)).collect();
     tracker.report(0, total, None);
     let progress = |p: &eqln_core::train::Progress| {

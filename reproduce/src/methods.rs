@@ -192,7 +192,7 @@ pub struct FitContext<'a> {
 
 fn schedule(mut config: TrainConfig, ctx: &FitContext) -> TrainConfig {
     if ctx.quick {
-        config.epochs = 300;
+        config.schedule.epochs = 300;
         config.restarts = 2;
     }
     if let Some(s) = ctx.seed {
@@ -262,7 +262,7 @@ pub fn search_config(ctx: &FitContext) -> SearchConfig {
             l1: vec![4e-5],
             starts: 2,
         };
-        config.epochs = 300;
+        config.schedule.epochs = 300;
         config.polish_iterations = vec![10, 30];
         config.term_attempts = 4;
     }
@@ -276,7 +276,7 @@ pub fn search_config(ctx: &FitContext) -> SearchConfig {
 pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64)> {
     let start = Instant::now();
     let data = TrainingData::of(task);
-    let default = || schedule(TrainConfig::for_task(Preset::Default, ctx.kind), ctx);
+    let default = || schedule(TrainConfig::tuned_for_task(ctx.kind), ctx);
     // The ablation and the network without γ get the MLP's cap on starts: they are measured
     // against the search, not tuned, and it keeps `--task all` inside its time budget.
     let capped = || {
@@ -291,8 +291,8 @@ pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64
                 .search(ctx.bars, task, &search_config(ctx), ctx.quiet)?;
             Fitted::Network(model)
         }
-        Method::TpEqln(preset) => {
-            let config = schedule(TrainConfig::for_task(preset, ctx.kind), ctx);
+        Method::TpEqln(Preset::Paper) => {
+            let config = schedule(TrainConfig::paper_for_task(ctx.kind), ctx);
             Fitted::Network(train(task, &config, ctx)?)
         }
         Method::WithoutGamma => Fitted::TimeOnly(train(&without_gamma(task), &capped(), ctx)?),

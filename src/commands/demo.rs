@@ -29,9 +29,9 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
          ({candidates} candidates of {} epochs, selected on the two outermost)",
         task.count(Split::Training),
         task.demos.len(),
-        config.epochs,
+        config.schedule.epochs,
     );
-    let bars = SearchBars::new(candidates, config.epochs, args.quiet, None);
+    let bars = SearchBars::new(candidates, config.schedule.epochs, args.quiet, None);
     let observer = Observer {
         search: &|p| bars.search(p),
         training: &|p| bars.training(p),

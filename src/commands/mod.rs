@@ -110,7 +110,7 @@ pub fn search_in(
     let networks = network_groups(task, &[]).len();
     let shown = crate::progress::SearchBars::new(
         shard_candidates(config, networks, Shard::WHOLE),
-        config.epochs,
+        config.schedule.epochs,
         quiet,
         Some(bars),
     );
@@ -135,7 +135,13 @@ fn train_bar(
     checkpoint: Option<&Path>,
 ) -> Result<(TrainReport, f64)> {
     let networks = groups.len().max(1);
-    let bar = TrainingBar::new(networks, config.restarts, config.epochs, quiet, within);
+    let bar = TrainingBar::new(
+        networks,
+        config.restarts,
+        config.schedule.epochs,
+        quiet,
+        within,
+    );
     let start = Instant::now();
     // A failed checkpoint write does not stop training; the first failure is reported.
     let failure: Mutex<Option<anyhow::Error>> = Mutex::new(None);

@@ -127,7 +127,7 @@ fn train_paper(
     say!(
         "trained `{}` (paper preset, {} epochs, {} starts) in {seconds:.1} s; selected start {:?}",
         task.name,
-        config.epochs,
+        config.schedule.epochs,
         config.restarts,
         report.selected
     );
@@ -164,7 +164,7 @@ fn with_bars<T>(
     let networks = network_groups(task, groups).len();
     let bars = SearchBars::new(
         shard_candidates(config, networks, shard),
-        config.epochs,
+        config.schedule.epochs,
         quiet,
         None,
     );
@@ -225,7 +225,7 @@ fn train_search(
     say!(
         "searched `{}` (default preset, {candidates} candidates of {} epochs) in {seconds:.1} s",
         task.name,
-        config.epochs
+        config.schedule.epochs
     );
     if let Some(b) = model.training.get("time_budget") {
         say!(

@@ -246,7 +246,7 @@ fn run(args: RunArgs) -> Result<()> {
         SearchConfig::standard()
     };
     if quick {
-        search.epochs = 300;
+        search.schedule.epochs = 300;
         search.polish_iterations = vec![20, 60];
         search.term_attempts = 4;
     }

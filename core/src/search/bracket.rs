@@ -23,7 +23,7 @@ use crate::domain::Domain;
 use crate::model::{FrontEntry, Measured};
 use crate::network::Network;
 use crate::train::mse_on;
-use crate::train::{Outcome, Progress, TrainConfig, TrainData};
+use crate::train::{Outcome, Progress, TrainData};
 
 /// What a bracket reports while it runs.
 pub(super) struct Tally<'a> {
@@ -84,33 +84,6 @@ pub(super) struct BracketPlace<'a> {
     pub floor: f64,
     /// The model outputs of this network.
     pub outputs: &'a [usize],
-}
-
-/// The trainer's configuration for one candidate of `family` with L1 weight `l1`, for a
-/// network of `inputs` inputs.
-pub(super) fn train_config_for(
-    config: &SearchConfig,
-    family: &Family,
-    l1: f64,
-    inputs: usize,
-) -> TrainConfig {
-    TrainConfig {
-        hidden: family.hidden(inputs),
-        epochs: config.epochs,
-        batch_size: config.batch_size,
-        learning_rate: config.learning_rate,
-        final_lr_fraction: config.final_lr_fraction,
-        l1,
-        penalty: 0.0,
-        penalty_every: 1,
-        penalty_samples: 0,
-        prune_threshold: config.prune_threshold,
-        phase_ends: config.phase_ends,
-        init: config.init.clone(),
-        seed: config.seed,
-        restarts: 1,
-        holdout_every: config.holdout_every,
-    }
 }
 
 /// The validation score of a network: edge MSE if there is an edge, else the time-step MSE.
@@ -214,7 +187,7 @@ fn first_rung(
         .filter_map(|index| {
             let (li, start) = (index / starts, index % starts);
             let l1 = config.space.l1[li];
-            let tc = train_config_for(config, place.family, l1, data.fit.inputs);
+            let tc = config.train_config(place.family, l1, data.fit.inputs);
             let restart = restart_of(place, index);
             let run = crate::train::run_start(&train_data, &tc, restart, tally.training);
             if run.outcome != Outcome::Completed {

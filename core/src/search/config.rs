@@ -3,10 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::bracket;
-use super::space::{SearchSpace, UnitSet};
+use super::space::{Family, SearchSpace, UnitSet};
 use crate::error::{Error, Result};
-use crate::train::{InitConfig, DEFAULT_INIT, PAPER_LEARNING_RATE, PAPER_PHASE_ENDS};
+use crate::train::{Schedule, TrainConfig, DEFAULT_INIT, PAPER_LEARNING_RATE, PAPER_PHASE_ENDS};
 use crate::train::{DEFAULT_FINAL_LR_FRACTION, DEFAULT_HOLDOUT_EVERY, PAPER_PRUNE_THRESHOLD};
 
 /// Everything that determines a search (with the demonstrations, it determines the model).
@@ -15,20 +14,9 @@ use crate::train::{DEFAULT_FINAL_LR_FRACTION, DEFAULT_HOLDOUT_EVERY, PAPER_PRUNE
 pub struct SearchConfig {
     /// The candidate space.
     pub space: SearchSpace,
-    /// Adam epochs of every candidate (the three phases of §3.4 over them).
-    pub epochs: usize,
-    /// Mini-batch size.
-    pub batch_size: usize,
-    /// Adam learning rate.
-    pub learning_rate: f64,
-    /// Learning rate at the last epoch as a fraction of the first (phase 3 decays to it).
-    pub final_lr_fraction: f64,
-    /// End of phase 1 and of phase 2 as fractions of `epochs`.
-    pub phase_ends: [f64; 2],
-    /// Magnitude pruning threshold of phase 3.
-    pub prune_threshold: f64,
-    /// Initial weights.
-    pub init: InitConfig,
+    /// Adam's schedule of every candidate (the three phases of §3.4 over its epochs).
+    #[serde(flatten)]
+    pub schedule: Schedule,
     /// Seed of every random stream.
     pub seed: u64,
     /// Levenberg–Marquardt iterations per rung of the successive halving.
@@ -103,13 +91,15 @@ impl SearchConfig {
                 l1: vec![0.0, 4e-6, 4e-5, 4e-4],
                 starts: 4,
             },
-            epochs: 3000,
-            batch_size: 150,
-            learning_rate: PAPER_LEARNING_RATE,
-            final_lr_fraction: DEFAULT_FINAL_LR_FRACTION,
-            phase_ends: PAPER_PHASE_ENDS,
-            prune_threshold: PAPER_PRUNE_THRESHOLD,
-            init: DEFAULT_INIT,
+            schedule: Schedule {
+                epochs: 3000,
+                batch_size: 150,
+                learning_rate: PAPER_LEARNING_RATE,
+                final_lr_fraction: DEFAULT_FINAL_LR_FRACTION,
+                phase_ends: PAPER_PHASE_ENDS,
+                prune_threshold: PAPER_PRUNE_THRESHOLD,
+                init: DEFAULT_INIT,
+            },
             seed: 0,
             polish_iterations: vec![100, 400, 1500],
             eta: 3,
@@ -150,6 +140,23 @@ impl SearchConfig {
         crate::json_patch::json_patched(self, text)
     }
 
+    /// The trainer's configuration for one candidate of `family` with L1 weight `l1`, for a
+    /// network of `inputs` inputs: this search's schedule, seed and hold-out, one start, no
+    /// penalty.
+    pub fn train_config(&self, family: &Family, l1: f64, inputs: usize) -> TrainConfig {
+        TrainConfig {
+            hidden: family.hidden(inputs),
+            schedule: self.schedule.clone(),
+            l1,
+            penalty: 0.0,
+            penalty_every: 1,
+            penalty_samples: 0,
+            seed: self.seed,
+            restarts: 1,
+            holdout_every: self.holdout_every,
+        }
+    }
+
     /// Whether symbolic refinement runs ([`refine`]): it needs candidates and attempts.
     pub fn refines(&self) -> bool {
         self.refine_candidates > 0 && self.refine_attempts > 0
@@ -169,7 +176,7 @@ impl SearchConfig {
         // The Adam part is checked as the trainer's configuration.
         if let Some(family) = self.space.families().first() {
             // The input count only sets pass-through identity units, which check() ignores.
-            bracket::train_config_for(&self, family, 0.0, 1).check()?;
+            self.train_config(family, 0.0, 1).check()?;
         }
         if self.polish_iterations.is_empty() || self.polish_iterations.len() > 8 {
             return bad("polish_iterations", "needs 1 to 8 rungs".into());

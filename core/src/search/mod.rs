@@ -85,6 +85,18 @@ pub struct Observer<'a> {
     pub stop: Option<&'a (dyn Fn() -> bool + Sync)>,
 }
 
+impl Observer<'static> {
+    /// An observer that reports nothing, never checkpoints and never stops the search early.
+    pub fn quiet() -> Observer<'static> {
+        Observer {
+            search: &|_| {},
+            training: &|_| {},
+            checkpoint: None,
+            stop: None,
+        }
+    }
+}
+
 /// The whole search in this process: [`run_shard`] of every bracket, then [`merge`].
 pub fn search(
     task: &Task,

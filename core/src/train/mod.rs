@@ -5,14 +5,18 @@ mod adam;
 mod config;
 pub mod loss;
 mod run;
+mod schedule;
 
 pub use adam::Adam;
 pub use config::{
-    InitConfig, Preset, TrainConfig, DEFAULT_FINAL_LR_FRACTION, DEFAULT_HOLDOUT_EVERY,
-    DEFAULT_INIT, DEFAULT_L1, DEFAULT_RESTARTS, PAPER_L1, PAPER_LEARNING_RATE, PAPER_PENALTY,
-    PAPER_PENALTY_EVERY, PAPER_PHASE_ENDS, PAPER_PRUNE_THRESHOLD,
+    Preset, TrainConfig, DEFAULT_HOLDOUT_EVERY, DEFAULT_L1, DEFAULT_RESTARTS, PAPER_L1,
+    PAPER_PENALTY, PAPER_PENALTY_EVERY,
 };
 pub use run::{EpochLoss, Outcome, TrainData, Trainer};
+pub use schedule::{
+    InitConfig, Schedule, DEFAULT_FINAL_LR_FRACTION, DEFAULT_INIT, MAX_EPOCHS, PAPER_LEARNING_RATE,
+    PAPER_PHASE_ENDS, PAPER_PRUNE_THRESHOLD,
+};
 
 use rayon::prelude::*;
 use serde_json::json;

@@ -67,12 +67,12 @@ pub(crate) fn initial_network(
     let shapes = net.shapes().to_vec();
     let params = net.params_mut();
     for s in shapes {
-        let std = config.init.weight_gain / (s.cols.max(1) as f64).sqrt();
+        let std = config.schedule.init.weight_gain / (s.cols.max(1) as f64).sqrt();
         for p in &mut params[s.weight_range()] {
             *p = std * standard_normal(rng);
         }
         for p in &mut params[s.bias_range()] {
-            *p = config.init.bias_std * standard_normal(rng);
+            *p = config.schedule.init.bias_std * standard_normal(rng);
         }
     }
     net
@@ -143,7 +143,7 @@ impl<'a> Trainer<'a> {
         };
         let net = initial_network(arch, config, &mut rng);
         let n = fit.len();
-        let batch = config.batch_size.min(n).max(1);
+        let batch = config.schedule.batch_size.min(n).max(1);
         let penalty_n = if data.workspace.is_some() && config.penalty > 0.0 {
             config.penalty_samples
         } else {
@@ -184,8 +184,8 @@ impl<'a> Trainer<'a> {
         self.epoch += 1;
         let (fit, d, k) = (data.fit, data.fit.outputs, data.fit.inputs);
         let n = fit.len();
-        let phase = config.phase(epoch);
-        let lr = config.learning_rate_at(epoch);
+        let phase = config.schedule.phase(epoch);
+        let lr = config.schedule.learning_rate_at(epoch);
         let l1 = if phase == 2 { config.l1 } else { 0.0 };
         let penalty_on = self.penalty_n > 0 && (epoch + 1) % config.penalty_every == 0;
         // Fisher–Yates shuffle of the sample order.
@@ -231,7 +231,7 @@ impl<'a> Trainer<'a> {
             }
             self.adam.step(self.net.params_mut(), &self.grad, lr);
             if phase == 3 {
-                let threshold = config.prune_threshold;
+                let threshold = config.schedule.prune_threshold;
                 for (i, w) in self.net.params_mut().iter_mut().enumerate() {
                     if self.alive[i] && w.abs() < threshold {
                         self.alive[i] = false;
@@ -261,10 +261,10 @@ pub(crate) fn run(
 ) -> RunResult {
     let mut trainer = Trainer::new(data, config, restart);
     let mut history = Vec::new();
-    let record_every = (config.epochs / 100).max(1);
-    let report_every = (config.epochs / 200).max(1);
+    let record_every = (config.schedule.epochs / 100).max(1);
+    let report_every = (config.schedule.epochs / 200).max(1);
     let mut outcome = Outcome::Completed;
-    for epoch in 0..config.epochs {
+    for epoch in 0..config.schedule.epochs {
         let EpochLoss {
             total: loss,
             data: data_loss,
@@ -273,8 +273,8 @@ pub(crate) fn run(
             outcome = Outcome::Diverged { epoch, loss };
             break;
         }
-        let phase = config.phase(epoch);
-        if epoch % record_every == 0 || epoch + 1 == config.epochs {
+        let phase = config.schedule.phase(epoch);
+        if epoch % record_every == 0 || epoch + 1 == config.schedule.epochs {
             history.push(HistoryPoint {
                 epoch,
                 phase,
@@ -283,12 +283,12 @@ pub(crate) fn run(
                 nonzero: trainer.net.nonzero_count(),
             });
         }
-        if epoch % report_every == 0 || epoch + 1 == config.epochs {
+        if epoch % report_every == 0 || epoch + 1 == config.schedule.epochs {
             progress(&Progress {
                 network: data.network,
                 restart,
                 epoch,
-                epochs: config.epochs,
+                epochs: config.schedule.epochs,
                 phase,
                 loss,
             });

@@ -3,7 +3,7 @@
 //! but without what makes TP-EQLN an equation learner — no L1 phase, no pruning, no
 //! workspace penalty.
 
-use eqln_core::train::{InitConfig, TrainConfig};
+use eqln_core::train::{InitConfig, Schedule, TrainConfig};
 use eqln_core::units::UnitCounts;
 
 /// Units in each hidden layer of the MLP baseline (two layers): about three times TP-EQLN's
@@ -28,11 +28,14 @@ pub fn mlp_config(base: &TrainConfig) -> TrainConfig {
         ],
         l1: 0.0,
         penalty: 0.0,
-        prune_threshold: 0.0,
-        // LeCun initialisation, the usual choice for tanh units.
-        init: InitConfig {
-            weight_gain: 1.0,
-            bias_std: 0.0,
+        schedule: Schedule {
+            prune_threshold: 0.0,
+            // LeCun initialisation, the usual choice for tanh units.
+            init: InitConfig {
+                weight_gain: 1.0,
+                bias_std: 0.0,
+            },
+            ..base.schedule.clone()
         },
         restarts: base.restarts.min(MLP_MAX_RESTARTS),
         ..base.clone()
@@ -43,16 +46,21 @@ pub fn mlp_config(base: &TrainConfig) -> TrainConfig {
 mod tests {
     use super::*;
     use eqln_core::data::BuiltinTask;
-    use eqln_core::train::Preset;
 
     #[test]
     fn keeps_the_schedule_and_drops_the_regularisers() {
-        let base = TrainConfig::for_task(Preset::Default, BuiltinTask::Phi1);
+        let base = TrainConfig::tuned_for_task(BuiltinTask::Phi1);
         let c = mlp_config(&base);
-        assert_eq!(c.epochs, base.epochs);
-        assert_eq!(c.batch_size, base.batch_size);
-        assert_eq!(c.final_lr_fraction, base.final_lr_fraction);
-        assert_eq!((c.l1, c.penalty, c.prune_threshold), (0.0, 0.0, 0.0));
+        assert_eq!(c.schedule.epochs, base.schedule.epochs);
+        assert_eq!(c.schedule.batch_size, base.schedule.batch_size);
+        assert_eq!(
+            c.schedule.final_lr_fraction,
+            base.schedule.final_lr_fraction
+        );
+        assert_eq!(
+            (c.l1, c.penalty, c.schedule.prune_threshold),
+            (0.0, 0.0, 0.0)
+        );
         assert!(c
             .hidden
             .iter()
