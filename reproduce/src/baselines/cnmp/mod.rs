@@ -22,6 +22,11 @@ use eqln_core::{Error, Result};
 
 use super::{Baseline, Predictor, TrainingData};
 
+mod scale;
+mod step;
+
+use scale::Scale;
+
 /// Units per layer of the encoder and the decoder (§4: "4 layers with 128 units per layer").
 pub const PAPER_WIDTH: usize = 128;
 /// Layers of the encoder and of the decoder (§4). The encoder's last layer is its linear
@@ -85,47 +90,6 @@ pub struct LossPoint {
     pub loss: f64,
 }
 
-/// Mean and standard deviation of one standardised quantity.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Scale {
-    mean: f64,
-    std: f64,
-}
-
-impl Scale {
-    /// The mean and standard deviation of `values`; a standard deviation of 0 where they are
-    /// constant (to round-off), which the caller replaces.
-    fn of(values: impl Iterator<Item = f64> + Clone) -> Scale {
-        let n = values.clone().count().max(1) as f64;
-        let mean = values.clone().sum::<f64>() / n;
-        let var = values.map(|v| (v - mean).powi(2)).sum::<f64>() / n;
-        let std = var.sqrt();
-        Scale {
-            mean,
-            std: if std > 1e-12 * mean.abs().max(1.0) {
-                std
-            } else {
-                0.0
-            },
-        }
-    }
-
-    /// Replaces the zero standard deviations of `scales` by their largest one (1 if all are
-    /// zero): a constant output (Φ4's x) is then measured in its siblings' units rather than in
-    /// units of 1, where its wiggles would cost nothing.
-    fn fill_constant(scales: &mut [Scale]) {
-        let widest = scales.iter().map(|s| s.std).fold(0.0, f64::max);
-        let fill = if widest > 0.0 { widest } else { 1.0 };
-        for s in scales.iter_mut().filter(|s| s.std == 0.0) {
-            s.std = fill;
-        }
-    }
-
-    fn to_unit(self, v: f64) -> f64 {
-        (v - self.mean) / self.std
-    }
-}
-
 /// A fitted CNMP.
 #[derive(Clone, Debug)]
 pub struct Cnmp {
@@ -136,38 +100,6 @@ pub struct Cnmp {
     values: Vec<Scale>,
     gamma: Vec<Scale>,
     curve: Vec<LossPoint>,
-}
-
-/// One training step's data, standardised: encoder rows `[t, ξ, γ]` and decoder rows
-/// `[latent (filled in), γ, t]` with their targets.
-struct StepData {
-    observations: Vec<f64>,
-    observed: usize,
-    queries: Vec<f64>,
-    targets: Vec<f64>,
-    queried: usize,
-}
-
-/// Buffers of a training step.
-struct StepBuffers {
-    encoder: BatchWorkspace,
-    decoder: BatchWorkspace,
-    encoder_grad: Vec<f64>,
-    decoder_grad: Vec<f64>,
-    decoder_out_grad: Vec<f64>,
-    encoder_out_grad: Vec<f64>,
-}
-
-fn softplus(s: f64) -> f64 {
-    if s > 30.0 {
-        s
-    } else {
-        s.exp().ln_1p()
-    }
-}
-
-fn sigmoid(s: f64) -> f64 {
-    1.0 / (1.0 + (-s).exp())
 }
 
 fn tanh_layers(width: usize, layers: usize) -> Vec<UnitCounts> {
@@ -337,143 +269,6 @@ impl Cnmp {
             }
         }
         Ok(model)
-    }
-
-    fn buffers(&self, observed: usize, queried: usize) -> StepBuffers {
-        StepBuffers {
-            encoder: BatchWorkspace::new(&self.encoder, observed),
-            decoder: BatchWorkspace::new(&self.decoder, queried),
-            encoder_grad: vec![0.0; self.encoder.params().len()],
-            decoder_grad: vec![0.0; self.decoder.params().len()],
-            decoder_out_grad: vec![0.0; queried * self.decoder.outputs()],
-            encoder_out_grad: vec![0.0; observed * self.encoder.outputs()],
-        }
-    }
-
-    /// The encoder row of sample `i` of `demo`: standardised `[t, ξ, γ]`.
-    fn observation_row(&self, t: f64, values: &[f64], gamma: &[f64], row: &mut Vec<f64>) {
-        row.push(self.time.to_unit(t));
-        row.extend(values.iter().zip(&self.values).map(|(v, s)| s.to_unit(*v)));
-        row.extend(gamma.iter().zip(&self.gamma).map(|(v, s)| s.to_unit(*v)));
-    }
-
-    /// The decoder row for query time `t`, latent left zero: `[0…, γ, t]`.
-    fn query_row(&self, t: f64, gamma: &[f64], row: &mut Vec<f64>) {
-        row.extend(std::iter::repeat_n(0.0, self.encoder.outputs()));
-        row.extend(gamma.iter().zip(&self.gamma).map(|(v, s)| s.to_unit(*v)));
-        row.push(self.time.to_unit(t));
-    }
-
-    fn step_data(&self, demo: &Demonstration, obs: &[usize], tgt: &[usize]) -> StepData {
-        let d = self.outputs;
-        let mut observations = Vec::with_capacity(obs.len() * self.encoder.inputs());
-        for &i in obs {
-            self.observation_row(
-                demo.time[i],
-                demo.value(i, d),
-                &demo.gamma,
-                &mut observations,
-            );
-        }
-        let mut queries = Vec::with_capacity(tgt.len() * self.decoder.inputs());
-        let mut targets = Vec::with_capacity(tgt.len() * d);
-        for &i in tgt {
-            self.query_row(demo.time[i], &demo.gamma, &mut queries);
-            targets.extend(
-                demo.value(i, d)
-                    .iter()
-                    .zip(&self.values)
-                    .map(|(v, s)| s.to_unit(*v)),
-            );
-        }
-        StepData {
-            observations,
-            observed: obs.len(),
-            queries,
-            targets,
-            queried: tgt.len(),
-        }
-    }
-
-    /// Writes the observations' mean latent into every query row.
-    fn condition(
-        &self,
-        observations: &[f64],
-        observed: usize,
-        queries: &mut [f64],
-        ws: &mut BatchWorkspace,
-    ) {
-        let latent = self.encoder.outputs();
-        let encoded = self.encoder.forward_batch(observations, observed, ws);
-        let mut mean = vec![0.0; latent];
-        for row in encoded.chunks_exact(latent) {
-            for (m, v) in mean.iter_mut().zip(row) {
-                *m += v / observed as f64;
-            }
-        }
-        for row in queries.chunks_exact_mut(self.decoder.inputs()) {
-            row[..latent].copy_from_slice(&mean);
-        }
-    }
-
-    /// The step's mean negative log-likelihood per target output; the parameter gradients are
-    /// left in `buffers.encoder_grad` and `buffers.decoder_grad`.
-    fn loss_and_gradient(&self, data: &mut StepData, buffers: &mut StepBuffers) -> f64 {
-        let (d, latent) = (self.outputs, self.encoder.outputs());
-        self.condition(
-            &data.observations,
-            data.observed,
-            &mut data.queries,
-            &mut buffers.encoder,
-        );
-        let out = self
-            .decoder
-            .forward_batch(&data.queries, data.queried, &mut buffers.decoder);
-        let scale = 1.0 / (data.queried * d) as f64;
-        let mut loss = 0.0;
-        let g = &mut buffers.decoder_out_grad;
-        for ((row, target), grow) in out
-            .chunks_exact(2 * d)
-            .zip(data.targets.chunks_exact(d))
-            .zip(g.chunks_exact_mut(2 * d))
-        {
-            for o in 0..d {
-                let (mu, s) = (row[o], row[d + o]);
-                let sigma = MIN_STD + softplus(s);
-                let r = (target[o] - mu) / sigma;
-                loss += scale * (sigma.ln() + 0.5 * r * r);
-                grow[o] = -scale * r / sigma;
-                grow[d + o] = scale * (1.0 - r * r) / sigma * sigmoid(s);
-            }
-        }
-        buffers.decoder_grad.fill(0.0);
-        let grad_in = self.decoder.backward_batch_to_input(
-            &data.queries,
-            data.queried,
-            &mut buffers.decoder,
-            &buffers.decoder_out_grad[..data.queried * 2 * d],
-            &mut buffers.decoder_grad,
-        );
-        // Each observation's latent enters the mean with weight 1/observed.
-        let mut latent_grad = vec![0.0; latent];
-        for row in grad_in.chunks_exact(self.decoder.inputs()) {
-            for (a, b) in latent_grad.iter_mut().zip(&row[..latent]) {
-                *a += b / data.observed as f64;
-            }
-        }
-        for row in buffers.encoder_out_grad[..data.observed * latent].chunks_exact_mut(latent) {
-            row.copy_from_slice(&latent_grad);
-        }
-        buffers.encoder_grad.fill(0.0);
-        // The encoder's forward pass from `condition` is still in its workspace.
-        self.encoder.backward_batch(
-            &data.observations,
-            data.observed,
-            &mut buffers.encoder,
-            &buffers.encoder_out_grad[..data.observed * latent],
-            &mut buffers.encoder_grad,
-        );
-        loss
     }
 
     /// The mean motion at task parameters `gamma` and times `time` given the observations
