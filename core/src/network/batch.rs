@@ -162,52 +162,15 @@ impl Network {
             let gz: &[f64] = if l == layers {
                 grad_result
             } else {
-                let counts = &self.arch.hidden[l];
-                let outs = counts.outputs();
-                let gy = &ws.grad_out[..n * outs];
-                let z = &ws.pre[l];
-                let d = &ws.deriv[l];
-                let gp = &mut ws.grad_pre[..n * rows];
-                let blocks = &self.blocks[l];
-                for s in 0..n {
-                    let gys = &gy[s * outs..(s + 1) * outs];
-                    let ds = &d[s * outs..(s + 1) * outs];
-                    let zs = &z[s * rows..(s + 1) * rows];
-                    let gps = &mut gp[s * rows..(s + 1) * rows];
-                    for b in blocks {
-                        let (o, p, c) = (b.output, b.pre, b.count);
-                        match b.kind {
-                            UnitKind::Mul => {
-                                for i in 0..c {
-                                    let g = gys[o + i];
-                                    let q = p + 2 * i;
-                                    gps[q] = g * zs[q + 1];
-                                    gps[q + 1] = g * zs[q];
-                                }
-                            }
-                            UnitKind::Div => {
-                                // y = a (1 + b²)^(-1/2): dy/da = r, dy/db = −a b r³.
-                                for i in 0..c {
-                                    let g = gys[o + i];
-                                    let q = p + 2 * i;
-                                    let (a, bb) = (zs[q], zs[q + 1]);
-                                    let r = 1.0 / (1.0 + bb * bb).sqrt();
-                                    gps[q] = g * r;
-                                    gps[q + 1] = -g * a * bb * r * r * r;
-                                }
-                            }
-                            _ => {
-                                for ((gp, &gy), &dv) in gps[p..p + c]
-                                    .iter_mut()
-                                    .zip(&gys[o..o + c])
-                                    .zip(&ds[o..o + c])
-                                {
-                                    *gp = gy * dv;
-                                }
-                            }
-                        }
-                    }
-                }
+                let outs = self.arch.hidden[l].outputs();
+                units_backward(
+                    &self.blocks[l],
+                    [n, outs, rows],
+                    &ws.grad_out[..n * outs],
+                    &ws.pre[l],
+                    &ws.deriv[l],
+                    &mut ws.grad_pre[..n * rows],
+                );
                 &ws.grad_pre[..n * rows]
             };
             let input: &[f64] = if l == 0 { x } else { &ws.out[l - 1] };
@@ -325,5 +288,57 @@ fn activate(b: &UnitBlock, st: Strides, pre: &[f64], y: &mut [f64], d: &mut [f64
         UnitKind::Gauss => map_block(b, st, pre, y, d, |z| {
             value_and_derivative(UnitKind::Gauss, z)
         }),
+    }
+}
+
+/// dLoss/dz of one hidden layer's pre-activations `gp` (`[sample][rows]`) from dLoss/dy of
+/// its outputs `gy` (`[sample][outs]`), its pre-activations `z` and the unit derivatives `d`
+/// of the forward pass.
+fn units_backward(
+    blocks: &[UnitBlock],
+    [n, outs, rows]: [usize; 3],
+    gy: &[f64],
+    z: &[f64],
+    d: &[f64],
+    gp: &mut [f64],
+) {
+    for s in 0..n {
+        let gys = &gy[s * outs..(s + 1) * outs];
+        let ds = &d[s * outs..(s + 1) * outs];
+        let zs = &z[s * rows..(s + 1) * rows];
+        let gps = &mut gp[s * rows..(s + 1) * rows];
+        for b in blocks {
+            let (o, p, c) = (b.output, b.pre, b.count);
+            match b.kind {
+                UnitKind::Mul => {
+                    for i in 0..c {
+                        let g = gys[o + i];
+                        let q = p + 2 * i;
+                        gps[q] = g * zs[q + 1];
+                        gps[q + 1] = g * zs[q];
+                    }
+                }
+                UnitKind::Div => {
+                    // y = a (1 + b²)^(-1/2): dy/da = r, dy/db = −a b r³.
+                    for i in 0..c {
+                        let g = gys[o + i];
+                        let q = p + 2 * i;
+                        let (a, bb) = (zs[q], zs[q + 1]);
+                        let r = 1.0 / (1.0 + bb * bb).sqrt();
+                        gps[q] = g * r;
+                        gps[q + 1] = -g * a * bb * r * r * r;
+                    }
+                }
+                _ => {
+                    for ((gp, &gy), &dv) in gps[p..p + c]
+                        .iter_mut()
+                        .zip(&gys[o..o + c])
+                        .zip(&ds[o..o + c])
+                    {
+                        *gp = gy * dv;
+                    }
+                }
+            }
+        }
     }
 }

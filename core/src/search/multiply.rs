@@ -27,7 +27,7 @@ use super::polish::{best_polished, nonzero_mask, PolishConfig};
 use super::prune::{prune, PruneConfig};
 use super::SearchConfig;
 use crate::model::FrontEntry;
-use crate::network::{Architecture, Network};
+use crate::network::{Architecture, LayerShape, Network};
 use crate::units::{UnitCounts, UnitKind};
 
 /// Rounds of products with an input, each followed by term drops (γ₁·γ₂·f needs two).
@@ -143,24 +143,7 @@ pub(super) fn multiplied(
     let (old_shapes, new_shapes) = (net.shapes().to_vec(), out.shapes().to_vec());
     let src = net.params();
     let dst = out.params_mut();
-    // The hidden layers: old rows to their new places, old columns to the previous layer's
-    // new outputs, and the carrier of the input.
-    for (l, g) in layers.iter().enumerate() {
-        let (a, b) = (old_shapes[l], new_shapes[l]);
-        let col = |c: usize| if l == 0 { c } else { layers[l - 1].outputs[c] };
-        for (r, &s) in g.rows.iter().enumerate() {
-            for c in 0..a.cols {
-                dst[b.weights + s * b.cols + col(c)] = src[a.weights + r * a.cols + c];
-            }
-            dst[b.bias + s] = src[a.bias + r];
-        }
-        let from = if l == 0 {
-            input
-        } else {
-            layers[l - 1].carrier.0
-        };
-        dst[b.weights + g.carrier.1 * b.cols + from] = 1.0;
-    }
+    copy_hidden_layers(&layers, [&old_shapes, &new_shapes], input, src, dst);
     // The product layer: rows 0..m the identity units (the rest of each output), then the
     // product's two rows (the carried input, the factor).
     let (a, b) = (old_shapes[depth], new_shapes[depth]);
@@ -200,17 +183,53 @@ pub(super) fn multiplied(
             None => 1.0,
         };
     }
-    let mut mask = nonzero_mask(&out);
+    let mask = free_mask(&out, depth, m, factor.keeps_rest());
+    Some((out, mask))
+}
+
+/// Copies the hidden layers of `src` into the grown network's `dst`: old rows to their new
+/// places, old columns to the previous layer's new outputs, and the carrier of `input`.
+fn copy_hidden_layers(
+    layers: &[Grown],
+    [old_shapes, new_shapes]: [&[LayerShape]; 2],
+    input: usize,
+    src: &[f64],
+    dst: &mut [f64],
+) {
+    for (l, g) in layers.iter().enumerate() {
+        let (a, b) = (old_shapes[l], new_shapes[l]);
+        let col = |c: usize| if l == 0 { c } else { layers[l - 1].outputs[c] };
+        for (r, &s) in g.rows.iter().enumerate() {
+            for c in 0..a.cols {
+                dst[b.weights + s * b.cols + col(c)] = src[a.weights + r * a.cols + c];
+            }
+            dst[b.bias + s] = src[a.bias + r];
+        }
+        let from = if l == 0 {
+            input
+        } else {
+            layers[l - 1].carrier.0
+        };
+        dst[b.weights + g.carrier.1 * b.cols + from] = 1.0;
+    }
+}
+
+/// The parameters polishing may move in the grown network: its non-zero weights and every
+/// bias of the hidden and product layers, but not the identity units that died when the rest
+/// of the output moved into the product (`keeps_rest` false).
+fn free_mask(out: &Network, depth: usize, m: usize, keeps_rest: bool) -> Vec<bool> {
+    let new_shapes = out.shapes();
+    let mut mask = nonzero_mask(out);
     for s in &new_shapes[..depth + 1] {
         mask[s.bias_range()].iter_mut().for_each(|f| *f = true);
     }
     // Dead identity units (the rest moved into the product, or dropped) stay dead.
-    if !factor.keeps_rest() {
+    if !keeps_rest {
         mask[new_shapes[depth].bias_range()][..m]
             .iter_mut()
             .for_each(|f| *f = false);
     }
-    Some((out, mask))
+    mask
 }
 
 /// How refinement's products judge a network: its validation score, or its level score where

@@ -16,6 +16,7 @@
 #![no_main]
 
 use cortex_m::peripheral::syst::SystClkSource;
+use cortex_m::peripheral::SYST;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use eqln_generated::phi1;
@@ -69,8 +70,6 @@ fn phi3_f32(g: &[f32; 3], t: f32) -> [f32; 3] {
 }
 
 #[entry]
-// Without either feature the image holds the loop alone: the baseline for code sizes.
-#[cfg_attr(not(all(feature = "f64", feature = "f32")), allow(unused_variables))]
 fn main() -> ! {
     let mut syst = match cortex_m::Peripherals::take() {
         Some(p) => p.SYST,
@@ -80,7 +79,16 @@ fn main() -> ! {
     syst.set_reload(CORE_HZ / 1000 - 1);
     syst.clear_current();
     syst.enable_counter();
+    phi1_motions(&mut syst);
+    phi3_motions(&mut syst);
+    hprintln!("DONE");
+    exit(debug::EXIT_SUCCESS)
+}
 
+/// Φ1's motions, one tick per SysTick wrap.
+// Without either feature the image holds the loop alone: the baseline for code sizes.
+#[cfg_attr(not(all(feature = "f64", feature = "f32")), allow(unused_variables))]
+fn phi1_motions(syst: &mut SYST) {
     // Φ1 trained on g1 in [0.155, 0.33]; the feature range is [0.085, 0.4].
     for g1 in [0.085, 0.2, 0.3, 0.4, 0.5] {
         hprintln!(
@@ -142,6 +150,11 @@ fn main() -> ! {
             }
         }
     }
+}
+
+/// Φ3's motions, one tick per SysTick wrap.
+#[cfg_attr(not(all(feature = "f64", feature = "f32")), allow(unused_variables))]
+fn phi3_motions(syst: &mut SYST) {
     // Φ3 trained on g1 in [0.155, 0.295], g2 in [-0.5375, -0.4125], g3 in [-0.15, -0.05]; the
     // feature box is g1 in [0.085, 0.365], g2 in [-0.6, -0.35], g3 in [-0.2, 0].
     for g in [
@@ -190,8 +203,6 @@ fn main() -> ! {
             }
         }
     }
-    hprintln!("DONE");
-    exit(debug::EXIT_SUCCESS)
 }
 
 fn exit(code: debug::ExitStatus) -> ! {
