@@ -13,7 +13,7 @@ for features in "none:--no-default-features" "f32:--no-default-features --featur
     # shellcheck disable=SC2086
     cargo build --quiet --release ${features#*:} 2>/dev/null
     text=$(readelf -SW "$elf" | awk '$3 == ".text" || $2 == ".text" { for (i = 1; i <= NF; i++) if ($i == ".text") print $(i + 4) }')
-    generated=$(readelf -sW "$elf" | awk '$4 == "FUNC" && $8 ~ /eqln_(firmware|generated)/ && $8 !~ /cortex_m_rt_main/ { s += $3 } END { print s + 0 }')
+    generated=$(readelf -sW "$elf" | awk '$4 == "FUNC" && $8 ~ /eqln_(firmware|generated)/ && $8 !~ /cortex_m_rt_main|_motions/ { s += $3 } END { print s + 0 }')
     printf '%-22s %12d %22d\n' "$name" "$((16#$text))" "$generated"
 done
 cargo build --quiet --release
