@@ -5,7 +5,9 @@
 use crate::error::Result;
 use crate::json_patch::json_patched;
 use crate::search::SearchConfig;
-use crate::train::TrainConfig;
+use crate::train::{Schedule, TrainConfig};
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 
 /// Changes to a preset's configuration, applied in the order of the fields: the JSON patch
 /// first, then each value given.
@@ -30,25 +32,13 @@ pub struct Overrides {
 impl Overrides {
     /// The trainer's configuration with these changes.
     pub fn train(&self, config: TrainConfig) -> Result<TrainConfig> {
-        let mut config = match &self.patch {
-            None => config,
-            Some(text) => json_patched(config, text)?,
-        };
-        if let Some(v) = self.epochs {
-            config.schedule.epochs = v;
-        }
+        let mut config = self.patched(config)?;
+        self.apply_to_schedule(&mut config.schedule, &mut config.seed);
         if let Some(v) = self.batch_size {
-            config.schedule.batch_size = v;
             config.penalty_samples = v;
-        }
-        if let Some(v) = self.seed {
-            config.seed = v;
         }
         if let Some(v) = self.restarts {
             config.restarts = v;
-        }
-        if let Some(v) = self.learning_rate {
-            config.schedule.learning_rate = v;
         }
         if let Some(v) = self.l1 {
             config.l1 = v;
@@ -58,29 +48,38 @@ impl Overrides {
 
     /// The search's configuration with these changes, checked.
     pub fn search(&self, config: SearchConfig) -> Result<SearchConfig> {
-        let mut config = match &self.patch {
-            None => config,
-            Some(text) => json_patched(config, text)?,
-        };
-        if let Some(v) = self.epochs {
-            config.schedule.epochs = v;
-        }
-        if let Some(v) = self.batch_size {
-            config.schedule.batch_size = v;
-        }
-        if let Some(v) = self.seed {
-            config.seed = v;
-        }
+        let mut config = self.patched(config)?;
+        self.apply_to_schedule(&mut config.schedule, &mut config.seed);
         if let Some(v) = self.restarts {
             config.space = config.space.with_starts(v);
-        }
-        if let Some(v) = self.learning_rate {
-            config.schedule.learning_rate = v;
         }
         if let Some(v) = self.l1 {
             config.space.l1 = vec![v];
         }
         config.check()
+    }
+
+    fn patched<T: Serialize + DeserializeOwned>(&self, config: T) -> Result<T> {
+        match &self.patch {
+            None => Ok(config),
+            Some(text) => json_patched(config, text),
+        }
+    }
+
+    /// The values both configurations share: the schedule's and the seed.
+    fn apply_to_schedule(&self, schedule: &mut Schedule, seed: &mut u64) {
+        if let Some(v) = self.epochs {
+            schedule.epochs = v;
+        }
+        if let Some(v) = self.batch_size {
+            schedule.batch_size = v;
+        }
+        if let Some(v) = self.learning_rate {
+            schedule.learning_rate = v;
+        }
+        if let Some(v) = self.seed {
+            *seed = v;
+        }
     }
 }
 

@@ -213,17 +213,7 @@ impl Printer<'_> {
                 Format::Latex => latex_name(&self.names.inputs[*i]),
                 Format::Sympy => self.python_inputs[*i].clone(),
             },
-            Atom::Apply(f, arg) => {
-                let inner = self.poly(arg);
-                match (self.format, f) {
-                    (Format::Text, Func::InvSqrt) => format!("1/√({inner})"),
-                    (Format::Text, _) => format!("{}({inner})", f.name()),
-                    (Format::Latex, _) => latex_call(*f, &inner),
-                    (Format::Sympy, Func::InvSqrt) => format!("(1/sqrt({inner}))"),
-                    (Format::Sympy, Func::Sigmoid) => format!("1/(1 + exp(-({inner})))"),
-                    (Format::Sympy, _) => format!("{}({inner})", f.name()),
-                }
-            }
+            Atom::Apply(f, arg) => call(self.format, *f, &self.poly(arg)),
         }
     }
 
@@ -424,6 +414,19 @@ fn sympy_preamble(names: &Names, inputs: &[String], outputs: &[String]) -> Strin
         inputs.join(" ")
     ));
     out
+}
+
+/// `f(inner)` in `format`; SymPy's forms that are not one call are parenthesised, so that they
+/// stay one factor wherever they stand.
+fn call(format: Format, f: Func, inner: &str) -> String {
+    match (format, f) {
+        (Format::Text, Func::InvSqrt) => format!("1/√({inner})"),
+        (Format::Text, _) => format!("{}({inner})", f.name()),
+        (Format::Latex, _) => latex_call(f, inner),
+        (Format::Sympy, Func::InvSqrt) => format!("(1/sqrt({inner}))"),
+        (Format::Sympy, Func::Sigmoid) => format!("(1/(1 + exp(-({inner}))))"),
+        (Format::Sympy, _) => format!("{}({inner})", f.name()),
+    }
 }
 
 /// `f(inner)` in LaTeX.

@@ -7,7 +7,7 @@ use eqln_core::expr::Func;
 use super::form::{Form, Num, Readable};
 use super::known::Symbol;
 use super::{
-    greek, latex_call, latex_name, layout, number, python_identifiers, superscript, Format, Names,
+    call, greek, latex_name, layout, number, python_identifiers, superscript, Format, Names,
 };
 
 struct Renderer<'a> {
@@ -295,17 +295,7 @@ impl Renderer<'_> {
                     body
                 }
             }
-            Form::Call(g, a) => {
-                let inner = self.expr(a);
-                match (self.format, g) {
-                    (Format::Text, Func::InvSqrt) => format!("1/√({inner})"),
-                    (Format::Text, _) => format!("{}({inner})", g.name()),
-                    (Format::Latex, _) => latex_call(*g, &inner),
-                    (Format::Sympy, Func::InvSqrt) => format!("(1/sqrt({inner}))"),
-                    (Format::Sympy, Func::Sigmoid) => format!("(1/(1 + exp(-({inner}))))"),
-                    (Format::Sympy, _) => format!("{}({inner})", g.name()),
-                }
-            }
+            Form::Call(g, a) => call(self.format, *g, &self.expr(a)),
             Form::Normal(_) => {
                 let (negative, body) = self.term(&Form::Product(vec![(f.clone(), 1)]));
                 if negative {

@@ -210,20 +210,22 @@ mod tests {
         }
     }
 
+    /// The first output's MSE on `set`.
+    fn mse_of(n: &Network, set: &Samples) -> f64 {
+        set.x
+            .chunks_exact(set.inputs)
+            .zip(&set.y)
+            .map(|(x, y)| (n.forward(x)[0] - y).powi(2))
+            .sum::<f64>()
+            / set.len() as f64
+    }
+
     #[test]
     fn a_planted_tiny_term_goes_and_the_real_ones_stay() {
         let (truth, noisy) = planted();
         let fit = samples(&truth, 0.2, 1.0);
         let edge = samples(&truth, 1.2, 1.4);
-        let score = |n: &Network| {
-            let k = edge.inputs;
-            edge.x
-                .chunks_exact(k)
-                .zip(&edge.y)
-                .map(|(x, y)| (n.forward(x)[0] - y).powi(2))
-                .sum::<f64>()
-                / edge.len() as f64
-        };
+        let score = |n: &Network| mse_of(n, &edge);
         let floor = 1e-24;
         let out = prune(&noisy, &fit, &score, floor, &config());
         let p = out.network.params();
@@ -247,15 +249,7 @@ mod tests {
         let (truth, _) = planted();
         let fit = samples(&truth, 0.2, 1.0);
         let edge = samples(&truth, 1.2, 1.4);
-        let score = |n: &Network| {
-            let k = edge.inputs;
-            edge.x
-                .chunks_exact(k)
-                .zip(&edge.y)
-                .map(|(x, y)| (n.forward(x)[0] - y).powi(2))
-                .sum::<f64>()
-                / edge.len() as f64
-        };
+        let score = |n: &Network| mse_of(n, &edge);
         // Every term tried, however large.
         let all = PruneConfig {
             tolerance: f64::INFINITY,
