@@ -67,6 +67,12 @@ impl BatchWorkspace {
     pub fn capacity(&self) -> usize {
         self.capacity
     }
+
+    /// The outputs of hidden layer `layer` from the last [`Network::forward_batch`], `[s][outs]`
+    /// (longer than the batch when the buffers are).
+    pub fn hidden_outputs(&self, layer: usize) -> &[f64] {
+        &self.out[layer]
+    }
 }
 
 impl Network {

@@ -13,6 +13,7 @@ use std::sync::Mutex;
 
 use rayon::prelude::*;
 
+use super::conditioning::cancellation;
 use super::data::SearchData;
 use super::levels::level_score;
 use super::polish::{nonzero_mask, polish, PolishConfig};
@@ -88,6 +89,9 @@ pub(super) struct BracketPlace<'a> {
 
 /// The validation score of a network: edge MSE if there is an edge, else the time-step MSE.
 pub(super) fn score_of(net: &Network, data: &SearchData) -> f64 {
+    if data.cancellation_limit > 0.0 && cancellation(net, &data.fit) > data.cancellation_limit {
+        return f64::INFINITY;
+    }
     let s = if data.edge.is_empty() {
         mse_on(net, &data.steps)
     } else {

@@ -58,10 +58,19 @@ pub struct SearchConfig {
     /// written before it read as).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub multiply_candidates: usize,
+    /// Candidates whose output terms cancel by more than this ratio ([`super::conditioning`]) score
+    /// ∞ at every stage; 0 turns the check off (the default, and what model files written
+    /// before it read as). An experiment on the zoo's dev half.
+    #[serde(default, skip_serializing_if = "is_zero_f64")]
+    pub cancellation_limit: f64,
 }
 
 fn is_zero(n: &usize) -> bool {
     *n == 0
+}
+
+fn is_zero_f64(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The paper's six units (§3.2, eq. 2).
@@ -115,6 +124,7 @@ impl SearchConfig {
             refine_candidates: 3,
             refine_attempts: 64,
             multiply_candidates: 3,
+            cancellation_limit: 0.0,
         }
     }
 
@@ -216,6 +226,13 @@ impl SearchConfig {
         }
         if self.refine_attempts > 10_000 {
             return bad("refine_attempts", "at most 10 000".into());
+        }
+        let limit = self.cancellation_limit;
+        if !(limit == 0.0 || (limit.is_finite() && limit >= 1.0)) {
+            return bad(
+                "cancellation_limit",
+                format!("{limit} must be 0 (off) or at least 1"),
+            );
         }
         if !(self.pick_window.is_finite() && self.pick_window >= 1.0) {
             return bad(

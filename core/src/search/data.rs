@@ -4,6 +4,7 @@
 
 use super::edge::{edge_split, EdgeSplit};
 use super::levels::{face_demos, Face};
+use super::SearchConfig;
 use crate::data::{Samples, Split, Task};
 
 /// The samples of one network's outputs (`columns`) that the search uses.
@@ -20,6 +21,9 @@ pub struct SearchData {
     /// The faces of the level check: the levels the edge cannot see, or without an edge the
     /// vertex folds (empty when neither applies).
     pub faces: Vec<Face>,
+    /// Candidates whose output terms cancel by more than this ratio score ∞ (0: off;
+    /// [`super::conditioning`]).
+    pub cancellation_limit: f64,
 }
 
 /// Time steps `i` of a demonstration that `holdout_every = k` holds out: `i mod k = k / 2`.
@@ -114,6 +118,7 @@ impl SearchData {
             edge: sized(edge, &every),
             all: sized(&training, &every),
             faces,
+            cancellation_limit: 0.0,
         }
     }
 
@@ -127,13 +132,21 @@ impl SearchData {
 pub(super) fn search_data(
     task: &Task,
     groups: &[Vec<usize>],
-    holdout_every: usize,
-    max_samples: usize,
+    config: &SearchConfig,
 ) -> (Option<EdgeSplit>, Vec<SearchData>) {
     let split = SearchData::edge_split(task);
     let data = groups
         .iter()
-        .map(|cols| SearchData::new(task, split.as_ref(), cols, holdout_every, max_samples))
+        .map(|cols| SearchData {
+            cancellation_limit: config.cancellation_limit,
+            ..SearchData::new(
+                task,
+                split.as_ref(),
+                cols,
+                config.holdout_every,
+                config.max_samples,
+            )
+        })
         .collect();
     (split, data)
 }

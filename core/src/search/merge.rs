@@ -37,12 +37,7 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     if !seeds && !refines && !multiplies {
         return assemble(first, finalists);
     }
-    let (_, data) = search_data(
-        &task,
-        &first.groups,
-        config.holdout_every,
-        config.max_samples,
-    );
+    let (_, data) = search_data(&task, &first.groups, config);
     let inputs = first.header.params.len() + 1;
     if seeds && !add_sibling_seeds(first, &mut finalists, &data, inputs, families) {
         // No finite candidate for some network: assemble says so.

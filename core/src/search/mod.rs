@@ -21,6 +21,7 @@
 //! 5. the front and pick of each network, and the model (`assemble`).
 
 mod bracket;
+pub mod conditioning;
 mod config;
 pub mod data;
 pub mod edge;

@@ -270,6 +270,7 @@ mod tests {
             all: fit.clone(),
             fit,
             faces: Vec::new(),
+            cancellation_limit: 0.0,
         }
     }
 

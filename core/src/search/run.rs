@@ -60,7 +60,7 @@ pub fn run_shard(
             reason: "no training demonstrations".into(),
         });
     }
-    let (split, data) = search_data(task, &groups, config.holdout_every, config.max_samples);
+    let (split, data) = search_data(task, &groups, &config);
     let floors = round_off_floors(&data);
     let families = config.space.families();
     let brackets = bracket_order(families.len(), groups.len(), shard);
