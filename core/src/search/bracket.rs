@@ -165,6 +165,10 @@ pub(super) fn run_bracket(
             tally.decided(1, entry.score);
             entry
         })
+        // A finish can end where no score is finite (a polish that diverged, or terms that
+        // cancel past `cancellation_limit`): such a finalist leaves the bracket, as the ones
+        // of rung 0 do, rather than reach the merge, which refuses it.
+        .filter(|entry: &FrontEntry| entry.score.is_finite())
         .collect()
 }
 

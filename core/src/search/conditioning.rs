@@ -1,5 +1,7 @@
 //! How much a candidate's terms cancel each other: an experiment on the law zoo's dev half
-//! (docs/training.md, "Cancelling terms"), off unless `cancellation_limit` is set.
+//! (docs/training.md, "Where it falls short": cancelling terms), off unless
+//! `cancellation_limit` is set; on the dev laws it was tried on, rejecting such candidates made
+//! the picks extrapolate worse, so it stays off.
 //!
 //! Every layer after the first, and the output layer, forms sums `Σ_k w_rk·h_k` of the units
 //! before it. Where two of those terms are each far larger than their sum (`1110·cos(x −
