@@ -18,7 +18,9 @@ Every variant is its own translation unit, compiled with `cc -O2 -std=c99` and c
 pointer from one harness, in 40 round-robin rounds of 10^6 calls per variant, each variant's
 fastest round reported (as `cargo bench --bench interleaved` does), γ at the middle of the training
 box, t from 0.37 in steps of 1e-12 (the generated-code benches' query). Before timing, every
-variant is checked against eqln's `traj` at 11 times in [0, 1].
+variant is checked against eqln's `traj` at 11 times in [0, 1]. Instructions per call are
+counted under valgrind's callgrind (100 001 calls less 1, over 100 000), which the machine's
+load does not change.
 
 Rivals are used for comparison only: needs `sympy` and `casadi` (`pip install sympy casadi`)
 and a built `eqln` (`cargo build --release`). Usage: `python3 scripts/c_rivals.py [TASK...]`.
@@ -78,10 +80,15 @@ def prologue(inputs, name):
     return lines
 
 
+def c_file(lines):
+    """A C source of one function's lines; SymPy's `M_PI` and `M_SQRT2` need X/Open."""
+    return "#define _XOPEN_SOURCE 700\n#include <math.h>\n" + "\n".join(lines) + "\n}\n"
+
+
 def sympy_plain(outputs, inputs):
     lines = prologue(inputs, "sympy_plain")
     lines += [f"    out[{i}] = {sympy.ccode(e)};" for i, e in enumerate(outputs)]
-    return "#define _XOPEN_SOURCE 700\n#include <math.h>\n" + "\n".join(lines) + "\n}\n"
+    return c_file(lines)
 
 
 def sympy_cse(outputs, inputs):
@@ -89,7 +96,7 @@ def sympy_cse(outputs, inputs):
     lines = prologue(inputs, "sympy_cse")
     lines += [f"    const double {v} = {sympy.ccode(e)};" for v, e in temps]
     lines += [f"    out[{i}] = {sympy.ccode(e)};" for i, e in enumerate(reduced)]
-    return "#define _XOPEN_SOURCE 700\n#include <math.h>\n" + "\n".join(lines) + "\n}\n"
+    return c_file(lines)
 
 
 def casadi_source(outputs, inputs, directory):

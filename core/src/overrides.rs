@@ -33,7 +33,7 @@ impl Overrides {
     /// The trainer's configuration with these changes.
     pub fn train(&self, config: TrainConfig) -> Result<TrainConfig> {
         let mut config = self.patched(config)?;
-        self.apply_to_schedule(&mut config.schedule, &mut config.seed);
+        self.apply_shared(&mut config.schedule, &mut config.seed);
         if let Some(v) = self.batch_size {
             config.penalty_samples = v;
         }
@@ -49,7 +49,7 @@ impl Overrides {
     /// The search's configuration with these changes, checked.
     pub fn search(&self, config: SearchConfig) -> Result<SearchConfig> {
         let mut config = self.patched(config)?;
-        self.apply_to_schedule(&mut config.schedule, &mut config.seed);
+        self.apply_shared(&mut config.schedule, &mut config.seed);
         if let Some(v) = self.restarts {
             config.space = config.space.with_starts(v);
         }
@@ -66,8 +66,9 @@ impl Overrides {
         }
     }
 
-    /// The values both configurations share: the schedule's and the seed.
-    fn apply_to_schedule(&self, schedule: &mut Schedule, seed: &mut u64) {
+    /// The values both configurations share: the schedule's epochs, batch and learning rate,
+    /// and the seed.
+    fn apply_shared(&self, schedule: &mut Schedule, seed: &mut u64) {
         if let Some(v) = self.epochs {
             schedule.epochs = v;
         }
