@@ -1,62 +1,16 @@
 //! The real binary: train → model file → eval, CSV training, and what bad input gets.
 
 use std::path::Path;
+use std::process::Command;
 
-use crate::reliability::QUICK_SEARCH;
-use std::process::{Command, Output};
-
-fn eqln(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_eqln"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the eqln binary runs")
-}
-
-fn ok(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "eqln failed: {}\n{}",
-        String::from_utf8_lossy(&out.stderr),
-        String::from_utf8_lossy(&out.stdout)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-/// A value the command line itself refuses (clap: status 2, the flag and the allowed values).
-fn usage_err(out: &Output) -> String {
-    assert_eq!(out.status.code(), Some(2), "{out:?}");
-    let text = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(text.starts_with("error: "), "{text}");
-    text
-}
-
-fn err(out: &Output) -> String {
-    assert!(!out.status.success(), "eqln succeeded unexpectedly");
-    assert_eq!(out.status.code(), Some(1));
-    let text = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(text.starts_with("eqln: error: "), "{text}");
-    assert!(!text.contains("panicked"), "{text}");
-    text
-}
+use crate::binary::{eqln, err, ok, quick, usage_err, words};
 
 #[test]
 fn train_then_eval_json_agrees_with_the_training_record() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let stdout = ok(&eqln(
-        &[
-            "train",
-            "--task",
-            "phi4",
-            "--config",
-            QUICK_SEARCH,
-            "--epochs",
-            "60",
-            "-o",
-            "m.json",
-            "-q",
-        ],
+        &quick("train --task phi4 --epochs 60 -o m.json -q"),
         d,
     ));
     assert!(stdout.contains("extrapolation MSE"), "{stdout}");
@@ -65,7 +19,7 @@ fn train_then_eval_json_agrees_with_the_training_record() {
     assert_eq!(model["format"], "eqln-model");
     assert_eq!(model["training"]["preset"], "default");
     assert_eq!(model["training"]["config"]["epochs"], 60);
-    let json = ok(&eqln(&["eval", "m.json", "--task", "phi4", "--json"], d));
+    let json = ok(&eqln(&words("eval m.json --task phi4 --json"), d));
     let eval: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(eval["demos"].as_array().unwrap().len(), 10);
     assert_eq!(eval["training_demos"], 5);
@@ -87,7 +41,7 @@ fn train_then_eval_json_agrees_with_the_training_record() {
         (a - mean).abs() <= 1e-9 * mean.max(1e-300),
         "eval {a} vs record {mean}"
     );
-    let table = ok(&eqln(&["eval", "m.json", "--task", "phi4"], d));
+    let table = ok(&eqln(&words("eval m.json --task phi4"), d));
     assert_eq!(
         table
             .lines()
@@ -101,62 +55,28 @@ fn train_then_eval_json_agrees_with_the_training_record() {
 fn train_on_csv_written_by_dataset() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let hint = ok(&eqln(&["dataset", "--task", "phi1", "-o", "phi1.csv"], d));
+    let hint = ok(&eqln(&words("dataset --task phi1 -o phi1.csv"), d));
     assert!(hint.contains("--train-box g1=0.155"), "{hint}");
     // `-` is not taken for a file name.
-    let refused = err(&eqln(&["dataset", "--task", "phi1", "-o", "-"], d));
+    let refused = err(&eqln(&words("dataset --task phi1 -o -"), d));
     assert!(refused.contains("not standard output"), "{refused}");
     assert!(!d.join("-").exists());
     ok(&eqln(
-        &[
-            "train",
-            "--csv",
-            "phi1.csv",
-            "--demo-column",
-            "demo",
-            "--params",
-            "g1",
-            "--time",
-            "s",
-            "--outputs",
-            "x,y,z",
-            "--train-box",
-            "g1=0.155:0.33",
-            "--feature-box",
-            "g1=0.085:0.4",
-            "--workspace",
-            "x=-0.9:0.9,y=-0.9:0.9,z=-0.1:1.2",
-            "--config",
-            QUICK_SEARCH,
-            "--layers",
-            "1",
-            "--units",
-            "1",
-            "--epochs",
-            "20",
-            "--restarts",
-            "1",
-            "-o",
-            "csv.json",
-            "-q",
-        ],
+        &quick(
+            "train --csv phi1.csv --demo-column demo --params g1 --time s --outputs x,y,z \
+             --train-box g1=0.155:0.33 --feature-box g1=0.085:0.4 \
+             --workspace x=-0.9:0.9,y=-0.9:0.9,z=-0.1:1.2 \
+             --layers 1 --units 1 --epochs 20 --restarts 1 -o csv.json -q",
+        ),
         d,
     ));
     // The CSV-trained model evaluates on the built-in task with the same split.
-    let json = ok(&eqln(&["eval", "csv.json", "--task", "phi1", "--json"], d));
+    let json = ok(&eqln(&words("eval csv.json --task phi1 --json"), d));
     let eval: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(eval["training_demos"], 6);
     // And on the CSV itself.
     let json = ok(&eqln(
-        &[
-            "eval",
-            "csv.json",
-            "--csv",
-            "phi1.csv",
-            "--demo-column",
-            "demo",
-            "--json",
-        ],
+        &words("eval csv.json --csv phi1.csv --demo-column demo --json"),
         d,
     ));
     let eval: serde_json::Value = serde_json::from_str(&json).unwrap();
@@ -171,38 +91,20 @@ fn train_on_csv_written_by_dataset() {
         format!("run,height,time,px,py,pz\n{rows}"),
     )
     .unwrap();
-    let e = err(&eqln(&["eval", "csv.json", "--csv", "renamed.csv"], d));
+    let e = err(&eqln(&words("eval csv.json --csv renamed.csv"), d));
     assert!(e.contains("renamed.csv") && e.contains("g1"), "{e}");
     let renamed = ok(&eqln(
-        &[
-            "eval",
-            "csv.json",
-            "--csv",
-            "renamed.csv",
-            "--demo-column",
-            "run",
-            "--params",
-            "height",
-            "--time",
-            "time",
-            "--outputs",
-            "px,py,pz",
-            "--json",
-        ],
+        &words(
+            "eval csv.json --csv renamed.csv --demo-column run --params height --time time \
+             --outputs px,py,pz --json",
+        ),
         d,
     ));
     let renamed: serde_json::Value = serde_json::from_str(&renamed).unwrap();
     assert_eq!(renamed["demos"], eval["demos"]);
     assert_eq!(renamed["outputs"], eval["outputs"]);
     let e = err(&eqln(
-        &[
-            "eval",
-            "csv.json",
-            "--csv",
-            "renamed.csv",
-            "--params",
-            "height,time",
-        ],
+        &words("eval csv.json --csv renamed.csv --params height,time"),
         d,
     ));
     assert!(
@@ -220,97 +122,54 @@ fn bad_inputs_name_the_file_and_leave_no_output() {
         "{\"format\": \"eqln-model\", \"version\": 1, ",
     )
     .unwrap();
-    let e = err(&eqln(&["eval", "bad.json", "--task", "toy"], d));
+    let e = err(&eqln(&words("eval bad.json --task toy"), d));
     assert!(e.contains("bad.json:1:"), "{e}");
 
     std::fs::write(d.join("bad.csv"), "g,t,x\n0,0,1\n0,0.5,oops\n").unwrap();
     let e = err(&eqln(
-        &[
-            "train",
-            "--csv",
-            "bad.csv",
-            "--params",
-            "g",
-            "--time",
-            "t",
-            "--outputs",
-            "x",
-            "-o",
-            "out.json",
-        ],
+        &words("train --csv bad.csv --params g --time t --outputs x -o out.json"),
         d,
     ));
     assert!(e.contains("bad.csv:line 3, column `x`"), "{e}");
     assert!(!d.join("out.json").exists());
 
-    let e = usage_err(&eqln(&["train", "--task", "phi9", "-o", "out.json"], d));
+    let e = usage_err(&eqln(&words("train --task phi9 -o out.json"), d));
     assert!(
         e.contains("invalid value 'phi9'") && e.contains("possible values: toy, phi1"),
         "{e}"
     );
 
-    let e = err(&eqln(
-        &["train", "--task", "toy", "--epochs", "0", "-o", "out.json"],
-        d,
-    ));
+    let e = err(&eqln(&words("train --task toy --epochs 0 -o out.json"), d));
     assert!(e.contains("epochs"), "{e}");
 
     // Divergence: an absurd learning rate; no model is written.
     let e = err(&eqln(
-        &[
-            "train",
-            "--task",
-            "phi1",
-            "--config",
-            QUICK_SEARCH,
-            "--epochs",
-            "20",
-            "--lr",
-            "1e150",
-            "-o",
-            "out.json",
-        ],
+        &quick("train --task phi1 --epochs 20 --lr 1e150 -o out.json"),
         d,
     ));
     assert!(e.contains("diverged"), "{e}");
     // The paper preset's trainer names the epoch.
     let e = err(&eqln(
-        &[
-            "train", "--task", "phi1", "--preset", "paper", "--epochs", "20", "--lr", "1e150",
-            "-o", "out.json",
-        ],
+        &words("train --task phi1 --preset paper --epochs 20 --lr 1e150 -o out.json"),
         d,
     ));
     assert!(e.contains("diverged at epoch"), "{e}");
     assert!(!d.join("out.json").exists());
 
-    let e = err(&eqln(&["eval", "missing.json", "--task", "toy"], d));
+    let e = err(&eqln(&words("eval missing.json --task toy"), d));
     assert!(e.contains("missing.json"), "{e}");
 
     // A model from one task refuses another task's demonstrations.
     ok(&eqln(
-        &[
-            "train",
-            "--task",
-            "toy",
-            "--config",
-            QUICK_SEARCH,
-            "--epochs",
-            "4",
-            "-o",
-            "toy.json",
-            "-q",
-        ],
+        &quick("train --task toy --epochs 4 -o toy.json -q"),
         d,
     ));
-    let e = err(&eqln(&["eval", "toy.json", "--task", "phi1"], d));
+    let e = err(&eqln(&words("eval toy.json --task phi1"), d));
     assert!(e.contains("parameters"), "{e}");
 
     std::fs::write(d.join("cfg.json"), "{\"epohcs\": 3}").unwrap();
     let e = err(&eqln(
-        &[
-            "train", "--task", "toy", "--config", "cfg.json", "-o", "out.json",
-        ],
+        &words("train --task toy --config cfg.json -o out.json"),
         d,
     ));
     assert!(
@@ -323,16 +182,7 @@ fn bad_inputs_name_the_file_and_leave_no_output() {
 fn demo_runs_with_a_short_schedule() {
     let dir = tempfile::tempdir().unwrap();
     let out = ok(&eqln(
-        &[
-            "demo",
-            "--epochs",
-            "40",
-            "--restarts",
-            "2",
-            "--out",
-            "demo",
-            "-q",
-        ],
+        &words("demo --epochs 40 --restarts 2 --out demo -q"),
         dir.path(),
     ));
     assert!(
@@ -347,16 +197,7 @@ fn demo_writes_the_model_and_its_generated_code() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let stdout = ok(&eqln(
-        &[
-            "demo",
-            "--out",
-            "out",
-            "--epochs",
-            "60",
-            "--restarts",
-            "2",
-            "-q",
-        ],
+        &words("demo --out out --epochs 60 --restarts 2 -q"),
         d,
     ));
     assert!(stdout.contains("extrapolation MSE"), "{stdout}");
@@ -374,10 +215,7 @@ fn demo_writes_the_model_and_its_generated_code() {
 fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let stdout = ok(&eqln(
-        &["reproduce", "--task", "phi1", "--quick", "--out", "r", "-q"],
-        d,
-    ));
+    let stdout = ok(&eqln(&words("reproduce --task phi1 --quick --out r -q"), d));
     let report = std::fs::read_to_string(d.join("r/report.md")).unwrap();
     assert_eq!(
         stdout.trim_end().lines().last().unwrap_or(""),
@@ -480,19 +318,13 @@ fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
         );
     }
     // The toy task prints its learned equation beside the ground truth.
-    ok(&eqln(
-        &["reproduce", "--task", "toy", "--quick", "--out", "t", "-q"],
-        d,
-    ));
+    ok(&eqln(&words("reproduce --task toy --quick --out t -q"), d));
     let toy = std::fs::read_to_string(d.join("t/report.md")).unwrap();
     assert!(toy.contains("Ground truth"), "{toy}");
     // TP-GMM needs positions to put frames at; the 1-D toy function has none.
     assert!(toy.contains("| CNMP (4×128, 300 steps) |"), "{toy}");
     assert!(!toy.contains("| TP-GMM"), "{toy}");
-    let err = usage_err(&eqln(
-        &["reproduce", "--task", "phi9", "--quick", "--out", "r2"],
-        d,
-    ));
+    let err = usage_err(&eqln(&words("reproduce --task phi9 --quick --out r2"), d));
     assert!(
         err.contains("phi9") && err.contains("possible values: all, toy"),
         "{err}"
@@ -503,17 +335,8 @@ fn reproduce_quick_writes_a_report_with_every_method_and_the_plots() {
 fn sharded_search_merges_to_the_unsharded_model_bit_for_bit() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let base = [
-        "train",
-        "--task",
-        "phi4",
-        "--config",
-        QUICK_SEARCH,
-        "--seed",
-        "3",
-        "-q",
-    ];
-    let mut whole: Vec<&str> = base.to_vec();
+    let base = quick("train --task phi4 --seed 3 -q");
+    let mut whole = base.clone();
     whole.extend(["-o", "whole.json"]);
     ok(&eqln(&whole, d));
     // Three processes at once, one share each (as a job array would run them).
@@ -521,7 +344,7 @@ fn sharded_search_merges_to_the_unsharded_model_bit_for_bit() {
         .map(|k| {
             let shard = format!("{k}/3");
             Command::new(env!("CARGO_BIN_EXE_eqln"))
-                .args(base)
+                .args(&base)
                 .args(["--shard", &shard, "--out", "shards"])
                 .current_dir(d)
                 .output()
@@ -535,28 +358,26 @@ fn sharded_search_merges_to_the_unsharded_model_bit_for_bit() {
             String::from_utf8_lossy(&out.stderr)
         );
     }
-    let stdout = ok(&eqln(&["select", "shards", "-o", "merged.json"], d));
+    let stdout = ok(&eqln(&words("select shards -o merged.json"), d));
     assert!(stdout.contains("merged 3 shards"), "{stdout}");
     let a = std::fs::read(d.join("whole.json")).unwrap();
     let b = std::fs::read(d.join("merged.json")).unwrap();
     assert!(a == b, "the merged model differs from the unsharded one");
     // The picked equations and the front are shown.
-    let front = ok(&eqln(&["show", "merged.json", "--pareto"], d));
+    let front = ok(&eqln(&words("show merged.json --pareto"), d));
     assert!(
         front.contains("network for y") && front.contains("* "),
         "{front}"
     );
-    let shown = ok(&eqln(&["show", "merged.json", "--pick", "0"], d));
+    let shown = ok(&eqln(&words("show merged.json --pick 0"), d));
     assert!(shown.starts_with("x = "), "{shown}");
     // A missing share and a share of another search are refused.
     std::fs::rename(d.join("shards/shard-1-of-3.json"), d.join("s1.json")).unwrap();
-    let e = err(&eqln(&["select", "shards", "-o", "m2.json"], d));
+    let e = err(&eqln(&words("select shards -o m2.json"), d));
     assert!(e.contains("shard 1/3 is missing"), "{e}");
-    let mut other: Vec<&str> = base.to_vec();
-    other[6] = "4";
-    other.extend(["--shard", "1/3", "--out", "shards"]);
+    let other = quick("train --task phi4 --seed 4 -q --shard 1/3 --out shards");
     ok(&eqln(&other, d));
-    let e = err(&eqln(&["select", "shards", "-o", "m2.json"], d));
+    let e = err(&eqln(&words("select shards -o m2.json"), d));
     assert!(e.contains("another search"), "{e}");
     assert!(!d.join("m2.json").exists());
     // Shards are untrusted input: demonstrations that are not the fingerprinted ones and a
@@ -568,12 +389,12 @@ fn sharded_search_merges_to_the_unsharded_model_bit_for_bit() {
     let y = v["demos"][0]["values"][1].as_f64().unwrap();
     v["demos"][0]["values"][1] = serde_json::json!(y + 1e-3);
     std::fs::write(&shard0, v.to_string()).unwrap();
-    let e = err(&eqln(&["select", "shards", "-o", "m2.json"], d));
+    let e = err(&eqln(&words("select shards -o m2.json"), d));
     assert!(e.contains("do not match their fingerprint"), "{e}");
     let mut v: serde_json::Value = serde_json::from_str(&pristine).unwrap();
     v["brackets"][0]["finalists"][0]["network"]["output"]["bias"] = serde_json::json!([]);
     std::fs::write(&shard0, v.to_string()).unwrap();
-    let e = err(&eqln(&["select", "shards", "-o", "m2.json"], d));
+    let e = err(&eqln(&words("select shards -o m2.json"), d));
     assert!(
         e.contains("shard 0/3") && e.contains("brackets[0].finalists[0].network"),
         "{e}"
@@ -587,33 +408,21 @@ fn a_builtin_task_and_its_training_rows_as_csv_give_the_same_search() {
     // training rows exported to CSV (no boxes, no workspace, no task name) must agree.
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let common = ["--config", QUICK_SEARCH, "--seed", "5", "-q"];
-    let mut builtin = vec!["train", "--task", "phi4", "-o", "builtin.json"];
-    builtin.extend(common);
-    ok(&eqln(&builtin, d));
     ok(&eqln(
-        &[
-            "dataset", "--task", "phi4", "--split", "training", "-o", "rows.csv",
-        ],
+        &quick("train --task phi4 -o builtin.json --seed 5 -q"),
         d,
     ));
-    let mut csv = vec![
-        "train",
-        "--csv",
-        "rows.csv",
-        "--demo-column",
-        "demo",
-        "--params",
-        "g1",
-        "--time",
-        "s",
-        "--outputs",
-        "x,y,z",
-        "-o",
-        "csv.json",
-    ];
-    csv.extend(common);
-    ok(&eqln(&csv, d));
+    ok(&eqln(
+        &words("dataset --task phi4 --split training -o rows.csv"),
+        d,
+    ));
+    ok(&eqln(
+        &quick(
+            "train --csv rows.csv --demo-column demo --params g1 --time s --outputs x,y,z \
+             -o csv.json --seed 5 -q",
+        ),
+        d,
+    ));
     let read = |name: &str| -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(d.join(name)).unwrap()).unwrap()
     };
@@ -691,18 +500,9 @@ fn a_time_budget_returns_the_best_model_found_when_it_runs_out() {
             "term_attempts": 4}"#,
     )
     .unwrap();
-    let base = [
-        "train",
-        "--task",
-        "phi4",
-        "--config",
-        "two-families.json",
-        "--seed",
-        "2",
-        "-q",
-    ];
+    let base = words("train --task phi4 --config two-families.json --seed 2 -q");
     let run = |extra: &[&str], out: &str| {
-        let mut args: Vec<&str> = base.to_vec();
+        let mut args = base.clone();
         args.extend(extra);
         args.extend(["-o", out]);
         eqln(&args, d)
@@ -728,17 +528,7 @@ fn a_time_budget_returns_the_best_model_found_when_it_runs_out() {
     args.extend(["--time-budget", "5", "--shard", "0/2", "--out", "s"]);
     usage_err(&eqln(&args, d));
     let e = err(&eqln(
-        &[
-            "train",
-            "--task",
-            "toy",
-            "--preset",
-            "paper",
-            "--time-budget",
-            "5",
-            "-o",
-            "p.json",
-        ],
+        &words("train --task toy --preset paper --time-budget 5 -o p.json"),
         d,
     ));
     assert!(e.contains("--time-budget"), "{e}");

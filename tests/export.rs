@@ -68,6 +68,10 @@ impl Variant {
         o
     }
 
+    const fn new(precision: Precision, math: MathLib) -> Variant {
+        Variant { precision, math }
+    }
+
     fn ty(&self) -> &'static str {
         match self.precision {
             Precision::F64 => "f64",
@@ -83,22 +87,13 @@ impl Variant {
     }
 }
 
-const F64_STD: Variant = Variant {
-    precision: Precision::F64,
-    math: MathLib::Std,
-};
-const F64_BUILTIN: Variant = Variant {
-    precision: Precision::F64,
-    math: MathLib::Builtin,
-};
-const F32_STD: Variant = Variant {
-    precision: Precision::F32,
-    math: MathLib::Std,
-};
-const F32_BUILTIN: Variant = Variant {
-    precision: Precision::F32,
-    math: MathLib::Builtin,
-};
+/// Every precision and math library, f64 first.
+const VARIANTS: [Variant; 4] = [
+    Variant::new(Precision::F64, MathLib::Std),
+    Variant::new(Precision::F64, MathLib::Builtin),
+    Variant::new(Precision::F32, MathLib::Std),
+    Variant::new(Precision::F32, MathLib::Builtin),
+];
 
 /// Step of the finite differences (the time ranges are of order 1).
 const H: f64 = 1e-3;
@@ -343,11 +338,7 @@ fn generated_rust_and_c_equal_the_network() {
     let mut cases = Vec::new();
     for (label, model, builtin) in &models {
         let pts = points(model, &mut prng);
-        let variants: &[Variant] = if *builtin {
-            &[F64_STD, F64_BUILTIN, F32_STD, F32_BUILTIN]
-        } else {
-            &[F64_STD, F64_BUILTIN]
-        };
+        let variants: &[Variant] = if *builtin { &VARIANTS } else { &VARIANTS[..2] };
         for v in variants {
             cases.push(Case {
                 model: model.clone(),
@@ -453,7 +444,7 @@ fn header_only_c_compiles_with_every_warning_an_error() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     for (label, model) in builtin_models() {
-        for v in [F64_STD, F64_BUILTIN, F32_STD, F32_BUILTIN] {
+        for v in VARIANTS {
             let mut o = v.options(Lang::C, "traj");
             o.header_only = true;
             let header = export(&model, &o).unwrap().main;
@@ -473,7 +464,6 @@ fn header_only_c_compiles_with_every_warning_an_error() {
 /// box, few of which overflow `f64`), over g in [0, 3] and t in [0, 10].
 fn overflow_prone_model(rng: &mut ChaCha8Rng) -> Model {
     use eqln_core::domain::Domain;
-    use eqln_core::model::SubNetwork;
     use eqln_core::network::{Architecture, Network};
     use eqln_core::units::UnitCounts;
     let layers = rng.random_range(1..=2usize);
@@ -504,23 +494,12 @@ fn overflow_prone_model(rng: &mut ChaCha8Rng) -> Model {
             -magnitude
         };
     }
-    Model {
-        params: vec!["g".into()],
-        time: "t".into(),
-        outputs: vec!["y".into()],
-        domain: Domain {
-            feature_box: vec![[0.0, 3.0]],
-            training_box: vec![[1.0, 2.0]],
-            time: [0.0, 10.0],
-        },
-        workspace: None,
-        networks: vec![SubNetwork {
-            outputs: vec![0],
-            network,
-        }],
-        training: serde_json::Value::Null,
-        meta: serde_json::Value::Null,
-    }
+    let domain = Domain {
+        feature_box: vec![[0.0, 3.0]],
+        training_box: vec![[1.0, 2.0]],
+        time: [0.0, 10.0],
+    };
+    Model::single(vec!["g".into()], "t", vec!["y".into()], domain, network)
 }
 
 /// Issue 28, defect 1: the finiteness proof ran in f64 whatever the precision, so an f32

@@ -10,6 +10,7 @@ use eqln_codegen::export::{export, ExportOptions, Lang};
 use eqln_codegen::options::{MathLib, Precision};
 use eqln_core::model::Model;
 
+use crate::binary::{eqln_export, words};
 use crate::export::{builtin_models, compile, strict_cc, Variant};
 
 const VARIANTS: [Variant; 4] = [
@@ -73,17 +74,12 @@ fn generated_rust_is_unchanged_by_rustfmt_but_layout_and_passes_clippy() {
     for file in &files {
         std::fs::copy(d.join(file), formatted.path().join(file)).unwrap();
     }
-    let out = tool("rustfmt")
+    let rustfmt = tool("rustfmt")
         .args(["--edition", "2021"])
         .args(&files)
         .current_dir(formatted.path())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "rustfmt refuses generated Rust:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+        .output();
+    succeeded(&rustfmt.unwrap(), "rustfmt refuses generated Rust");
     let tokens = |path: &Path| {
         let text = std::fs::read_to_string(path).unwrap();
         let file: syn::File = syn::parse_str(&text).unwrap();
@@ -113,15 +109,19 @@ fn generated_rust_is_unchanged_by_rustfmt_but_layout_and_passes_clippy() {
         );
     }
     std::fs::write(d.join("lib.rs"), lib).unwrap();
-    let out = tool("clippy-driver")
+    let clippy = tool("clippy-driver")
         .args(["--edition", "2021", "--crate-type", "lib", "-D", "warnings"])
         .args(["-D", "missing_docs", "lib.rs", "--out-dir", "."])
         .current_dir(d)
-        .output()
-        .unwrap();
+        .output();
+    succeeded(&clippy.unwrap(), "clippy on generated Rust");
+}
+
+/// Asserts that a run succeeded, showing `what` and its standard error if not.
+fn succeeded(out: &std::process::Output, what: &str) {
     assert!(
         out.status.success(),
-        "clippy on generated Rust:\n{}",
+        "{what}:\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
 }
@@ -186,12 +186,7 @@ fn generated_no_std_code_has_no_panic_path() {
             .output()
             .unwrap()
     };
-    let out = build("");
-    assert!(
-        out.status.success(),
-        "a panic path survives in generated code:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&build(""), "a panic path survives in generated code");
     let status = Command::new(d.join("nopanic")).status().unwrap();
     assert!(status.success());
     // Control: an index the optimiser cannot prove in bounds must make the link fail.
@@ -202,14 +197,6 @@ fn generated_no_std_code_has_no_panic_path() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-}
-
-fn eqln_export(args: &[&str], dir: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_eqln-export"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
 }
 
 #[test]
@@ -304,10 +291,7 @@ fn export_cli_errors_name_the_problem_and_write_nothing() {
             &[toy, "--lang", "rust", "--header-only", "-o", "x.rs"],
             "--header-only applies to --lang c",
         ),
-        (
-            &["missing.json", "--lang", "c", "-o", "x.c"],
-            "missing.json",
-        ),
+        (&words("missing.json --lang c -o x.c"), "missing.json"),
     ];
     for (args, want) in cases {
         let out = eqln_export(args, d);

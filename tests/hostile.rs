@@ -4,39 +4,9 @@
 //! function-name property test in `untrusted_names.rs`.
 
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 
-use crate::reliability::QUICK_SEARCH;
-
-fn run(bin: &str, args: &[&str], dir: &Path) -> Output {
-    Command::new(bin)
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .output()
-        .expect("the binary runs")
-}
-
-fn eqln(args: &[&str], dir: &Path) -> Output {
-    run(env!("CARGO_BIN_EXE_eqln"), args, dir)
-}
-
-/// Exit status 1 (not a panic's 101 or an abort's 134) and the error text.
-fn refused(out: &Output) -> String {
-    let text = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(1), "{text}");
-    assert!(!text.contains("panicked"), "{text}");
-    text
-}
-
-fn files_in(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
+use crate::binary::{eqln, files_in, quick, refused, train_csv, words, QUICK_SEARCH};
 
 const EXP_MODEL: &str = r#"{"format":"eqln-model","version":1,"params":["g"],"time":"t","outputs":["f"],"domain":{"feature_box":[[0.0,3.0]],"training_box":[[1.0,2.0]],"time":[0.0,10.0]},"workspace":null,"networks":[{"outputs":[0],"hidden":[{"units":{"exp":1},"weights":[[0,10]],"bias":[0]}],"output":{"weights":[[1]],"bias":[0]}}]}"#;
 
@@ -53,21 +23,9 @@ fn f32_export_that_would_overflow_is_refused() {
     std::fs::write(d.join("sin.json"), sin_model).unwrap();
     for model in ["exp.json", "sin.json"] {
         for (lang, math) in [("c", "std"), ("rust", "std"), ("c", "builtin")] {
-            let out = eqln(
-                &[
-                    "export",
-                    model,
-                    "--lang",
-                    lang,
-                    "--precision",
-                    "f32",
-                    "--math",
-                    math,
-                    "-o",
-                    "out.c",
-                ],
-                d,
-            );
+            let line =
+                format!("export {model} --lang {lang} --precision f32 --math {math} -o out.c");
+            let out = eqln(&words(&line), d);
             let e = refused(&out);
             assert!(e.contains("f32") && e.contains("--precision f64"), "{e}");
             // The bound is in scientific notation, not 300 digits.
@@ -75,7 +33,7 @@ fn f32_export_that_would_overflow_is_refused() {
         }
     }
     assert_eq!(files_in(d), ["exp.json", "sin.json"]);
-    let out = eqln(&["export", "exp.json", "--lang", "c", "-o", "out.c"], d);
+    let out = eqln(&words("export exp.json --lang c -o out.c"), d);
     assert!(out.status.success(), "{out:?}");
 }
 
@@ -106,7 +64,7 @@ fn export_work_is_bounded_for_a_large_model() {
         layer(1, n)
     );
     std::fs::write(d.join("big.json"), model).unwrap();
-    let out = eqln(&["export", "big.json", "--lang", "c", "-o", "big.c"], d);
+    let out = eqln(&words("export big.json --lang c -o big.c"), d);
     assert!(
         out.status.success(),
         "{}",
@@ -125,24 +83,8 @@ fn export_work_is_bounded_for_a_large_model() {
 /// A sharded search of phi4 in `d/shards` (3 shards).
 fn shards(d: &Path) {
     for k in 0..3 {
-        let shard = format!("{k}/3");
-        let out = eqln(
-            &[
-                "train",
-                "--task",
-                "phi4",
-                "--config",
-                QUICK_SEARCH,
-                "--seed",
-                "3",
-                "-q",
-                "--shard",
-                &shard,
-                "--out",
-                "shards",
-            ],
-            d,
-        );
+        let line = format!("train --task phi4 --seed 3 -q --shard {k}/3 --out shards");
+        let out = eqln(&quick(&line), d);
         assert!(
             out.status.success(),
             "{}",
@@ -170,7 +112,7 @@ fn select_refuses_crafted_shards_with_their_place() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     shards(d);
-    let select = |d: &Path| eqln(&["select", "shards", "-o", "m.json"], d);
+    let select = |d: &Path| eqln(&words("select shards -o m.json"), d);
     assert!(select(d).status.success());
     std::fs::remove_file(d.join("m.json")).unwrap();
 
@@ -251,32 +193,9 @@ fn devices_are_refused_as_model_and_csv_files() {
     std::fs::write(d.join("m.json"), EXP_MODEL).unwrap();
     let cases: [&[&str]; 4] = [
         &["show", "/dev/zero"],
-        &["export", "/dev/zero", "--lang", "c"],
-        &[
-            "train",
-            "--csv",
-            "/dev/zero",
-            "--params",
-            "g",
-            "--time",
-            "t",
-            "--outputs",
-            "f",
-            "-o",
-            "x.json",
-        ],
-        &[
-            "eval",
-            "m.json",
-            "--csv",
-            "/dev/zero",
-            "--params",
-            "g",
-            "--time",
-            "t",
-            "--outputs",
-            "f",
-        ],
+        &words("export /dev/zero --lang c"),
+        &words("train --csv /dev/zero --params g --time t --outputs f -o x.json"),
+        &words("eval m.json --csv /dev/zero --params g --time t --outputs f"),
     ];
     for args in cases {
         let e = refused(&eqln(args, d));
@@ -336,40 +255,8 @@ fn messages_never_carry_raw_control_characters() {
     let cases: Vec<Vec<&str>> = vec![
         vec!["show", "m.json", "--pick", "\u{1b}[2J\u{202e}"],
         vec!["show", "m.json", "--bounds", "--box", hostile],
-        vec![
-            "train",
-            "--csv",
-            csv,
-            "--params",
-            "g",
-            "--time",
-            "t",
-            "--outputs",
-            "f",
-            "--train-box",
-            hostile,
-            "-o",
-            "x.json",
-        ],
-        vec![
-            "train",
-            "--csv",
-            csv,
-            "--params",
-            "g",
-            "--time",
-            "t",
-            "--outputs",
-            "f",
-            "--preset",
-            "paper",
-            "--epochs",
-            "20",
-            "--restarts",
-            "1",
-            "-o",
-            "x.json",
-        ],
+        [train_csv(csv, "-o x.json"), vec!["--train-box", hostile]].concat(),
+        train_csv(csv, "--preset paper --epochs 20 --restarts 1 -o x.json"),
     ];
     for args in cases {
         let out = eqln(&args, d);
@@ -395,9 +282,9 @@ fn a_closed_or_full_stderr_never_panics() {
             .unwrap()
     };
     let cases: [(&[&str], i32); 3] = [
-        (&["export", "nonexist.json", "--lang", "c"], 1),
-        (&["show", "m.json", "--format", "sympy"], 0),
-        (&["show", "m.json", "--format", "latex"], 0),
+        (&words("export nonexist.json --lang c"), 1),
+        (&words("show m.json --format sympy"), 0),
+        (&words("show m.json --format latex"), 0),
     ];
     for (args, code) in cases {
         for closed in [true, false] {
@@ -430,22 +317,7 @@ fn smaller_items_say_what_is_wrong() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let csv_args = |csv: &'static str, out: &'static str| -> Vec<&'static str> {
-        vec![
-            "train",
-            "--csv",
-            csv,
-            "--params",
-            "g",
-            "--time",
-            "t",
-            "--outputs",
-            "f",
-            "--config",
-            QUICK_SEARCH,
-            "-q",
-            "-o",
-            out,
-        ]
+        [train_csv(csv, "-q -o"), vec![out, "--config", QUICK_SEARCH]].concat()
     };
     // A 1e308 output: said plainly, not as shards that do not fit.
     std::fs::write(
@@ -460,9 +332,7 @@ fn smaller_items_say_what_is_wrong() {
     );
     // The --shard cap is named.
     let e = refused(&eqln(
-        &[
-            "train", "--task", "toy", "--shard", "0/100001", "--out", "s",
-        ],
+        &words("train --task toy --shard 0/100001 --out s"),
         d,
     ));
     assert!(e.contains("100000"), "{e}");
@@ -494,15 +364,7 @@ fn smaller_items_say_what_is_wrong() {
     assert!(start.elapsed().as_secs() < 30);
     // Epochs and search spaces have documented caps.
     let e = refused(&eqln(
-        &[
-            "train",
-            "--task",
-            "toy",
-            "--epochs",
-            "1000000000000",
-            "-o",
-            "m.json",
-        ],
+        &words("train --task toy --epochs 1000000000000 -o m.json"),
         d,
     ));
     assert!(e.contains("epochs") && e.contains("2000000"), "{e}");
@@ -513,15 +375,7 @@ fn smaller_items_say_what_is_wrong() {
     )
     .unwrap();
     let e = refused(&eqln(
-        &[
-            "train",
-            "--task",
-            "toy",
-            "--config",
-            "huge-space.json",
-            "-o",
-            "m.json",
-        ],
+        &words("train --task toy --config huge-space.json -o m.json"),
         d,
     ));
     assert!(e.contains("at most 64"), "{e}");

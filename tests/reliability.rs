@@ -3,10 +3,12 @@
 //! for byte, whatever the number of threads.
 
 use std::path::Path;
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
 use eqln_core::model::Model;
+
+use crate::binary::{quick, words};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -18,29 +20,19 @@ fn eqln(dir: &Path) -> Command {
     c
 }
 
-/// A small search configuration (tests use short schedules).
-pub const QUICK_SEARCH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/quick-search.json");
-
 fn train_args(seed: &str, epochs: &str, out: &str) -> Vec<String> {
-    [
-        "train",
-        "--task",
-        "phi4",
-        "--config",
-        QUICK_SEARCH,
-        "--epochs",
-        epochs,
-        "--restarts",
-        "3",
-        "--seed",
-        seed,
-        "-q",
-        "-o",
-        out,
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect()
+    let line =
+        format!("train --task phi4 --epochs {epochs} --restarts 3 --seed {seed} -q -o {out}");
+    quick(&line).into_iter().map(str::to_string).collect()
+}
+
+/// Sends SIGINT, as Ctrl-C in a terminal does.
+fn interrupt(child: &Child) {
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
 }
 
 #[test]
@@ -167,11 +159,7 @@ fn ctrl_c_during_training_exits_130_and_writes_nothing() {
         .spawn()
         .unwrap();
     std::thread::sleep(Duration::from_millis(700));
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
+    interrupt(&child);
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(130));
     let left: Vec<_> = std::fs::read_dir(d)
@@ -187,9 +175,8 @@ fn checkpoint_keeps_a_usable_model_through_an_interrupted_run() {
     let d = dir.path();
     // 24 small brackets (8 families for each of the three outputs) of a few hundred
     // milliseconds each; interrupted well before all have finished.
-    let config = d.join("many-brackets.json");
     std::fs::write(
-        &config,
+        d.join("many-brackets.json"),
         r#"{"space": {"unit_sets": [
             {"units": ["id", "sin", "cos", "sigmoid", "mul", "sech"], "shapes": [[1, 1], [2, 1]]},
             {"units": ["id", "sin", "cos", "mul"], "shapes": [[1, 1], [1, 2], [2, 1]]},
@@ -198,21 +185,10 @@ fn checkpoint_keeps_a_usable_model_through_an_interrupted_run() {
             "term_attempts": 2}"#,
     )
     .unwrap();
-    let config = config.to_string_lossy().into_owned();
-    let args = [
-        "train",
-        "--task",
-        "phi4",
-        "--config",
-        &config,
-        "--seed",
-        "4",
-        "-q",
-        "-o",
-        "m.json",
-        "--checkpoint",
-        "best.json",
-    ];
+    let args = words(
+        "train --task phi4 --config many-brackets.json --seed 4 -q -o m.json \
+         --checkpoint best.json",
+    );
     let mut child = eqln(d).args(args).spawn().unwrap();
     let start = std::time::Instant::now();
     while !d.join("best.json").exists() {
@@ -223,11 +199,7 @@ fn checkpoint_keeps_a_usable_model_through_an_interrupted_run() {
         std::thread::sleep(Duration::from_millis(20));
     }
     std::thread::sleep(Duration::from_millis(100));
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
+    interrupt(&child);
     assert_eq!(child.wait().unwrap().code(), Some(130));
     assert!(
         !d.join("m.json").exists(),
@@ -311,11 +283,7 @@ fn killing_a_c_export_never_leaves_a_new_header_beside_an_old_source() {
                 mixed += 1;
                 if !mixed_compiled {
                     // The one mismatch a kill can leave is refused by the compiler.
-                    let out = Command::new("cc")
-                        .args(["-c", "traj.c", "-o", "traj.o"])
-                        .current_dir(d)
-                        .output()
-                        .unwrap();
+                    let out = compile_pair(d);
                     assert!(!out.status.success(), "a mismatched pair compiled");
                     let err = String::from_utf8_lossy(&out.stderr);
                     assert!(err.contains("export both again"), "{err}");
@@ -329,19 +297,11 @@ fn killing_a_c_export_never_leaves_a_new_header_beside_an_old_source() {
     // A mismatched pair built by hand is refused the same way.
     std::fs::write(d.join("traj.c"), &new_c).unwrap();
     std::fs::write(d.join("traj.h"), &old_h).unwrap();
-    let out = Command::new("cc")
-        .args(["-c", "traj.c", "-o", "traj.o"])
-        .current_dir(d)
-        .output()
-        .unwrap();
+    let out = compile_pair(d);
     assert!(!out.status.success(), "a mismatched pair compiled");
     // And a matched pair compiles.
     std::fs::write(d.join("traj.h"), &new_h).unwrap();
-    let out = Command::new("cc")
-        .args(["-c", "traj.c", "-o", "traj.o"])
-        .current_dir(d)
-        .output()
-        .unwrap();
+    let out = compile_pair(d);
     assert!(
         out.status.success(),
         "{}",
@@ -350,6 +310,15 @@ fn killing_a_c_export_never_leaves_a_new_header_beside_an_old_source() {
 }
 
 /// Issue 28, defect 2: `-o` naming a folder left `somedir.h` behind.
+/// Compiles `d/traj.c` (which includes `traj.h`).
+fn compile_pair(d: &Path) -> std::process::Output {
+    Command::new("cc")
+        .args(["-c", "traj.c", "-o", "traj.o"])
+        .current_dir(d)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn a_c_export_that_fails_writes_neither_file() {
     let dir = tempfile::tempdir().unwrap();

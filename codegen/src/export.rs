@@ -388,7 +388,6 @@ pub fn export(model: &Model, opts: &ExportOptions) -> Result<Exported, CodegenEr
 mod tests {
     use super::*;
     use eqln_core::domain::{Domain, Workspace};
-    use eqln_core::model::SubNetwork;
     use eqln_core::network::{Architecture, Network};
     use eqln_core::units::UnitCounts;
 
@@ -403,25 +402,18 @@ mod tests {
             outputs: 1,
         };
         let network = Network::from_params(arch, vec![10.0, 0.0, 0.0, 1.0, -1.0]).unwrap();
+        let domain = Domain {
+            feature_box: vec![[0.0, hi]],
+            training_box: vec![[0.0, hi / 2.0]],
+            time: [0.0, 1.0],
+        };
+        let model = Model::single(vec!["g".into()], "t", vec!["y".into()], domain, network);
         Model {
-            params: vec!["g".into()],
-            time: "t".into(),
-            outputs: vec!["y".into()],
-            domain: Domain {
-                feature_box: vec![[0.0, hi]],
-                training_box: vec![[0.0, hi / 2.0]],
-                time: [0.0, 1.0],
-            },
             workspace: Some(Workspace {
                 min: vec![-1.0],
                 max: vec![1e3],
             }),
-            networks: vec![SubNetwork {
-                outputs: vec![0],
-                network,
-            }],
-            training: serde_json::Value::Null,
-            meta: serde_json::Value::Null,
+            ..model
         }
     }
 

@@ -19,13 +19,7 @@ fn bench_task(c: &mut Criterion, kind: BuiltinTask) {
     config.schedule.epochs = 1 << 40;
     let columns: Vec<usize> = (0..task.outputs.len()).collect();
     let (fit, holdout) = Samples::training_split(&task, &columns, 0);
-    let data = TrainData {
-        fit: &fit,
-        holdout: &holdout,
-        domain: &task.domain,
-        workspace: task.workspace.as_ref(),
-        network: 0,
-    };
+    let data = TrainData::whole(&task, &fit, &holdout);
     let mut group = c.benchmark_group(format!("{}_epoch_{}_samples", kind.name(), fit.len()));
     group.sample_size(30);
     let mut trainer = Trainer::new(&data, &config, 0);

@@ -239,6 +239,15 @@ impl UnitCounts {
         }
     }
 
+    /// One unit of every kind listed, a kind listed twice counting twice.
+    pub fn of(kinds: &[UnitKind]) -> UnitCounts {
+        let mut counts = UnitCounts::default();
+        for &kind in kinds {
+            *counts.get_mut(kind) += 1;
+        }
+        counts
+    }
+
     /// The count of one unit type.
     pub fn get(&self, kind: UnitKind) -> usize {
         match kind {
@@ -456,14 +465,14 @@ mod tests {
 
     #[test]
     fn the_wider_library_lays_out_after_the_paper_units() {
-        let c = UnitCounts {
-            id: 1,
-            mul: 1,
-            exp: 1,
-            square: 2,
-            div: 1,
-            ..UnitCounts::default()
-        };
+        let c = UnitCounts::of(&[
+            UnitKind::Id,
+            UnitKind::Mul,
+            UnitKind::Exp,
+            UnitKind::Square,
+            UnitKind::Square,
+            UnitKind::Div,
+        ]);
         assert_eq!(c.outputs(), 6);
         assert_eq!(c.pre_activations(), 8);
         let blocks: Vec<UnitBlock> = c.blocks().filter(|b| b.count > 0).collect();

@@ -19,13 +19,7 @@ fn phase_three_prunes_below_threshold_and_pruned_stay_zero() {
     let task = BuiltinTask::Phi1.task();
     let config = short(BuiltinTask::Phi1, 200, 1);
     let (fit, holdout) = Samples::training_split(&task, &[0, 1, 2], 10);
-    let data = TrainData {
-        fit: &fit,
-        holdout: &holdout,
-        domain: &task.domain,
-        workspace: task.workspace.as_ref(),
-        network: 0,
-    };
+    let data = TrainData::whole(&task, &fit, &holdout);
     let mut trainer = Trainer::new(&data, &config, 0);
     let mut pruned: Vec<bool> = Vec::new();
     for epoch in 0..config.schedule.epochs {

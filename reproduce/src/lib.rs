@@ -31,22 +31,20 @@ use report::TaskResult;
 /// How the harness trains TP-EQLN: the command gives its own trainers, which draw their
 /// progress bars below the harness's.
 pub trait Trainers: Sync {
-    /// Trains `config` on `task`; the report and the wall time in seconds.
-    fn train(
-        &self,
-        bars: &MultiProgress,
-        task: &Task,
-        config: &TrainConfig,
-        quiet: bool,
-    ) -> Result<(TrainReport, f64)>;
+    /// Trains `config`; the report and the wall time in seconds.
+    fn train(&self, run: &Run<'_>, config: &TrainConfig) -> Result<(TrainReport, f64)>;
     /// Runs the default preset's search; the model and the wall time in seconds.
-    fn search(
-        &self,
-        bars: &MultiProgress,
-        task: &Task,
-        config: &SearchConfig,
-        quiet: bool,
-    ) -> Result<(Model, f64)>;
+    fn search(&self, run: &Run<'_>, config: &SearchConfig) -> Result<(Model, f64)>;
+}
+
+/// One run the harness asks its [`Trainers`] for.
+pub struct Run<'a> {
+    /// The task to learn.
+    pub task: &'a Task,
+    /// The harness's bars, below which the run draws its own.
+    pub bars: &'a MultiProgress,
+    /// No progress bars.
+    pub quiet: bool,
 }
 
 /// What `eqln reproduce` runs (its command-line flags).

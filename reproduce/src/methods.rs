@@ -190,6 +190,17 @@ pub struct FitContext<'a> {
     pub trainers: &'a dyn crate::Trainers,
 }
 
+impl FitContext<'_> {
+    /// A run of the trainers on `task`, with this context's bars.
+    fn run<'t>(&'t self, task: &'t Task) -> crate::Run<'t> {
+        crate::Run {
+            task,
+            bars: self.bars,
+            quiet: self.quiet,
+        }
+    }
+}
+
 fn schedule(mut config: TrainConfig, ctx: &FitContext) -> TrainConfig {
     if ctx.quick {
         config.schedule.epochs = 300;
@@ -246,7 +257,7 @@ fn without_gamma(task: &Task) -> Task {
 
 /// `[γ, t] → outputs` rows of the training demonstrations.
 fn train(task: &Task, config: &TrainConfig, ctx: &FitContext) -> Result<Model> {
-    let (report, _) = ctx.trainers.train(ctx.bars, task, config, ctx.quiet)?;
+    let (report, _) = ctx.trainers.train(&ctx.run(task), config)?;
     Ok(report.model)
 }
 
@@ -286,9 +297,7 @@ pub fn fit(method: Method, task: &Task, ctx: &FitContext) -> Result<(Fitted, f64
     };
     let fitted = match method {
         Method::TpEqln(Preset::Default) => {
-            let (model, _) = ctx
-                .trainers
-                .search(ctx.bars, task, &search_config(ctx), ctx.quiet)?;
+            let (model, _) = ctx.trainers.search(&ctx.run(task), &search_config(ctx))?;
             Fitted::Network(model)
         }
         Method::TpEqln(Preset::Paper) => {

@@ -21,15 +21,12 @@ fn gmr_regresses_a_smooth_two_input_function() {
             y.push(f(g, t).to_vec());
         }
     }
-    let gmr = Gmr::fit_rows(
-        &x,
-        &y,
-        &GmrConfig {
-            components: 12,
-            iterations: 100,
-            seed: 3,
-        },
-    );
+    let config = GmrConfig {
+        components: 12,
+        iterations: 100,
+        seed: 3,
+    };
+    let gmr = Gmr::fit_rows(&x, &y, &config);
     let mut worst = 0.0f64;
     for i in 0..10 {
         for j in 0..10 {
@@ -46,15 +43,7 @@ fn gmr_regresses_a_smooth_two_input_function() {
     }
     assert!(worst < 0.05, "max error {worst}");
     // Deterministic for a seed.
-    let again = Gmr::fit_rows(
-        &x,
-        &y,
-        &GmrConfig {
-            components: 12,
-            iterations: 100,
-            seed: 3,
-        },
-    );
+    let again = Gmr::fit_rows(&x, &y, &config);
     assert_eq!(gmr.predict(&[0.3, 0.4]), again.predict(&[0.3, 0.4]));
 }
 

@@ -76,28 +76,6 @@ pub fn apply_search_overrides(config: SearchConfig, o: &ConfigOverrides) -> Resu
         .map_err(|e| refused(e, o, "search"))
 }
 
-/// Trains with a progress bar and returns the report and the wall time in seconds.
-pub fn train_with_bar(
-    task: &Task,
-    config: &TrainConfig,
-    groups: &[Vec<usize>],
-    quiet: bool,
-    checkpoint: Option<&Path>,
-) -> Result<(TrainReport, f64)> {
-    train_bar(None, task, config, groups, quiet, checkpoint)
-}
-
-/// Trains one network over every output with its bar below the bars of `bars`, and returns
-/// the report and the wall time in seconds.
-pub fn train_in(
-    bars: &MultiProgress,
-    task: &Task,
-    config: &TrainConfig,
-    quiet: bool,
-) -> Result<(TrainReport, f64)> {
-    train_bar(Some(bars), task, config, &[], quiet, None)
-}
-
 /// Runs the default preset's search with its bars below the bars of `bars`; returns the model
 /// and the wall time in seconds.
 pub fn search_in(
@@ -126,7 +104,9 @@ pub fn search_in(
     Ok((model?, start.elapsed().as_secs_f64()))
 }
 
-fn train_bar(
+/// Trains with a progress bar (below the bars of `within`, if given) and returns the report
+/// and the wall time in seconds.
+pub fn train_with_bar(
     within: Option<&MultiProgress>,
     task: &Task,
     config: &TrainConfig,
@@ -143,23 +123,50 @@ fn train_bar(
         within,
     );
     let start = Instant::now();
-    // A failed checkpoint write does not stop training; the first failure is reported.
-    let failure: Mutex<Option<anyhow::Error>> = Mutex::new(None);
-    let save = |model: &Model| {
-        if let Some(path) = checkpoint {
-            if let Err(e) = model.save(path) {
-                if let Ok(mut f) = failure.lock() {
-                    f.get_or_insert_with(|| {
-                        anyhow::Error::new(e).context("writing the checkpoint")
-                    });
-                }
+    let writer = CheckpointWriter::new(checkpoint);
+    let report = train_with_checkpoint(task, config, groups, &|p| bar.update(p), &|m| {
+        writer.save(m)
+    });
+    bar.finish();
+    writer.tell_failure();
+    Ok((report?, start.elapsed().as_secs_f64()))
+}
+
+/// Writes the checkpoints of a run to its `--checkpoint` file, if it has one. A failed write
+/// does not stop training: the first failure is told as a warning when the run ends.
+pub struct CheckpointWriter<'a> {
+    path: Option<&'a Path>,
+    failure: Mutex<Option<anyhow::Error>>,
+}
+
+impl<'a> CheckpointWriter<'a> {
+    /// A writer to `path` (none: every save is a no-op).
+    pub fn new(path: Option<&'a Path>) -> CheckpointWriter<'a> {
+        CheckpointWriter {
+            path,
+            failure: Mutex::new(None),
+        }
+    }
+
+    /// Whether the run has a checkpoint file.
+    pub fn is_on(&self) -> bool {
+        self.path.is_some()
+    }
+
+    /// Saves `model`, keeping the first failure.
+    pub fn save(&self, model: &Model) {
+        let Some(path) = self.path else { return };
+        if let Err(e) = model.save(path) {
+            if let Ok(mut f) = self.failure.lock() {
+                f.get_or_insert_with(|| anyhow::Error::new(e).context("writing the checkpoint"));
             }
         }
-    };
-    let report = train_with_checkpoint(task, config, groups, &|p| bar.update(p), &save);
-    bar.finish();
-    if let Some(e) = failure.into_inner().ok().flatten() {
-        eqln_cli::exit::tell(&format!("eqln: warning: {e:#}"));
     }
-    Ok((report?, start.elapsed().as_secs_f64()))
+
+    /// Tells the first failed write, if there was one.
+    pub fn tell_failure(self) {
+        if let Some(e) = self.failure.into_inner().ok().flatten() {
+            eqln_cli::exit::tell(&format!("eqln: warning: {e:#}"));
+        }
+    }
 }

@@ -4,11 +4,10 @@
 use std::process::ExitCode;
 
 use anyhow::Result;
-use eqln_core::data::Task;
 use eqln_core::model::Model;
 use eqln_core::search::SearchConfig;
 use eqln_core::train::{TrainConfig, TrainReport};
-use indicatif::MultiProgress;
+use eqln_reproduce::Run;
 
 use crate::args::ReproduceArgs;
 
@@ -16,24 +15,12 @@ use crate::args::ReproduceArgs;
 struct WithBars;
 
 impl eqln_reproduce::Trainers for WithBars {
-    fn train(
-        &self,
-        bars: &MultiProgress,
-        task: &Task,
-        config: &TrainConfig,
-        quiet: bool,
-    ) -> Result<(TrainReport, f64)> {
-        super::train_in(bars, task, config, quiet)
+    fn train(&self, run: &Run<'_>, config: &TrainConfig) -> Result<(TrainReport, f64)> {
+        super::train_with_bar(Some(run.bars), run.task, config, &[], run.quiet, None)
     }
 
-    fn search(
-        &self,
-        bars: &MultiProgress,
-        task: &Task,
-        config: &SearchConfig,
-        quiet: bool,
-    ) -> Result<(Model, f64)> {
-        super::search_in(bars, task, config, quiet)
+    fn search(&self, run: &Run<'_>, config: &SearchConfig) -> Result<(Model, f64)> {
+        super::search_in(run.bars, run.task, config, run.quiet)
     }
 }
 

@@ -17,7 +17,7 @@ use eqln_core::search::{
 use eqln_core::syntax::parse_groups;
 use eqln_core::train::{Preset, TrainConfig};
 
-use super::{apply_overrides, apply_search_overrides, train_with_bar};
+use super::{apply_overrides, apply_search_overrides, train_with_bar, CheckpointWriter};
 use crate::args::TrainArgs;
 use crate::progress::SearchBars;
 use crate::source::{builtin, csv_task, CsvTaskSpec};
@@ -115,8 +115,14 @@ fn train_paper(
     groups: &[Vec<usize>],
 ) -> Result<ExitCode> {
     let path = output(args)?;
-    let (mut report, seconds) =
-        train_with_bar(task, config, groups, args.quiet, args.checkpoint.as_deref())?;
+    let (mut report, seconds) = train_with_bar(
+        None,
+        task,
+        config,
+        groups,
+        args.quiet,
+        args.checkpoint.as_deref(),
+    )?;
     if let Some(training) = report.model.training.as_object_mut() {
         training.insert("preset".into(), Preset::Paper.name().into());
     }
@@ -168,18 +174,8 @@ fn with_bars<T>(
         quiet,
         None,
     );
-    let failure: std::sync::Mutex<Option<anyhow::Error>> = std::sync::Mutex::new(None);
-    let save = |model: &Model| {
-        if let Some(path) = checkpoint {
-            if let Err(e) = model.save(path) {
-                if let Ok(mut f) = failure.lock() {
-                    f.get_or_insert_with(|| {
-                        anyhow::Error::new(e).context("writing the checkpoint")
-                    });
-                }
-            }
-        }
-    };
+    let writer = CheckpointWriter::new(checkpoint);
+    let save = |model: &Model| writer.save(model);
     let deadline = time_budget.map(|s| {
         let end = Instant::now() + std::time::Duration::from_secs_f64(s);
         move || Instant::now() >= end
@@ -187,15 +183,13 @@ fn with_bars<T>(
     let observer = Observer {
         search: &|p| bars.search(p),
         training: &|p| bars.training(p),
-        checkpoint: checkpoint.map(|_| &save as &(dyn Fn(&Model) + Sync)),
+        checkpoint: writer.is_on().then_some(&save as &(dyn Fn(&Model) + Sync)),
         stop: deadline.as_ref().map(|d| d as &(dyn Fn() -> bool + Sync)),
     };
     let start = Instant::now();
     let result = run(&observer);
     bars.finish();
-    if let Some(e) = failure.into_inner().ok().flatten() {
-        eqln_cli::exit::tell(&format!("eqln: warning: {e:#}"));
-    }
+    writer.tell_failure();
     Ok((result?, start.elapsed().as_secs_f64()))
 }
 

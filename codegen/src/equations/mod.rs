@@ -313,7 +313,7 @@ fn latex_text(name: &str) -> String {
 
 /// Prints every output of `e` in `format`.
 pub fn print(e: &Expansion, names: &Names, format: Format) -> String {
-    let (python_inputs, python_outputs) = python_identifiers(names);
+    let (python_inputs, _) = python_identifiers(names);
     let pr = Printer {
         atoms: &e.atoms,
         names,
@@ -321,26 +321,14 @@ pub fn print(e: &Expansion, names: &Names, format: Format) -> String {
         python_inputs,
     };
     let outputs: Vec<String> = e.outputs.iter().map(|p| pr.poly(p)).collect();
-    layout(
-        names,
-        format,
-        &pr.python_inputs,
-        &python_outputs,
-        &outputs,
-        &[],
-    )
+    layout(names, format, &outputs, &[])
 }
 
 /// The printed page: one line per output (`name = expression`) and the named definitions,
 /// under `where` in text and LaTeX, as assignments before the outputs in a SymPy script.
-fn layout(
-    names: &Names,
-    format: Format,
-    python_inputs: &[String],
-    python_outputs: &[String],
-    outputs: &[String],
-    defs: &[(String, String)],
-) -> String {
+fn layout(names: &Names, format: Format, outputs: &[String], defs: &[(String, String)]) -> String {
+    let (python_inputs, python_outputs) = python_identifiers(names);
+    let (python_inputs, python_outputs) = (python_inputs.as_slice(), python_outputs.as_slice());
     let mut out = String::new();
     match format {
         Format::Text => {

@@ -373,12 +373,5 @@ pub fn print_readable(r: &Readable, names: &Names, format: Format) -> String {
         .zip(&r.defs)
         .map(|(name, d)| (name.clone(), pr.expr(d)))
         .collect();
-    layout(
-        names,
-        format,
-        &pr.python_inputs,
-        &python_outputs,
-        &outputs,
-        &defs,
-    )
+    layout(names, format, &outputs, &defs)
 }

@@ -116,7 +116,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn ordinary_names_pass() {
+    fn plain_function_names_are_accepted() {
         for name in [
             "traj",
             "phi1_traj",

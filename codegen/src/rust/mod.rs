@@ -26,13 +26,20 @@ const BUILTIN_F32: &str = include_str!("../math/builtin_f32.rs");
 
 /// Items and trailing built-in math text of the generated file.
 fn items(plan: &Plan, opts: &ValidOptions) -> Result<Parts, CodegenError> {
-    let p = RustSyntax::new(opts);
-    let strukt = Ident::new(&struct_name(&opts.name), Span::call_site());
-    let mut out = direct_functions(&p, plan, opts, &strukt)?;
-    out.extend(partially_evaluated(&p, plan, opts, &strukt)?);
-    let consts = support::constants(&p, plan, &strukt)?;
+    let functions = Functions {
+        p: RustSyntax::new(opts),
+        plan,
+        opts,
+        strukt: Ident::new(&struct_name(&opts.name), Span::call_site()),
+        n: Literal::usize_unsuffixed(plan.params),
+        dim: Literal::usize_unsuffixed(plan.outputs()),
+    };
+    let mut out = functions.direct()?;
+    out.extend(functions.partially_evaluated()?);
+    let (p, strukt) = (&functions.p, &functions.strukt);
+    let consts = support::constants(p, plan, strukt)?;
     let needs = needed(plan, opts.math);
-    let helpers = support::helpers(&p, &needs);
+    let helpers = support::helpers(p, &needs);
     let math = match (opts.math, opts.precision) {
         (MathLib::Std, _) => String::new(),
         (MathLib::Builtin, Precision::F64) => {
@@ -67,136 +74,141 @@ fn wrap_for<'a>(opts: &ValidOptions, order: usize, strukt: &'a Ident) -> Wrap<'a
     }
 }
 
-/// `traj`, `traj_dt`, `traj_dt2`: each output as a function of `gamma` and `t`.
-fn direct_functions(
-    p: &RustSyntax,
-    plan: &Plan,
-    opts: &ValidOptions,
-    strukt: &Ident,
-) -> Result<TokenStream, CodegenError> {
-    let ty = &p.ty;
-    let n = Literal::usize_unsuffixed(plan.params);
-    let dim = Literal::usize_unsuffixed(plan.outputs());
-    let mut out = TokenStream::new();
-    for (order, f) in plan.direct.iter().enumerate() {
-        let fname = Ident::new(&ORDERS[order].direct(&opts.name), Span::call_site());
-        let body = p.body(f, wrap_for(opts, order, strukt).as_deref())?;
-        let unused_gamma =
-            (!f.reads(|o| matches!(o, Operand::Param(_)))).then(|| quote!(let _ = gamma;));
-        let unused_t = (!f.reads(|o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
-        let doc: Vec<String> = match ORDERS[order].derivative_doc(&format!("[`{}`]", opts.name)) {
-            Some(sentence) => vec![format!(" {sentence}")],
-            // The doc lines hold the model's names and file name: untrusted text.
-            None => opts
-                .doc
-                .iter()
-                .map(|l| {
-                    if l.is_empty() {
-                        String::new()
-                    } else {
-                        format!(" {}", rust_doc(l))
-                    }
-                })
-                .collect(),
-        };
-        out.extend(quote! {
-            #(#[doc = #doc])*
-            #[inline]
-            #[must_use]
-            #[allow(clippy::approx_constant)]
-            pub fn #fname(gamma: &[#ty; #n], t: #ty) -> [#ty; #dim] {
-                #unused_gamma
-                #unused_t
-                #body
-            }
-        });
-    }
-    Ok(out)
+/// What the functions and the struct are built from: the syntax, the plan, the options, the
+/// struct's name and the array lengths `N` (task parameters) and `D` (outputs).
+struct Functions<'a> {
+    p: RustSyntax<'a>,
+    plan: &'a Plan,
+    opts: &'a ValidOptions,
+    strukt: Ident,
+    n: Literal,
+    dim: Literal,
 }
 
-/// The struct that holds what does not depend on time, with `new`, the `eval`s and the
-/// training-domain check.
-fn partially_evaluated(
-    p: &RustSyntax,
-    plan: &Plan,
-    opts: &ValidOptions,
-    strukt: &Ident,
-) -> Result<TokenStream, CodegenError> {
-    let ty = &p.ty;
-    let n = Literal::usize_unsuffixed(plan.params);
-    let dim = Literal::usize_unsuffixed(plan.outputs());
-    let k = Literal::usize_unsuffixed(plan.state_len());
-    let init_body = {
-        let lines = p.statements(&plan.init)?;
-        let outs = plan
-            .init
-            .outputs
-            .iter()
-            .map(|o| p.operand(o))
-            .collect::<Result<Vec<_>, CodegenError>>()?;
-        let unused =
-            (!plan.init.reads(|o| matches!(o, Operand::Param(_)))).then(|| quote!(let _ = gamma;));
-        quote!(#unused #(#lines)* let state = [#(#outs),*]; Self { state })
-    };
-    let mut methods = Vec::new();
-    for (order, f) in plan.staged.iter().enumerate() {
-        let m = Ident::new(ORDERS[order].eval, Span::call_site());
-        let body = p.body(f, wrap_for(opts, order, strukt).as_deref())?;
-        let unused_t = (!f.reads(|o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
-        let doc = format!(
-            " [`{}`] at time `t` for this struct's `gamma`.",
-            ORDERS[order].direct(&opts.name)
-        );
-        methods.push(quote! {
-            #[doc = #doc]
-            #[inline]
-            #[must_use]
-            pub fn #m(&self, t: #ty) -> [#ty; #dim] {
-                #unused_t
-                #body
-            }
-        });
-    }
-    let struct_doc = [
-        format!(
-            " [`{}`] partially evaluated on a fixed `gamma`: [`{}::new`] computes every",
-            opts.name, strukt
-        ),
-        " sub-expression that does not depend on time once, so that `eval` computes only".into(),
-        " what does (the 1 kHz loop where gamma is fixed for a whole motion).".into(),
-    ];
-    Ok(quote! {
-        #(#[doc = #struct_doc])*
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct #strukt {
-            state: [#ty; #k],
-        }
-
-        // A learned constant can equal π/2 or e to every printed digit (Φ4's lid turns by
-        // π/2): it is a fitted number, not a misspelt `std` constant.
-        #[allow(clippy::approx_constant)]
-        impl #strukt {
-            /// Whether `gamma` lies in the training box (outside it the model extrapolates).
-            #[inline]
-            #[must_use]
-            pub fn in_training_domain(gamma: &[#ty; #n]) -> bool {
-                let mut inside = true;
-                for (g, [lo, hi]) in gamma.iter().zip(Self::TRAINING_BOX) {
-                    inside &= (lo..=hi).contains(g);
+impl Functions<'_> {
+    /// `traj`, `traj_dt`, `traj_dt2`: each output as a function of `gamma` and `t`.
+    fn direct(&self) -> Result<TokenStream, CodegenError> {
+        let (p, plan, opts, strukt) = (&self.p, self.plan, self.opts, &self.strukt);
+        let (n, dim) = (&self.n, &self.dim);
+        let ty = &p.ty;
+        let mut out = TokenStream::new();
+        for (order, f) in plan.direct.iter().enumerate() {
+            let fname = Ident::new(&ORDERS[order].direct(&opts.name), Span::call_site());
+            let body = p.body(f, wrap_for(opts, order, strukt).as_deref())?;
+            let unused_gamma =
+                (!f.reads(|o| matches!(o, Operand::Param(_)))).then(|| quote!(let _ = gamma;));
+            let unused_t = (!f.reads(|o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
+            let doc: Vec<String> = match ORDERS[order].derivative_doc(&format!("[`{}`]", opts.name))
+            {
+                Some(sentence) => vec![format!(" {sentence}")],
+                // The doc lines hold the model's names and file name: untrusted text.
+                None => opts
+                    .doc
+                    .iter()
+                    .map(|l| {
+                        if l.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" {}", rust_doc(l))
+                        }
+                    })
+                    .collect(),
+            };
+            out.extend(quote! {
+                #(#[doc = #doc])*
+                #[inline]
+                #[must_use]
+                #[allow(clippy::approx_constant)]
+                pub fn #fname(gamma: &[#ty; #n], t: #ty) -> [#ty; #dim] {
+                    #unused_gamma
+                    #unused_t
+                    #body
                 }
-                inside
-            }
-
-            /// Computes the time-independent part of every output for `gamma`.
-            #[inline]
-            #[must_use]
-            pub fn new(gamma: &[#ty; #n]) -> Self {
-                #init_body
-            }
-
-            #(#methods)*
+            });
         }
-    })
+        Ok(out)
+    }
+
+    /// The struct that holds what does not depend on time, with `new`, the `eval`s and the
+    /// training-domain check.
+    fn partially_evaluated(&self) -> Result<TokenStream, CodegenError> {
+        let (p, plan, opts, strukt) = (&self.p, self.plan, self.opts, &self.strukt);
+        let (n, dim) = (&self.n, &self.dim);
+        let ty = &p.ty;
+        let k = Literal::usize_unsuffixed(plan.state_len());
+        let init_body = {
+            let lines = p.statements(&plan.init)?;
+            let outs = plan
+                .init
+                .outputs
+                .iter()
+                .map(|o| p.operand(o))
+                .collect::<Result<Vec<_>, CodegenError>>()?;
+            let unused = (!plan.init.reads(|o| matches!(o, Operand::Param(_))))
+                .then(|| quote!(let _ = gamma;));
+            quote!(#unused #(#lines)* let state = [#(#outs),*]; Self { state })
+        };
+        let mut methods = Vec::new();
+        for (order, f) in plan.staged.iter().enumerate() {
+            let m = Ident::new(ORDERS[order].eval, Span::call_site());
+            let body = p.body(f, wrap_for(opts, order, strukt).as_deref())?;
+            let unused_t = (!f.reads(|o| matches!(o, Operand::Time))).then(|| quote!(let _ = t;));
+            let doc = format!(
+                " [`{}`] at time `t` for this struct's `gamma`.",
+                ORDERS[order].direct(&opts.name)
+            );
+            methods.push(quote! {
+                #[doc = #doc]
+                #[inline]
+                #[must_use]
+                pub fn #m(&self, t: #ty) -> [#ty; #dim] {
+                    #unused_t
+                    #body
+                }
+            });
+        }
+        let struct_doc = [
+            format!(
+                " [`{}`] partially evaluated on a fixed `gamma`: [`{}::new`] computes every",
+                opts.name, strukt
+            ),
+            " sub-expression that does not depend on time once, so that `eval` computes only"
+                .into(),
+            " what does (the 1 kHz loop where gamma is fixed for a whole motion).".into(),
+        ];
+        Ok(quote! {
+            #(#[doc = #struct_doc])*
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub struct #strukt {
+                state: [#ty; #k],
+            }
+
+            // A learned constant can equal π/2 or e to every printed digit (Φ4's lid turns by
+            // π/2): it is a fitted number, not a misspelt `std` constant.
+            #[allow(clippy::approx_constant)]
+            impl #strukt {
+                /// Whether `gamma` lies in the training box (outside it the model extrapolates).
+                #[inline]
+                #[must_use]
+                pub fn in_training_domain(gamma: &[#ty; #n]) -> bool {
+                    let mut inside = true;
+                    for (g, [lo, hi]) in gamma.iter().zip(Self::TRAINING_BOX) {
+                        inside &= (lo..=hi).contains(g);
+                    }
+                    inside
+                }
+
+                /// Computes the time-independent part of every output for `gamma`.
+                #[inline]
+                #[must_use]
+                pub fn new(gamma: &[#ty; #n]) -> Self {
+                    #init_body
+                }
+
+                #(#methods)*
+            }
+        })
+    }
 }
 
 /// The generated file in the order it is written.

@@ -9,7 +9,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use crate::domain::Domain;
-use crate::model::{Model, SubNetwork};
+use crate::model::Model;
 use crate::network::{Architecture, Network};
 use crate::units::{UnitCounts, UnitKind};
 
@@ -69,21 +69,16 @@ fn draw(rng: &mut ChaCha8Rng) -> Model {
             rng.random_range(-1.5..1.5)
         };
     }
-    Model {
-        params: (0..params).map(|i| format!("g{}", i + 1)).collect(),
-        time: "t".into(),
-        outputs: (0..outputs).map(|i| format!("y{i}")).collect(),
-        domain: Domain {
-            feature_box: vec![[-1.0, 1.0]; params],
-            training_box: vec![[-0.5, 0.5]; params],
-            time: [0.0, 1.0],
-        },
-        workspace: None,
-        networks: vec![SubNetwork {
-            outputs: (0..outputs).collect(),
-            network: net,
-        }],
-        training: serde_json::Value::Null,
-        meta: serde_json::Value::Null,
-    }
+    let domain = Domain {
+        feature_box: vec![[-1.0, 1.0]; params],
+        training_box: vec![[-0.5, 0.5]; params],
+        time: [0.0, 1.0],
+    };
+    Model::single(
+        (0..params).map(|i| format!("g{}", i + 1)).collect(),
+        "t",
+        (0..outputs).map(|i| format!("y{i}")).collect(),
+        domain,
+        net,
+    )
 }

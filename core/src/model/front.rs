@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::validate::network_shapes;
-use super::wire::{network_from_file, network_to_file, NetworkFile};
+use super::wire::{network_from_file, NetworkFile};
 use super::{Model, SubNetwork};
 use crate::error::{Error, Result};
 
@@ -100,55 +100,17 @@ impl FrontEntry {
         network_from_file(&self.network, inputs)
     }
 
-    /// A front entry for `network`, which produces `outputs`, as `measured`.
-    pub(crate) fn new(
+    /// A front entry for `network`, which produces `outputs`, with every error `score`, from
+    /// family `family` (for tests of what ranks candidates).
+    #[cfg(test)]
+    pub(crate) fn scored(
         outputs: &[usize],
         network: &crate::network::Network,
-        measured: Measured,
+        score: f64,
+        family: &str,
     ) -> FrontEntry {
-        let Measured {
-            score,
-            edge_mse,
-            level_mse,
-            steps_mse,
-            training_mse,
-            family,
-            l1,
-            start,
-        } = measured;
         FrontEntry {
             complexity: network.nonzero_count(),
-            score,
-            edge_mse,
-            level_mse,
-            steps_mse,
-            training_mse,
-            family,
-            l1,
-            start,
-            network: network_to_file(outputs, network),
-        }
-    }
-}
-
-/// What a front entry records of a candidate besides its network (see [`FrontEntry`]'s fields).
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Measured {
-    pub score: f64,
-    pub edge_mse: Option<f64>,
-    pub level_mse: Option<f64>,
-    pub steps_mse: f64,
-    pub training_mse: f64,
-    pub family: String,
-    pub l1: f64,
-    pub start: usize,
-}
-
-impl Measured {
-    /// Every error `score`, from family `family` (for tests of what ranks candidates).
-    #[cfg(test)]
-    pub(crate) fn scored(score: f64, family: &str) -> Measured {
-        Measured {
             score,
             edge_mse: None,
             level_mse: None,
@@ -157,6 +119,7 @@ impl Measured {
             family: family.into(),
             l1: 0.0,
             start: 0,
+            network: super::wire::network_to_file(outputs, network),
         }
     }
 }

@@ -9,9 +9,9 @@ mod wire;
 
 pub use bounded_json::MAX_META_VALUES;
 pub use file::{FORMAT_NAME, FORMAT_VERSION, MAX_FILE_BYTES};
-pub(crate) use front::Measured;
 pub use front::{FrontEntry, LevelFace, NetworkFront, Pick, SearchRecord};
 pub use validate::{MAX_LAYERS, MAX_LAYER_WIDTH};
+pub(crate) use wire::network_to_file;
 
 use crate::domain::{Domain, Workspace};
 use crate::network::{Network, Scratch};
@@ -55,6 +55,30 @@ pub struct ModelScratch {
 }
 
 impl Model {
+    /// A model of one network that produces every output, with no workspace and no training
+    /// record: a hand-built model, or one generated for a test.
+    pub fn single(
+        params: Vec<String>,
+        time: &str,
+        outputs: Vec<String>,
+        domain: Domain,
+        network: Network,
+    ) -> Model {
+        Model {
+            networks: vec![SubNetwork {
+                outputs: (0..outputs.len()).collect(),
+                network,
+            }],
+            params,
+            time: time.into(),
+            outputs,
+            domain,
+            workspace: None,
+            training: serde_json::Value::Null,
+            meta: serde_json::Value::Null,
+        }
+    }
+
     /// Buffers for allocation-free evaluation of this model.
     pub fn scratch(&self) -> ModelScratch {
         let widest = self

@@ -234,6 +234,7 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::units::UnitKind;
 
     #[test]
     fn layout_matches_model_file_order() {
@@ -254,12 +255,11 @@ mod tests {
         // One hidden layer: id, sin, mul; output = id + sin + mul.
         let arch = Architecture {
             inputs: 2,
-            hidden: vec![UnitCounts {
-                id: 1,
-                sin: 1,
-                mul: 1,
-                ..UnitCounts::default()
-            }],
+            hidden: vec![UnitCounts::of(&[
+                UnitKind::Id,
+                UnitKind::Sin,
+                UnitKind::Mul,
+            ])],
             outputs: 1,
         };
         let mut net = Network::zeros(arch);

@@ -21,7 +21,7 @@ use super::prune::{prune, PruneConfig};
 use super::space::Family;
 use super::SearchConfig;
 use crate::domain::Domain;
-use crate::model::{FrontEntry, Measured};
+use crate::model::{network_to_file, FrontEntry};
 use crate::network::Network;
 use crate::train::mse_on;
 use crate::train::{Outcome, Progress, TrainData};
@@ -351,7 +351,8 @@ pub(super) fn finish_pruned(
         &PolishConfig::with_iterations(last),
     );
     let training_mse = mse_on(&refit.network, &data.all);
-    let measured = Measured {
+    FrontEntry {
+        complexity: refit.network.nonzero_count(),
         score,
         edge_mse,
         level_mse,
@@ -360,6 +361,6 @@ pub(super) fn finish_pruned(
         family: finalist.family.clone(),
         l1: finalist.l1,
         start: finalist.start,
-    };
-    FrontEntry::new(finalist.outputs, &refit.network, measured)
+        network: network_to_file(finalist.outputs, &refit.network),
+    }
 }

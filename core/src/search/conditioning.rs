@@ -75,16 +75,13 @@ mod tests {
     use super::*;
     use crate::network::Architecture;
     use crate::units::UnitCounts;
+    use crate::units::UnitKind;
 
     /// `a·sin(t + phase) + b·cos(t)` over t in [0, 1].
     fn two_terms(a: f64, b: f64, phase: f64) -> (Network, Samples) {
         let arch = Architecture {
             inputs: 2,
-            hidden: vec![UnitCounts {
-                sin: 1,
-                cos: 1,
-                ..UnitCounts::default()
-            }],
+            hidden: vec![UnitCounts::of(&[UnitKind::Sin, UnitKind::Cos])],
             outputs: 1,
         };
         let mut net = Network::zeros(arch);

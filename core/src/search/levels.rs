@@ -161,6 +161,7 @@ mod tests {
     use crate::search::data::SearchData;
     use crate::search::edge::edge_split;
     use crate::units::UnitCounts;
+    use crate::units::UnitKind;
 
     /// A one-unit network `w·unit(a·γ₃ + b) + c` on Φ3's four inputs.
     fn one_unit(counts: UnitCounts, [a, b, w, c]: [f64; 4]) -> Network {
@@ -194,20 +195,11 @@ mod tests {
         let data = SearchData::new(&task, split.as_ref(), &[2], 10, 2000);
         // Only γ₃'s data vary, so only γ₃'s faces can tell; γ₁'s and γ₂'s are there too.
         assert_eq!(data.faces.len(), 6);
-        let law = one_unit(
-            UnitCounts {
-                id: 1,
-                ..UnitCounts::default()
-            },
-            [2.0, 0.1, 0.5, -0.05],
-        );
+        let law = one_unit(UnitCounts::of(&[UnitKind::Id]), [2.0, 0.1, 0.5, -0.05]);
         // cos(10·γ₃ + π/2 + 1) equals an affine function of γ₃ at exactly those three levels.
         let c = -0.05 / 0.5f64.sin();
         let pinned = one_unit(
-            UnitCounts {
-                cos: 1,
-                ..UnitCounts::default()
-            },
+            UnitCounts::of(&[UnitKind::Cos]),
             [10.0, std::f64::consts::FRAC_PI_2 + 1.0, c, -0.1],
         );
         for net in [&law, &pinned] {
@@ -239,13 +231,7 @@ mod tests {
             .faces
             .iter()
             .all(|f| matches!(f.held, Held::Vertex { .. }) && f.demos == 1));
-        let law = one_unit(
-            UnitCounts {
-                id: 1,
-                ..UnitCounts::default()
-            },
-            [2.0, 0.1, 0.5, -0.05],
-        );
+        let law = one_unit(UnitCounts::of(&[UnitKind::Id]), [2.0, 0.1, 0.5, -0.05]);
         // Unperturbed: the law keeps its round-off (a 1 % move of its constants, as the level
         // faces make, would leave it near 1e-8 after the refit).
         let score = level_score(&law, &data.faces, 100, 1).unwrap();
@@ -270,12 +256,7 @@ mod tests {
             .network
         };
         let law = fitted(&law);
-        let counts = UnitCounts {
-            id: 1,
-            sin: 1,
-            mul: 1,
-            ..UnitCounts::default()
-        };
+        let counts = UnitCounts::of(&[UnitKind::Id, UnitKind::Sin, UnitKind::Mul]);
         let mut flexible = Network::zeros(crate::network::Architecture {
             inputs: 4,
             hidden: vec![counts, counts],

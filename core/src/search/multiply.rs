@@ -320,18 +320,8 @@ mod tests {
         let arch = Architecture {
             inputs: 3,
             hidden: vec![
-                UnitCounts {
-                    id: 1,
-                    sin: 1,
-                    mul: 1,
-                    ..UnitCounts::default()
-                },
-                UnitCounts {
-                    id: 1,
-                    cos: 1,
-                    exp: 1,
-                    ..UnitCounts::default()
-                },
+                UnitCounts::of(&[UnitKind::Id, UnitKind::Sin, UnitKind::Mul]),
+                UnitCounts::of(&[UnitKind::Id, UnitKind::Cos, UnitKind::Exp]),
             ],
             outputs,
         };

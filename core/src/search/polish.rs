@@ -269,16 +269,13 @@ mod tests {
     use super::*;
     use crate::network::Architecture;
     use crate::units::UnitCounts;
+    use crate::units::UnitKind;
 
     /// y = 0.3 + 0.7·sin(1.3·g − 0.4·t) + 0.25·(g + 0.5)·(t − 1), as a one-layer network.
     fn law() -> Network {
         let arch = Architecture {
             inputs: 2,
-            hidden: vec![UnitCounts {
-                sin: 1,
-                mul: 1,
-                ..UnitCounts::default()
-            }],
+            hidden: vec![UnitCounts::of(&[UnitKind::Sin, UnitKind::Mul])],
             outputs: 1,
         };
         // Rows: sin, mul a, mul b (columns g, t); biases; output weights, bias.

@@ -160,17 +160,17 @@ mod tests {
     use super::*;
     use crate::network::Architecture;
     use crate::units::UnitCounts;
+    use crate::units::UnitKind;
 
     /// y = 0.5·sin(1.1·g + 0.3·t) + 0.2·t, and the same with a planted 1e-9·cos(g).
     fn planted() -> (Network, Network) {
         let arch = Architecture {
             inputs: 2,
-            hidden: vec![UnitCounts {
-                id: 1,
-                sin: 1,
-                cos: 1,
-                ..UnitCounts::default()
-            }],
+            hidden: vec![UnitCounts::of(&[
+                UnitKind::Id,
+                UnitKind::Sin,
+                UnitKind::Cos,
+            ])],
             outputs: 1,
         };
         // Rows id, sin, cos; columns g, t.

@@ -245,9 +245,9 @@ mod tests {
     use super::super::multiply::best_product;
     use super::*;
     use crate::data::Samples;
-    use crate::model::Measured;
     use crate::network::Architecture;
     use crate::units::UnitCounts;
+    use crate::units::UnitKind;
 
     fn samples(law: &dyn Fn(f64, f64) -> f64, g0: f64, g1: f64) -> Samples {
         let mut s = Samples::empty(2, 1);
@@ -289,13 +289,10 @@ mod tests {
     fn entry(score: f64, complexity: usize) -> FrontEntry {
         let net = Network::zeros(Architecture {
             inputs: 2,
-            hidden: vec![UnitCounts {
-                id: 1,
-                ..UnitCounts::default()
-            }],
+            hidden: vec![UnitCounts::of(&[UnitKind::Id])],
             outputs: 1,
         });
-        let mut e = FrontEntry::new(&[0], &net, Measured::scored(score, "f"));
+        let mut e = FrontEntry::scored(&[0], &net, score, "f");
         e.complexity = complexity;
         e
     }
@@ -309,11 +306,7 @@ mod tests {
         let d = data(&law);
         let arch = Architecture {
             inputs: 2,
-            hidden: vec![UnitCounts {
-                id: 2,
-                mul: 1,
-                ..UnitCounts::default()
-            }],
+            hidden: vec![UnitCounts::of(&[UnitKind::Id, UnitKind::Id, UnitKind::Mul])],
             outputs: 1,
         };
         #[rustfmt::skip]
@@ -344,11 +337,7 @@ mod tests {
         let d = data(&law);
         let arch = Architecture {
             inputs: 2,
-            hidden: vec![UnitCounts {
-                id: 1,
-                cos: 1,
-                ..UnitCounts::default()
-            }],
+            hidden: vec![UnitCounts::of(&[UnitKind::Id, UnitKind::Cos])],
             outputs: 1,
         };
         #[rustfmt::skip]
@@ -381,11 +370,7 @@ mod tests {
         let d = data(&law);
         let arch = Architecture {
             inputs: 2,
-            hidden: vec![UnitCounts {
-                sin: 1,
-                cos: 1,
-                ..UnitCounts::default()
-            }],
+            hidden: vec![UnitCounts::of(&[UnitKind::Sin, UnitKind::Cos])],
             outputs: 1,
         };
         #[rustfmt::skip]

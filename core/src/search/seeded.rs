@@ -133,17 +133,13 @@ pub(super) fn seeded_finalists(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Measured;
     use crate::network::Architecture;
     use crate::units::UnitCounts;
+    use crate::units::UnitKind;
 
     #[test]
     fn a_seed_copies_the_hidden_layers_and_cycles_the_output_rows() {
-        let hidden = UnitCounts {
-            id: 1,
-            sin: 1,
-            ..UnitCounts::default()
-        };
+        let hidden = UnitCounts::of(&[UnitKind::Id, UnitKind::Sin]);
         let arch = Architecture {
             inputs: 2,
             hidden: vec![hidden],
@@ -183,15 +179,8 @@ mod tests {
         let arch = Architecture {
             inputs: 2,
             hidden: vec![
-                UnitCounts {
-                    id: 1,
-                    sin: 1,
-                    ..UnitCounts::default()
-                },
-                UnitCounts {
-                    mul: 1,
-                    ..UnitCounts::default()
-                },
+                UnitCounts::of(&[UnitKind::Id, UnitKind::Sin]),
+                UnitCounts::of(&[UnitKind::Mul]),
             ],
             outputs: 1,
         };
@@ -258,8 +247,7 @@ mod tests {
         let mut y = Network::zeros(z.architecture().clone());
         let out = *y.shapes().last().unwrap();
         y.params_mut()[out.bias] = 0.2;
-        let entry =
-            |o: usize, net: &Network| FrontEntry::new(&[o], net, Measured::scored(0.0, "hand"));
+        let entry = |o: usize, net: &Network| FrontEntry::scored(&[o], net, 0.0, "hand");
         let (ez, ey) = (entry(0, &z), entry(1, &y));
         let siblings = [
             Sibling {

@@ -135,17 +135,8 @@ mod tests {
         let arch = Architecture {
             inputs: 2,
             hidden: vec![
-                UnitCounts {
-                    id: 1,
-                    sin: 2,
-                    mul: 1,
-                    ..UnitCounts::default()
-                },
-                UnitCounts {
-                    id: 1,
-                    exp: 1,
-                    ..UnitCounts::default()
-                },
+                UnitCounts::of(&[UnitKind::Id, UnitKind::Sin, UnitKind::Sin, UnitKind::Mul]),
+                UnitCounts::of(&[UnitKind::Id, UnitKind::Exp]),
             ],
             outputs: 2,
         };

@@ -8,7 +8,7 @@ use super::adam::Adam;
 use super::config::TrainConfig;
 use super::loss::{data_term, l1_term, penalty_term};
 use super::{HistoryPoint, Progress};
-use crate::data::Samples;
+use crate::data::{Samples, Task};
 use crate::domain::{Domain, Workspace};
 use crate::evaluate::mse;
 use crate::network::{Architecture, BatchWorkspace, Network};
@@ -25,6 +25,20 @@ pub struct TrainData<'a> {
     pub workspace: Option<&'a Workspace>,
     /// Index of the network within the model (for progress reports).
     pub network: usize,
+}
+
+impl<'a> TrainData<'a> {
+    /// The data of a model with one network over every output of `task`: its domain and its
+    /// whole workspace.
+    pub fn whole(task: &'a Task, fit: &'a Samples, holdout: &'a Samples) -> TrainData<'a> {
+        TrainData {
+            fit,
+            holdout,
+            domain: &task.domain,
+            workspace: task.workspace.as_ref(),
+            network: 0,
+        }
+    }
 }
 
 /// How a start ended.
