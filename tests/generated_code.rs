@@ -192,11 +192,8 @@ fn generated_no_std_code_has_no_panic_path() {
     // Control: an index the optimiser cannot prove in bounds must make the link fail.
     let out = build("    let a = black_box([1.0f64; 4]); black_box(a[black_box(7usize)]);\n");
     assert!(!out.status.success(), "the control panic was not detected");
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("eqln_generated_code_can_panic"),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("eqln_generated_code_can_panic"), "{stderr}");
 }
 
 #[test]

@@ -36,7 +36,7 @@ impl BatchWorkspace {
             .max()
             .unwrap_or(0)
             .max(network.arch.outputs)
-            // The input gradient of [`Network::backward_batch_to_input`] lands here too.
+            // The input gradient of [`Network::input_gradient`] lands here too.
             .max(network.arch.inputs);
         let widest_pre = hidden
             .iter()
@@ -133,33 +133,6 @@ impl Network {
         grad_result: &[f64],
         grad: &mut [f64],
     ) {
-        self.backward(x, n, ws, grad_result, grad, false);
-    }
-
-    /// [`Network::backward_batch`] that also returns dLoss/dInput (`[s][inputs]`), for a
-    /// network whose inputs are another network's outputs (the CNMP baseline's decoder reads
-    /// its encoder's latent).
-    pub fn backward_batch_to_input<'w>(
-        &self,
-        x: &[f64],
-        n: usize,
-        ws: &'w mut BatchWorkspace,
-        grad_result: &[f64],
-        grad: &mut [f64],
-    ) -> &'w [f64] {
-        self.backward(x, n, ws, grad_result, grad, true);
-        &ws.grad_out[..n * self.arch.inputs]
-    }
-
-    fn backward(
-        &self,
-        x: &[f64],
-        n: usize,
-        ws: &mut BatchWorkspace,
-        grad_result: &[f64],
-        grad: &mut [f64],
-        input_grad: bool,
-    ) {
         let layers = self.arch.hidden.len();
         for l in (0..=layers).rev() {
             let shape = self.shapes[l];
@@ -182,7 +155,7 @@ impl Network {
             let input: &[f64] = if l == 0 { x } else { &ws.out[l - 1] };
             let (gw, gb) = grad[shape.weights..shape.bias + rows].split_at_mut(rows * cols);
             let w = &self.params[shape.weight_range()];
-            let need_input_grad = l > 0 || input_grad;
+            let need_input_grad = l > 0;
             // The layer input's gradient goes to grad_out, which this layer no longer reads.
             let gx = &mut ws.grad_out[..if need_input_grad { n * cols } else { 0 }];
             gx.fill(0.0);
@@ -217,6 +190,43 @@ impl Network {
                 }
             }
         }
+    }
+
+    /// dLoss/dInput (`[s][inputs]`) after [`Network::backward_batch`] on the same `n`,
+    /// workspace and `grad_result`, for a network whose inputs are another network's outputs
+    /// (the CNMP baseline's decoder reads its encoder's latent).
+    pub fn input_gradient<'w>(
+        &self,
+        n: usize,
+        ws: &'w mut BatchWorkspace,
+        grad_result: &[f64],
+    ) -> &'w [f64] {
+        let shape = self.shapes[0];
+        let (rows, cols) = (shape.rows, shape.cols);
+        // The first layer's dLoss/dz: what the backward pass left in grad_pre.
+        let gz: &[f64] = if self.arch.hidden.is_empty() {
+            grad_result
+        } else {
+            &ws.grad_pre[..n * rows]
+        };
+        let w = &self.params[shape.weight_range()];
+        let gx = &mut ws.grad_out[..n * cols];
+        gx.fill(0.0);
+        for s in 0..n {
+            let gxs = &mut gx[s * cols..(s + 1) * cols];
+            for (&g, w_row) in gz[s * rows..(s + 1) * rows]
+                .iter()
+                .zip(w.chunks_exact(cols))
+            {
+                if g == 0.0 {
+                    continue;
+                }
+                for (gxi, &wi) in gxs.iter_mut().zip(w_row) {
+                    *gxi += g * wi;
+                }
+            }
+        }
+        &ws.grad_out[..n * cols]
     }
 }
 

@@ -321,6 +321,20 @@ pub(super) fn finish(
     finish_pruned(&pruned.network, data, config, finalist)
 }
 
+/// The entries of a later stage gathered per network, in the order given: `entries` pairs a
+/// network's index with its entry, if it made one, and an entry without a finite score is
+/// dropped (the merge refuses a front point it cannot rank).
+pub(super) fn finite_by_network(
+    networks: usize,
+    entries: Vec<(usize, Option<FrontEntry>)>,
+) -> Vec<Vec<FrontEntry>> {
+    let mut out = vec![Vec::new(); networks];
+    for (g, entry) in entries {
+        out[g].extend(entry.filter(|e| e.score.is_finite()));
+    }
+    out
+}
+
 /// Most Levenberg–Marquardt iterations after one dropped term: a drop that is right lands
 /// within a few dozen, and the finish polishes to convergence anyway.
 pub(super) const PRUNE_POLISH_CAP: usize = 300;

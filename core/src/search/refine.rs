@@ -32,7 +32,7 @@
 
 use rayon::prelude::*;
 
-use super::bracket::{finish_pruned, level_of, ranked, score_of, Finalist};
+use super::bracket::{finish_pruned, finite_by_network, level_of, ranked, score_of, Finalist};
 use super::data::SearchData;
 use super::multiply::{multiply_edit, simplest};
 use super::polish::{best_polished, nonzero_mask, polish, PolishConfig};
@@ -229,15 +229,10 @@ pub(super) fn refined_finalists(
                 l1: source.l1,
                 start: source.start,
             };
-            let entry = finish_pruned(&edited, n.data, config, &finalist);
-            (g, entry.score.is_finite().then_some(entry))
+            (g, Some(finish_pruned(&edited, n.data, config, &finalist)))
         })
         .collect();
-    let mut out = vec![Vec::new(); networks.len()];
-    for (g, entry) in entries {
-        out[g].extend(entry);
-    }
-    out
+    finite_by_network(networks.len(), entries)
 }
 
 #[cfg(test)]

@@ -17,7 +17,7 @@
 
 use rayon::prelude::*;
 
-use super::bracket::{finish, Finalist};
+use super::bracket::{finish, finite_by_network, Finalist};
 use super::data::SearchData;
 use super::polish::{nonzero_mask, polish, PolishConfig};
 use super::SearchConfig;
@@ -119,15 +119,13 @@ pub(super) fn seeded_finalists(
                 l1: source.picked.l1,
                 start: source.picked.start,
             };
-            let entry = finish(&polished.network, target.data, config, &finalist);
-            (t, entry.score.is_finite().then_some(entry))
+            (
+                t,
+                Some(finish(&polished.network, target.data, config, &finalist)),
+            )
         })
         .collect();
-    let mut out = vec![Vec::new(); siblings.len()];
-    for (t, entry) in entries {
-        out[t].extend(entry);
-    }
-    out
+    finite_by_network(siblings.len(), entries)
 }
 
 #[cfg(test)]

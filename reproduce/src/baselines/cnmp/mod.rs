@@ -6,7 +6,7 @@
 //! maximises the Gaussian log-likelihood of random targets given random observations of the
 //! same training demonstration. Both networks are eqln's own [`Network`] (tanh hidden units, a
 //! linear output layer), trained with eqln's [`Adam`]; the gradient reaches the encoder through
-//! the decoder's input ([`Network::backward_batch_to_input`]).
+//! the decoder's input ([`Network::input_gradient`]).
 //!
 //! Inputs and outputs are standardised with the training data's mean and standard deviation, so
 //! that the paper's learning rate suits every task's units.

@@ -154,13 +154,17 @@ impl Cnmp {
             }
         }
         buffers.decoder_grad.fill(0.0);
-        let grad_in = self.decoder.backward_batch_to_input(
+        let grad_out = &buffers.decoder_out_grad[..data.queried * 2 * d];
+        self.decoder.backward_batch(
             &data.queries,
             data.queried,
             &mut buffers.decoder,
-            &buffers.decoder_out_grad[..data.queried * 2 * d],
+            grad_out,
             &mut buffers.decoder_grad,
         );
+        let grad_in = self
+            .decoder
+            .input_gradient(data.queried, &mut buffers.decoder, grad_out);
         // Each observation's latent enters the mean with weight 1/observed.
         let mut latent_grad = vec![0.0; latent];
         for row in grad_in.chunks_exact(self.decoder.inputs()) {
