@@ -63,6 +63,15 @@ pub struct SearchConfig {
     /// before it read as). An experiment on the zoo's dev half.
     #[serde(default, skip_serializing_if = "is_zero_f64")]
     pub cancellation_limit: f64,
+    /// Highest degree of the polynomial finalists ([`super::polynomial`]), lowered for many
+    /// inputs until the basis fits; 0 turns them off (and is what model files written before
+    /// them read as).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub polynomial_degree: usize,
+    /// Polynomial finalists per network: the backward elimination's subsets of this many
+    /// monomials down to one.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub polynomial_terms: usize,
 }
 
 fn is_zero(n: &usize) -> bool {
@@ -125,6 +134,8 @@ impl SearchConfig {
             refine_attempts: 64,
             multiply_candidates: 3,
             cancellation_limit: 0.0,
+            polynomial_degree: 6,
+            polynomial_terms: 8,
         }
     }
 
@@ -170,6 +181,11 @@ impl SearchConfig {
     /// Whether symbolic refinement runs ([`refine`]): it needs candidates and attempts.
     pub fn refines(&self) -> bool {
         self.refine_candidates > 0 && self.refine_attempts > 0
+    }
+
+    /// Whether the polynomial finalists run ([`super::polynomial`]).
+    pub fn fits_polynomials(&self) -> bool {
+        self.polynomial_degree > 0 && self.polynomial_terms > 0
     }
 
     /// Whether refinement's products with an input run ([`refine`]).
@@ -223,6 +239,12 @@ impl SearchConfig {
         }
         if self.multiply_candidates > 16 {
             return bad("multiply_candidates", "at most 16".into());
+        }
+        if self.polynomial_degree > 12 {
+            return bad("polynomial_degree", "at most 12".into());
+        }
+        if self.polynomial_terms > 32 {
+            return bad("polynomial_terms", "at most 32".into());
         }
         if self.refine_attempts > 10_000 {
             return bad("refine_attempts", "at most 10 000".into());

@@ -1,13 +1,13 @@
 //! Stages 2 to 5 of the search, after every shard has run: the shards checked against each
 //! other ([`merge`]), the bracket finalists of every network, the sibling seeds, symbolic
-//! refinement, and the front and pick of each network ([`assemble`]).
+//! refinement, the polynomials, and the front and pick of each network ([`assemble`]).
 
 use serde_json::json;
 
 use super::data::{search_data, SearchData};
 use super::shard::{check_same_search, check_shard_contents, check_shard_set, shard_task};
 use super::shard::{BracketResult, ShardResult};
-use super::{front, refine, seeded, SearchConfig, PICK_RULE};
+use super::{front, polynomial, refine, seeded, SearchConfig, PICK_RULE};
 use crate::data::Task;
 use crate::domain::{Domain, Workspace};
 use crate::error::{Error, Result};
@@ -17,7 +17,7 @@ use crate::model::{Model, NetworkFront, SearchRecord, SubNetwork};
 /// bracket in bracket order, their Pareto front and the pick.
 ///
 /// The stages: [`gathered_brackets`] (the shards checked against each other), the sibling
-/// seeds, refinement (drops and swaps, then products), [`assemble`].
+/// seeds, refinement (drops and swaps, then products), the polynomials, [`assemble`].
 pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     let Gathered {
         first,
@@ -34,7 +34,8 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     let seeds = config.sibling_seeds && first.groups.len() > 1;
     let refines = config.refines();
     let multiplies = config.multiplies();
-    if !seeds && !refines && !multiplies {
+    let polynomials = config.fits_polynomials();
+    if !seeds && !refines && !multiplies && !polynomials {
         return assemble(first, finalists);
     }
     let (_, data) = search_data(&task, &first.groups, config);
@@ -49,6 +50,11 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     ];
     for (_, edits) in passes.into_iter().filter(|(on, _)| *on) {
         add_refined(first, &mut finalists, &data, inputs, families, edits);
+    }
+    // After refinement, which edits the simplest points of the front: a polynomial of one or
+    // two monomials is simple, and would take the place of the near miss a product fixes.
+    if polynomials {
+        add_polynomials(first, &mut finalists, &data, families);
     }
     assemble(first, finalists)
 }
@@ -137,6 +143,29 @@ fn add_sibling_seeds(
         mine.extend(more);
     }
     true
+}
+
+/// After refinement (stage 4): every network's polynomial finalists ([`polynomial`]).
+fn add_polynomials(
+    first: &ShardResult,
+    finalists: &mut [Vec<crate::model::FrontEntry>],
+    data: &[SearchData],
+    families: usize,
+) {
+    let networks: Vec<polynomial::Fittable<'_>> = first
+        .groups
+        .iter()
+        .enumerate()
+        .map(|(g, outputs)| polynomial::Fittable {
+            data: &data[g],
+            outputs,
+            floor: first.floors[g],
+        })
+        .collect();
+    let fitted = polynomial::polynomial_finalists(&networks, &first.config, families);
+    for (mine, more) in finalists.iter_mut().zip(fitted) {
+        mine.extend(more);
+    }
 }
 
 /// Stages 3 and 4 of the merge: every network's refined candidates ([`refine`]) added to its

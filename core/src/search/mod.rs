@@ -17,7 +17,8 @@
 //!    bracket finalists gathered per network;
 //! 3. the sibling seeds ([`seeded`]);
 //! 4. symbolic refinement of the best candidates (drops and swaps, [`refine`] with [`swap`])
-//!    and of the simplest ones (products with an input, [`multiply`]);
+//!    and of the simplest ones (products with an input, [`multiply`]), then the polynomial
+//!    finalists ([`polynomial`]);
 //! 5. the front and pick of each network, and the model (`assemble`).
 
 mod bracket;
@@ -30,6 +31,7 @@ pub mod levels;
 mod merge;
 mod multiply;
 pub mod polish;
+pub mod polynomial;
 pub mod prune;
 mod refine;
 mod run;
