@@ -225,30 +225,17 @@ fn export_cli_writes_header_and_source_byte_identically() {
     let c = std::fs::read_to_string(d.join("run0/traj.c")).unwrap();
     assert!(c.contains("#include \"traj.h\""));
     // Rust to stdout twice, equal; and equal to the library's output.
-    let a = eqln_export(
-        &[
-            m,
-            "--lang",
-            "rust",
-            "--precision",
-            "f32",
-            "--math",
-            "builtin",
-        ],
-        d,
-    );
-    let b = eqln_export(
-        &[
-            m,
-            "--lang",
-            "rust",
-            "--precision",
-            "f32",
-            "--math",
-            "builtin",
-        ],
-        d,
-    );
+    let rust_f32 = [
+        m,
+        "--lang",
+        "rust",
+        "--precision",
+        "f32",
+        "--math",
+        "builtin",
+    ];
+    let a = eqln_export(&rust_f32, d);
+    let b = eqln_export(&rust_f32, d);
     assert!(a.status.success());
     assert_eq!(a.stdout, b.stdout);
     let mut o = ExportOptions::new(Lang::Rust);
