@@ -163,26 +163,33 @@ fn standardised(basis: &[Vec<u8>], s: &Samples) -> Standardised {
     }
 }
 
-/// The Cholesky factor of `G[S,S]`; `None` if the chosen columns are (numerically)
-/// dependent.
-fn cholesky(st: &Standardised, chosen: &[usize]) -> Option<Vec<Vec<f64>>> {
-    let s = chosen.len();
-    let mut l = vec![vec![0.0; s]; s];
-    for i in 0..s {
-        for j in 0..=i {
-            let dot: f64 = l[i][..j].iter().zip(&l[j][..j]).map(|(a, b)| a * b).sum();
-            let v = st.gram[chosen[i]][chosen[j]] - dot;
-            if i == j {
-                if v <= COLLINEAR * st.gram[chosen[i]][chosen[i]] {
-                    return None;
-                }
-                l[i][i] = v.sqrt();
-            } else {
-                l[i][j] = v / l[j][j];
-            }
-        }
+/// The next row of the Cholesky factor of `G[S,S]` when column `c` joins `chosen`, whose
+/// factor rows are `rows`; `None` if `c` is (numerically) a combination of them.
+fn next_row(st: &Standardised, chosen: &[usize], rows: &[Vec<f64>], c: usize) -> Option<Vec<f64>> {
+    let i = rows.len();
+    let mut row = vec![0.0; i + 1];
+    for j in 0..i {
+        let dot: f64 = row[..j].iter().zip(&rows[j][..j]).map(|(a, b)| a * b).sum();
+        row[j] = (st.gram[c][chosen[j]] - dot) / rows[j][j];
     }
-    Some(l)
+    let dot: f64 = row[..i].iter().map(|a| a * a).sum();
+    let v = st.gram[c][c] - dot;
+    if v <= COLLINEAR * st.gram[c][c] {
+        return None;
+    }
+    row[i] = v.sqrt();
+    Some(row)
+}
+
+/// The Cholesky factor of `G[S,S]` (row `i` holds its first `i + 1` entries); `None` if the
+/// chosen columns are (numerically) dependent.
+fn cholesky(st: &Standardised, chosen: &[usize]) -> Option<Vec<Vec<f64>>> {
+    let mut rows = Vec::with_capacity(chosen.len());
+    for (i, &c) in chosen.iter().enumerate() {
+        let row = next_row(st, &chosen[..i], &rows, c)?;
+        rows.push(row);
+    }
+    Some(rows)
 }
 
 /// Least squares on the columns `chosen`: `β` as `[output][term]`, and the rise of the
@@ -236,11 +243,12 @@ pub fn backward_elimination(basis: &[Vec<u8>], s: &Samples, terms: usize) -> Vec
         return Vec::new();
     }
     let st = standardised(basis, s);
-    let mut chosen: Vec<usize> = Vec::new();
-    for c in 0..basis.len() {
-        chosen.push(c);
-        if st.norm[c] == 0.0 || cholesky(&st, &chosen).is_none() {
-            chosen.pop();
+    // One row of the factor per column taken, not a factorisation per column tried.
+    let (mut chosen, mut rows): (Vec<usize>, Vec<Vec<f64>>) = (Vec::new(), Vec::new());
+    for c in (0..basis.len()).filter(|&c| st.norm[c] > 0.0) {
+        if let Some(row) = next_row(&st, &chosen, &rows, c) {
+            chosen.push(c);
+            rows.push(row);
         }
     }
     let mut out = Vec::new();
