@@ -129,6 +129,7 @@ fn call<R: Real>(f: Func, z: R, m: MathLib) -> R {
         }
         Func::Exp => z.math(Basic::Exp, m),
         Func::InvSqrt => one / z.math(Basic::Sqrt, m),
+        Func::Recip => one / z,
         Func::Tanh => match m {
             MathLib::Std => z.std_tanh(),
             MathLib::Builtin => {

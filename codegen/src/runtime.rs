@@ -21,6 +21,7 @@ pub fn needed(plan: &Plan, math: MathLib) -> Needs {
                 Func::Tanh => n.tanh = true,
                 Func::Exp => n.exp = true,
                 Func::InvSqrt => n.sqrt = true,
+                Func::Recip => {}
             }
         }
     }

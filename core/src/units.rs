@@ -1,9 +1,10 @@
 //! The six unit types of TP-EQLN (paper §3.2, eq. 2), tanh for the MLP baseline, and the wider
-//! library of symbolic regression (`exp`, square, a safe division and the Gaussian bell:
+//! library of symbolic regression (`exp`, square, a safe division, the Gaussian bell and the
+//! reciprocal:
 //! docs/training.md, "Unit library"), and how a hidden layer is described by them.
 //!
 //! A layer is given by a count per unit type, in the canonical order identity, sin, cos,
-//! sigmoid, product, sech, tanh, exp, square, division, Gaussian. Every unit consumes one pre-activation
+//! sigmoid, product, sech, tanh, exp, square, division, Gaussian, reciprocal. Every unit consumes one pre-activation
 //! except the product and the division, which consume two, so a layer with `n` outputs has
 //! `n + mul + div` pre-activations.
 
@@ -37,7 +38,17 @@ pub enum UnitKind {
     Div,
     /// The Gaussian bell `e^(−z²)`: a bump in one unit (the `exp` of a `square` in two).
     Gauss,
+    /// The reciprocal `1/z`. No family of the search space trains it: the polynomial stage
+    /// writes a negative power of an input with it, and only of an input that keeps one sign
+    /// over the feature box and time range, so the exporter can prove it finite. Training and
+    /// polishing hold `|z|` at [`RECIP_TRAINING_LIMIT`] or more.
+    Recip,
 }
+
+/// Smallest `|z|` of a `recip` unit in training and polishing: nearer the pole the unit is held
+/// at `±1/RECIP_TRAINING_LIMIT` with zero slope, so that one step across it cannot overflow the
+/// loss. The model and generated code compute `1/z` itself.
+pub const RECIP_TRAINING_LIMIT: f64 = 1e-8;
 
 /// Largest input of an `exp` unit in training and polishing (`e^50 ≈ 5·10²¹`): beyond it the
 /// unit is held at `e^50` with zero slope. The model and generated code compute `e^z` itself.
@@ -51,7 +62,7 @@ pub fn analytic_quotient(a: f64, b: f64) -> f64 {
 
 impl UnitKind {
     /// All unit kinds in the canonical order of a layer.
-    pub const ALL: [UnitKind; 11] = [
+    pub const ALL: [UnitKind; 12] = [
         UnitKind::Id,
         UnitKind::Sin,
         UnitKind::Cos,
@@ -63,6 +74,7 @@ impl UnitKind {
         UnitKind::Square,
         UnitKind::Div,
         UnitKind::Gauss,
+        UnitKind::Recip,
     ];
 
     /// Pre-activations one unit consumes: 2 for the product and the division, else 1.
@@ -87,11 +99,12 @@ impl UnitKind {
             UnitKind::Square => "square",
             UnitKind::Div => "div",
             UnitKind::Gauss => "gauss",
+            UnitKind::Recip => "recip",
         }
     }
 
     /// Parses a unit name as written in model files (`id`, `sin`, `cos`, `sigmoid`, `mul`, `sech`,
-    /// `tanh`, `exp`, `square`, `div`, `gauss`).
+    /// `tanh`, `exp`, `square`, `div`, `gauss`, `recip`).
     pub fn from_name(name: &str) -> Option<UnitKind> {
         UnitKind::ALL.into_iter().find(|k| k.name() == name)
     }
@@ -160,6 +173,14 @@ pub fn value_and_derivative(kind: UnitKind, z: f64) -> (f64, f64) {
             let t = z.tanh();
             (t, 1.0 - t * t)
         }
+        UnitKind::Recip => {
+            if z.abs() >= RECIP_TRAINING_LIMIT {
+                let r = 1.0 / z;
+                (r, -r * r)
+            } else {
+                ((1.0 / RECIP_TRAINING_LIMIT).copysign(z), 0.0)
+            }
+        }
     }
 }
 
@@ -177,6 +198,7 @@ pub fn value(kind: UnitKind, z: f64) -> f64 {
         UnitKind::Sigmoid => sigmoid(z),
         UnitKind::Sech => sech(z),
         UnitKind::Tanh => z.tanh(),
+        UnitKind::Recip => 1.0 / z,
     }
 }
 
@@ -219,6 +241,9 @@ pub struct UnitCounts {
     /// Gaussian units `e^(−z²)`.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub gauss: usize,
+    /// Reciprocal units `1/z`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub recip: usize,
 }
 
 fn is_zero(n: &usize) -> bool {
@@ -262,6 +287,7 @@ impl UnitCounts {
             UnitKind::Square => self.square,
             UnitKind::Div => self.div,
             UnitKind::Gauss => self.gauss,
+            UnitKind::Recip => self.recip,
         }
     }
 
@@ -279,6 +305,7 @@ impl UnitCounts {
             UnitKind::Square => &mut self.square,
             UnitKind::Div => &mut self.div,
             UnitKind::Gauss => &mut self.gauss,
+            UnitKind::Recip => &mut self.recip,
         }
     }
 
@@ -369,6 +396,7 @@ pub fn apply_blocks(blocks: &[UnitBlock], z: &[f64], y: &mut [f64]) {
             UnitKind::Sigmoid => map_into(outs, pre, sigmoid),
             UnitKind::Sech => map_into(outs, pre, sech),
             UnitKind::Tanh => map_into(outs, pre, f64::tanh),
+            UnitKind::Recip => map_into(outs, pre, f64::recip),
         }
     }
 }
@@ -401,8 +429,13 @@ mod tests {
             UnitKind::Exp,
             UnitKind::Square,
             UnitKind::Gauss,
+            UnitKind::Recip,
         ] {
             for &z in &[-30.0, -3.1, -0.7, -1e-3, 0.0, 0.2, 1.9, 12.0] {
+                // Near its pole a central difference is not accurate enough to compare.
+                if kind == UnitKind::Recip && f64::abs(z) < 0.1 {
+                    continue;
+                }
                 let (v, d) = value_and_derivative(kind, z);
                 assert_eq!(v, value(kind, z), "{kind:?} value at {z}");
                 let fd = central_difference(kind, z);

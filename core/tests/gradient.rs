@@ -121,6 +121,7 @@ fn architectures() -> Vec<Vec<UnitCounts>> {
         square: 1,
         div: 2,
         gauss: 1,
+        recip: 0,
     };
     let sparse = UnitCounts {
         id: 0,
@@ -134,6 +135,7 @@ fn architectures() -> Vec<Vec<UnitCounts>> {
         square: 1,
         div: 1,
         gauss: 2,
+        recip: 0,
     };
     let mlp = UnitCounts {
         tanh: 3,

@@ -92,6 +92,7 @@ impl<'a> CSyntax<'a> {
                     Func::Tanh => format!("{}({a})", self.math("tanh")),
                     Func::Exp => format!("{}({a})", self.math("exp")),
                     Func::InvSqrt => format!("{} / {}({a})", self.lit(1.0)?, self.math("sqrt")),
+                    Func::Recip => format!("{} / {a}", self.lit(1.0)?),
                     Func::Sigmoid => format!("eqln_sigmoid({a})"),
                     Func::Sech => format!("eqln_sech({a})"),
                 }])

@@ -409,18 +409,27 @@ fn sympy_preamble(names: &Names, inputs: &[String], outputs: &[String]) -> Strin
 fn call(format: Format, f: Func, inner: &str) -> String {
     match (format, f) {
         (Format::Text, Func::InvSqrt) => format!("1/√({inner})"),
+        (Format::Text, Func::Recip) if is_atom(inner) => format!("1/{inner}"),
+        (Format::Text, Func::Recip) => format!("1/({inner})"),
         (Format::Text, _) => format!("{}({inner})", f.name()),
         (Format::Latex, _) => latex_call(f, inner),
         (Format::Sympy, Func::InvSqrt) => format!("(1/sqrt({inner}))"),
+        (Format::Sympy, Func::Recip) => format!("(1/({inner}))"),
         (Format::Sympy, Func::Sigmoid) => format!("(1/(1 + exp(-({inner}))))"),
         (Format::Sympy, _) => format!("{}({inner})", f.name()),
     }
+}
+
+/// Whether printed text is one name or number, which a division needs no parentheses around.
+fn is_atom(text: &str) -> bool {
+    !text.is_empty() && !text.contains([' ', '+', '-', '−', '·', '*', '/', '(', '^'])
 }
 
 /// `f(inner)` in LaTeX.
 fn latex_call(f: Func, inner: &str) -> String {
     let command = match f {
         Func::InvSqrt => return format!("\\frac{{1}}{{\\sqrt{{{inner}}}}}"),
+        Func::Recip => return format!("\\frac{{1}}{{{inner}}}"),
         Func::Sin => "\\sin",
         Func::Cos => "\\cos",
         Func::Sigmoid => "\\sigma",

@@ -44,6 +44,7 @@ fn derivative_range(f: Func, x: Interval) -> Interval {
         }
         Func::Sech => neg(mul(func_range(Func::Sech, x), func_range(Func::Tanh, x))),
         Func::InvSqrt => mul(powi(func_range(Func::InvSqrt, x), 3), [-0.5, -0.5]),
+        Func::Recip => neg(powi(func_range(Func::Recip, x), 2)),
     }
 }
 

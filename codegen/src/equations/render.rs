@@ -200,6 +200,10 @@ impl Renderer<'_> {
                     Format::Sympy => format!("sqrt({inner})"),
                 })
             }
+            Form::Call(Func::Recip, a) if p == 1 && self.format == Format::Latex => {
+                Some(self.expr(a))
+            }
+            Form::Call(Func::Recip, a) if p >= 1 => Some(self.factor(a, p)),
             _ => None,
         }
     }

@@ -111,6 +111,7 @@ impl<'a> RustSyntax<'a> {
                     (Func::Tanh, MathLib::Builtin) => quote!(eqln_tanh(#a)),
                     (Func::Exp, MathLib::Builtin) => quote!(eqln_exp(#a)),
                     (Func::InvSqrt, MathLib::Builtin) => quote!(1.0 / eqln_sqrt(#a)),
+                    (Func::Recip, _) => quote!(1.0 / #a),
                     (Func::Sigmoid, _) => quote!(eqln_sigmoid(#a)),
                     (Func::Sech, _) => quote!(eqln_sech(#a)),
                 })

@@ -84,6 +84,12 @@ impl Dag {
                 let r3 = self.product(&[(r, 3)]);
                 self.sum(&[(r3, -0.5)], 0.0)
             }
+            // (1/z)' = −(1/z)²
+            Func::Recip => {
+                let r = self.apply(Func::Recip, z);
+                let r2 = self.product(&[(r, 2)]);
+                self.sum(&[(r2, -1.0)], 0.0)
+            }
         }
     }
 }

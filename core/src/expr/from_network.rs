@@ -69,6 +69,7 @@ pub fn network_into(dag: &mut Dag, net: &Network, inputs: &[Id]) -> Vec<Id> {
                         let r = dag.apply(Func::InvSqrt, under);
                         dag.product(&[(z[p], 1), (r, 1)])
                     }
+                    UnitKind::Recip => dag.apply(Func::Recip, z[p]),
                 };
                 next.push(id);
             }

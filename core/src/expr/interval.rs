@@ -122,12 +122,21 @@ pub fn func_range(f: Func, x: Interval) -> Interval {
                 [1.0 / x[1].sqrt(), 1.0 / x[0].sqrt()]
             }
         }
+        // Decreasing on each side of its pole at 0, which the bound reports as unbounded.
+        Func::Recip => {
+            if x[0] <= 0.0 && x[1] >= 0.0 {
+                [f64::NEG_INFINITY, f64::INFINITY]
+            } else {
+                [1.0 / x[1], 1.0 / x[0]]
+            }
+        }
     };
     let [lo, hi] = widen(r);
     match f {
         Func::Sin | Func::Cos | Func::Tanh => [lo.max(-1.0), hi.min(1.0)],
         Func::Sigmoid | Func::Sech => [lo.max(0.0), hi.min(1.0)],
         Func::Exp | Func::InvSqrt => [lo.max(0.0), hi],
+        Func::Recip => [lo, hi],
     }
 }
 

@@ -42,6 +42,8 @@ pub enum Func {
     /// `1 / √z`: the denominator of the analytic-quotient division unit, `√(1 + b²)`, and
     /// its derivatives.
     InvSqrt,
+    /// `1 / z`: the reciprocal unit.
+    Recip,
 }
 
 impl Func {
@@ -55,6 +57,7 @@ impl Func {
             Func::Tanh => z.tanh(),
             Func::Exp => z.exp(),
             Func::InvSqrt => 1.0 / z.sqrt(),
+            Func::Recip => 1.0 / z,
         }
     }
 
@@ -68,6 +71,7 @@ impl Func {
             Func::Tanh => "tanh",
             Func::Exp => "exp",
             Func::InvSqrt => "1/√",
+            Func::Recip => "1/",
         }
     }
 }

@@ -47,7 +47,8 @@ fn draw(rng: &mut ChaCha8Rng) -> Model {
     let hidden: Vec<UnitCounts> = (0..layers)
         .map(|_| loop {
             let mut c = UnitCounts::default();
-            for kind in UnitKind::ALL {
+            // Not the reciprocal: random weights put its pole inside the box.
+            for kind in UnitKind::ALL.into_iter().filter(|&k| k != UnitKind::Recip) {
                 *c.get_mut(kind) = rng.random_range(0..=2usize);
             }
             if c.outputs() > 0 {

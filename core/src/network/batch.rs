@@ -304,6 +304,9 @@ fn activate(b: &UnitBlock, st: Strides, pre: &[f64], y: &mut [f64], d: &mut [f64
         UnitKind::Gauss => map_block(b, st, pre, y, d, |z| {
             value_and_derivative(UnitKind::Gauss, z)
         }),
+        UnitKind::Recip => map_block(b, st, pre, y, d, |z| {
+            value_and_derivative(UnitKind::Recip, z)
+        }),
     }
 }
 

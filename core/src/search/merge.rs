@@ -152,6 +152,13 @@ fn add_polynomials(
     data: &[SearchData],
     families: usize,
 ) {
+    let h = &first.header;
+    let invertible: Vec<bool> = h
+        .feature_box
+        .iter()
+        .chain([&h.time_range])
+        .map(|&[lo, hi]| lo > 0.0 || hi < 0.0)
+        .collect();
     let networks: Vec<polynomial::Fittable<'_>> = first
         .groups
         .iter()
@@ -160,6 +167,7 @@ fn add_polynomials(
             data: &data[g],
             outputs,
             floor: first.floors[g],
+            invertible: &invertible,
         })
         .collect();
     let fitted = polynomial::polynomial_finalists(&networks, &first.config, families);

@@ -18,7 +18,7 @@
 //! 3. the sibling seeds ([`seeded`]);
 //! 4. symbolic refinement of the best candidates (drops and swaps, [`refine`] with [`swap`])
 //!    and of the simplest ones (products with an input, [`multiply`]), then the polynomial
-//!    finalists ([`polynomial`]);
+//!    finalists ([`polynomial`], with the Laurent monomials of [`laurent`]);
 //! 5. the front and pick of each network, and the model (`assemble`).
 
 mod bracket;
@@ -27,6 +27,7 @@ mod config;
 pub mod data;
 pub mod edge;
 pub mod front;
+pub mod laurent;
 pub mod levels;
 mod merge;
 mod multiply;

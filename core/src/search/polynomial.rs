@@ -18,6 +18,7 @@ use rayon::prelude::*;
 
 use super::bracket::{finish, finite_by_network, Finalist};
 use super::data::SearchData;
+use super::laurent::{laurent_degree, laurent_monomials, laurent_network};
 use super::SearchConfig;
 use crate::data::Samples;
 use crate::model::FrontEntry;
@@ -34,24 +35,24 @@ const COLLINEAR: f64 = 1e-12;
 
 /// The exponent of every input in each monomial of degree 1 to `degree` in `inputs`
 /// variables, lowest degree first, then in lexicographic order of the exponents (descending).
-pub fn monomials(inputs: usize, degree: usize) -> Vec<Vec<u8>> {
+pub fn monomials(inputs: usize, degree: usize) -> Vec<Vec<i8>> {
     let mut out = Vec::new();
     for d in 1..=degree {
-        let mut current = vec![0u8; inputs];
+        let mut current = vec![0i8; inputs];
         push_of_degree(&mut out, &mut current, 0, d);
     }
     out
 }
 
-fn push_of_degree(out: &mut Vec<Vec<u8>>, current: &mut [u8], at: usize, left: usize) {
+fn push_of_degree(out: &mut Vec<Vec<i8>>, current: &mut [i8], at: usize, left: usize) {
     if at + 1 == current.len() {
-        current[at] = u8::try_from(left).unwrap_or(u8::MAX);
+        current[at] = i8::try_from(left).unwrap_or(i8::MAX);
         out.push(current.to_vec());
         current[at] = 0;
         return;
     }
     for e in (0..=left).rev() {
-        current[at] = u8::try_from(e).unwrap_or(u8::MAX);
+        current[at] = i8::try_from(e).unwrap_or(i8::MAX);
         push_of_degree(out, current, at + 1, left - e);
     }
     current[at] = 0;
@@ -76,7 +77,7 @@ fn basis_size(inputs: usize, degree: usize) -> usize {
 }
 
 /// The value of monomial `e` at input `x`.
-fn monomial_value(e: &[u8], x: &[f64]) -> f64 {
+fn monomial_value(e: &[i8], x: &[f64]) -> f64 {
     e.iter()
         .zip(x)
         .map(|(&k, &v)| v.powi(i32::from(k)))
@@ -88,7 +89,7 @@ fn monomial_value(e: &[u8], x: &[f64]) -> f64 {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polynomial {
     /// Exponents of each chosen monomial.
-    pub terms: Vec<Vec<u8>>,
+    pub terms: Vec<Vec<i8>>,
     /// `[output][term]`.
     pub coefficients: Vec<Vec<f64>>,
     /// One per output.
@@ -107,7 +108,7 @@ struct Standardised {
     proj: Vec<Vec<f64>>,
 }
 
-fn standardised(basis: &[Vec<u8>], s: &Samples) -> Standardised {
+fn standardised(basis: &[Vec<i8>], s: &Samples) -> Standardised {
     let (n, k, m) = (s.len(), s.inputs, s.outputs);
     let p = basis.len();
     let mut cols = vec![vec![0.0; n]; p];
@@ -238,7 +239,7 @@ fn least_squares(st: &Standardised, chosen: &[usize]) -> Option<(Vec<Vec<f64>>, 
 /// correlated over a short time range (`t³`, `t⁴` and `t⁵` of a minimum-jerk reach), and a
 /// forward step then picks one lower-degree monomial that approximates their sum and never
 /// undoes it.
-pub fn backward_elimination(basis: &[Vec<u8>], s: &Samples, terms: usize) -> Vec<Polynomial> {
+pub fn backward_elimination(basis: &[Vec<i8>], s: &Samples, terms: usize) -> Vec<Polynomial> {
     if s.is_empty() || basis.is_empty() || terms == 0 {
         return Vec::new();
     }
@@ -271,7 +272,7 @@ pub fn backward_elimination(basis: &[Vec<u8>], s: &Samples, terms: usize) -> Vec
 /// The polynomial in raw inputs of standardised coefficients `betas` on `chosen`.
 fn raw_polynomial(
     st: &Standardised,
-    basis: &[Vec<u8>],
+    basis: &[Vec<i8>],
     chosen: &[usize],
     betas: &[Vec<f64>],
 ) -> Polynomial {
@@ -304,10 +305,10 @@ fn raw_polynomial(
 }
 
 /// The inputs a monomial multiplies, each as often as its exponent, in input order.
-fn factors(e: &[u8]) -> Vec<usize> {
+fn factors(e: &[i8]) -> Vec<usize> {
     e.iter()
         .enumerate()
-        .flat_map(|(i, &k)| std::iter::repeat_n(i, usize::from(k)))
+        .flat_map(|(i, &k)| std::iter::repeat_n(i, usize::try_from(k).unwrap_or(0)))
         .collect()
 }
 
@@ -409,6 +410,19 @@ pub(super) struct Fittable<'a> {
     pub outputs: &'a [usize],
     /// Its round-off floor.
     pub floor: f64,
+    /// Per input (the task parameters, then time): whether it keeps one sign over the feature
+    /// box and the time range, so that a negative power of it is finite wherever the model is
+    /// used.
+    pub invertible: &'a [bool],
+}
+
+/// The basis a polynomial finalist came from, with its degree.
+#[derive(Clone, Copy)]
+enum Basis {
+    /// Monomials with non-negative exponents ([`monomials`]).
+    Plain(usize),
+    /// Laurent monomials ([`laurent_monomials`]).
+    Laurent(usize),
 }
 
 /// The polynomial finalists of every network, in network order, each network's by size.
@@ -418,31 +432,58 @@ pub(super) fn polynomial_finalists(
     config: &SearchConfig,
     families: usize,
 ) -> Vec<Vec<FrontEntry>> {
-    let jobs: Vec<(usize, Polynomial, usize)> = networks
+    let jobs: Vec<(usize, Polynomial, Basis)> = networks
         .iter()
         .enumerate()
         .flat_map(|(g, n)| {
             let inputs = n.data.fit.inputs;
             let degree = basis_degree(inputs, config.polynomial_degree);
-            let basis = monomials(inputs, degree);
-            backward_elimination(&basis, &n.data.fit, config.polynomial_terms)
+            let plain = backward_elimination(
+                &monomials(inputs, degree),
+                &n.data.fit,
+                config.polynomial_terms,
+            )
+            .into_iter()
+            .map(move |poly| (g, poly, Basis::Plain(degree)));
+            // Where some input keeps one sign, a second elimination over the monomials that
+            // may divide by it; its subsets without a negative power are the first's kind.
+            let laurent = if n.invertible.iter().any(|&v| v) {
+                let degree = laurent_degree(n.invertible, config.polynomial_degree);
+                backward_elimination(
+                    &laurent_monomials(n.invertible, degree),
+                    &n.data.fit,
+                    config.polynomial_terms,
+                )
                 .into_iter()
-                .map(move |poly| (g, poly, degree))
+                .filter(|poly| poly.terms.iter().flatten().any(|&k| k < 0))
+                .map(|poly| (g, poly, Basis::Laurent(degree)))
+                .collect()
+            } else {
+                Vec::new()
+            };
+            plain.chain(laurent)
         })
         .collect();
     let entries: Vec<(usize, Option<FrontEntry>)> = jobs
         .par_iter()
-        .map(|(g, poly, degree)| {
+        .map(|(g, poly, basis)| {
             let n = &networks[*g];
-            let Some(net) = polynomial_network(n.data.fit.inputs, poly) else {
+            let Some(net) = laurent_network(n.data.fit.inputs, poly) else {
                 return (*g, None);
             };
             let size = poly.terms.len();
+            let (stream, family) = match basis {
+                Basis::Plain(d) => (3, format!("polynomial of degree ≤ {d}, {size} terms")),
+                Basis::Laurent(d) => (
+                    4,
+                    format!("Laurent polynomial of degree ≤ {d}, {size} terms"),
+                ),
+            };
             let finalist = Finalist {
                 outputs: n.outputs,
                 floor: n.floor,
-                restart: ((families + 3) << 16) + size,
-                family: format!("polynomial of degree ≤ {degree}, {size} terms"),
+                restart: ((families + stream) << 16) + size,
+                family,
                 l1: 0.0,
                 start: size,
             };
@@ -502,6 +543,15 @@ mod tests {
         }
     }
 
+    /// The entry with the fewest parameters among those that fit the edge to round-off.
+    fn simplest_at_round_off(entries: &[FrontEntry]) -> &FrontEntry {
+        entries
+            .iter()
+            .filter(|e| e.score < 1e-20)
+            .min_by_key(|e| e.complexity)
+            .expect("an entry at round-off")
+    }
+
     #[test]
     fn a_polynomial_law_becomes_a_finalist_at_round_off() {
         let law = |g: f64, t: f64| 2.0 * g * t.powi(3) - 1.5 * t + 0.25;
@@ -511,16 +561,13 @@ mod tests {
             data: &d,
             outputs: &[0],
             floor: 1e-26,
+            invertible: &[false, false],
         }];
         let entries = polynomial_finalists(&networks, &config, 6);
         assert_eq!(entries.len(), 1);
         // The simplest entry at round-off is the law's network: γ·t³ in three layers of
         // products and carriers, and t.
-        let best = entries[0]
-            .iter()
-            .filter(|e| e.score < 1e-20)
-            .min_by_key(|e| e.complexity)
-            .unwrap();
+        let best = simplest_at_round_off(&entries[0]);
         assert!(
             best.family.starts_with("polynomial of degree ≤ 6"),
             "{}",
@@ -538,9 +585,11 @@ mod tests {
         sorted.sort();
         sorted.dedup();
         assert_eq!(sorted.len(), b.len());
-        assert!(b
-            .iter()
-            .all(|e| (1..=6).contains(&e.iter().map(|&k| usize::from(k)).sum::<usize>())));
+        assert!(b.iter().all(|e| (1..=6).contains(
+            &e.iter()
+                .map(|&k| usize::from(k.unsigned_abs()))
+                .sum::<usize>()
+        )));
         assert_eq!(basis_size(4, 6), 209);
         assert_eq!(basis_degree(4, 6), 6);
         assert_eq!(basis_degree(6, 6), 4);
@@ -599,5 +648,41 @@ mod tests {
                 assert!((a - b).abs() < 1e-9, "{x:?}");
             }
         }
+    }
+    #[test]
+    fn a_quotient_law_becomes_a_laurent_finalist_at_round_off() {
+        // 3γ/t on the time range [1, 2] (the samples' t moved by 1 after the law saw it): no
+        // polynomial states it, a Laurent monomial does.
+        let mut d = data(&|g, t| 3.0 * g / (1.0 + t));
+        for s in [&mut d.fit, &mut d.steps, &mut d.edge, &mut d.all] {
+            for x in s.x.chunks_exact_mut(2) {
+                x[1] += 1.0;
+            }
+        }
+        let config = SearchConfig::standard();
+        let floor = 1e-26;
+        let networks = [Fittable {
+            data: &d,
+            outputs: &[0],
+            floor,
+            invertible: &[true, true],
+        }];
+        let entries = polynomial_finalists(&networks, &config, 6);
+        let best = simplest_at_round_off(&entries[0]);
+        assert!(
+            best.family.starts_with("Laurent polynomial"),
+            "{}",
+            best.family
+        );
+        let net = best.network_for(2);
+        let got = net.forward(&[1.7, 2.5])[0];
+        assert!((got - 3.0 * 1.7 / 2.5).abs() < 1e-9, "{got}");
+        // Without an input of one sign there is no Laurent finalist.
+        let networks = [Fittable {
+            invertible: &[false, false],
+            ..networks[0]
+        }];
+        let entries = polynomial_finalists(&networks, &config, 6);
+        assert!(entries[0].iter().all(|e| !e.family.starts_with("Laurent")));
     }
 }

@@ -9,9 +9,13 @@
 use crate::network::{Architecture, Network};
 use crate::units::{UnitCounts, UnitKind};
 
-/// The kinds of one input a unit may become, in canonical order.
+/// The kinds of one input a unit may become, in canonical order. Not the reciprocal: a swap
+/// cannot know that its unit's input keeps one sign, and a pole inside the feature box is a
+/// model the exporter refuses.
 pub(super) fn one_input_kinds() -> impl Iterator<Item = UnitKind> {
-    UnitKind::ALL.into_iter().filter(|k| k.arity() == 1)
+    UnitKind::ALL
+        .into_iter()
+        .filter(|&k| k.arity() == 1 && k != UnitKind::Recip)
 }
 
 /// Where one unit of a layer sits: its first output column and first pre-activation row.

@@ -80,7 +80,7 @@ pub(super) const LAWS: &[Law] = &[
         1,
         [-3.0, 3.0],
         [-3.0, 3.0],
-        false,
+        true,
         |g, t| vec![8.0 / (2.0 + g[0] * g[0] + t * t)]
     ),
     law!(

@@ -18,7 +18,7 @@ pub(super) const LAWS: &[Law] = &[
         1,
         FEYNMAN,
         FEYNMAN,
-        false,
+        true,
         |g, t| vec![(-(t / g[0]).powi(2) / 2.0).exp() / ((2.0 * PI).sqrt() * g[0])]
     ),
     law!(
@@ -70,7 +70,7 @@ pub(super) const LAWS: &[Law] = &[
         1,
         FEYNMAN,
         FEYNMAN,
-        false,
+        true,
         |g, t| vec![g[0] / t]
     ),
     law!(
@@ -96,7 +96,7 @@ pub(super) const LAWS: &[Law] = &[
         1,
         FEYNMAN,
         FEYNMAN,
-        false,
+        true,
         |g, t| vec![t / g[0]]
     ),
     law!(
@@ -122,7 +122,7 @@ pub(super) const LAWS: &[Law] = &[
         1,
         FEYNMAN,
         FEYNMAN,
-        false,
+        true,
         |g, t| vec![g[0] / (4.0 * PI * t * t)]
     ),
     law!(
@@ -148,7 +148,7 @@ pub(super) const LAWS: &[Law] = &[
         1,
         FEYNMAN,
         FEYNMAN,
-        false,
+        true,
         |g, t| vec![g[0] / (2.0 * (1.0 + t))]
     ),
     // Feynman, three variables (γ₁, γ₂, t).
@@ -175,7 +175,7 @@ pub(super) const LAWS: &[Law] = &[
         1,
         FEYNMAN,
         FEYNMAN,
-        false,
+        true,
         |g, t| vec![g[0] / (4.0 * PI * g[1] * t * t)]
     ),
     law!(
@@ -188,7 +188,7 @@ pub(super) const LAWS: &[Law] = &[
         1,
         FEYNMAN,
         FEYNMAN,
-        false,
+        true,
         |g, t| vec![1.0 / (1.0 / g[0] + g[1] / t)]
     ),
     law!(
@@ -279,7 +279,7 @@ pub(super) const LAWS: &[Law] = &[
         1,
         FEYNMAN,
         FEYNMAN,
-        false,
+        true,
         |g, t| vec![g[0] / (4.0 * PI * g[1] * t)]
     ),
     law!(
@@ -292,7 +292,7 @@ pub(super) const LAWS: &[Law] = &[
         1,
         FEYNMAN,
         FEYNMAN,
-        false,
+        true,
         |g, t| vec![2.0 * g[0] * g[1] / t]
     ),
     law!(
@@ -305,7 +305,7 @@ pub(super) const LAWS: &[Law] = &[
         1,
         FEYNMAN,
         FEYNMAN,
-        false,
+        true,
         |g, t| vec![g[0] * t / g[1]]
     ),
     law!(

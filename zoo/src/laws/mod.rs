@@ -65,8 +65,10 @@ pub struct Law {
     /// Time range.
     pub time: [f64; 2],
     /// Whether eqln's unit library can state the law exactly (`id`, `sin`, `cos`, `sigmoid`,
-    /// products, `sech`, `exp`, square, the analytic quotient, the Gaussian): judged by hand,
-    /// from the formula alone.
+    /// products, `sech`, `exp`, square, the analytic quotient, the Gaussian, and the reciprocal
+    /// of a quantity that keeps one sign over the feature box and time range): judged by hand,
+    /// from the formula alone. (Before the reciprocal joined the library, 2026-12-24, the
+    /// quotients of the Feynman laws and `keijzer-14` were not.)
     pub expressible: bool,
     /// The law: outputs at `(gamma, t)`.
     pub f: fn(&[f64], f64) -> Vec<f64>,
