@@ -32,14 +32,11 @@ fn push_laurent(
 ) {
     let top = i8::try_from(left).unwrap_or(i8::MAX);
     if at + 1 == current.len() {
-        for e in [top, -top] {
-            if e >= 0 || invertible[at] {
-                current[at] = e;
-                out.push(current.to_vec());
-            }
-            if top == 0 {
-                break;
-            }
+        current[at] = top;
+        out.push(current.to_vec());
+        if top > 0 && invertible[at] {
+            current[at] = -top;
+            out.push(current.to_vec());
         }
         current[at] = 0;
         return;
@@ -58,14 +55,17 @@ fn push_laurent(
     current[at] = 0;
 }
 
-/// `degree`, lowered until the Laurent basis of [`laurent_monomials`] has at most
-/// [`MAX_BASIS`] monomials.
-pub fn laurent_degree(invertible: &[bool], degree: usize) -> usize {
+/// The Laurent basis of [`laurent_monomials`] at `degree`, lowered until it has at most
+/// [`MAX_BASIS`] monomials, with the degree it has.
+pub fn laurent_basis(invertible: &[bool], degree: usize) -> (usize, Vec<Vec<i8>>) {
     let mut d = degree;
-    while d > 1 && laurent_monomials(invertible, d).len() > MAX_BASIS {
+    loop {
+        let basis = laurent_monomials(invertible, d);
+        if d <= 1 || basis.len() <= MAX_BASIS {
+            return (d, basis);
+        }
         d -= 1;
     }
-    d
 }
 
 /// A network of `inputs` inputs that computes `poly`, whose monomials may have negative
@@ -148,11 +148,8 @@ mod tests {
             .map(|e| e.iter().map(|k| usize::from(k.unsigned_abs())).sum())
             .collect();
         assert!(degrees.windows(2).all(|w| w[0] <= w[1]));
-        assert!(
-            laurent_monomials(&[true, true, true], laurent_degree(&[true; 3], 6)).len()
-                <= MAX_BASIS
-        );
-        assert_eq!(laurent_degree(&[true, true], 6), 6);
+        assert!(laurent_basis(&[true; 3], 6).1.len() <= MAX_BASIS);
+        assert_eq!(laurent_basis(&[true, true], 6).0, 6);
     }
 
     #[test]

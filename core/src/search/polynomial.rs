@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use super::bracket::{finish, finite_by_network, Finalist};
 use super::data::SearchData;
-use super::laurent::{laurent_degree, laurent_monomials, laurent_network};
+use super::laurent::{laurent_basis, laurent_network};
 use super::SearchConfig;
 use crate::data::Samples;
 use crate::model::FrontEntry;
@@ -421,7 +421,7 @@ pub(super) struct Fittable<'a> {
 enum Basis {
     /// Monomials with non-negative exponents ([`monomials`]).
     Plain(usize),
-    /// Laurent monomials ([`laurent_monomials`]).
+    /// Laurent monomials ([`super::laurent::laurent_monomials`]).
     Laurent(usize),
 }
 
@@ -448,16 +448,12 @@ pub(super) fn polynomial_finalists(
             // Where some input keeps one sign, a second elimination over the monomials that
             // may divide by it; its subsets without a negative power are the first's kind.
             let laurent = if n.invertible.iter().any(|&v| v) {
-                let degree = laurent_degree(n.invertible, config.polynomial_degree);
-                backward_elimination(
-                    &laurent_monomials(n.invertible, degree),
-                    &n.data.fit,
-                    config.polynomial_terms,
-                )
-                .into_iter()
-                .filter(|poly| poly.terms.iter().flatten().any(|&k| k < 0))
-                .map(|poly| (g, poly, Basis::Laurent(degree)))
-                .collect()
+                let (degree, basis) = laurent_basis(n.invertible, config.polynomial_degree);
+                backward_elimination(&basis, &n.data.fit, config.polynomial_terms)
+                    .into_iter()
+                    .filter(|poly| poly.terms.iter().flatten().any(|&k| k < 0))
+                    .map(|poly| (g, poly, Basis::Laurent(degree)))
+                    .collect()
             } else {
                 Vec::new()
             };
