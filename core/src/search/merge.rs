@@ -7,7 +7,7 @@ use serde_json::json;
 use super::data::{search_data, SearchData};
 use super::shard::{check_same_search, check_shard_contents, check_shard_set, shard_task};
 use super::shard::{BracketResult, ShardResult};
-use super::{front, polynomial, refine, seeded, SearchConfig, PICK_RULE};
+use super::{closed_form, front, refine, seeded, SearchConfig, PICK_RULE};
 use crate::data::Task;
 use crate::domain::{Domain, Workspace};
 use crate::error::{Error, Result};
@@ -145,7 +145,7 @@ fn add_sibling_seeds(
     true
 }
 
-/// After refinement (stage 4): every network's polynomial finalists ([`polynomial`]).
+/// After refinement (stage 4): every network's polynomial finalists ([`closed_form`]).
 fn add_polynomials(
     first: &ShardResult,
     finalists: &mut [Vec<crate::model::FrontEntry>],
@@ -159,18 +159,18 @@ fn add_polynomials(
         .chain([&h.time_range])
         .map(|&[lo, hi]| lo > 0.0 || hi < 0.0)
         .collect();
-    let networks: Vec<polynomial::Fittable<'_>> = first
+    let networks: Vec<closed_form::Fittable<'_>> = first
         .groups
         .iter()
         .enumerate()
-        .map(|(g, outputs)| polynomial::Fittable {
+        .map(|(g, outputs)| closed_form::Fittable {
             data: &data[g],
             outputs,
             floor: first.floors[g],
             invertible: &invertible,
         })
         .collect();
-    let fitted = polynomial::polynomial_finalists(&networks, &first.config, families);
+    let fitted = closed_form::polynomial_finalists(&networks, &first.config, families);
     for (mine, more) in finalists.iter_mut().zip(fitted) {
         mine.extend(more);
     }

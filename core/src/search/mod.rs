@@ -22,6 +22,7 @@
 //! 5. the front and pick of each network, and the model (`assemble`).
 
 mod bracket;
+mod closed_form;
 pub mod conditioning;
 mod config;
 pub mod data;
