@@ -30,6 +30,7 @@ pub fn builtin_models() -> Vec<(String, Model)> {
     paths.push(root.join("tests/data/toy-model.json"));
     paths.push(root.join("tests/data/phi2-model.json"));
     paths.push(root.join("tests/data/laurent-model.json"));
+    paths.push(root.join("tests/data/rational-model.json"));
     for p in paths {
         let name = p.file_stem().unwrap().to_string_lossy().into_owned();
         out.push((name, Model::load(&p).unwrap()));

@@ -175,8 +175,36 @@ pub(super) fn call(f: Func, arg: Form) -> Form {
                 .collect());
             Form::Call(f, Box::new(arg)).times(Num::new(sign))
         }
+        Func::Recip => reciprocal(arg),
         _ => Form::Call(f, Box::new(arg)),
     }
+}
+
+/// `1/(c·x·…/(y·…))` as the quotient it is, `y·…·1/(c·x·…)` (printed `y·…/(c·x·…)`): the
+/// reciprocal finalists compute a quotient so. No number changes, so the value is the same.
+fn reciprocal(arg: Form) -> Form {
+    let keep = |arg: Form| Form::Call(Func::Recip, Box::new(arg));
+    let (coef, body) = arg.clone().split_coefficient();
+    let factors = match body {
+        Form::Product(fs) => fs,
+        other => vec![(other, 1)],
+    };
+    let divides = |(x, p): &(Form, i32)| *p > 0 && matches!(x, Form::Call(Func::Recip, _));
+    if coef.value <= 0.0 || !factors.iter().any(divides) {
+        return keep(arg);
+    }
+    let (above, below): (Vec<_>, Vec<_>) = factors.into_iter().partition(|f| divides(f));
+    let mut out: Vec<(Form, i32)> = above
+        .into_iter()
+        .filter_map(|(x, p)| match x {
+            Form::Call(_, y) => Some((*y, p)),
+            _ => None,
+        })
+        .collect();
+    if !below.is_empty() || coef.value != 1.0 {
+        out.push((keep(product(below).times(coef)), 1));
+    }
+    product(out)
 }
 
 /// Whether the first term that is not a number has a negative coefficient.

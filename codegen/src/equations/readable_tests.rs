@@ -262,3 +262,52 @@ fn an_expanded_quadratic_in_an_exponential_has_its_square_completed() {
     );
     assert!(worst_difference(&readable(&d), &d) <= 1e-13);
 }
+
+#[test]
+fn a_reciprocal_of_a_quotient_sum_prints_its_snapped_denominators_bare() {
+    // 1/(γ₂/t + 1/γ₁) as a reciprocal finalist computes it, every weight a round-off from 1
+    // (here γ₁ is g1 and s stands for γ₂'s place: 1/(g1/(1.0000000000000002·s) + 1/g1)).
+    let one = 1.0000000000000002;
+    let d = dag_of(|d, g, s| {
+        let scaled = d.sum(&[(s, one)], 0.0);
+        let rs = d.apply(Func::Recip, scaled);
+        let rg = d.apply(Func::Recip, g);
+        let q = d.product(&[(g, 1), (rs, 1)]);
+        let sum = d.sum(&[(q, one), (rg, 1.0)], 0.0);
+        vec![d.apply(Func::Recip, sum)]
+    });
+    // Over a region away from the poles (`REGION`'s s reaches 0, where 1/γ₁ is negligible).
+    let region = [[0.5, 3.0], [1.0, 2.0]];
+    let form = shown(&d, &region, None, true).form;
+    let printed = print_readable(&form, &names(&["y"]), Format::Text);
+    assert_eq!(printed, "y = 1/(γ₁/s + 1/γ₁)\n");
+    // Away from the poles (the grid of `worst_difference` crosses them) it is the DAG.
+    for x in [[0.5, 1.25], [1.5, 2.0], [3.0, 1.75]] {
+        let (want, got) = (d.root_values(&x)[0], form.output_values(&x)[0]);
+        assert!(
+            (want - got).abs() <= 1e-14 * want.abs(),
+            "{x:?}: {got} against {want}"
+        );
+    }
+}
+
+#[test]
+fn a_reciprocal_of_one_term_that_divides_prints_as_its_quotient() {
+    // 1/(2·(s + 1)·(1/g1)), as a reciprocal finalist of g1/(2·(s + 1)) computes it.
+    let d = dag_of(|d, g, s| {
+        let s1 = d.sum(&[(s, 1.0)], 1.0);
+        let rg = d.apply(Func::Recip, g);
+        let p = d.product(&[(s1, 1), (rg, 1)]);
+        let arg = d.sum(&[(p, 2.0)], 0.0);
+        vec![d.apply(Func::Recip, arg)]
+    });
+    assert_eq!(text(&d, None, &["y"]), "y = γ₁/(2·(s + 1))\n");
+    let form = readable(&d);
+    for x in [[0.5, 0.25], [1.5, 2.0], [3.0, 0.75]] {
+        let (want, got) = (d.root_values(&x)[0], form.output_values(&x)[0]);
+        assert!(
+            (want - got).abs() <= 1e-14 * want.abs(),
+            "{x:?}: {got} against {want}"
+        );
+    }
+}

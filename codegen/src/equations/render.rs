@@ -172,6 +172,9 @@ impl Renderer<'_> {
     }
 
     fn factor(&self, f: &Form, p: i32) -> String {
+        if let Some(x) = lone_factor(f) {
+            return self.factor(x, p);
+        }
         let base = match f {
             Form::Sum(_) | Form::Spread(..) | Form::Product(_) => self.paren(&self.expr(f)),
             Form::Num(n) if n.value < 0.0 || n.known.is_some() => self.paren(&self.expr(f)),
@@ -378,4 +381,21 @@ pub fn print_readable(r: &Readable, names: &Names, format: Format) -> String {
         .map(|(name, d)| (name.clone(), pr.expr(d)))
         .collect();
     layout(names, format, &outputs, &defs)
+}
+
+/// The one factor of a product whose coefficient is exactly 1 (a snapped `1.0000000000000002`),
+/// which prints as that factor alone: `γ₂/t`, not `γ₂/(t)`.
+fn lone_factor(f: &Form) -> Option<&Form> {
+    let Form::Product(fs) = f else {
+        return None;
+    };
+    match fs.as_slice() {
+        [(x, 1)] => Some(x),
+        [(Form::Num(n), 1), (x, 1)]
+            if n.value == 1.0 && n.known.and_then(|k| k.parts()).is_none() =>
+        {
+            Some(x)
+        }
+        _ => None,
+    }
 }

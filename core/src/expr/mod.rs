@@ -15,7 +15,7 @@ pub mod interval;
 pub mod poly;
 pub mod random;
 
-pub use from_network::model_dag;
+pub use from_network::{model_dag, network_into};
 
 use std::collections::HashMap;
 

@@ -9,10 +9,14 @@ use super::bracket::{finish, finite_by_network, Finalist};
 use super::data::SearchData;
 use super::laurent::{laurent_basis, laurent_network};
 use super::polynomial::{backward_elimination, basis_degree, monomials, Polynomial};
+use super::rational::{finite_over, rational_network, reciprocal_samples};
+use super::small_subsets::best_small_subsets;
 use super::SearchConfig;
+use crate::data::Samples;
+use crate::domain::Interval;
 use crate::model::FrontEntry;
 
-/// One network of the merged search, as the polynomial stage needs it.
+/// One network of the merged search, as the closed-form stage needs it.
 pub(super) struct Fittable<'a> {
     /// The search's samples of the network.
     pub data: &'a SearchData,
@@ -20,80 +24,160 @@ pub(super) struct Fittable<'a> {
     pub outputs: &'a [usize],
     /// Its round-off floor.
     pub floor: f64,
-    /// Per input (the task parameters, then time): whether it keeps one sign over the feature
-    /// box and the time range, so that a negative power of it is finite wherever the model is
-    /// used.
-    pub invertible: &'a [bool],
+    /// Where the model is used: the feature box, then the time range. An input whose interval
+    /// excludes 0 may be divided by; a reciprocal finalist must be proved finite over it.
+    pub domain: &'a [Interval],
 }
 
-/// The basis a polynomial finalist came from, with its degree.
+/// Where a closed-form finalist came from.
 #[derive(Clone, Copy)]
-enum Basis {
-    /// Monomials with non-negative exponents ([`monomials`]).
-    Plain(usize),
-    /// Laurent monomials ([`super::laurent::laurent_monomials`]).
-    Laurent(usize),
+struct Source {
+    /// The Laurent basis ([`laurent_basis`]), not the plain monomials ([`monomials`]).
+    laurent: bool,
+    /// The basis's degree.
+    degree: usize,
+    /// One of [`best_small_subsets`], not of backward elimination.
+    best: bool,
+    /// Fitted to the reciprocal of the outputs ([`super::rational`]).
+    reciprocal: bool,
 }
 
-/// The polynomial finalists of every network, in network order, each network's by size.
-/// `families` keys the level check's random streams apart from every other stage's.
+impl Source {
+    /// The level check's random stream, apart from every other source's and stage's.
+    fn stream(self) -> usize {
+        match (self.reciprocal, self.laurent, self.best) {
+            (false, false, _) => 3,
+            (false, true, false) => 4,
+            (false, true, true) => 5,
+            (true, _, false) => 6,
+            (true, _, true) => 7,
+        }
+    }
+
+    /// The family name on the front.
+    fn family(self, size: usize) -> String {
+        let of = if self.reciprocal {
+            "reciprocal of a "
+        } else {
+            ""
+        };
+        let kind = if self.laurent {
+            "Laurent polynomial"
+        } else {
+            "polynomial"
+        };
+        let best = if self.best { "best " } else { "" };
+        format!("{of}{kind} of degree ≤ {}, {best}{size} terms", self.degree)
+    }
+}
+
+/// Backward elimination's subsets of `basis` on `s`, then the best small subsets not among
+/// them (`true` marks those): a few demonstrations can alias the law's monomial out of
+/// elimination's start ([`super::small_subsets`]).
+fn subsets(basis: &[Vec<i8>], s: &Samples, terms: usize) -> Vec<(Polynomial, bool)> {
+    let eliminated = backward_elimination(basis, s, terms);
+    let best: Vec<Polynomial> = best_small_subsets(basis, s)
+        .into_iter()
+        .filter(|p| eliminated.iter().all(|q| q.terms != p.terms))
+        .collect();
+    let tagged = |polys: Vec<Polynomial>, b: bool| polys.into_iter().map(move |p| (p, b));
+    tagged(eliminated, false)
+        .chain(tagged(best, true))
+        .collect()
+}
+
+/// Every closed-form candidate of one network: the plain polynomials; where some input keeps
+/// one sign, the Laurent polynomials that divide by one (those that do not are the plain
+/// kind); where every output keeps one sign on the inner demonstrations, the polynomials of
+/// the richer basis fitted to the outputs' reciprocals.
+fn candidates(n: &Fittable<'_>, config: &SearchConfig) -> Vec<(Polynomial, Source)> {
+    let (fit, terms) = (&n.data.fit, config.polynomial_terms);
+    let degree = basis_degree(fit.inputs, config.polynomial_degree);
+    let plain = monomials(fit.inputs, degree);
+    let source = |laurent, degree, best, reciprocal| Source {
+        laurent,
+        degree,
+        best,
+        reciprocal,
+    };
+    let mut out: Vec<(Polynomial, Source)> = backward_elimination(&plain, fit, terms)
+        .into_iter()
+        .map(|p| (p, source(false, degree, false, false)))
+        .collect();
+    let invertible: Vec<bool> = n
+        .domain
+        .iter()
+        .map(|&[lo, hi]| lo > 0.0 || hi < 0.0)
+        .collect();
+    let laurent = invertible
+        .iter()
+        .any(|&v| v)
+        .then(|| laurent_basis(&invertible, config.polynomial_degree));
+    if let Some((d, basis)) = &laurent {
+        let divides = |p: &Polynomial| p.terms.iter().flatten().any(|&k| k < 0);
+        out.extend(
+            subsets(basis, fit, terms)
+                .into_iter()
+                .filter(|(p, _)| divides(p))
+                .map(|(p, best)| (p, source(true, *d, best, false))),
+        );
+    }
+    if let Some(reciprocal) = reciprocal_samples(fit) {
+        let (is_laurent, d, basis) = match laurent {
+            Some((d, basis)) => (true, d, basis),
+            None => (false, degree, plain),
+        };
+        out.extend(
+            subsets(&basis, &reciprocal, terms)
+                .into_iter()
+                .map(|(p, best)| (p, source(is_laurent, d, best, true))),
+        );
+    }
+    out
+}
+
+/// The closed-form finalists of every network, in network order, each network's by source
+/// and size. `families` keys the level check's random streams apart from every other stage's.
 pub(super) fn polynomial_finalists(
     networks: &[Fittable<'_>],
     config: &SearchConfig,
     families: usize,
 ) -> Vec<Vec<FrontEntry>> {
-    let jobs: Vec<(usize, Polynomial, Basis)> = networks
+    let jobs: Vec<(usize, Polynomial, Source)> = networks
         .iter()
         .enumerate()
         .flat_map(|(g, n)| {
-            let inputs = n.data.fit.inputs;
-            let degree = basis_degree(inputs, config.polynomial_degree);
-            let plain = backward_elimination(
-                &monomials(inputs, degree),
-                &n.data.fit,
-                config.polynomial_terms,
-            )
-            .into_iter()
-            .map(move |poly| (g, poly, Basis::Plain(degree)));
-            // Where some input keeps one sign, a second elimination over the monomials that
-            // may divide by it; its subsets without a negative power are the first's kind.
-            let laurent = if n.invertible.iter().any(|&v| v) {
-                let (degree, basis) = laurent_basis(n.invertible, config.polynomial_degree);
-                backward_elimination(&basis, &n.data.fit, config.polynomial_terms)
-                    .into_iter()
-                    .filter(|poly| poly.terms.iter().flatten().any(|&k| k < 0))
-                    .map(|poly| (g, poly, Basis::Laurent(degree)))
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            plain.chain(laurent)
+            candidates(n, config)
+                .into_iter()
+                .map(move |(p, source)| (g, p, source))
         })
         .collect();
     let entries: Vec<(usize, Option<FrontEntry>)> = jobs
         .par_iter()
-        .map(|(g, poly, basis)| {
+        .map(|(g, poly, source)| {
             let n = &networks[*g];
-            let Some(net) = laurent_network(n.data.fit.inputs, poly) else {
+            let inputs = n.data.fit.inputs;
+            let net = if source.reciprocal {
+                rational_network(inputs, poly)
+            } else {
+                laurent_network(inputs, poly)
+            };
+            let Some(net) = net else {
                 return (*g, None);
             };
             let size = poly.terms.len();
-            let (stream, family) = match basis {
-                Basis::Plain(d) => (3, format!("polynomial of degree ≤ {d}, {size} terms")),
-                Basis::Laurent(d) => (
-                    4,
-                    format!("Laurent polynomial of degree ≤ {d}, {size} terms"),
-                ),
-            };
             let finalist = Finalist {
                 outputs: n.outputs,
                 floor: n.floor,
-                restart: ((families + stream) << 16) + size,
-                family,
+                restart: ((families + source.stream()) << 16) + size,
+                family: source.family(size),
                 l1: 0.0,
                 start: size,
             };
-            (*g, Some(finish(&net, n.data, config, &finalist)))
+            let entry = finish(&net, n.data, config, &finalist);
+            // Polishing may move a denominator's zero into the domain.
+            let proved = !source.reciprocal || finite_over(&entry.network_for(inputs), n.domain);
+            (*g, proved.then_some(entry))
         })
         .collect();
     finite_by_network(networks.len(), entries)
@@ -102,7 +186,6 @@ pub(super) fn polynomial_finalists(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::Samples;
 
     /// The search's samples of `law` over γ in [0.2, 1] (inner) and [1.2, 1.4] (edge).
     fn data(law: &dyn Fn(f64, f64) -> f64) -> SearchData {
@@ -147,7 +230,7 @@ mod tests {
             data: &d,
             outputs: &[0],
             floor: 1e-26,
-            invertible: &[false, false],
+            domain: &[[-1.0, 2.0], [-1.0, 1.0]],
         }];
         let entries = polynomial_finalists(&networks, &config, 6);
         assert_eq!(entries.len(), 1);
@@ -178,7 +261,7 @@ mod tests {
             data: &d,
             outputs: &[0],
             floor,
-            invertible: &[true, true],
+            domain: &[[0.2, 1.4], [1.0, 2.0]],
         }];
         let entries = polynomial_finalists(&networks, &config, 6);
         let best = simplest_at_round_off(&entries[0]);
@@ -192,10 +275,48 @@ mod tests {
         assert!((got - 3.0 * 1.7 / 2.5).abs() < 1e-9, "{got}");
         // Without an input of one sign there is no Laurent finalist.
         let networks = [Fittable {
-            invertible: &[false, false],
+            domain: &[[-1.0, 1.4], [-1.0, 2.0]],
             ..networks[0]
         }];
         let entries = polynomial_finalists(&networks, &config, 6);
         assert!(entries[0].iter().all(|e| !e.family.starts_with("Laurent")));
+    }
+
+    #[test]
+    fn a_quotient_of_sums_becomes_a_reciprocal_finalist_at_round_off() {
+        // γ/(2(1 + t)): its reciprocal 2/γ + 2t/γ is a Laurent polynomial of two monomials.
+        let d = data(&|g, t| g / (2.0 * (1.0 + t)));
+        let config = SearchConfig::standard();
+        let networks = [Fittable {
+            data: &d,
+            outputs: &[0],
+            floor: 1e-26,
+            domain: &[[0.2, 1.4], [0.0, 1.0]],
+        }];
+        let entries = polynomial_finalists(&networks, &config, 6);
+        let best = simplest_at_round_off(&entries[0]);
+        assert!(
+            best.family
+                .starts_with("reciprocal of a Laurent polynomial"),
+            "{}",
+            best.family
+        );
+        let got = best.network_for(2).forward(&[1.7, 2.5])[0];
+        assert!((got - 1.7 / 7.0).abs() < 1e-9, "{got}");
+        // Where time may reach −1 the law's denominator reaches 0: the reciprocal finalists
+        // left are those proved finite there, and none of them is the law.
+        let domain = [[0.2, 1.4], [-2.0, 1.0]];
+        let networks = [Fittable {
+            domain: &domain,
+            ..networks[0]
+        }];
+        let entries = polynomial_finalists(&networks, &config, 6);
+        for e in entries[0]
+            .iter()
+            .filter(|e| e.family.starts_with("reciprocal"))
+        {
+            assert!(finite_over(&e.network_for(2), &domain), "{e:?}");
+            assert!(e.score > 1e-20, "{e:?}");
+        }
     }
 }

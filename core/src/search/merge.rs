@@ -153,11 +153,11 @@ fn add_polynomials(
     families: usize,
 ) {
     let h = &first.header;
-    let invertible: Vec<bool> = h
+    let domain: Vec<[f64; 2]> = h
         .feature_box
         .iter()
         .chain([&h.time_range])
-        .map(|&[lo, hi]| lo > 0.0 || hi < 0.0)
+        .copied()
         .collect();
     let networks: Vec<closed_form::Fittable<'_>> = first
         .groups
@@ -167,7 +167,7 @@ fn add_polynomials(
             data: &data[g],
             outputs,
             floor: first.floors[g],
-            invertible: &invertible,
+            domain: &domain,
         })
         .collect();
     let fitted = closed_form::polynomial_finalists(&networks, &first.config, families);

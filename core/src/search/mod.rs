@@ -35,10 +35,12 @@ mod multiply;
 pub mod polish;
 pub mod polynomial;
 pub mod prune;
+pub mod rational;
 mod refine;
 mod run;
 mod seeded;
 mod shard;
+pub mod small_subsets;
 pub mod space;
 mod swap;
 

@@ -24,7 +24,7 @@ pub const MAX_BASIS: usize = 300;
 
 /// A pivot of the normal equations below this fraction of its diagonal entry means the
 /// monomial is (numerically) a combination of those already chosen.
-const COLLINEAR: f64 = 1e-12;
+pub(super) const COLLINEAR: f64 = 1e-12;
 
 /// The exponent of every input in each monomial of degree 1 to `degree` in `inputs`
 /// variables, lowest degree first, then in lexicographic order of the exponents (descending).
@@ -91,17 +91,18 @@ pub struct Polynomial {
 
 /// The standardised columns of a basis on a sample set: centred, unit norm, with the Gram
 /// matrix and the projections of the centred outputs.
-struct Standardised {
+pub(super) struct Standardised {
     mean: Vec<f64>,
-    norm: Vec<f64>,
+    /// Per column; 0 for a column constant on the samples.
+    pub(super) norm: Vec<f64>,
     y_mean: Vec<f64>,
     /// `[p][q]`, `p, q` over the basis.
-    gram: Vec<Vec<f64>>,
+    pub(super) gram: Vec<Vec<f64>>,
     /// `[p][output]`.
-    proj: Vec<Vec<f64>>,
+    pub(super) proj: Vec<Vec<f64>>,
 }
 
-fn standardised(basis: &[Vec<i8>], s: &Samples) -> Standardised {
+pub(super) fn standardised(basis: &[Vec<i8>], s: &Samples) -> Standardised {
     let (n, k, m) = (s.len(), s.inputs, s.outputs);
     let p = basis.len();
     let mut cols = vec![vec![0.0; n]; p];
@@ -263,7 +264,7 @@ pub fn backward_elimination(basis: &[Vec<i8>], s: &Samples, terms: usize) -> Vec
 }
 
 /// The polynomial in raw inputs of standardised coefficients `betas` on `chosen`.
-fn raw_polynomial(
+pub(super) fn raw_polynomial(
     st: &Standardised,
     basis: &[Vec<i8>],
     chosen: &[usize],
