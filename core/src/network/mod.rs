@@ -193,6 +193,15 @@ impl Network {
         &self.params[self.shapes[layer].bias_range()]
     }
 
+    /// Copies every layer of `from` (weights and biases) into this network's layers from
+    /// `offset` on; each pair of layers must have the same shape.
+    pub fn copy_layers_from(&mut self, from: &Network, offset: usize) {
+        for (old, new) in from.shapes.iter().zip(&self.shapes[offset..]) {
+            self.params[new.weight_range()].copy_from_slice(&from.params[old.weight_range()]);
+            self.params[new.bias_range()].copy_from_slice(&from.params[old.bias_range()]);
+        }
+    }
+
     /// Forward pass for one input, using caller-provided buffers; allocates nothing.
     ///
     /// `input` has [`Network::inputs`] entries and `out` has [`Network::outputs`].

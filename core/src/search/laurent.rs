@@ -116,12 +116,7 @@ pub fn laurent_network(inputs: usize, poly: &Polynomial) -> Option<Network> {
     for (row, &i) in plain.iter().chain(&inverted).enumerate() {
         p[shapes[0].weights + row * shapes[0].cols + i] = 1.0;
     }
-    let from = inner.params();
-    for (l, old) in inner.shapes().iter().enumerate() {
-        let new = shapes[l + 1];
-        p[new.weight_range()].copy_from_slice(&from[old.weight_range()]);
-        p[new.bias..new.bias + new.rows].copy_from_slice(&from[old.bias..old.bias + old.rows]);
-    }
+    net.copy_layers_from(&inner, 1);
     Some(net)
 }
 

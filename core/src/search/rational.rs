@@ -49,15 +49,10 @@ pub fn rational_network(inputs: usize, poly: &Polynomial) -> Option<Network> {
         hidden,
         outputs,
     });
-    let shapes = net.shapes().to_vec();
-    let p = net.params_mut();
-    let from = inner.params();
     // Inner layer l is layer l here, its output layer the reciprocals' pre-activations.
-    for (old, new) in inner.shapes().iter().zip(&shapes) {
-        p[new.weight_range()].copy_from_slice(&from[old.weight_range()]);
-        p[new.bias..new.bias + new.rows].copy_from_slice(&from[old.bias..old.bias + old.rows]);
-    }
-    let out = shapes[shapes.len() - 1];
+    net.copy_layers_from(&inner, 0);
+    let out = net.shapes()[net.shapes().len() - 1];
+    let p = net.params_mut();
     for o in 0..outputs {
         p[out.weights + o * out.cols + o] = 1.0;
     }
