@@ -1,5 +1,5 @@
 //! Constants people recognise: short decimals (0.15), simple fractions (1/3), simple multiples
-//! of π, √2 and e, sines of whole degrees. A number is recognised only when it equals the
+//! of π, √2 and e, simple fractions over π (1/(4π), Coulomb's), sines of whole degrees. A number is recognised only when it equals the
 //! constant to round-off ([`SNAP_TOLERANCE`]), so that the equation with the constant is the
 //! model's to round-off everywhere, and the generated code can use it too.
 
@@ -20,6 +20,8 @@ pub enum Known {
     Ratio(i64, i64),
     /// `p·π/q`.
     Pi(i64, i64),
+    /// `p/(q·π)`, not a multiple of π.
+    OverPi(i64, i64),
     /// `p·√2/q`.
     Sqrt2(i64, i64),
     /// `p·e/q`.
@@ -101,6 +103,13 @@ pub fn recognise_within(x: f64, tolerance: f64) -> Option<(Known, f64)> {
     if let Some((p, q, v)) = multiple(x, PI, MAX_DENOMINATOR, tolerance) {
         return Some((Known::Pi(p, q), v));
     }
+    if let Some((p, q, _)) = multiple(x, 1.0 / PI, MAX_DENOMINATOR, tolerance) {
+        // `multiple` takes p/q·(1/π); printed `p/(q·π)` it must use π's own value.
+        let v = p as f64 / (q as f64 * PI);
+        if close(x, v, tolerance) {
+            return Some((Known::OverPi(p, q), v));
+        }
+    }
     if let Some((p, q, v)) = multiple(x, SQRT_2, 4, tolerance) {
         return Some((Known::Sqrt2(p, q), v));
     }
@@ -123,16 +132,24 @@ pub fn sine_degrees(a: u32) -> f64 {
 
 impl Known {
     /// `(numerator, symbol, denominator)`: the constant is `numerator · symbol / denominator`,
-    /// the symbol `None` for a plain fraction. `None` for a decimal.
+    /// or `numerator / (denominator · symbol)` where [`Known::symbol_below`], the symbol `None`
+    /// for a plain fraction. `None` for a decimal.
     pub fn parts(self) -> Option<(i64, Option<Symbol>, i64)> {
         match self {
             Known::Decimal => None,
             Known::Ratio(p, q) => Some((p, None, q)),
-            Known::Pi(p, q) => Some((p, Some(Symbol::Pi), q)),
+            Known::Pi(p, q) | Known::OverPi(p, q) => Some((p, Some(Symbol::Pi), q)),
             Known::Sqrt2(p, q) => Some((p, Some(Symbol::Sqrt2), q)),
             Known::E(p, q) => Some((p, Some(Symbol::E), q)),
             Known::Sine(p, a) => Some((p, Some(Symbol::Sine(a)), 1)),
         }
+    }
+}
+
+impl Known {
+    /// Whether the symbol divides (`1/(4π)`) rather than multiplies.
+    pub fn symbol_below(self) -> bool {
+        matches!(self, Known::OverPi(..))
     }
 }
 
@@ -173,6 +190,17 @@ mod tests {
             Some((Known::Sqrt2(1, 2), SQRT_2 / 2.0))
         );
         assert_eq!(recognise(E), Some((Known::E(1, 1), E)));
+        let coulomb = 1.0 / (4.0 * PI);
+        assert_eq!(
+            recognise(coulomb * (1.0 + 3e-15)),
+            Some((Known::OverPi(1, 4), coulomb))
+        );
+        assert_eq!(
+            recognise(-3.0 / (2.0 * PI)),
+            Some((Known::OverPi(-3, 2), -3.0 / (2.0 * PI)))
+        );
+        // A multiple of π is one, not a fraction over π.
+        assert_eq!(recognise(PI / 4.0), Some((Known::Pi(1, 4), PI / 4.0)));
         assert_eq!(recognise(0.5000000000000001), Some((Known::Decimal, 0.5)));
         assert_eq!(
             recognise(-0.17364817766693028),
@@ -191,6 +219,9 @@ mod tests {
         assert_eq!(recognise(0.17364817766693028 + 1e-8), None);
         assert_eq!(recognise(1.8997251447687273), None);
         assert_eq!(recognise(0.15 + 1e-9), None);
+        // 0.07958 is 1/(4π) to four digits only.
+        assert_eq!(recognise(0.07958), Some((Known::Decimal, 0.07958)));
+        assert_eq!(recognise(1.0 / (4.0 * PI) * (1.0 + 1e-9)), None);
         assert_eq!(recognise(0.800000000001615), None);
         assert_eq!(recognise(0.0), None);
         assert_eq!(recognise(f64::NAN), None);

@@ -311,3 +311,39 @@ fn a_reciprocal_of_one_term_that_divides_prints_as_its_quotient() {
         );
     }
 }
+
+#[test]
+fn a_fraction_over_pi_joins_the_division_it_multiplies() {
+    // 1/(4π)·γ₁/s² (Coulomb's shape) and 3/(2π)·γ₁ with the fitted coefficient a round-off
+    // away from the constant.
+    let coulomb = 1.0 / (4.0 * std::f64::consts::PI) * (1.0 + 2e-15);
+    let d = dag_of(|d, g, s| {
+        let rs = d.apply(Func::Recip, s);
+        let q = d.product(&[(g, 1), (rs, 2)]);
+        let y = d.sum(&[(q, coulomb)], 0.0);
+        let z = d.sum(&[(g, 3.0 / (2.0 * std::f64::consts::PI))], 0.0);
+        vec![y, z]
+    });
+    let region = [[0.5, 3.0], [1.0, 2.0]];
+    let form = shown(&d, &region, None, true).form;
+    let n = names(&["y", "z"]);
+    assert_eq!(
+        print_readable(&form, &n, Format::Text),
+        "y = γ₁/(4π·s²)\nz = 3·γ₁/(2π)\n"
+    );
+    let sympy = print_readable(&form, &n, Format::Sympy);
+    assert!(sympy.contains("g1/(4*pi*s**2)"), "{sympy}");
+    assert!(sympy.contains("3*g1/(2*pi)"), "{sympy}");
+    let latex = print_readable(&form, &n, Format::Latex);
+    assert!(
+        latex.contains("\\frac{\\gamma_{1}}{4\\pi s^{2}}"),
+        "{latex}"
+    );
+    assert!(latex.contains("\\frac{3 \\gamma_{1}}{2\\pi}"), "{latex}");
+    for x in [[0.5, 1.25], [1.5, 2.0], [3.0, 1.75]] {
+        let (want, got) = (d.root_values(&x), form.output_values(&x));
+        for (w, g) in want.iter().zip(&got) {
+            assert!((w - g).abs() <= 1e-14 * w.abs(), "{x:?}: {g} against {w}");
+        }
+    }
+}

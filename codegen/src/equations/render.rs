@@ -5,7 +5,7 @@
 use eqln_core::expr::Func;
 
 use super::form::{Form, Num, Readable};
-use super::known::Symbol;
+use super::known::{Known, Symbol};
 use super::{
     call, greek, latex_name, layout, number, python_identifiers, superscript, Format, Names,
 };
@@ -126,8 +126,10 @@ impl Renderer<'_> {
             return format!("{}{times}{}", number(mag, self.format), rest.join(times));
         };
         let p = p.unsigned_abs();
+        // `p/(q·π)`: the symbol goes below, with q.
+        let below = n.known.is_some_and(Known::symbol_below);
         let mut numerator: Vec<String> = Vec::new();
-        match (symbol, self.format) {
+        match (symbol.filter(|_| !below), self.format) {
             // `3π` in text and LaTeX, `3*pi` in Python.
             (Some(s), Format::Sympy) => {
                 if p != 1 {
@@ -140,7 +142,7 @@ impl Renderer<'_> {
             } else {
                 format!("{p}{}", self.symbol(s))
             }),
-            (None, Format::Sympy) if q > 1 => {
+            (None, Format::Sympy) if q > 1 && !below => {
                 numerator.push(format!("Rational({p}, {q})"));
             }
             (None, _) => {
@@ -151,6 +153,19 @@ impl Renderer<'_> {
         }
         numerator.extend(rest.iter().cloned());
         let top = numerator.join(times);
+        if below {
+            let pi = self.symbol(Symbol::Pi);
+            let den = match (q, self.format) {
+                (1, _) => pi,
+                (_, Format::Sympy) => format!("{q}*{pi}"),
+                _ => format!("{q}{pi}"),
+            };
+            return match (q, self.format) {
+                (_, Format::Latex) => format!("\\frac{{{top}}}{{{den}}}"),
+                (1, _) => format!("{top}/{den}"),
+                _ => format!("{top}/({den})"),
+            };
+        }
         match (q, self.format, symbol) {
             (1, _, _) | (_, Format::Sympy, None) => top,
             (_, Format::Latex, _) => format!("\\frac{{{top}}}{{{q}}}"),
@@ -226,14 +241,32 @@ impl Renderer<'_> {
                     .partition(|(x, p)| self.denominator(x, *p).is_some());
                 let rest: Vec<(Form, i32)> = rest.into_iter().cloned().collect();
                 if !below.is_empty() {
+                    // A `p/(q·π)` coefficient joins the division: `γ₁/(4π·γ₂·t)`.
+                    let (coef, pi_below) = match coef.known.filter(|k| k.symbol_below()) {
+                        Some(k) => {
+                            let (p, _, q) = k.parts().unwrap_or((1, None, 1));
+                            (Num::new(p as f64), Some(q))
+                        }
+                        None => (coef, None),
+                    };
                     let plain =
                         Form::Product(std::iter::once((Form::Num(coef), 1)).chain(rest).collect());
                     let (negative, top) = self.term(&plain);
-                    let den: Vec<String> = below
-                        .iter()
-                        .filter_map(|(x, p)| self.denominator(x, *p))
+                    let pi = pi_below.map(|q| {
+                        let pi = self.symbol(Symbol::Pi);
+                        match (q, self.format) {
+                            (1, _) => pi,
+                            (_, Format::Sympy) => format!("{q}*{pi}"),
+                            _ => format!("{q}{pi}"),
+                        }
+                    });
+                    let den: Vec<String> = pi
+                        .into_iter()
+                        .chain(below.iter().filter_map(|(x, p)| self.denominator(x, *p)))
                         .collect();
-                    let single_root = below.len() == 1 && matches!(below[0].0, Form::Call(..));
+                    let single_root = pi_below.is_none()
+                        && below.len() == 1
+                        && matches!(below[0].0, Form::Call(..));
                     let den = den.join(self.times());
                     return (
                         negative,
