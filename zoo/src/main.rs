@@ -46,6 +46,9 @@ enum Cmd {
     List,
     /// Run laws and write one result file per law variant to --out.
     Run(RunArgs),
+    /// Run Operon on the law variants whose result files are in DIR, each seed for that
+    /// file's eqln wall time, and write its result into the file (eqln's part unchanged).
+    Operon(OperonArgs),
     /// Render report.md and far.png from the result files in DIR.
     Report {
         /// The folder of result files.
@@ -115,6 +118,9 @@ struct RunArgs {
     /// Operon seeds per law.
     #[arg(long, default_value_t = 3)]
     operon_seeds: usize,
+    /// Operon seeds run at once, one thread each.
+    #[arg(long, default_value_t = 2)]
+    operon_jobs: usize,
     /// A JSON object merged over the search's configuration (as `eqln train --config`),
     /// for experiments on the dev half.
     #[arg(long)]
@@ -122,6 +128,27 @@ struct RunArgs {
     /// Where result files go.
     #[arg(long, default_value = "zoo-out")]
     out: PathBuf,
+}
+
+/// What `eqln-zoo operon` was asked for.
+#[derive(Args)]
+struct OperonArgs {
+    /// The folder of result files (`eqln-zoo run --out`).
+    dir: PathBuf,
+    /// Only these laws (comma-separated names).
+    #[arg(long)]
+    laws: Option<String>,
+    /// Seeds per law.
+    #[arg(long, default_value_t = 3)]
+    seeds: usize,
+    /// Seeds run at once, one thread each.
+    #[arg(long, default_value_t = 2)]
+    jobs: usize,
+    /// Time Operon only: a run of at most this many seconds per seed gives the time to the
+    /// law (checkpoints at 1, 2, 4, … s), and the file's Operon scores stay those of its full
+    /// run.
+    #[arg(long)]
+    timing_only: Option<f64>,
 }
 
 /// The laws a run takes: the half's, the `--quick` subset, the `--laws` named (each checked
@@ -229,6 +256,7 @@ fn run(args: RunArgs) -> Result<()> {
         quick,
         no_operon,
         operon_seeds,
+        operon_jobs,
         config,
         out,
     } = args;
@@ -271,7 +299,10 @@ fn run(args: RunArgs) -> Result<()> {
         time_budget,
         baselines: true,
         operon: operon.as_deref(),
-        operon_seeds,
+        operon_runs: run::OperonRuns {
+            seeds: operon_seeds,
+            jobs: operon_jobs,
+        },
         mlp_epochs: if quick { 300 } else { 3000 },
     };
     let srbench = if python_has("sympy") {
@@ -313,8 +344,8 @@ fn run(args: RunArgs) -> Result<()> {
 
 use std::io::Write as _;
 
-fn report(dir: &Path) -> Result<()> {
-    let mut results: Vec<LawResult> = Vec::new();
+/// The result files in `dir` (not the model files), sorted by name.
+fn result_files(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("reading {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -324,11 +355,81 @@ fn report(dir: &Path) -> Result<()> {
         })
         .collect();
     paths.sort();
-    for p in &paths {
-        let text = eqln_core::input_file::read_capped(p, 16 * 1024 * 1024)?;
-        results
-            .push(serde_json::from_str(&text).with_context(|| format!("reading {}", p.display()))?);
+    Ok(paths)
+}
+
+fn read_result(path: &Path) -> Result<LawResult> {
+    let text = eqln_core::input_file::read_capped(path, 16 * 1024 * 1024)?;
+    serde_json::from_str(&text).with_context(|| format!("reading {}", path.display()))
+}
+
+fn operon(args: OperonArgs) -> Result<()> {
+    let OperonArgs {
+        dir,
+        laws: named,
+        seeds,
+        jobs,
+        timing_only,
+    } = args;
+    if !python_has("pyoperon.sklearn") {
+        bail!("Operon is not installed (pip install pyoperon)");
     }
+    let names: Option<Vec<&str>> = named
+        .as_deref()
+        .map(|l| l.split(',').map(str::trim).collect());
+    let script = operon_script();
+    let runs = run::OperonRuns { seeds, jobs };
+    for path in result_files(&dir)? {
+        let mut result = read_result(&path)?;
+        if names
+            .as_ref()
+            .is_some_and(|n| !n.contains(&result.law.as_str()))
+        {
+            continue;
+        }
+        let law = laws::all()
+            .into_iter()
+            .find(|l| l.name == result.law)
+            .with_context(|| format!("{}: no law named `{}`", path.display(), result.law))?;
+        let data = data::law_data(&law, result.noisy, result.design)?;
+        let budget = timing_only.map_or(result.eqln.seconds, |cap| cap.min(result.eqln.seconds));
+        let mut o = run::run_operon(&data, &script, runs, budget)
+            .with_context(|| format!("Operon on {}", law.name))?;
+        if timing_only.is_some() {
+            let full = result.operon.clone().with_context(|| {
+                format!("{}: no Operon result to add a timing to", path.display())
+            })?;
+            o = run::OperonResult {
+                seconds_to_law: o.seconds_to_law,
+                seeds_seconds_to_law: o.seeds_seconds_to_law,
+                timed_within: Some(budget),
+                ..full
+            };
+        }
+        println!(
+            "{:<28} {:<6} Operon far {:.1e}{} ({}/{} seeds; law at {}) eqln far {:.1e} in {:.0} s",
+            law.name,
+            if result.noisy { "noisy" } else { "clean" },
+            o.picked.far_relative,
+            if o.picked.recovered { " recovered" } else { "" },
+            o.seeds_recovered,
+            o.seeds,
+            o.seconds_to_law.map_or("–".into(), |s| format!("{s:.0} s")),
+            result.eqln.far_relative,
+            result.eqln.seconds,
+        );
+        result.operon = Some(o);
+        let text = serde_json::to_string_pretty(&result)? + "\n";
+        eqln_core::atomic_file::write_atomically(&path, |w| w.write_all(text.as_bytes()))?;
+    }
+    Ok(())
+}
+
+fn report(dir: &Path) -> Result<()> {
+    let results: Vec<LawResult> = result_files(dir)?
+        .iter()
+        .map(|p| read_result(p))
+        .collect::<Result<_>>()?;
     if results.is_empty() {
         bail!(
             "{}: no result files (eqln-zoo run --out {})",
@@ -367,6 +468,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         Cmd::Run(args) => run(args),
+        Cmd::Operon(args) => operon(args),
         Cmd::Report { dir } => report(&dir),
     };
     match result {

@@ -49,16 +49,19 @@ struct Summary {
     noisy_at_floor: usize,
     median_seconds: f64,
     max_seconds: f64,
+    /// Per law both recover: eqln's wall time (an upper bound on its time to the law) and
+    /// Operon's picked seed's time to the law.
+    times_to_law: Vec<(f64, f64)>,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
 fn summary(rows: &[&LawResult]) -> Summary {
-    let mut seconds: Vec<f64> = rows.iter().map(|r| r.eqln.seconds).collect();
-    seconds.sort_by(f64::total_cmp);
-    let median = if seconds.is_empty() {
-        0.0
-    } else {
-        seconds[seconds.len() / 2]
-    };
+    let seconds: Vec<f64> = rows.iter().map(|r| r.eqln.seconds).collect();
+    let max_seconds = seconds.iter().copied().fold(0.0, f64::max);
     let with_rival: Vec<(&&LawResult, f64)> = rows
         .iter()
         .filter_map(|r| best_rival(r).map(|(_, v)| (r, v)))
@@ -84,8 +87,19 @@ fn summary(rows: &[&LawResult]) -> Summary {
             .iter()
             .filter(|r| r.noisy && r.expressible && r.eqln.far_mse <= r.noise_variance)
             .count(),
-        median_seconds: median,
-        max_seconds: seconds.last().copied().unwrap_or(0.0),
+        median_seconds: median(seconds),
+        max_seconds,
+        times_to_law: rows
+            .iter()
+            .filter(|r| r.eqln.recovered)
+            .filter_map(|r| {
+                let o = r.operon.as_ref()?;
+                Some((
+                    r.eqln.seconds,
+                    o.seconds_to_law.filter(|_| o.picked.recovered)?,
+                ))
+            })
+            .collect(),
     }
 }
 
@@ -112,7 +126,7 @@ fn variant_name(noisy: bool, design: Design, clean: &str) -> String {
 fn summary_row(out: &mut String, half: Half, (noisy, design): (bool, Design), s: &Summary) {
     let _ = writeln!(
         out,
-        "| {} | {} | {} | {} | {} | {} | {} | {} | {:.0} s / {:.0} s |",
+        "| {} | {} | {} | {} | {} | {} | {} | {} | {:.0} s / {:.0} s | {} |",
         half.name(),
         variant_name(noisy, design, "noise-free"),
         s.laws,
@@ -134,8 +148,28 @@ fn summary_row(out: &mut String, half: Half, (noisy, design): (bool, Design), s:
             "–".into()
         },
         s.median_seconds,
-        s.max_seconds
+        s.max_seconds,
+        time_to_law(s),
     );
+}
+
+/// The time-to-law cell: on the laws both recover, the medians of eqln's wall time and of
+/// Operon's time to the law, and on how many eqln is within 2× of Operon.
+fn time_to_law(s: &Summary) -> String {
+    let t = &s.times_to_law;
+    if s.operon_ran == 0 {
+        return "–".into();
+    }
+    if t.is_empty() {
+        return "no law both recover".into();
+    }
+    format!(
+        "{} laws: {:.0} s / {:.0} s; within 2× on {}",
+        t.len(),
+        median(t.iter().map(|p| p.0).collect()),
+        median(t.iter().map(|p| p.1).collect()),
+        t.iter().filter(|(e, o)| *e <= 2.0 * o).count()
+    )
 }
 
 /// One law variant's row of its half's table.
@@ -162,10 +196,13 @@ fn law_row(out: &mut String, r: &LawResult) {
         rel(r.gp.as_ref()),
         rel(r.mlp.as_ref()),
         r.operon.as_ref().map_or("–".into(), |o| format!(
-            "{} ({}/{} seeds rec.)",
+            "{} ({}/{} seeds rec.{})",
             sci(o.picked.far_relative),
             o.seeds_recovered,
-            o.seeds
+            o.seeds,
+            o.seconds_to_law
+                .filter(|_| o.picked.recovered)
+                .map_or(String::new(), |t| format!(", law at {t:.0} s"))
         )),
         best,
         r.eqln_extras.edge_score.map_or("–".into(), sci),
@@ -189,16 +226,20 @@ pub fn render(results: &[LawResult], title: &str) -> String {
          within 1e-6, π and e allowed; the difference from the law simplifies to a constant or \
          the ratio to one; `zoo/srbench.py`). Rivals on the same \
          rows: the project's GP and MLP, and Operon (the seed with the lowest training MSE of \
-         those run, each given eqln's wall time). Far set: task parameters up to the training \
+         those run, each given eqln's wall time on one thread, two seeds at a time; its time to the \
+         law is the picked seed's first checkpoint, at 1, 2, 4, 8, … s, that recovers it, from \
+         the run scored or from a separate timing run, `eqln-zoo operon --timing-only`). \
+         Time to law, on the laws both recover: eqln's wall time, an upper bound on its own, \
+         against Operon's. Far set: task parameters up to the training \
          box's width outside it. Decisions are made on the dev half; the test half is \
          reported, never chosen on.\n"
     );
     let _ = writeln!(out, "## Summary\n");
     let _ = writeln!(
         out,
-        "| half | variant | laws | eqln recovered | eqln symbolic (SymPy) | Operon recovered | far ≤ best rival | noisy: far MSE ≤ σ² (expressible) | median / max wall time |"
+        "| half | variant | laws | eqln recovered | eqln symbolic (SymPy) | Operon recovered | far ≤ best rival | noisy: far MSE ≤ σ² (expressible) | median / max wall time | time to law, eqln / Operon (median) |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
     for half in [Half::Dev, Half::Test] {
         for design in [Design::Grid, Design::Sparse] {
             for noisy in [false, true] {
@@ -286,4 +327,79 @@ pub fn plot(results: &[LawResult], path: &Path) -> Result<()> {
     draw()
         .map_err(|e| anyhow::anyhow!("drawing {}: {e}", path.display()))
         .context("the zoo's plot")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::laws::Source;
+    use crate::run::{EqlnExtras, OperonResult};
+
+    fn method(far_relative: f64, seconds: f64) -> MethodResult {
+        MethodResult {
+            far_mse: far_relative,
+            far_relative,
+            recovered: far_relative <= crate::run::RECOVERED,
+            seconds,
+        }
+    }
+
+    /// A noise-free test-half result: eqln's far error and time, Operon's and its time to law.
+    fn result(eqln: (f64, f64), operon: Option<(f64, Option<f64>)>) -> LawResult {
+        LawResult {
+            law: "a-law".into(),
+            half: Half::Test,
+            source: Source::Robot,
+            formula: "γ·t".into(),
+            expressible: true,
+            noisy: false,
+            design: Design::Grid,
+            noise_variance: 0.0,
+            eqln: method(eqln.0, eqln.1),
+            eqln_extras: EqlnExtras {
+                edge_score: None,
+                terms: None,
+                parameters: 0,
+                stopped_early: false,
+                equations: String::new(),
+                sympy: None,
+            },
+            gp: Some(method(1e-3, 1.0)),
+            mlp: None,
+            operon: operon.map(|(far, law)| OperonResult {
+                picked: method(far, eqln.1),
+                seconds_to_law: law,
+                seeds_seconds_to_law: vec![law],
+                seeds_recovered: usize::from(far <= crate::run::RECOVERED),
+                seeds: 1,
+                seconds_per_seed: eqln.1,
+                concurrent_seeds: 1,
+                timed_within: None,
+            }),
+            symbolic: None,
+        }
+    }
+
+    #[test]
+    fn time_to_law_compares_only_the_laws_both_recover() {
+        let rows = [
+            result((1e-30, 10.0), Some((1e-14, Some(4.0)))),
+            result((1e-30, 6.0), Some((1e-14, Some(4.0)))),
+            // Operon misses, eqln misses, and Operon not run: none of them count.
+            result((1e-30, 50.0), Some((1e-2, Some(1.0)))),
+            result((1e-2, 50.0), Some((1e-14, Some(1.0)))),
+            result((1e-30, 50.0), None),
+        ];
+        let s = summary(&rows.iter().collect::<Vec<_>>());
+        assert_eq!(time_to_law(&s), "2 laws: 10 s / 4 s; within 2× on 1");
+        assert_eq!((s.operon_ran, s.operon_recovered, s.recovered), (4, 3, 4));
+        let none = summary(&[&rows[2]]);
+        assert_eq!(time_to_law(&none), "no law both recover");
+        assert_eq!(time_to_law(&summary(&[&rows[4]])), "–");
+        let text = render(&rows, "t");
+        assert!(
+            text.contains("1.0e-14 (1/1 seeds rec., law at 4 s)"),
+            "{text}"
+        );
+    }
 }
