@@ -374,9 +374,16 @@ fn operon(args: OperonArgs) -> Result<()> {
     if !python_has("pyoperon.sklearn") {
         bail!("Operon is not installed (pip install pyoperon)");
     }
-    let names: Option<Vec<&str>> = named
-        .as_deref()
-        .map(|l| l.split(',').map(str::trim).collect());
+    // The same check of the names as `run`'s: a name that is no law is an error.
+    let names: Option<Vec<&str>> = match named.as_deref() {
+        Some(list) => Some(
+            chosen_laws(HalfArg::All, Some(list), false, None)?
+                .iter()
+                .map(|l| l.name)
+                .collect(),
+        ),
+        None => None,
+    };
     let script = operon_script();
     let runs = run::OperonRuns { seeds, jobs };
     for path in result_files(&dir)? {

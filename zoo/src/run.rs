@@ -337,14 +337,11 @@ fn seed_outcome(data: &LawData, run: &OperonRun) -> Result<SeedOutcome> {
         .checkpoints
         .last()
         .context("operon.py wrote no checkpoint")?;
-    let seconds_to_law = run
-        .checkpoints
-        .iter()
-        .find(|c| score(c).recovered)
-        .map(|c| c.seconds);
+    let mut scores: Vec<MethodResult> = run.checkpoints.iter().map(score).collect();
+    let seconds_to_law = scores.iter().find(|m| m.recovered).map(|m| m.seconds);
     Ok(SeedOutcome {
         training_mse: last.training_mse.unwrap_or(f64::INFINITY),
-        result: score(last),
+        result: scores.pop().context("operon.py wrote no checkpoint")?,
         seconds_to_law,
     })
 }

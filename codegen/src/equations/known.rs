@@ -1,7 +1,8 @@
 //! Constants people recognise: short decimals (0.15), simple fractions (1/3), simple multiples
-//! of π, √2 and e, simple fractions over π (1/(4π), Coulomb's), sines of whole degrees. A number is recognised only when it equals the
-//! constant to round-off ([`SNAP_TOLERANCE`]), so that the equation with the constant is the
-//! model's to round-off everywhere, and the generated code can use it too.
+//! of π, √2 and e, simple fractions over π (1/(4π), Coulomb's), sines of whole degrees. A
+//! number is recognised only when it equals the constant to round-off ([`SNAP_TOLERANCE`]), so
+//! that the equation with the constant is the model's to round-off everywhere, and the
+//! generated code can use it too.
 
 use std::f64::consts::{E, PI, SQRT_2};
 

@@ -154,12 +154,7 @@ impl Renderer<'_> {
         numerator.extend(rest.iter().cloned());
         let top = numerator.join(times);
         if below {
-            let pi = self.symbol(Symbol::Pi);
-            let den = match (q, self.format) {
-                (1, _) => pi,
-                (_, Format::Sympy) => format!("{q}*{pi}"),
-                _ => format!("{q}{pi}"),
-            };
+            let den = self.times_pi(q);
             return match (q, self.format) {
                 (_, Format::Latex) => format!("\\frac{{{top}}}{{{den}}}"),
                 (1, _) => format!("{top}/{den}"),
@@ -170,6 +165,16 @@ impl Renderer<'_> {
             (1, _, _) | (_, Format::Sympy, None) => top,
             (_, Format::Latex, _) => format!("\\frac{{{top}}}{{{q}}}"),
             _ => format!("{top}/{q}"),
+        }
+    }
+
+    /// `q·π` as the denominator of a [`Known::OverPi`] prints it: `4π`, `π` for q = 1.
+    fn times_pi(&self, q: i64) -> String {
+        let pi = self.symbol(Symbol::Pi);
+        match (q, self.format) {
+            (1, _) => pi,
+            (_, Format::Sympy) => format!("{q}*{pi}"),
+            _ => format!("{q}{pi}"),
         }
     }
 
@@ -252,15 +257,8 @@ impl Renderer<'_> {
                     let plain =
                         Form::Product(std::iter::once((Form::Num(coef), 1)).chain(rest).collect());
                     let (negative, top) = self.term(&plain);
-                    let pi = pi_below.map(|q| {
-                        let pi = self.symbol(Symbol::Pi);
-                        match (q, self.format) {
-                            (1, _) => pi,
-                            (_, Format::Sympy) => format!("{q}*{pi}"),
-                            _ => format!("{q}{pi}"),
-                        }
-                    });
-                    let den: Vec<String> = pi
+                    let den: Vec<String> = pi_below
+                        .map(|q| self.times_pi(q))
                         .into_iter()
                         .chain(below.iter().filter_map(|(x, p)| self.denominator(x, *p)))
                         .collect();
