@@ -8,9 +8,11 @@ use rayon::prelude::*;
 use super::bracket::{finish, finite_by_network, Finalist};
 use super::data::SearchData;
 use super::laurent::{laurent_basis, laurent_network};
-use super::polynomial::{backward_elimination, basis_degree, monomials, Polynomial};
+use super::polynomial::{
+    backward_elimination, backward_elimination_weighted, basis_degree, monomials, Polynomial,
+};
 use super::rational::{finite_over, rational_network, reciprocal_samples};
-use super::small_subsets::best_small_subsets;
+use super::small_subsets::best_small_subsets_weighted;
 use super::SearchConfig;
 use crate::data::Samples;
 use crate::domain::Interval;
@@ -74,9 +76,14 @@ impl Source {
 /// Backward elimination's subsets of `basis` on `s`, then the best small subsets not among
 /// them (`true` marks those): a few demonstrations can alias the law's monomial out of
 /// elimination's start ([`super::small_subsets`]).
-fn subsets(basis: &[Vec<i8>], s: &Samples, terms: usize) -> Vec<(Polynomial, bool)> {
-    let eliminated = backward_elimination(basis, s, terms);
-    let best: Vec<Polynomial> = best_small_subsets(basis, s)
+fn subsets(
+    basis: &[Vec<i8>],
+    s: &Samples,
+    terms: usize,
+    weights: Option<&[f64]>,
+) -> Vec<(Polynomial, bool)> {
+    let eliminated = backward_elimination_weighted(basis, s, terms, weights);
+    let best: Vec<Polynomial> = best_small_subsets_weighted(basis, s, weights)
         .into_iter()
         .filter(|p| eliminated.iter().all(|q| q.terms != p.terms))
         .collect();
@@ -116,7 +123,7 @@ fn candidates(n: &Fittable<'_>, config: &SearchConfig) -> Vec<(Polynomial, Sourc
     if let Some((d, basis)) = &laurent {
         let divides = |p: &Polynomial| p.terms.iter().flatten().any(|&k| k < 0);
         out.extend(
-            subsets(basis, fit, terms)
+            subsets(basis, fit, terms, None)
                 .into_iter()
                 .filter(|(p, _)| divides(p))
                 .map(|(p, best)| (p, source(true, *d, best, false))),
@@ -127,8 +134,15 @@ fn candidates(n: &Fittable<'_>, config: &SearchConfig) -> Vec<(Polynomial, Sourc
             Some((d, basis)) => (true, d, basis),
             None => (false, degree, plain),
         };
+        // Noise δ in y is δ/y² in 1/y: weighting each row by y⁴ (the inverse of that
+        // variance, averaged over outputs) keeps the rows where |y| is small from ruling.
+        let weights: Vec<f64> = reciprocal
+            .y
+            .chunks(reciprocal.outputs.max(1))
+            .map(|r| r.len() as f64 / r.iter().map(|v| v.powi(4)).sum::<f64>())
+            .collect();
         out.extend(
-            subsets(&basis, &reciprocal, terms)
+            subsets(&basis, &reciprocal, terms, Some(&weights))
                 .into_iter()
                 .map(|(p, best)| (p, source(is_laurent, d, best, true))),
         );

@@ -102,7 +102,14 @@ pub(super) struct Standardised {
     pub(super) proj: Vec<Vec<f64>>,
 }
 
-pub(super) fn standardised(basis: &[Vec<i8>], s: &Samples) -> Standardised {
+/// The basis standardised on `s`; with `weights` (one per sample), for weighted least
+/// squares: weighted means, and every centred row scaled by the root of its weight. `None` is
+/// the unweighted fit, computed exactly as before weights existed.
+pub(super) fn standardised_weighted(
+    basis: &[Vec<i8>],
+    s: &Samples,
+    weights: Option<&[f64]>,
+) -> Standardised {
     let (n, k, m) = (s.len(), s.inputs, s.outputs);
     let p = basis.len();
     let mut cols = vec![vec![0.0; n]; p];
@@ -113,12 +120,22 @@ pub(super) fn standardised(basis: &[Vec<i8>], s: &Samples) -> Standardised {
         }
     }
     let nf = n.max(1) as f64;
+    let wsum = weights.map(|w| w.iter().sum::<f64>());
+    let roots: Option<Vec<f64>> = weights.map(|w| w.iter().map(|v| v.sqrt()).collect());
     let mut mean = vec![0.0; p];
     let mut norm = vec![0.0; p];
     for (j, col) in cols.iter_mut().enumerate() {
-        mean[j] = col.iter().sum::<f64>() / nf;
+        mean[j] = match (weights, wsum) {
+            (Some(w), Some(t)) => col.iter().zip(w).map(|(c, w)| c * w).sum::<f64>() / t,
+            _ => col.iter().sum::<f64>() / nf,
+        };
         for v in col.iter_mut() {
             *v -= mean[j];
+        }
+        if let Some(r) = &roots {
+            for (v, r) in col.iter_mut().zip(r) {
+                *v *= r;
+            }
         }
         norm[j] = col.iter().map(|v| v * v).sum::<f64>().sqrt();
         if norm[j] > 0.0 {
@@ -130,9 +147,13 @@ pub(super) fn standardised(basis: &[Vec<i8>], s: &Samples) -> Standardised {
     let mut y_mean = vec![0.0; m];
     for i in 0..n {
         for (o, ym) in y_mean.iter_mut().enumerate() {
-            *ym += s.y[i * m + o] / nf;
+            *ym += match (weights, wsum) {
+                (Some(w), Some(t)) => w[i] * s.y[i * m + o] / t,
+                _ => s.y[i * m + o] / nf,
+            };
         }
     }
+    let root = |i: usize| roots.as_ref().map_or(1.0, |r| r[i]);
     let mut gram = vec![vec![0.0; p]; p];
     for a in 0..p {
         for b in a..p {
@@ -145,7 +166,11 @@ pub(super) fn standardised(basis: &[Vec<i8>], s: &Samples) -> Standardised {
         .iter()
         .map(|col| {
             (0..m)
-                .map(|o| (0..n).map(|i| col[i] * (s.y[i * m + o] - y_mean[o])).sum())
+                .map(|o| {
+                    (0..n)
+                        .map(|i| col[i] * (s.y[i * m + o] - y_mean[o]) * root(i))
+                        .sum()
+                })
                 .collect()
         })
         .collect();
@@ -234,10 +259,20 @@ fn least_squares(st: &Standardised, chosen: &[usize]) -> Option<(Vec<Vec<f64>>, 
 /// forward step then picks one lower-degree monomial that approximates their sum and never
 /// undoes it.
 pub fn backward_elimination(basis: &[Vec<i8>], s: &Samples, terms: usize) -> Vec<Polynomial> {
+    backward_elimination_weighted(basis, s, terms, None)
+}
+
+/// [`backward_elimination`] with least squares weighted by `weights`, one per sample.
+pub fn backward_elimination_weighted(
+    basis: &[Vec<i8>],
+    s: &Samples,
+    terms: usize,
+    weights: Option<&[f64]>,
+) -> Vec<Polynomial> {
     if s.is_empty() || basis.is_empty() || terms == 0 {
         return Vec::new();
     }
-    let st = standardised(basis, s);
+    let st = standardised_weighted(basis, s, weights);
     // One row of the factor per column taken, not a factorisation per column tried.
     let (mut chosen, mut rows): (Vec<usize>, Vec<Vec<f64>>) = (Vec::new(), Vec::new());
     for c in (0..basis.len()).filter(|&c| st.norm[c] > 0.0) {
@@ -467,6 +502,65 @@ mod tests {
                 assert!((a - b).abs() < 1e-12, "{x:?}: {want:?} against {got:?}");
             }
         }
+    }
+
+    /// The one-term fit of `fits` (elimination's subsets run from many terms to few).
+    fn one_term(fits: &[Polynomial]) -> &Polynomial {
+        fits.iter()
+            .find(|p| p.terms.len() == 1)
+            .expect("elimination reaches one term")
+    }
+
+    #[test]
+    fn weighted_least_squares_keeps_an_exact_law_and_down_weights_a_bad_row() {
+        let law = |x: &[f64]| vec![0.5 + 2.0 * x[0] * x[1]];
+        let mut s = samples(&law, 2, 1);
+        let basis = monomials(2, 3);
+        // Any positive weights leave an exact law exact.
+        let uneven: Vec<f64> = (0..s.len()).map(|i| 0.1 + (i % 7) as f64).collect();
+        let exact = one_term(&backward_elimination_weighted(&basis, &s, 4, Some(&uneven))).clone();
+        assert_eq!(exact.terms, vec![vec![1, 1]]);
+        assert!((exact.coefficients[0][0] - 2.0).abs() < 1e-12, "{exact:?}");
+        assert!((exact.intercepts[0] - 0.5).abs() < 1e-12, "{exact:?}");
+        // Uniform weights are the unweighted fit (on a law outside the basis, so that no
+        // step is a tie of round-off residuals).
+        let ones = vec![3.0; s.len()];
+        let other = samples(&|x: &[f64]| vec![(3.0 * x[0] * x[1]).sin() + x[1]], 2, 1);
+        let (a, b) = (
+            backward_elimination(&basis, &other, 4),
+            backward_elimination_weighted(&basis, &other, 4, Some(&ones)),
+        );
+        assert_eq!(a.len(), b.len());
+        for (p, q) in a.iter().zip(&b) {
+            assert_eq!(p.terms, q.terms);
+            for (c, d) in p.coefficients[0].iter().zip(&q.coefficients[0]) {
+                assert!((c - d).abs() < 1e-9, "{p:?} against {q:?}");
+            }
+        }
+        // One row thrown far off: unweighted, it drags the fit; weighted near zero, it
+        // barely moves it.
+        s.y[17] += 40.0;
+        let mut weights = vec![1.0; s.len()];
+        weights[17] = 1e-12;
+        let plain = one_term(&backward_elimination(&basis, &s, 4)).clone();
+        let weighted = one_term(&backward_elimination_weighted(
+            &basis,
+            &s,
+            4,
+            Some(&weights),
+        ))
+        .clone();
+        assert_eq!(weighted.terms, vec![vec![1, 1]]);
+        assert!(
+            (weighted.coefficients[0][0] - 2.0).abs() < 1e-6,
+            "{weighted:?}"
+        );
+        assert!((weighted.intercepts[0] - 0.5).abs() < 1e-6, "{weighted:?}");
+        let off = |p: &Polynomial| (p.intercepts[0] - 0.5).abs();
+        assert!(
+            off(&plain) > 0.1,
+            "the bad row should move the plain fit: {plain:?}"
+        );
     }
 
     #[test]

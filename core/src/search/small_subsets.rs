@@ -10,16 +10,27 @@
 //! can drop it later. A law of one or two monomials is then found by trying them all: every
 //! column on its own, and every pair whose columns are not collinear.
 
-use super::polynomial::{raw_polynomial, standardised, Polynomial, Standardised, COLLINEAR};
+use super::polynomial::{
+    raw_polynomial, standardised_weighted, Polynomial, Standardised, COLLINEAR,
+};
 use crate::data::Samples;
 
 /// The single monomial and the pair of monomials of `basis` with the least residual of least
 /// squares on `s` (every output's summed), in that order; empty without samples or columns.
 pub fn best_small_subsets(basis: &[Vec<i8>], s: &Samples) -> Vec<Polynomial> {
+    best_small_subsets_weighted(basis, s, None)
+}
+
+/// [`best_small_subsets`] with least squares weighted by `weights`, one per sample.
+pub fn best_small_subsets_weighted(
+    basis: &[Vec<i8>],
+    s: &Samples,
+    weights: Option<&[f64]>,
+) -> Vec<Polynomial> {
     if s.is_empty() || basis.is_empty() {
         return Vec::new();
     }
-    let st = standardised(basis, s);
+    let st = standardised_weighted(basis, s, weights);
     let live: Vec<usize> = (0..basis.len()).filter(|&c| st.norm[c] > 0.0).collect();
     let mut out = Vec::new();
     if let Some(a) = best_single(&st, &live) {
@@ -106,6 +117,29 @@ mod tests {
         assert_eq!(best[0].terms, vec![law_term]);
         assert!((best[0].coefficients[0][0] - 0.25).abs() < 1e-12);
         assert!(best[0].intercepts[0].abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_row_weighted_near_zero_cannot_move_the_best_single_term() {
+        let law = |g1: f64, g2: f64, t: f64| 0.25 * g1 / (g2 * t * t);
+        let mut s = cross(&law);
+        s.y[3] *= 50.0;
+        let basis = laurent_monomials(&[true, true, true], 4);
+        let mut weights = vec![1.0; s.len()];
+        weights[3] = 1e-14;
+        let best = best_small_subsets_weighted(&basis, &s, Some(&weights));
+        assert_eq!(best[0].terms, vec![vec![1, -1, -2]]);
+        assert!(
+            (best[0].coefficients[0][0] - 0.25).abs() < 1e-6,
+            "{:?}",
+            best[0]
+        );
+        let plain = best_small_subsets(&basis, &s);
+        assert!(
+            (plain[0].coefficients[0][0] - 0.25).abs() > 1e-3,
+            "{:?}",
+            plain[0]
+        );
     }
 
     #[test]
