@@ -164,12 +164,13 @@ pub struct TrainArgs {
     #[arg(long, value_name = "DIR", requires = "shard")]
     pub out: Option<PathBuf>,
     /// Keep the best model so far in this file while training (written atomically each time
-    /// it improves: a finished start of the paper preset, a finished bracket of the default
-    /// search), so that an interrupted run leaves a usable model.
+    /// it improves: a finished start of the paper preset; the closed forms, then a finished
+    /// bracket of the default search), so that an interrupted run leaves a usable model.
     #[arg(long, value_name = "FILE", conflicts_with = "shard")]
     pub checkpoint: Option<PathBuf>,
     /// Default preset: stop the search after SECONDS of wall time and write the best model the
-    /// finished brackets give (anytime; the result then depends on the machine's speed).
+    /// closed forms (fitted first) and the finished brackets give (anytime; the result then
+    /// depends on the machine's speed).
     #[arg(long, value_name = "SECONDS", conflicts_with = "shard", value_parser = positive_seconds)]
     pub time_budget: Option<f64>,
     /// Do not show a progress bar.

@@ -515,11 +515,14 @@ fn a_time_budget_returns_the_best_model_found_when_it_runs_out() {
         std::fs::read(d.join("roomy.json")).unwrap()
     );
     // One that has run out before the search starts still gives every network a candidate,
-    // and says so.
+    // the closed forms, which come before any bracket, and says so.
     let stdout = ok(&run(&["--time-budget", "1e-9"], "short.json"));
-    assert!(stdout.contains("the time budget ran out"), "{stdout}");
+    assert!(
+        stdout.contains("the time budget ran out: the closed forms and 0 of 6 brackets"),
+        "{stdout}"
+    );
     let model = eqln_core::model::Model::load(&d.join("short.json")).unwrap();
-    assert_eq!(model.training["time_budget"]["finished_brackets"], 3);
+    assert_eq!(model.training["time_budget"]["finished_brackets"], 0);
     assert_eq!(model.training["time_budget"]["brackets"], 6);
     // Not a number of seconds, and with --shard or the paper preset: refused.
     usage_err(&run(&["--time-budget", "0"], "x.json"));

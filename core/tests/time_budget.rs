@@ -1,6 +1,6 @@
 //! The search under a time budget (`eqln train --time-budget`): anytime, every network still
-//! gets a candidate, the model says how much of the search ran, and a budget that never runs
-//! out changes nothing.
+//! gets a candidate (the closed forms come first), the model says how much of the search ran,
+//! checkpoints start before the brackets, and a budget that never runs out changes nothing.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -40,15 +40,87 @@ fn a_budget_that_never_runs_out_changes_nothing() {
     assert!(a.training.get("time_budget").is_none());
 }
 
+/// The families on every network's front.
+fn front_families(model: &Model) -> Vec<Vec<String>> {
+    let record = model.search_record().unwrap();
+    record
+        .networks
+        .iter()
+        .map(|n| n.front.iter().map(|e| e.family.clone()).collect())
+        .collect()
+}
+
+/// A valid model: it goes through the loader's checks and predicts finite values.
+fn assert_valid(model: &Model) {
+    let again = Model::from_json(&model.to_json(), Path::new("budget.json")).unwrap();
+    assert!(again.predict(&[0.3], 0.5).iter().all(|v| v.is_finite()));
+}
+
 #[test]
-fn out_of_time_from_the_start_every_network_still_gets_one_bracket() {
+fn out_of_time_from_the_start_the_closed_forms_answer_and_no_bracket_runs() {
     let always = || true;
     let model = run(Some(&always));
     let record = &model.training["time_budget"];
-    // Φ4 has three outputs, one network each; three families each.
+    // Φ4 has three outputs, one network each; three families each. The closed forms come
+    // before the brackets and give every network a candidate.
+    assert_eq!(record["finished_brackets"], 0, "{record}");
+    assert_eq!(record["brackets"], 9, "{record}");
+    for families in front_families(&model) {
+        assert!(!families.is_empty());
+        assert!(
+            families.iter().all(|f| f.contains("polynomial")),
+            "{families:?}"
+        );
+    }
+    assert_valid(&model);
+}
+
+#[test]
+fn without_closed_forms_every_network_still_gets_one_bracket() {
+    let always = || true;
+    let mut config = config();
+    config.polynomial_degree = 0;
+    let observer = Observer {
+        search: &|_| {},
+        training: &|_| {},
+        checkpoint: None,
+        stop: Some(&always),
+    };
+    let model = search(&BuiltinTask::Phi4.task(), &config, &[], &observer).unwrap();
+    let record = &model.training["time_budget"];
     assert_eq!(record["finished_brackets"], 3, "{record}");
     assert_eq!(record["brackets"], 9, "{record}");
-    // A valid model: it goes through the loader's checks and predicts finite values.
-    let again = Model::from_json(&model.to_json(), Path::new("budget.json")).unwrap();
-    assert!(again.predict(&[0.3], 0.5).iter().all(|v| v.is_finite()));
+    for families in front_families(&model) {
+        assert!(
+            families.iter().all(|f| !f.contains("polynomial")),
+            "{families:?}"
+        );
+    }
+    assert_valid(&model);
+}
+
+#[test]
+fn the_first_checkpoint_holds_the_closed_forms_before_any_bracket() {
+    let saved = std::sync::Mutex::new(Vec::new());
+    let save = |m: &Model| saved.lock().unwrap().push(m.clone());
+    let observer = Observer {
+        search: &|_| {},
+        training: &|_| {},
+        checkpoint: Some(&save),
+        stop: None,
+    };
+    let model = search(&BuiltinTask::Phi4.task(), &config(), &[], &observer).unwrap();
+    let saved = saved.into_inner().unwrap();
+    // One before the brackets, then one per bracket.
+    assert_eq!(saved.len(), 10);
+    assert_eq!(saved[0].training["finished_brackets"], 0);
+    assert_eq!(saved[9].training["finished_brackets"], 9);
+    // Checkpoints do not change the search.
+    assert_eq!(model.to_json(), run(None).to_json());
+    // The first one predicts as the closed forms alone do: the budget-stopped model's picks.
+    let always = || true;
+    let stopped = run(Some(&always));
+    for (t, g) in [(0.1, 0.2), (0.7, -0.4)] {
+        assert_eq!(saved[0].predict(&[g], t), stopped.predict(&[g], t));
+    }
 }

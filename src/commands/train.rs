@@ -222,8 +222,13 @@ fn train_search(
         config.schedule.epochs
     );
     if let Some(b) = model.training.get("time_budget") {
+        let closed = if config.fits_polynomials() {
+            "the closed forms and "
+        } else {
+            ""
+        };
         say!(
-            "the time budget ran out: {} of {} brackets finished (no sibling seeds)",
+            "the time budget ran out: {closed}{} of {} brackets finished (no refinement or sibling seeds)",
             b["finished_brackets"],
             b["brackets"]
         );

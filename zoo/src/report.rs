@@ -49,8 +49,9 @@ struct Summary {
     noisy_at_floor: usize,
     median_seconds: f64,
     max_seconds: f64,
-    /// Per law both recover: eqln's wall time (an upper bound on its time to the law) and
-    /// Operon's picked seed's time to the law.
+    /// Per law both recover: eqln's time to the law (its first checkpoint at the law; in
+    /// files from before the checkpoints, its wall time, an upper bound) and Operon's picked
+    /// seed's.
     times_to_law: Vec<(f64, f64)>,
 }
 
@@ -95,7 +96,7 @@ fn summary(rows: &[&LawResult]) -> Summary {
             .filter_map(|r| {
                 let o = r.operon.as_ref()?;
                 Some((
-                    r.eqln.seconds,
+                    r.eqln_extras.seconds_to_law.unwrap_or(r.eqln.seconds),
                     o.seconds_to_law.filter(|_| o.picked.recovered)?,
                 ))
             })
@@ -153,8 +154,8 @@ fn summary_row(out: &mut String, half: Half, (noisy, design): (bool, Design), s:
     );
 }
 
-/// The time-to-law cell: on the laws both recover, the medians of eqln's wall time and of
-/// Operon's time to the law, and on how many eqln is within 2× of Operon.
+/// The time-to-law cell: on the laws both recover, the medians of eqln's and Operon's times
+/// to the law, and on how many eqln is within 2× of Operon.
 fn time_to_law(s: &Summary) -> String {
     let t = &s.times_to_law;
     if s.operon_ran == 0 {
@@ -164,12 +165,22 @@ fn time_to_law(s: &Summary) -> String {
         return "no law both recover".into();
     }
     format!(
-        "{} laws: {:.0} s / {:.0} s; within 2× on {}",
+        "{} laws: {} / {}; within 2× on {}",
         t.len(),
-        median(t.iter().map(|p| p.0).collect()),
-        median(t.iter().map(|p| p.1).collect()),
+        duration(median(t.iter().map(|p| p.0).collect())),
+        duration(median(t.iter().map(|p| p.1).collect())),
         t.iter().filter(|(e, o)| *e <= 2.0 * o).count()
     )
+}
+
+/// Seconds as a reader compares them: tenths below 10 s (a closed form's 0.3 s is not 0 s),
+/// whole seconds above.
+fn duration(seconds: f64) -> String {
+    if seconds < 10.0 {
+        format!("{seconds:.1} s")
+    } else {
+        format!("{seconds:.0} s")
+    }
 }
 
 /// One law variant's row of its half's table.
@@ -208,10 +219,10 @@ fn law_row(out: &mut String, r: &LawResult) {
         r.eqln_extras.edge_score.map_or("–".into(), sci),
         r.eqln_extras.terms.map_or("–".into(), |t| t.to_string()),
         r.eqln.seconds,
-        if r.eqln_extras.stopped_early {
-            " (budget)"
-        } else {
-            ""
+        match (r.eqln_extras.stopped_early, r.eqln_extras.seconds_to_law) {
+            (true, _) => " (budget)".to_string(),
+            (false, Some(t)) if t < r.eqln.seconds => format!(" (law at {t:.1} s)"),
+            _ => String::new(),
         }
     );
 }
@@ -229,8 +240,10 @@ pub fn render(results: &[LawResult], title: &str) -> String {
          those run, each given eqln's wall time on one thread, two seeds at a time; its time to the \
          law is the picked seed's first checkpoint, at 1, 2, 4, 8, … s, that recovers it, from \
          the run scored or from a separate timing run, `eqln-zoo operon --timing-only`). \
-         Time to law, on the laws both recover: eqln's wall time, an upper bound on its own, \
-         against Operon's. Far set: task parameters up to the training \
+         eqln's time to the law is its search's first checkpoint (the closed forms, then one \
+         after every bracket) that recovers it, or its wall time where the law came only with \
+         the final model (or the file predates the checkpoints); the time-to-law cell compares \
+         the two on the laws both recover. Far set: task parameters up to the training \
          box's width outside it. Decisions are made on the dev half; the test half is \
          reported, never chosen on.\n"
     );
@@ -363,6 +376,7 @@ mod tests {
                 stopped_early: false,
                 equations: String::new(),
                 sympy: None,
+                seconds_to_law: None,
             },
             gp: Some(method(1e-3, 1.0)),
             mlp: None,
@@ -391,7 +405,7 @@ mod tests {
             result((1e-30, 50.0), None),
         ];
         let s = summary(&rows.iter().collect::<Vec<_>>());
-        assert_eq!(time_to_law(&s), "2 laws: 10 s / 4 s; within 2× on 1");
+        assert_eq!(time_to_law(&s), "2 laws: 10 s / 4.0 s; within 2× on 1");
         assert_eq!((s.operon_ran, s.operon_recovered, s.recovered), (4, 3, 4));
         let none = summary(&[&rows[2]]);
         assert_eq!(time_to_law(&none), "no law both recover");
@@ -401,5 +415,18 @@ mod tests {
             text.contains("1.0e-14 (1/1 seeds rec., law at 4 s)"),
             "{text}"
         );
+    }
+
+    #[test]
+    fn eqln_s_time_to_law_is_its_first_checkpoint_at_the_law_where_recorded() {
+        let mut early = result((1e-30, 10.0), Some((1e-14, Some(4.0))));
+        early.eqln_extras.seconds_to_law = Some(2.5);
+        let late = result((1e-30, 6.0), Some((1e-14, Some(2.0))));
+        let s = summary(&[&early, &late]);
+        // 2.5 s against 4 s, and the wall time (6 s, no checkpoint recorded) against 2 s.
+        assert_eq!(s.times_to_law, vec![(2.5, 4.0), (6.0, 2.0)]);
+        assert_eq!(time_to_law(&s), "2 laws: 6.0 s / 4.0 s; within 2× on 1");
+        let text = render(&[early], "t");
+        assert!(text.contains("10.0 s (law at 2.5 s) |"), "{text}");
     }
 }

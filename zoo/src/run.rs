@@ -64,6 +64,11 @@ pub struct EqlnExtras {
     /// the SRBench check reads.
     #[serde(default)]
     pub sympy: Option<String>,
+    /// When the search first held the law: its first checkpoint (the closed forms, then one
+    /// after every bracket) that recovers it, else the final model's wall time if it does.
+    /// None: it never did, or the file predates the checkpoints.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seconds_to_law: Option<f64>,
 }
 
 /// Operon's result: the seed with the lowest training MSE (what a user would pick), and how
@@ -216,16 +221,32 @@ fn run_eqln(data: &LawData, opts: &RunOptions<'_>) -> Result<(MethodResult, Eqln
         .time_budget
         .map(|s| start + std::time::Duration::from_secs_f64(s));
     let stop = move || deadline.is_some_and(|d| Instant::now() >= d);
+    // Scored as they come, so that the time to the law counts the search alone (a
+    // checkpoint's far error takes milliseconds).
+    let first_law: std::sync::Mutex<Option<f64>> = std::sync::Mutex::new(None);
+    let at_checkpoint = |m: &Model| {
+        let seconds = start.elapsed().as_secs_f64();
+        let mut law = first_law
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if law.is_none() && scored(data, seconds, &|g, t| m.predict(g, t)).recovered {
+            *law = Some(seconds);
+        }
+    };
     let observer = Observer {
         search: &|_| {},
         training: &|_| {},
-        checkpoint: None,
+        checkpoint: Some(&at_checkpoint),
         stop: Some(&stop),
     };
     let model = search(&data.task, &opts.search, &[], &observer)
         .with_context(|| format!("the search on {}", data.task.name))?;
     let seconds = start.elapsed().as_secs_f64();
     let result = scored(data, seconds, &|g, t| model.predict(g, t));
+    let seconds_to_law = first_law
+        .into_inner()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .or(result.recovered.then_some(seconds));
     let (terms, text, sympy) = equations(&model);
     let extras = EqlnExtras {
         edge_score: edge_score(&model),
@@ -234,6 +255,7 @@ fn run_eqln(data: &LawData, opts: &RunOptions<'_>) -> Result<(MethodResult, Eqln
         stopped_early: model.training.get("time_budget").is_some(),
         equations: text,
         sympy,
+        seconds_to_law,
     };
     Ok((result, extras, model))
 }

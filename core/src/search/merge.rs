@@ -26,15 +26,20 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
         complete,
     } = gathered_brackets(shards)?;
     let mut finalists = bracket_finalists(first, &by_bracket);
-    if !complete {
-        return assemble_partial(first, finalists, &by_bracket);
-    }
     let config = &first.config;
     let families = config.space.families().len();
+    let polynomials = config.fits_polynomials();
+    if !complete {
+        // The closed-form finalists need no bracket: a budget-stopped search keeps them.
+        if polynomials {
+            let data = || search_data(&task, &first.groups, config).1;
+            add_polynomials(first, &mut finalists, data, families);
+        }
+        return assemble_partial(first, finalists, &by_bracket);
+    }
     let seeds = config.sibling_seeds && first.groups.len() > 1;
     let refines = config.refines();
     let multiplies = config.multiplies();
-    let polynomials = config.fits_polynomials();
     if !seeds && !refines && !multiplies && !polynomials {
         return assemble(first, finalists);
     }
@@ -54,7 +59,7 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     // After refinement, which edits the simplest points of the front: a polynomial of one or
     // two monomials is simple, and would take the place of the near miss a product fixes.
     if polynomials {
-        add_polynomials(first, &mut finalists, &data, families);
+        add_polynomials(first, &mut finalists, || data, families);
     }
     assemble(first, finalists)
 }
@@ -145,13 +150,30 @@ fn add_sibling_seeds(
     true
 }
 
-/// After refinement (stage 4): every network's polynomial finalists ([`closed_form`]).
+/// After refinement (stage 4): every network's polynomial finalists ([`closed_form`]), those
+/// the shard computed before its brackets if it did (the same ones: they depend only on the
+/// demonstrations and the configuration).
 fn add_polynomials(
     first: &ShardResult,
     finalists: &mut [Vec<crate::model::FrontEntry>],
-    data: &[SearchData],
+    data: impl FnOnce() -> Vec<SearchData>,
     families: usize,
 ) {
+    let fitted = match &first.closed_form {
+        Some(fitted) => fitted.clone(),
+        None => closed_form_finalists(first, &data(), families),
+    };
+    for (mine, more) in finalists.iter_mut().zip(fitted) {
+        mine.extend(more);
+    }
+}
+
+/// The closed-form finalists of every network of the search `first` records, on its `data`.
+pub(super) fn closed_form_finalists(
+    first: &ShardResult,
+    data: &[SearchData],
+    families: usize,
+) -> Vec<Vec<crate::model::FrontEntry>> {
     let h = &first.header;
     let domain: Vec<[f64; 2]> = h
         .feature_box
@@ -170,10 +192,7 @@ fn add_polynomials(
             domain: &domain,
         })
         .collect();
-    let fitted = closed_form::polynomial_finalists(&networks, &first.config, families);
-    for (mine, more) in finalists.iter_mut().zip(fitted) {
-        mine.extend(more);
-    }
+    closed_form::polynomial_finalists(&networks, &first.config, families)
 }
 
 /// Stages 3 and 4 of the merge: every network's refined candidates ([`refine`]) added to its
@@ -307,9 +326,10 @@ pub(super) fn assemble(
     })
 }
 
-/// The model of a search whose time budget ran out: the finished brackets' finalists, without
-/// the sibling seeds (they start from every network's pick, which needs all brackets), and a
-/// record of what ran. Refused with a clear reason if some network has no finished bracket.
+/// The model of a search whose time budget ran out: the finished brackets' finalists and the
+/// closed-form ones, without the sibling seeds (they start from every network's pick, which
+/// needs all brackets) or refinement, and a record of what ran. Refused with a clear reason if
+/// some network has no candidate.
 fn assemble_partial(
     meta: &ShardResult,
     finalists: Vec<Vec<crate::model::FrontEntry>>,

@@ -12,7 +12,9 @@
 //! The stages, in order:
 //!
 //! 1. [`run_shard`] ([`run`]): the brackets of one shard, each trained, polished, pruned and
-//!    scored on its own ([`bracket`]);
+//!    scored on its own ([`bracket`]); the whole search in one process fits its closed forms
+//!    (stage 4's polynomials) before them, so that its checkpoints and a budget-stopped
+//!    model hold them;
 //! 2. [`merge`] ([`merge`](mod@merge)): the shards checked against each other and their
 //!    bracket finalists gathered per network;
 //! 3. the sibling seeds ([`seeded`]);
@@ -80,14 +82,14 @@ pub struct Observer<'a> {
     pub search: &'a (dyn Fn(&SearchProgress) + Sync),
     /// Training progress of every start (as [`crate::train::train`] reports it).
     pub training: &'a (dyn Fn(&Progress) + Sync),
-    /// With the whole search in one process: after every finished bracket, once every network
-    /// has a finished bracket, the model the finished brackets give (its `training` record
-    /// says it is a checkpoint).
+    /// With the whole search in one process: after the closed-form stage and after every
+    /// finished bracket, once every network has a candidate, the model the closed forms and the
+    /// finished brackets give (its `training` record says it is a checkpoint).
     pub checkpoint: Option<&'a (dyn Fn(&Model) + Sync)>,
     /// Whether to stop now (`eqln train --time-budget`: whether the budget has run out),
     /// asked before each bracket and between polishing rungs: brackets not started by then
     /// are skipped, and a running bracket skips its later rungs and finishes the candidates it
-    /// has. The model then comes from the finished brackets, and says so. A budget makes the
+    /// has. The model then comes from the finished brackets and the closed forms, and says so. A budget makes the
     /// result depend on the machine's speed; without one (`None`) the search is deterministic.
     pub stop: Option<&'a (dyn Fn() -> bool + Sync)>,
 }

@@ -12,7 +12,7 @@ use super::bracket::{run_bracket, BracketPlace, Tally};
 use super::data::{search_data, SearchData};
 use super::edge::EdgeSplit;
 use super::levels::Held;
-use super::merge::{assemble, bracket_finalists};
+use super::merge::{assemble, bracket_finalists, closed_form_finalists};
 use super::shard::{
     fingerprint, header, BracketResult, Shard, ShardResult, SHARD_FORMAT, SHARD_VERSION,
 };
@@ -81,11 +81,28 @@ pub fn run_shard(
         best: f64::INFINITY,
     });
     let mut result = shard_record(task, &config, &groups, shard, split.as_ref(), &data, floors);
+    // The whole search in one process fits its closed forms first (they need no bracket, and
+    // take seconds): its checkpoints and a budget-stopped model then hold them from the start.
+    if shard == Shard::WHOLE && config.fits_polynomials() {
+        result.closed_form = Some(closed_form_finalists(&result, &data, families.len()));
+    }
+    let has_closed_form: Vec<bool> = (0..groups.len())
+        .map(|g| {
+            result
+                .closed_form
+                .as_ref()
+                .is_some_and(|c| c.get(g).is_some_and(|f| !f.is_empty()))
+        })
+        .collect();
     let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
     let started: Vec<std::sync::atomic::AtomicBool> = (0..groups.len())
         .map(|_| std::sync::atomic::AtomicBool::new(false))
         .collect();
     let checkpoint = observer.checkpoint.filter(|_| shard == Shard::WHOLE);
+    let slots = groups.len() * families.len();
+    if let Some(save) = checkpoint {
+        save_checkpoint(&result, &finished, None, slots, save);
+    }
     let results: Vec<Option<BracketResult>> = brackets
         .par_iter()
         .map(|&b| {
@@ -98,9 +115,10 @@ pub fn run_shard(
                 floor: result.floors[g],
                 outputs: &groups[g],
             };
-            // Out of time, a bracket still runs if it is its network's first, so that every
-            // network has a candidate.
-            if started[g].swap(true, std::sync::atomic::Ordering::Relaxed) && tally.out_of_time() {
+            // Out of time, a bracket still runs if it is its network's first and the network
+            // has no closed-form candidate, so that every network has a candidate.
+            let first = !started[g].swap(true, std::sync::atomic::Ordering::Relaxed);
+            if (!first || has_closed_form[g]) && tally.out_of_time() {
                 return None;
             }
             let done = BracketResult {
@@ -108,8 +126,7 @@ pub fn run_shard(
                 finalists: run_bracket(&data[g], &place, &config, &tally),
             };
             if let Some(save) = checkpoint {
-                let slots = groups.len() * families.len();
-                save_checkpoint(&result, &finished, &done, slots, save);
+                save_checkpoint(&result, &finished, Some(&done), slots, save);
             }
             Some(done)
         })
@@ -204,15 +221,16 @@ fn shard_record(
             .map(|(_, d)| d.clone())
             .collect(),
         complete: true,
+        closed_form: None,
     }
 }
 
-/// Adds the bracket `done` to the `finished` ones and passes the model they give to `save`,
-/// once every network has a finished bracket.
+/// Adds the bracket `done` (if any) to the `finished` ones and passes the model they and the
+/// closed-form finalists give to `save`, once every network has a candidate.
 fn save_checkpoint(
     result: &ShardResult,
     finished: &Mutex<Vec<BracketResult>>,
-    done: &BracketResult,
+    done: Option<&BracketResult>,
     slots: usize,
     save: &(dyn Fn(&Model) + Sync),
 ) {
@@ -220,12 +238,19 @@ fn save_checkpoint(
         Ok(f) => f,
         Err(poisoned) => poisoned.into_inner(),
     };
-    all.push(done.clone());
+    all.extend(done.cloned());
     let mut by_bracket: Vec<Option<&BracketResult>> = vec![None; slots];
     for r in all.iter() {
         by_bracket[r.bracket] = Some(r);
     }
-    if let Ok(mut model) = assemble(result, bracket_finalists(result, &by_bracket)) {
+    let mut finalists = bracket_finalists(result, &by_bracket);
+    for (mine, more) in finalists
+        .iter_mut()
+        .zip(result.closed_form.iter().flatten())
+    {
+        mine.extend(more.iter().cloned());
+    }
+    if let Ok(mut model) = assemble(result, finalists) {
         model.training = json!({ "checkpoint": true, "finished_brackets": all.len() });
         save(&model);
     }

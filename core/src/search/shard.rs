@@ -8,7 +8,7 @@ use super::SearchConfig;
 use crate::data::{Demonstration, Split, Task};
 use crate::domain::{Domain, Workspace};
 use crate::error::{Error, Result};
-use crate::model::LevelFace;
+use crate::model::{FrontEntry, LevelFace};
 
 /// Value of `"format"` in a shard file.
 pub const SHARD_FORMAT: &str = "eqln-search-shard";
@@ -125,6 +125,12 @@ pub struct ShardResult {
     /// the field is not either.
     #[serde(skip, default = "complete_by_default")]
     pub complete: bool,
+    /// The closed-form finalists of every network, where this process computed them before
+    /// the brackets (the whole search in one process: its checkpoints and a budget-stopped
+    /// model hold them). Never written to a shard file: the merge computes them from the
+    /// demonstrations when they are absent, and gets the same ones.
+    #[serde(skip)]
+    pub closed_form: Option<Vec<Vec<FrontEntry>>>,
 }
 
 pub(super) fn complete_by_default() -> bool {
