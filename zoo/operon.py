@@ -3,10 +3,13 @@
 
 Not a dependency of eqln: `pip install pyoperon` to run it; `eqln-zoo` skips it loudly when
 the import fails. Reads rows `inputs..., outputs...` (CSV, no header) and fits one symbolic
-regressor per output for --seconds of wall time in all with --seed. The time is spent in
-warm-started pieces of 1, 1, 2, 4, 8, ... seconds, and after each piece the script records the
+regressor per output for --seconds of wall time in all with --seed. The run is cut into
+warm-started pieces, first of 1, 1, 2, 4, 8 and 16 generations (checkpoints after 1, 2, 4, ...,
+32 generations, which resolve times below a second: Operon's `max_time` counts whole seconds),
+then of 1, 1, 2, 4, 8, ... seconds making up --seconds; after each piece the script records the
 model's training MSE and its predictions on --far: the zoo reads Operon's time to the law from
-them (what Operon would have returned had its budget ended there). Writes JSON
+them (what Operon would have returned had its budget ended there). The generation pieces come
+on top of --seconds (at most a few seconds). Writes JSON
 `{"checkpoints": [{"seconds", "training_mse", "far": [[output, ...] per far row]}]}`.
 """
 
@@ -30,6 +33,10 @@ def pieces(seconds):
     return out
 
 
+# Generations per piece before the pieces of whole seconds.
+GENERATION_PIECES = (1, 1, 2, 4, 8, 16)
+
+
 def fit_in_pieces(x, y, xf, seconds, seed, threads):
     """One output: [(elapsed seconds, training MSE, far predictions)] after each piece."""
     from pyoperon.sklearn import SymbolicRegressor
@@ -44,8 +51,14 @@ def fit_in_pieces(x, y, xf, seconds, seed, threads):
         warm_start=True,
     )
     out, elapsed = [], 0.0
-    for piece in pieces(seconds):
-        reg.max_time = piece
+    # The same number of pieces for every output, so that checkpoint i is each output's i-th.
+    schedule = [("generations", g) for g in GENERATION_PIECES]
+    schedule += [("seconds", s) for s in pieces(seconds)]
+    for kind, piece in schedule:
+        if kind == "generations":
+            reg.generations, reg.max_time = piece, max(1, round(seconds))
+        else:
+            reg.generations, reg.max_time = 1_000_000, piece
         start = time.perf_counter()
         reg.fit(x, y)
         elapsed += time.perf_counter() - start

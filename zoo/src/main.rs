@@ -145,8 +145,8 @@ struct OperonArgs {
     #[arg(long, default_value_t = 2)]
     jobs: usize,
     /// Time Operon only: a run of at most this many seconds per seed gives the time to the
-    /// law (checkpoints at 1, 2, 4, … s), and the file's Operon scores stay those of its full
-    /// run.
+    /// law (checkpoints after 1, 2, 4, …, 32 generations, then at 1, 2, 4, … s), and the
+    /// file's Operon scores stay those of its full run.
     #[arg(long)]
     timing_only: Option<f64>,
 }
@@ -421,7 +421,7 @@ fn operon(args: OperonArgs) -> Result<()> {
             if o.picked.recovered { " recovered" } else { "" },
             o.seeds_recovered,
             o.seeds,
-            o.seconds_to_law.map_or("–".into(), |s| format!("{s:.0} s")),
+            o.seconds_to_law.map_or("–".into(), report::duration),
             result.eqln.far_relative,
             result.eqln.seconds,
         );

@@ -173,10 +173,12 @@ fn time_to_law(s: &Summary) -> String {
     )
 }
 
-/// Seconds as a reader compares them: tenths below 10 s (a closed form's 0.3 s is not 0 s),
-/// whole seconds above.
-fn duration(seconds: f64) -> String {
-    if seconds < 10.0 {
+/// Seconds as a reader compares them: hundredths below 1 s (a closed form's 0.33 s is not
+/// 0 s, nor Operon's 0.14 s 0.1 s), tenths below 10 s, whole seconds above.
+pub fn duration(seconds: f64) -> String {
+    if seconds < 1.0 {
+        format!("{seconds:.2} s")
+    } else if seconds < 10.0 {
         format!("{seconds:.1} s")
     } else {
         format!("{seconds:.0} s")
@@ -213,7 +215,7 @@ fn law_row(out: &mut String, r: &LawResult) {
             o.seeds,
             o.seconds_to_law
                 .filter(|_| o.picked.recovered)
-                .map_or(String::new(), |t| format!(", law at {t:.0} s"))
+                .map_or(String::new(), |t| format!(", law at {}", duration(t)))
         )),
         best,
         r.eqln_extras.edge_score.map_or("–".into(), sci),
@@ -221,7 +223,7 @@ fn law_row(out: &mut String, r: &LawResult) {
         r.eqln.seconds,
         match (r.eqln_extras.stopped_early, r.eqln_extras.seconds_to_law) {
             (true, _) => " (budget)".to_string(),
-            (false, Some(t)) if t < r.eqln.seconds => format!(" (law at {t:.1} s)"),
+            (false, Some(t)) if t < r.eqln.seconds => format!(" (law at {})", duration(t)),
             _ => String::new(),
         }
     );
@@ -238,7 +240,8 @@ pub fn render(results: &[LawResult], title: &str) -> String {
          the ratio to one; `zoo/srbench.py`). Rivals on the same \
          rows: the project's GP and MLP, and Operon (the seed with the lowest training MSE of \
          those run, each given eqln's wall time on one thread, two seeds at a time; its time to the \
-         law is the picked seed's first checkpoint, at 1, 2, 4, 8, … s, that recovers it, from \
+         law is the picked seed's first checkpoint that recovers it (after 1, 2, 4, …, 32 \
+         generations, then at 1, 2, 4, 8, … s; older files have only the seconds), from \
          the run scored or from a separate timing run, `eqln-zoo operon --timing-only`). \
          eqln's time to the law is its search's first checkpoint (the closed forms, then one \
          after every bracket) that recovers it, or its wall time where the law came only with \
@@ -412,7 +415,7 @@ mod tests {
         assert_eq!(time_to_law(&summary(&[&rows[4]])), "–");
         let text = render(&rows, "t");
         assert!(
-            text.contains("1.0e-14 (1/1 seeds rec., law at 4 s)"),
+            text.contains("1.0e-14 (1/1 seeds rec., law at 4.0 s)"),
             "{text}"
         );
     }

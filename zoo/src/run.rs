@@ -84,8 +84,9 @@ pub struct OperonResult {
     /// Wall time per seed, seconds (eqln's wall time on this law).
     pub seconds_per_seed: f64,
     /// When the picked seed first held the law (its first checkpoint that recovers it;
-    /// `zoo/operon.py` checkpoints at 1, 2, 4, 8, … seconds). None: it never did, or the file
-    /// predates the checkpoints.
+    /// `zoo/operon.py` checkpoints after 1, 2, 4, …, 32 generations, then at 1, 2, 4, 8, …
+    /// seconds; files from before the generation checkpoints have only the seconds). None: it
+    /// never did, or the file predates the checkpoints.
     #[serde(default)]
     pub seconds_to_law: Option<f64>,
     /// The same for every seed.
