@@ -309,12 +309,35 @@ pub(super) fn finish(
     config: &SearchConfig,
     finalist: &Finalist<'_>,
 ) -> FrontEntry {
+    finish_from(net, data, config, finalist, false)
+}
+
+/// [`finish`] for a closed-form finalist, which starts at a least-squares optimum: a drop
+/// that already scores within the slack is kept without polishing
+/// ([`PruneConfig::keep_unpolished`]).
+pub(super) fn finish_closed_form(
+    net: &Network,
+    data: &SearchData,
+    config: &SearchConfig,
+    finalist: &Finalist<'_>,
+) -> FrontEntry {
+    finish_from(net, data, config, finalist, true)
+}
+
+fn finish_from(
+    net: &Network,
+    data: &SearchData,
+    config: &SearchConfig,
+    finalist: &Finalist<'_>,
+    keep_unpolished: bool,
+) -> FrontEntry {
     let last = config.polish_iterations.last().copied().unwrap_or(0);
     let prune_config = PruneConfig {
         tolerance: config.term_tolerance,
         slack: config.term_slack,
         max_attempts: config.term_attempts,
         polish: PolishConfig::with_iterations(last.min(PRUNE_POLISH_CAP)),
+        keep_unpolished,
     };
     let score = |n: &Network| score_of(n, data);
     let pruned = prune(net, &data.fit, &score, finalist.floor, &prune_config);

@@ -5,7 +5,7 @@
 
 use rayon::prelude::*;
 
-use super::bracket::{finish, finite_by_network, Finalist};
+use super::bracket::{finish_closed_form, finite_by_network, Finalist};
 use super::data::SearchData;
 use super::laurent::{laurent_basis, laurent_network};
 use super::polynomial::{
@@ -188,7 +188,7 @@ pub(super) fn polynomial_finalists(
                 l1: 0.0,
                 start: size,
             };
-            let entry = finish(&net, n.data, config, &finalist);
+            let entry = finish_closed_form(&net, n.data, config, &finalist);
             // Polishing may move a denominator's zero into the domain.
             let proved = !source.reciprocal || finite_over(&entry.network_for(inputs), n.domain);
             (*g, proved.then_some(entry))

@@ -23,6 +23,10 @@ pub struct PruneConfig {
     pub max_attempts: usize,
     /// Polishing after each drop.
     pub polish: PolishConfig,
+    /// Keep a drop unpolished when it already scores within the slack. For a network that
+    /// starts at a least-squares optimum (a closed form), polishing such a drop only chases
+    /// round-off, for dozens of iterations, and the finish polishes to convergence anyway.
+    pub keep_unpolished: bool,
 }
 
 /// A pruned network.
@@ -134,10 +138,20 @@ pub fn prune(
             }
             attempts += 1;
             let trial = without(&current, &ids);
-            let polished = polish(&trial, &nonzero_mask(&trial), fit, &config.polish);
-            let s = score(&polished.network);
+            let unpolished = config
+                .keep_unpolished
+                .then(|| score(&trial))
+                .filter(|&s| s.is_finite() && s <= limit);
+            let (network, s) = match unpolished {
+                Some(s) => (trial, s),
+                None => {
+                    let polished = polish(&trial, &nonzero_mask(&trial), fit, &config.polish);
+                    let s = score(&polished.network);
+                    (polished.network, s)
+                }
+            };
             if s.is_finite() && s <= limit {
-                current = polished.network;
+                current = network;
                 current_score = s;
                 dropped += 1;
                 kept_any = true;
@@ -207,6 +221,7 @@ mod tests {
             slack: 0.02,
             max_attempts: 40,
             polish: PolishConfig::default(),
+            keep_unpolished: false,
         }
     }
 
@@ -242,6 +257,39 @@ mod tests {
         }
         assert!(out.score <= floor, "{:e}", out.score);
         assert_eq!(out.network.nonzero_count(), truth.nonzero_count());
+    }
+
+    #[test]
+    fn a_drop_within_the_slack_is_kept_unpolished_only_when_asked() {
+        let (truth, noisy) = planted();
+        let fit = samples(&truth, 0.2, 1.0);
+        let edge = samples(&truth, 1.2, 1.4);
+        let score = |n: &Network| mse_of(n, &edge);
+        // Off the optimum, so that polishing moves the sine's output weight.
+        let mut start = noisy.clone();
+        start.params_mut()[10] += 1e-6;
+        let unpolished = PruneConfig {
+            keep_unpolished: true,
+            ..config()
+        };
+        let kept = prune(&start, &fit, &score, 1e-24, &unpolished);
+        assert_eq!(
+            kept.network.params()[11],
+            0.0,
+            "the planted cos term is gone"
+        );
+        for (i, (&a, &b)) in kept.network.params().iter().zip(start.params()).enumerate() {
+            if i != 4 && i != 11 {
+                assert_eq!(a, b, "parameter {i} moved without polishing");
+            }
+        }
+        let polished = prune(&start, &fit, &score, 1e-24, &config());
+        assert_eq!(polished.network.params()[11], 0.0);
+        assert!(
+            (polished.network.params()[10] - 0.5).abs() < 1e-9,
+            "polishing after the drop refits the sine: {}",
+            polished.network.params()[10]
+        );
     }
 
     #[test]

@@ -185,6 +185,7 @@ pub(super) fn refined_finalists(
         slack: config.term_slack,
         max_attempts: config.refine_attempts,
         polish: PolishConfig::with_iterations(last.min(super::bracket::PRUNE_POLISH_CAP)),
+        keep_unpolished: false,
     };
     let entries: Vec<(usize, Option<FrontEntry>)> = jobs
         .par_iter()
@@ -275,6 +276,7 @@ mod tests {
             slack: config.term_slack,
             max_attempts: config.refine_attempts,
             polish: PolishConfig::with_iterations(300),
+            keep_unpolished: false,
         }
     }
 
