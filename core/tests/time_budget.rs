@@ -1,6 +1,7 @@
 //! The search under a time budget (`eqln train --time-budget`): anytime, every network still
 //! gets a candidate (the closed forms come first), the model says how much of the search ran,
-//! checkpoints start before the brackets, and a budget that never runs out changes nothing.
+//! checkpoints start with the closed forms, before the brackets, and a budget that never runs out
+//! changes nothing.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -100,7 +101,7 @@ fn without_closed_forms_every_network_still_gets_one_bracket() {
 }
 
 #[test]
-fn the_first_checkpoint_holds_the_closed_forms_before_any_bracket() {
+fn checkpoints_come_with_each_closed_form_then_with_every_bracket() {
     let saved = std::sync::Mutex::new(Vec::new());
     let save = |m: &Model| saved.lock().unwrap().push(m.clone());
     let observer = Observer {
@@ -111,13 +112,25 @@ fn the_first_checkpoint_holds_the_closed_forms_before_any_bracket() {
     };
     let model = search(&BuiltinTask::Phi4.task(), &config(), &[], &observer).unwrap();
     let saved = saved.into_inner().unwrap();
-    // One before the brackets, then one per bracket.
+    // One after each closed-form finalist once every network has one, fewest terms first ...
+    let closed: Vec<u64> = saved
+        .iter()
+        .map_while(|m| m.training.get("finished_closed_forms"))
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert!(closed.len() >= 2, "{closed:?}");
+    assert!(closed.windows(2).all(|w| w[0] < w[1]), "{closed:?}");
+    // ... then one when they are all in, before the brackets, then one per bracket.
+    let saved = &saved[closed.len()..];
     assert_eq!(saved.len(), 10);
-    assert_eq!(saved[0].training["finished_brackets"], 0);
-    assert_eq!(saved[9].training["finished_brackets"], 9);
+    for (i, m) in saved.iter().enumerate() {
+        assert_eq!(m.training["finished_brackets"], i, "{}", m.training);
+        assert!(m.training.get("finished_closed_forms").is_none());
+    }
     // Checkpoints do not change the search.
     assert_eq!(model.to_json(), run(None).to_json());
-    // The first one predicts as the closed forms alone do: the budget-stopped model's picks.
+    // The one before the brackets predicts as the closed forms alone do: the budget-stopped
+    // model's picks.
     let always = || true;
     let stopped = run(Some(&always));
     for (t, g) in [(0.1, 0.2), (0.7, -0.4)] {

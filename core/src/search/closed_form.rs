@@ -3,6 +3,8 @@
 //! network and finished like a bracket finalist, to compete on the same front as every other
 //! finalist.
 
+use std::sync::{Mutex, PoisonError};
+
 use rayon::prelude::*;
 
 use super::bracket::{finish_closed_form, finite_by_network, Finalist};
@@ -150,12 +152,20 @@ fn candidates(n: &Fittable<'_>, config: &SearchConfig) -> Vec<(Polynomial, Sourc
     out
 }
 
+/// Called with the closed-form finalists finished so far, per network, after each one.
+pub(super) type Progress<'a> = &'a (dyn Fn(&[Vec<FrontEntry>]) + Sync);
+
 /// The closed-form finalists of every network, in network order, each network's by source
 /// and size. `families` keys the level check's random streams apart from every other stage's.
+///
+/// They are computed fewest terms first, so that `progress` (the search's checkpoints) holds
+/// a law of one or two monomials long before the largest fits are polished; the result does
+/// not depend on that order.
 pub(super) fn polynomial_finalists(
     networks: &[Fittable<'_>],
     config: &SearchConfig,
     families: usize,
+    progress: Option<Progress<'_>>,
 ) -> Vec<Vec<FrontEntry>> {
     let jobs: Vec<(usize, Polynomial, Source)> = networks
         .iter()
@@ -166,35 +176,57 @@ pub(super) fn polynomial_finalists(
                 .map(move |(p, source)| (g, p, source))
         })
         .collect();
-    let entries: Vec<(usize, Option<FrontEntry>)> = jobs
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by_key(|&j| jobs[j].1.terms.len());
+    let so_far = Mutex::new(vec![Vec::new(); networks.len()]);
+    let mut entries: Vec<(usize, usize, Option<FrontEntry>)> = order
         .par_iter()
-        .map(|(g, poly, source)| {
-            let n = &networks[*g];
-            let inputs = n.data.fit.inputs;
-            let net = if source.reciprocal {
-                rational_network(inputs, poly)
-            } else {
-                laurent_network(inputs, poly)
-            };
-            let Some(net) = net else {
-                return (*g, None);
-            };
-            let size = poly.terms.len();
-            let finalist = Finalist {
-                outputs: n.outputs,
-                floor: n.floor,
-                restart: ((families + source.stream()) << 16) + size,
-                family: source.family(size),
-                l1: 0.0,
-                start: size,
-            };
-            let entry = finish_closed_form(&net, n.data, config, &finalist);
-            // Polishing may move a denominator's zero into the domain.
-            let proved = !source.reciprocal || finite_over(&entry.network_for(inputs), n.domain);
-            (*g, proved.then_some(entry))
+        .map(|&j| {
+            let (g, poly, source) = &jobs[j];
+            let entry = finished(&networks[*g], poly, *source, config, families);
+            if let (Some(report), Some(e)) = (progress, &entry) {
+                if e.score.is_finite() {
+                    let mut so_far = so_far.lock().unwrap_or_else(PoisonError::into_inner);
+                    so_far[*g].push(e.clone());
+                    report(&so_far);
+                }
+            }
+            (j, *g, entry)
         })
         .collect();
+    entries.sort_by_key(|&(j, _, _)| j);
+    let entries = entries.into_iter().map(|(_, g, e)| (g, e)).collect();
     finite_by_network(networks.len(), entries)
+}
+
+/// One closed-form candidate of network `n` written as a network and finished; `None` where
+/// it has no network, or a reciprocal one is not proved finite over the domain.
+fn finished(
+    n: &Fittable<'_>,
+    poly: &Polynomial,
+    source: Source,
+    config: &SearchConfig,
+    families: usize,
+) -> Option<FrontEntry> {
+    let inputs = n.data.fit.inputs;
+    let net = if source.reciprocal {
+        rational_network(inputs, poly)
+    } else {
+        laurent_network(inputs, poly)
+    }?;
+    let size = poly.terms.len();
+    let finalist = Finalist {
+        outputs: n.outputs,
+        floor: n.floor,
+        restart: ((families + source.stream()) << 16) + size,
+        family: source.family(size),
+        l1: 0.0,
+        start: size,
+    };
+    let entry = finish_closed_form(&net, n.data, config, &finalist);
+    // Polishing may move a denominator's zero into the domain.
+    let proved = !source.reciprocal || finite_over(&entry.network_for(inputs), n.domain);
+    proved.then_some(entry)
 }
 
 #[cfg(test)]
@@ -246,7 +278,7 @@ mod tests {
             floor: 1e-26,
             domain: &[[-1.0, 2.0], [-1.0, 1.0]],
         }];
-        let entries = polynomial_finalists(&networks, &config, 6);
+        let entries = polynomial_finalists(&networks, &config, 6, None);
         assert_eq!(entries.len(), 1);
         // The simplest entry at round-off is the law's network: γ·t³ in three layers of
         // products and carriers, and t.
@@ -277,7 +309,7 @@ mod tests {
             floor,
             domain: &[[0.2, 1.4], [1.0, 2.0]],
         }];
-        let entries = polynomial_finalists(&networks, &config, 6);
+        let entries = polynomial_finalists(&networks, &config, 6, None);
         let best = simplest_at_round_off(&entries[0]);
         assert!(
             best.family.starts_with("Laurent polynomial"),
@@ -292,7 +324,7 @@ mod tests {
             domain: &[[-1.0, 1.4], [-1.0, 2.0]],
             ..networks[0]
         }];
-        let entries = polynomial_finalists(&networks, &config, 6);
+        let entries = polynomial_finalists(&networks, &config, 6, None);
         assert!(entries[0].iter().all(|e| !e.family.starts_with("Laurent")));
     }
 
@@ -307,7 +339,7 @@ mod tests {
             floor: 1e-26,
             domain: &[[0.2, 1.4], [0.0, 1.0]],
         }];
-        let entries = polynomial_finalists(&networks, &config, 6);
+        let entries = polynomial_finalists(&networks, &config, 6, None);
         let best = simplest_at_round_off(&entries[0]);
         assert!(
             best.family
@@ -324,7 +356,7 @@ mod tests {
             domain: &domain,
             ..networks[0]
         }];
-        let entries = polynomial_finalists(&networks, &config, 6);
+        let entries = polynomial_finalists(&networks, &config, 6, None);
         for e in entries[0]
             .iter()
             .filter(|e| e.family.starts_with("reciprocal"))

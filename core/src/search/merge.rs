@@ -161,18 +161,20 @@ fn add_polynomials(
 ) {
     let fitted = match &first.closed_form {
         Some(fitted) => fitted.clone(),
-        None => closed_form_finalists(first, &data(), families),
+        None => closed_form_finalists(first, &data(), families, None),
     };
     for (mine, more) in finalists.iter_mut().zip(fitted) {
         mine.extend(more);
     }
 }
 
-/// The closed-form finalists of every network of the search `first` records, on its `data`.
+/// The closed-form finalists of every network of the search `first` records, on its `data`;
+/// `progress` sees them as they come ([`closed_form::polynomial_finalists`]).
 pub(super) fn closed_form_finalists(
     first: &ShardResult,
     data: &[SearchData],
     families: usize,
+    progress: Option<closed_form::Progress<'_>>,
 ) -> Vec<Vec<crate::model::FrontEntry>> {
     let h = &first.header;
     let domain: Vec<[f64; 2]> = h
@@ -192,7 +194,7 @@ pub(super) fn closed_form_finalists(
             domain: &domain,
         })
         .collect();
-    closed_form::polynomial_finalists(&networks, &first.config, families)
+    closed_form::polynomial_finalists(&networks, &first.config, families, progress)
 }
 
 /// Stages 3 and 4 of the merge: every network's refined candidates ([`refine`]) added to its

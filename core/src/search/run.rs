@@ -19,7 +19,7 @@ use super::shard::{
 use super::{Observer, SearchConfig, SearchProgress};
 use crate::data::{Split, Task};
 use crate::error::{Error, Result};
-use crate::model::{LevelFace, Model};
+use crate::model::{FrontEntry, LevelFace, Model};
 
 /// The networks of a search: `groups`, or one network per output when it is empty.
 pub fn network_groups(task: &Task, groups: &[Vec<usize>]) -> Vec<Vec<usize>> {
@@ -81,10 +81,26 @@ pub fn run_shard(
         best: f64::INFINITY,
     });
     let mut result = shard_record(task, &config, &groups, shard, split.as_ref(), &data, floors);
+    let checkpoint = observer.checkpoint.filter(|_| shard == Shard::WHOLE);
+    let slots = groups.len() * families.len();
     // The whole search in one process fits its closed forms first (they need no bracket, and
-    // take seconds): its checkpoints and a budget-stopped model then hold them from the start.
+    // take seconds): its checkpoints and a budget-stopped model then hold them from the start,
+    // and a checkpoint follows each one, so that a law of few terms is out at once.
     if shard == Shard::WHOLE && config.fits_polynomials() {
-        result.closed_form = Some(closed_form_finalists(&result, &data, families.len()));
+        let no_brackets = vec![None; slots];
+        let progress = |closed: &[Vec<FrontEntry>]| {
+            if let Some(save) = checkpoint {
+                let finished = closed.iter().map(Vec::len).sum::<usize>();
+                let training = json!({
+                    "checkpoint": true,
+                    "finished_brackets": 0,
+                    "finished_closed_forms": finished,
+                });
+                save_model(&result, &no_brackets, closed, training, save);
+            }
+        };
+        let fitted = closed_form_finalists(&result, &data, families.len(), Some(&progress));
+        result.closed_form = Some(fitted);
     }
     let has_closed_form: Vec<bool> = (0..groups.len())
         .map(|g| {
@@ -98,8 +114,6 @@ pub fn run_shard(
     let started: Vec<std::sync::atomic::AtomicBool> = (0..groups.len())
         .map(|_| std::sync::atomic::AtomicBool::new(false))
         .collect();
-    let checkpoint = observer.checkpoint.filter(|_| shard == Shard::WHOLE);
-    let slots = groups.len() * families.len();
     if let Some(save) = checkpoint {
         save_checkpoint(&result, &finished, None, slots, save);
     }
@@ -243,15 +257,26 @@ fn save_checkpoint(
     for r in all.iter() {
         by_bracket[r.bracket] = Some(r);
     }
-    let mut finalists = bracket_finalists(result, &by_bracket);
-    for (mine, more) in finalists
-        .iter_mut()
-        .zip(result.closed_form.iter().flatten())
-    {
+    let closed = result.closed_form.as_deref().unwrap_or(&[]);
+    let training = json!({ "checkpoint": true, "finished_brackets": all.len() });
+    save_model(result, &by_bracket, closed, training, save);
+}
+
+/// Passes the model of the brackets `by_bracket` and the closed-form finalists `closed` to
+/// `save`, its `training` record replaced, if every network has a candidate.
+fn save_model(
+    result: &ShardResult,
+    by_bracket: &[Option<&BracketResult>],
+    closed: &[Vec<FrontEntry>],
+    training: serde_json::Value,
+    save: &(dyn Fn(&Model) + Sync),
+) {
+    let mut finalists = bracket_finalists(result, by_bracket);
+    for (mine, more) in finalists.iter_mut().zip(closed) {
         mine.extend(more.iter().cloned());
     }
     if let Ok(mut model) = assemble(result, finalists) {
-        model.training = json!({ "checkpoint": true, "finished_brackets": all.len() });
+        model.training = training;
         save(&model);
     }
 }
