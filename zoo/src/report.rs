@@ -243,8 +243,8 @@ pub fn render(results: &[LawResult], title: &str) -> String {
          law is the picked seed's first checkpoint that recovers it (after 1, 2, 4, …, 32 \
          generations, then at 1, 2, 4, 8, … s; older files have only the seconds), from \
          the run scored or from a separate timing run, `eqln-zoo operon --timing-only`). \
-         eqln's time to the law is its search's first checkpoint (the closed forms, then one \
-         after every bracket) that recovers it, or its wall time where the law came only with \
+         eqln's time to the law is its search's first checkpoint (one after each closed form, then \
+         one after every bracket) that recovers it, or its wall time where the law came only with \
          the final model (or the file predates the checkpoints); the time-to-law cell compares \
          the two on the laws both recover. Far set: task parameters up to the training \
          box's width outside it. Decisions are made on the dev half; the test half is \

@@ -64,8 +64,8 @@ pub struct EqlnExtras {
     /// the SRBench check reads.
     #[serde(default)]
     pub sympy: Option<String>,
-    /// When the search first held the law: its first checkpoint (the closed forms, then one
-    /// after every bracket) that recovers it, else the final model's wall time if it does.
+    /// When the search first held the law: its first checkpoint (one after each closed form, then
+    /// one after every bracket) that recovers it, else the final model's wall time if it does.
     /// None: it never did, or the file predates the checkpoints.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seconds_to_law: Option<f64>,
