@@ -99,7 +99,9 @@ pub fn run_shard(
                 save_model(&result, &no_brackets, closed, training, save);
             }
         };
-        let fitted = closed_form_finalists(&result, &data, families.len(), Some(&progress));
+        // Without a checkpoint to write, the closed forms are not gathered as they come.
+        let progress = checkpoint.map(|_| &progress as super::closed_form::Progress<'_>);
+        let fitted = closed_form_finalists(&result, &data, families.len(), progress);
         result.closed_form = Some(fitted);
     }
     let has_closed_form: Vec<bool> = (0..groups.len())
