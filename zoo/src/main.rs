@@ -9,6 +9,7 @@
 
 mod data;
 mod laws;
+mod operon;
 mod report;
 mod run;
 
@@ -299,7 +300,7 @@ fn run(args: RunArgs) -> Result<()> {
         time_budget,
         baselines: true,
         operon: operon.as_deref(),
-        operon_runs: run::OperonRuns {
+        operon_runs: operon::OperonRuns {
             seeds: operon_seeds,
             jobs: operon_jobs,
         },
@@ -385,7 +386,7 @@ fn operon(args: OperonArgs) -> Result<()> {
         None => None,
     };
     let script = operon_script();
-    let runs = run::OperonRuns { seeds, jobs };
+    let runs = operon::OperonRuns { seeds, jobs };
     for path in result_files(&dir)? {
         let mut result = read_result(&path)?;
         if names
@@ -400,13 +401,13 @@ fn operon(args: OperonArgs) -> Result<()> {
             .with_context(|| format!("{}: no law named `{}`", path.display(), result.law))?;
         let data = data::law_data(&law, result.noisy, result.design)?;
         let budget = timing_only.map_or(result.eqln.seconds, |cap| cap.min(result.eqln.seconds));
-        let mut o = run::run_operon(&data, &script, runs, budget)
+        let mut o = operon::run_operon(&data, &script, runs, budget)
             .with_context(|| format!("Operon on {}", law.name))?;
         if timing_only.is_some() {
             let full = result.operon.clone().with_context(|| {
                 format!("{}: no Operon result to add a timing to", path.display())
             })?;
-            o = run::OperonResult {
+            o = operon::OperonResult {
                 seconds_to_law: o.seconds_to_law,
                 seeds_seconds_to_law: o.seeds_seconds_to_law,
                 timed_within: Some(budget),

@@ -349,7 +349,8 @@ pub fn plot(results: &[LawResult], path: &Path) -> Result<()> {
 mod tests {
     use super::*;
     use crate::laws::Source;
-    use crate::run::{EqlnExtras, OperonResult};
+    use crate::operon::OperonResult;
+    use crate::run::EqlnExtras;
 
     fn method(far_relative: f64, seconds: f64) -> MethodResult {
         MethodResult {
