@@ -87,31 +87,9 @@ pub fn run_shard(
     // take seconds): its checkpoints and a budget-stopped model then hold them from the start,
     // and a checkpoint follows each one, so that a law of few terms is out at once.
     if shard == Shard::WHOLE && config.fits_polynomials() {
-        let no_brackets = vec![None; slots];
-        let progress = |closed: &[Vec<FrontEntry>]| {
-            if let Some(save) = checkpoint {
-                let finished = closed.iter().map(Vec::len).sum::<usize>();
-                let training = json!({
-                    "checkpoint": true,
-                    "finished_brackets": 0,
-                    "finished_closed_forms": finished,
-                });
-                save_model(&result, &no_brackets, closed, training, save);
-            }
-        };
-        // Without a checkpoint to write, the closed forms are not gathered as they come.
-        let progress = checkpoint.map(|_| &progress as super::closed_form::Progress<'_>);
-        let fitted = closed_form_finalists(&result, &data, families.len(), progress);
-        result.closed_form = Some(fitted);
+        result.closed_form = Some(fit_closed_forms(&result, &data, families.len(), checkpoint));
     }
-    let has_closed_form: Vec<bool> = (0..groups.len())
-        .map(|g| {
-            result
-                .closed_form
-                .as_ref()
-                .is_some_and(|c| c.get(g).is_some_and(|f| !f.is_empty()))
-        })
-        .collect();
+    let has_closed_form = networks_with_closed_form(&result);
     let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
     let started: Vec<std::sync::atomic::AtomicBool> = (0..groups.len())
         .map(|_| std::sync::atomic::AtomicBool::new(false))
@@ -152,6 +130,43 @@ pub fn run_shard(
     results.sort_by_key(|r| r.bracket);
     result.brackets = results;
     Ok(result)
+}
+
+/// Every network's closed-form finalists (stage 4's polynomials, Laurent polynomials and
+/// reciprocals), with a checkpoint after each one when `checkpoint` asks for them.
+fn fit_closed_forms(
+    result: &ShardResult,
+    data: &[SearchData],
+    families: usize,
+    checkpoint: Option<&(dyn Fn(&Model) + Sync)>,
+) -> Vec<Vec<FrontEntry>> {
+    let no_brackets = vec![None; result.groups.len() * families];
+    let progress = |closed: &[Vec<FrontEntry>]| {
+        if let Some(save) = checkpoint {
+            let finished = closed.iter().map(Vec::len).sum::<usize>();
+            let training = json!({
+                "checkpoint": true,
+                "finished_brackets": 0,
+                "finished_closed_forms": finished,
+            });
+            save_model(result, &no_brackets, closed, training, save);
+        }
+    };
+    // Without a checkpoint to write, the closed forms are not gathered as they come.
+    let progress = checkpoint.map(|_| &progress as super::closed_form::Progress<'_>);
+    closed_form_finalists(result, data, families, progress)
+}
+
+/// Per network, whether it has a closed-form candidate.
+fn networks_with_closed_form(result: &ShardResult) -> Vec<bool> {
+    (0..result.groups.len())
+        .map(|g| {
+            result
+                .closed_form
+                .as_ref()
+                .is_some_and(|c| c.get(g).is_some_and(|f| !f.is_empty()))
+        })
+        .collect()
 }
 
 /// Per network, the score below which validation errors are round-off
