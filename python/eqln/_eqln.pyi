@@ -1,6 +1,6 @@
 """Type stubs of the native module `eqln._eqln` (wrapped by `eqln`; not a public API)."""
 
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -26,45 +26,17 @@ class NativeModel:
     def bounds(self, region: Ranges = None) -> List[Tuple[float, float]]: ...
     def front(self) -> List[Dict[str, Any]]: ...
     def pick(self, spec: str) -> "NativeModel": ...
-    def export(
-        self,
-        lang: str,
-        *,
-        name: str = "traj",
-        precision: str = "f64",
-        math: str = "std",
-        derivatives: bool = False,
-        clamp: bool = False,
-        header_only: bool = False,
-        model_name: str = "model.json",
-        path: Optional[str] = None,
-    ) -> Tuple[str, Optional[str]]: ...
+    # The options are `eqln.Model.export`'s (name, precision, math, derivatives, clamp,
+    # header_only) with model_name and path; that wrapper is their one typed declaration, and
+    # the native signature (python/src/model.rs) refuses any other name with a TypeError.
+    def export(self, lang: str, **options: Any) -> Tuple[str, Optional[str]]: ...
 
+# The keywords are `eqln.fit`'s, with its conversions applied (the boxes as `Ranges`, the
+# configuration as JSON text, progress as a callable) and the overrides as their own keywords;
+# that wrapper is their one typed declaration, and the native signature (python/src/fit.rs)
+# refuses any other name with a TypeError.
 def fit_table(
-    columns: Sequence[Tuple[str, Union[npt.NDArray[np.float64], List[str]]]],
-    *,
-    params: Sequence[str],
-    time: str,
-    outputs: Sequence[str],
-    demo: Optional[str] = None,
-    name: str = "demos",
-    origin: str = "demos",
-    train_box: Ranges = None,
-    feature_box: Ranges = None,
-    workspace: Ranges = None,
-    preset: str = "default",
-    layers: Optional[int] = None,
-    units: Optional[int] = None,
-    networks: Optional[str] = None,
-    config_json: Optional[str] = None,
-    epochs: Optional[int] = None,
-    batch_size: Optional[int] = None,
-    seed: Optional[int] = None,
-    restarts: Optional[int] = None,
-    lr: Optional[float] = None,
-    l1: Optional[float] = None,
-    time_budget: Optional[float] = None,
-    progress: Optional[Callable[[int, int, Optional[float]], Any]] = None,
+    columns: Sequence[Tuple[str, Union[npt.NDArray[np.float64], List[str]]]], **options: Any
 ) -> NativeModel: ...
 def builtin_task(name: str) -> Tuple[Dict[str, List[Any]], Dict[str, Any]]: ...
 def load(path: str) -> NativeModel: ...
