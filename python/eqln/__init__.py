@@ -171,7 +171,9 @@ def fit(
         DataError: a missing column, a value that is not finite, a shape mismatch, time
             that does not increase within a demonstration, a bad box (all ``ValueError``).
         ConfigError: an unknown preset or a bad configuration value (``ValueError``).
-        KeyboardInterrupt: on Ctrl-C, within a second; nothing is written.
+        KeyboardInterrupt: on Ctrl-C, within a second while networks train; while the
+            closed forms are fitted, once the fit under way ends (Ctrl-C 1.5 s into Φ3's
+            search stopped it 1.9–2.9 s later). Nothing is written.
     """
     unknown = sorted(set(overrides) - set(_OVERRIDES))
     if unknown:

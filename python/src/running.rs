@@ -1,7 +1,8 @@
 //! Running a long job (training, a search) off the Python thread: the GIL is released while it
 //! runs; every 0.1 s the Python thread takes the GIL back for a moment to pass progress to a
-//! Python callback and to check for Ctrl-C, which stops the job within a second and raises
-//! `KeyboardInterrupt`.
+//! Python callback and to check for Ctrl-C, which stops the job at its next progress report
+//! (within a second while networks train; after the closed-form fit under way, a few seconds
+//! at most) and raises `KeyboardInterrupt`.
 //!
 //! The crates have no cancellation points of their own beyond their progress callbacks, so a
 //! cancelled job is stopped by unwinding out of the next callback (`resume_unwind`, which runs

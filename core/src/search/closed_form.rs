@@ -1,7 +1,8 @@
 //! The closed-form finalists: for every network, the polynomials and Laurent polynomials of its
-//! inputs chosen by least squares ([`super::polynomial`], [`super::laurent`]), each written as a
-//! network and finished like a bracket finalist, to compete on the same front as every other
-//! finalist.
+//! inputs chosen by least squares ([`super::polynomial`], [`super::laurent`]), those of the
+//! outputs' reciprocals ([`super::rational`]) and, last, those of the scaled bases
+//! ([`super::scaled`]), each written as a network and finished like a bracket finalist, to
+//! compete on the same front as every other finalist.
 
 use std::sync::{Mutex, PoisonError};
 
@@ -14,6 +15,9 @@ use super::polynomial::{
     backward_elimination, backward_elimination_weighted, basis_degree, monomials, Polynomial,
 };
 use super::rational::{finite_over, rational_network, reciprocal_samples};
+use super::scaled::{
+    best_scales, extended, scaled_basis, scaled_network, uses_factor, Factor, Scaled, SCALED_DEGREE,
+};
 use super::small_subsets::best_small_subsets_weighted;
 use super::SearchConfig;
 use crate::data::Samples;
@@ -44,11 +48,20 @@ struct Source {
     best: bool,
     /// Fitted to the reciprocal of the outputs ([`super::rational`]).
     reciprocal: bool,
+    /// The scaled basis of this factor ([`super::scaled`]).
+    scaled: Option<Scaled>,
 }
 
 impl Source {
     /// The level check's random stream, apart from every other source's and stage's.
     fn stream(self) -> usize {
+        if let Some(scaled) = self.scaled {
+            let factor = match scaled.factor {
+                Factor::Periodic => 0,
+                Factor::Exponential => 2,
+            };
+            return 8 + factor + usize::from(self.best);
+        }
         match (self.reciprocal, self.laurent, self.best) {
             (false, false, _) => 3,
             (false, true, false) => 4,
@@ -71,6 +84,13 @@ impl Source {
             "polynomial"
         };
         let best = if self.best { "best " } else { "" };
+        if let Some(scaled) = self.scaled {
+            return format!(
+                "polynomial in the inputs and {} of degree ≤ {}, {best}{size} terms",
+                scaled.label(),
+                self.degree
+            );
+        }
         format!("{of}{kind} of degree ≤ {}, {best}{size} terms", self.degree)
     }
 }
@@ -108,6 +128,7 @@ fn candidates(n: &Fittable<'_>, config: &SearchConfig) -> Vec<(Polynomial, Sourc
         degree,
         best,
         reciprocal,
+        scaled: None,
     };
     let mut out: Vec<(Polynomial, Source)> = backward_elimination(&plain, fit, terms)
         .into_iter()
@@ -152,6 +173,37 @@ fn candidates(n: &Fittable<'_>, config: &SearchConfig) -> Vec<(Polynomial, Sourc
     out
 }
 
+/// The scaled candidates of one network ([`super::scaled`]): for each factor worth a basis,
+/// backward elimination's subsets and the best small subsets that use the factor.
+fn scaled_candidates(
+    n: &Fittable<'_>,
+    config: &SearchConfig,
+    heartbeat: &(dyn Fn() + Sync),
+) -> Vec<(Polynomial, Source)> {
+    let fit = &n.data.fit;
+    let mut out = Vec::new();
+    for scaled in best_scales(fit, heartbeat) {
+        let basis = scaled_basis(fit.inputs, scaled.factor, SCALED_DEGREE);
+        let samples = extended(fit, &scaled, 1);
+        out.extend(
+            subsets(&basis, &samples, config.polynomial_terms, None)
+                .into_iter()
+                .filter(|(p, _)| uses_factor(fit.inputs, p))
+                .map(|(p, best)| {
+                    let source = Source {
+                        laurent: false,
+                        degree: SCALED_DEGREE,
+                        best,
+                        reciprocal: false,
+                        scaled: Some(scaled),
+                    };
+                    (p, source)
+                }),
+        );
+    }
+    out
+}
+
 /// Called with the closed-form finalists finished so far, per network, after each one.
 pub(super) type Progress<'a> = &'a (dyn Fn(&[Vec<FrontEntry>]) + Sync);
 
@@ -166,36 +218,46 @@ pub(super) fn polynomial_finalists(
     config: &SearchConfig,
     families: usize,
     progress: Option<Progress<'_>>,
+    heartbeat: &(dyn Fn() + Sync),
 ) -> Vec<Vec<FrontEntry>> {
-    let jobs: Vec<(usize, Polynomial, Source)> = networks
-        .iter()
-        .enumerate()
-        .flat_map(|(g, n)| {
-            candidates(n, config)
-                .into_iter()
-                .map(move |(p, source)| (g, p, source))
-        })
-        .collect();
-    let mut order: Vec<usize> = (0..jobs.len()).collect();
-    order.sort_by_key(|&j| jobs[j].1.terms.len());
     let so_far = Mutex::new(vec![Vec::new(); networks.len()]);
-    let mut entries: Vec<(usize, usize, Option<FrontEntry>)> = order
-        .par_iter()
-        .map(|&j| {
-            let (g, poly, source) = &jobs[j];
-            let entry = finished(&networks[*g], poly, *source, config, families);
-            if let (Some(report), Some(e)) = (progress, &entry) {
-                if e.score.is_finite() {
-                    let mut so_far = so_far.lock().unwrap_or_else(PoisonError::into_inner);
-                    so_far[*g].push(e.clone());
-                    report(&so_far);
+    let run = |jobs: Vec<Vec<(Polynomial, Source)>>| {
+        let jobs: Vec<(usize, Polynomial, Source)> = jobs
+            .into_iter()
+            .enumerate()
+            .flat_map(|(g, js)| js.into_iter().map(move |(p, source)| (g, p, source)))
+            .collect();
+        let mut order: Vec<usize> = (0..jobs.len()).collect();
+        order.sort_by_key(|&j| jobs[j].1.terms.len());
+        let mut entries: Vec<(usize, usize, Option<FrontEntry>)> = order
+            .par_iter()
+            .map(|&j| {
+                let (g, poly, source) = &jobs[j];
+                let entry = finished(&networks[*g], poly, *source, config, families);
+                heartbeat();
+                if let (Some(report), Some(e)) = (progress, &entry) {
+                    if e.score.is_finite() {
+                        let mut so_far = so_far.lock().unwrap_or_else(PoisonError::into_inner);
+                        so_far[*g].push(e.clone());
+                        report(&so_far);
+                    }
                 }
-            }
-            (j, *g, entry)
-        })
-        .collect();
-    entries.sort_by_key(|&(j, _, _)| j);
-    let entries = entries.into_iter().map(|(_, g, e)| (g, e)).collect();
+                (j, *g, entry)
+            })
+            .collect();
+        entries.sort_by_key(|&(j, _, _)| j);
+        entries.into_iter().map(|(_, g, e)| (g, e))
+    };
+    // The scaled bases' scan of scales takes a second where the other closed forms take
+    // milliseconds, so they come second: a law those state is out before the scan starts.
+    let mut entries: Vec<(usize, Option<FrontEntry>)> =
+        run(networks.iter().map(|n| candidates(n, config)).collect()).collect();
+    if config.scaled_factors {
+        entries.extend(run(networks
+            .par_iter()
+            .map(|n| scaled_candidates(n, config, heartbeat))
+            .collect()));
+    }
     finite_by_network(networks.len(), entries)
 }
 
@@ -209,10 +271,10 @@ fn finished(
     families: usize,
 ) -> Option<FrontEntry> {
     let inputs = n.data.fit.inputs;
-    let net = if source.reciprocal {
-        rational_network(inputs, poly)
-    } else {
-        laurent_network(inputs, poly)
+    let net = match source.scaled {
+        Some(scaled) => scaled_network(inputs, &scaled, poly),
+        None if source.reciprocal => rational_network(inputs, poly),
+        None => laurent_network(inputs, poly),
     }?;
     let size = poly.terms.len();
     let finalist = Finalist {
@@ -258,6 +320,18 @@ mod tests {
         }
     }
 
+    /// The closed-form finalists of one network of `d` over `domain` (round-off floor 1e-26).
+    fn finalists(d: &SearchData, domain: &[[f64; 2]], config: &SearchConfig) -> Vec<FrontEntry> {
+        let networks = [Fittable {
+            data: d,
+            outputs: &[0],
+            floor: 1e-26,
+            domain,
+        }];
+        let mut entries = polynomial_finalists(&networks, config, 6, None, &|| ());
+        entries.remove(0)
+    }
+
     /// The entry with the fewest parameters among those that fit the edge to round-off.
     fn simplest_at_round_off(entries: &[FrontEntry]) -> &FrontEntry {
         entries
@@ -272,13 +346,7 @@ mod tests {
         let law = |g: f64, t: f64| 2.0 * g * t.powi(3) - 1.5 * t + 0.25;
         let d = data(&law);
         let config = SearchConfig::standard();
-        let networks = [Fittable {
-            data: &d,
-            outputs: &[0],
-            floor: 1e-26,
-            domain: &[[-1.0, 2.0], [-1.0, 1.0]],
-        }];
-        let entries = polynomial_finalists(&networks, &config, 6, None);
+        let entries = [finalists(&d, &[[-1.0, 2.0], [-1.0, 1.0]], &config)];
         assert_eq!(entries.len(), 1);
         // The simplest entry at round-off is the law's network: γ·t³ in three layers of
         // products and carriers, and t.
@@ -302,14 +370,7 @@ mod tests {
             }
         }
         let config = SearchConfig::standard();
-        let floor = 1e-26;
-        let networks = [Fittable {
-            data: &d,
-            outputs: &[0],
-            floor,
-            domain: &[[0.2, 1.4], [1.0, 2.0]],
-        }];
-        let entries = polynomial_finalists(&networks, &config, 6, None);
+        let entries = [finalists(&d, &[[0.2, 1.4], [1.0, 2.0]], &config)];
         let best = simplest_at_round_off(&entries[0]);
         assert!(
             best.family.starts_with("Laurent polynomial"),
@@ -320,12 +381,31 @@ mod tests {
         let got = net.forward(&[1.7, 2.5])[0];
         assert!((got - 3.0 * 1.7 / 2.5).abs() < 1e-9, "{got}");
         // Without an input of one sign there is no Laurent finalist.
-        let networks = [Fittable {
-            domain: &[[-1.0, 1.4], [-1.0, 2.0]],
-            ..networks[0]
-        }];
-        let entries = polynomial_finalists(&networks, &config, 6, None);
+        let entries = [finalists(&d, &[[-1.0, 1.4], [-1.0, 2.0]], &config)];
         assert!(entries[0].iter().all(|e| !e.family.starts_with("Laurent")));
+    }
+
+    #[test]
+    fn a_periodic_law_becomes_a_scaled_finalist_at_round_off() {
+        // γ·cos(πt) − 0.5t: no polynomial or quotient states it; one period scale does.
+        let pi = std::f64::consts::PI;
+        let d = data(&|g, t| g * (pi * t).cos() - 0.5 * t);
+        let config = SearchConfig::standard();
+        let entries = [finalists(&d, &[[0.2, 1.4], [0.0, 1.0]], &config)];
+        let best = simplest_at_round_off(&entries[0]);
+        assert!(best.family.contains("sin/cos"), "{}", best.family);
+        let got = best.network_for(2).forward(&[1.7, 2.5])[0];
+        assert!(
+            (got - (1.7 * (2.5 * pi).cos() - 1.25)).abs() < 1e-9,
+            "{got}"
+        );
+        // Without the scaled bases no finalist reaches round-off.
+        let config = SearchConfig {
+            scaled_factors: false,
+            ..config
+        };
+        let entries = finalists(&d, &[[0.2, 1.4], [0.0, 1.0]], &config);
+        assert!(entries.iter().all(|e| e.score > 1e-20));
     }
 
     #[test]
@@ -333,13 +413,7 @@ mod tests {
         // γ/(2(1 + t)): its reciprocal 2/γ + 2t/γ is a Laurent polynomial of two monomials.
         let d = data(&|g, t| g / (2.0 * (1.0 + t)));
         let config = SearchConfig::standard();
-        let networks = [Fittable {
-            data: &d,
-            outputs: &[0],
-            floor: 1e-26,
-            domain: &[[0.2, 1.4], [0.0, 1.0]],
-        }];
-        let entries = polynomial_finalists(&networks, &config, 6, None);
+        let entries = [finalists(&d, &[[0.2, 1.4], [0.0, 1.0]], &config)];
         let best = simplest_at_round_off(&entries[0]);
         assert!(
             best.family
@@ -352,11 +426,7 @@ mod tests {
         // Where time may reach −1 the law's denominator reaches 0: the reciprocal finalists
         // left are those proved finite there, and none of them is the law.
         let domain = [[0.2, 1.4], [-2.0, 1.0]];
-        let networks = [Fittable {
-            domain: &domain,
-            ..networks[0]
-        }];
-        let entries = polynomial_finalists(&networks, &config, 6, None);
+        let entries = [finalists(&d, &domain, &config)];
         for e in entries[0]
             .iter()
             .filter(|e| e.family.starts_with("reciprocal"))

@@ -72,6 +72,11 @@ pub struct SearchConfig {
     /// monomials down to one.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub polynomial_terms: usize,
+    /// Whether the closed forms include the scaled bases ([`super::scaled`]): polynomials in
+    /// the inputs and in `sin`/`cos` or `exp` of one input at a fitted scale (off in model
+    /// files written before them).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub scaled_factors: bool,
 }
 
 fn is_zero(n: &usize) -> bool {
@@ -136,6 +141,7 @@ impl SearchConfig {
             cancellation_limit: 0.0,
             polynomial_degree: 6,
             polynomial_terms: 8,
+            scaled_factors: true,
         }
     }
 

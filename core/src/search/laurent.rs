@@ -7,8 +7,8 @@
 //! model is used and the exporter's interval proof can show it; the stage itself
 //! ([`super::polynomial`]) fits and eliminates over this basis as over the plain one.
 
-use super::polynomial::{polynomial_network, Polynomial, MAX_BASIS};
-use crate::network::{Architecture, Network};
+use super::polynomial::{polynomial_network, prefixed_network, Polynomial, MAX_BASIS};
+use crate::network::Network;
 use crate::units::UnitCounts;
 
 /// The exponents of every Laurent monomial of degree `|e|₁` from 1 to `degree`, where input
@@ -104,19 +104,12 @@ pub fn laurent_network(inputs: usize, poly: &Polynomial) -> Option<Network> {
         recip: inverted.len(),
         ..UnitCounts::default()
     };
-    let mut hidden = vec![first];
-    hidden.extend(inner.architecture().hidden.iter().copied());
-    let mut net = Network::zeros(Architecture {
-        inputs,
-        hidden,
-        outputs: poly.intercepts.len(),
-    });
+    let mut net = prefixed_network(inputs, &[first], &inner);
     let shapes = net.shapes().to_vec();
     let p = net.params_mut();
     for (row, &i) in plain.iter().chain(&inverted).enumerate() {
         p[shapes[0].weights + row * shapes[0].cols + i] = 1.0;
     }
-    net.copy_layers_from(&inner, 1);
     Some(net)
 }
 

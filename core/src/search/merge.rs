@@ -161,7 +161,7 @@ fn add_polynomials(
 ) {
     let fitted = match &first.closed_form {
         Some(fitted) => fitted.clone(),
-        None => closed_form_finalists(first, &data(), families, None),
+        None => closed_form_finalists(first, &data(), families, None, &|| ()),
     };
     for (mine, more) in finalists.iter_mut().zip(fitted) {
         mine.extend(more);
@@ -175,6 +175,7 @@ pub(super) fn closed_form_finalists(
     data: &[SearchData],
     families: usize,
     progress: Option<closed_form::Progress<'_>>,
+    heartbeat: &(dyn Fn() + Sync),
 ) -> Vec<Vec<crate::model::FrontEntry>> {
     let h = &first.header;
     let domain: Vec<[f64; 2]> = h
@@ -194,7 +195,7 @@ pub(super) fn closed_form_finalists(
             domain: &domain,
         })
         .collect();
-    closed_form::polynomial_finalists(&networks, &first.config, families, progress)
+    closed_form::polynomial_finalists(&networks, &first.config, families, progress, heartbeat)
 }
 
 /// Stages 3 and 4 of the merge: every network's refined candidates ([`refine`]) added to its

@@ -19,8 +19,9 @@
 //!    bracket finalists gathered per network;
 //! 3. the sibling seeds ([`seeded`]);
 //! 4. symbolic refinement of the best candidates (drops and swaps, [`refine`] with [`swap`])
-//!    and of the simplest ones (products with an input, [`multiply`]), then the polynomial
-//!    finalists ([`polynomial`], with the Laurent monomials of [`laurent`]);
+//!    and of the simplest ones (products with an input, [`multiply`]), then the closed-form
+//!    finalists ([`polynomial`], with the Laurent monomials of [`laurent`], the reciprocals of
+//!    [`rational`] and, last, the scaled bases of [`scaled`]);
 //! 5. the front and pick of each network, and the model (`assemble`).
 
 mod bracket;
@@ -40,6 +41,7 @@ pub mod prune;
 pub mod rational;
 mod refine;
 mod run;
+pub mod scaled;
 mod seeded;
 mod shard;
 pub mod small_subsets;

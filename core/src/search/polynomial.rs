@@ -250,6 +250,44 @@ fn least_squares(st: &Standardised, chosen: &[usize]) -> Option<(Vec<Vec<f64>>, 
     Some((betas, cost))
 }
 
+/// The sum of squares of the centred outputs (over every output) that least squares on all
+/// of `basis` explains on `s`: the columns independent of those before them, as backward
+/// elimination starts from. 0 for an empty basis or sample set.
+pub(super) fn explained_sum_of_squares(basis: &[Vec<i8>], s: &Samples) -> f64 {
+    if s.is_empty() || basis.is_empty() {
+        return 0.0;
+    }
+    let st = standardised_weighted(basis, s, None);
+    let chosen = independent_columns(&st, basis.len());
+    let Some((betas, _)) = least_squares(&st, &chosen) else {
+        return 0.0;
+    };
+    betas
+        .iter()
+        .enumerate()
+        .map(|(o, beta)| {
+            chosen
+                .iter()
+                .zip(beta)
+                .map(|(&c, b)| b * st.proj[c][o])
+                .sum::<f64>()
+        })
+        .sum()
+}
+
+/// The columns of the first `p` that are independent of those before them.
+fn independent_columns(st: &Standardised, p: usize) -> Vec<usize> {
+    // One row of the factor per column taken, not a factorisation per column tried.
+    let (mut chosen, mut rows): (Vec<usize>, Vec<Vec<f64>>) = (Vec::new(), Vec::new());
+    for c in (0..p).filter(|&c| st.norm[c] > 0.0) {
+        if let Some(row) = next_row(st, &chosen, &rows, c) {
+            chosen.push(c);
+            rows.push(row);
+        }
+    }
+    chosen
+}
+
 /// Backward elimination by least squares on `s` over `basis`: from every monomial that is
 /// independent of the lower-degree ones before it, the monomial whose removal raises the
 /// residual least is dropped, one at a time; the polynomial of each size `terms` down to 1.
@@ -273,14 +311,7 @@ pub fn backward_elimination_weighted(
         return Vec::new();
     }
     let st = standardised_weighted(basis, s, weights);
-    // One row of the factor per column taken, not a factorisation per column tried.
-    let (mut chosen, mut rows): (Vec<usize>, Vec<Vec<f64>>) = (Vec::new(), Vec::new());
-    for c in (0..basis.len()).filter(|&c| st.norm[c] > 0.0) {
-        if let Some(row) = next_row(&st, &chosen, &rows, c) {
-            chosen.push(c);
-            rows.push(row);
-        }
-    }
+    let mut chosen = independent_columns(&st, basis.len());
     let mut out = Vec::new();
     while let Some((betas, cost)) = least_squares(&st, &chosen) {
         if chosen.len() <= terms {
@@ -346,6 +377,21 @@ fn factors(e: &[i8]) -> Vec<usize> {
 enum Value {
     Term(usize),
     Input(usize),
+}
+
+/// A network of `inputs` inputs whose first hidden layers are `prefix` (their weights zero,
+/// for the caller to set) and whose later layers are a copy of `inner`'s: how the Laurent and
+/// scaled closed forms put their first layer before a polynomial's products.
+pub(super) fn prefixed_network(inputs: usize, prefix: &[UnitCounts], inner: &Network) -> Network {
+    let mut hidden = prefix.to_vec();
+    hidden.extend(inner.architecture().hidden.iter().copied());
+    let mut net = Network::zeros(Architecture {
+        inputs,
+        hidden,
+        outputs: inner.architecture().outputs,
+    });
+    net.copy_layers_from(inner, prefix.len());
+    net
 }
 
 /// A network of `inputs` inputs that computes `poly` exactly: layer ℓ multiplies the partial

@@ -87,7 +87,11 @@ pub fn run_shard(
     // take seconds): its checkpoints and a budget-stopped model then hold them from the start,
     // and a checkpoint follows each one, so that a law of few terms is out at once.
     if shard == Shard::WHOLE && config.fits_polynomials() {
-        result.closed_form = Some(fit_closed_forms(&result, &data, families.len(), checkpoint));
+        // Progress as it stands after each closed form: a caller's cancellation point (the
+        // Python package's Ctrl-C unwinds out of it), as the brackets' progress is.
+        let heartbeat = || report(0, f64::INFINITY);
+        let closed = fit_closed_forms(&result, &data, families.len(), checkpoint, &heartbeat);
+        result.closed_form = Some(closed);
     }
     let has_closed_form = networks_with_closed_form(&result);
     let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
@@ -132,13 +136,15 @@ pub fn run_shard(
     Ok(result)
 }
 
-/// Every network's closed-form finalists (stage 4's polynomials, Laurent polynomials and
-/// reciprocals), with a checkpoint after each one when `checkpoint` asks for them.
+/// Every network's closed-form finalists (stage 4's polynomials, Laurent polynomials,
+/// reciprocals and scaled bases), with a checkpoint after each one when `checkpoint` asks for
+/// them, and `heartbeat` called after each one.
 fn fit_closed_forms(
     result: &ShardResult,
     data: &[SearchData],
     families: usize,
     checkpoint: Option<&(dyn Fn(&Model) + Sync)>,
+    heartbeat: &(dyn Fn() + Sync),
 ) -> Vec<Vec<FrontEntry>> {
     let no_brackets = vec![None; result.groups.len() * families];
     let progress = |closed: &[Vec<FrontEntry>]| {
@@ -154,7 +160,7 @@ fn fit_closed_forms(
     };
     // Without a checkpoint to write, the closed forms are not gathered as they come.
     let progress = checkpoint.map(|_| &progress as super::closed_form::Progress<'_>);
-    closed_form_finalists(result, data, families, progress)
+    closed_form_finalists(result, data, families, progress, heartbeat)
 }
 
 /// Per network, whether it has a closed-form candidate.
