@@ -1,18 +1,18 @@
-//! Scaled closed forms: polynomials in a network's inputs and in one transcendental factor of
-//! one input at a fitted scale, `sin(a·x)` and `cos(a·x)` or `e^(a·x)`, and the network that
-//! computes such a polynomial exactly.
+//! Scaled closed forms: polynomials in a network's inputs and in one transcendental factor at a
+//! fitted scale, `sin(a·x)` and `cos(a·x)` or `e^(a·x)`, whose argument `x` is an input or the
+//! product of two, and the network that computes such a polynomial exactly.
 //!
 //! A polynomial cannot state a periodic or exponential motion, and gradient descent reaches
-//! one late: on the zoo's dev half `γ·cos(πs)` (`robot-arc`), `γ₁·cos(2πs)` (`robot-circle-3d`)
-//! and `γ·e^(−4s)` (`robot-approach`) came from trained brackets after 50–100 s, and
-//! `γ₁·cos(γ₂)·s` (`robot-throw`) not at all. With the scale fixed such a law is linear in its
-//! coefficients, so the rule here is the polynomial stage's with one more atom: for each input
-//! and factor, the scale whose basis explains the inner demonstrations best (a geometric grid,
-//! then golden section) is kept where it leaves at most [`GATE`] of the plain monomials'
-//! residual; the factor's best input then gives the basis ([`scaled_basis`]) that backward
-//! elimination and the best small subsets choose from, as for the plain monomials. The scale
-//! stays a free parameter of the network, so Levenberg–Marquardt moves it with the
-//! coefficients. Nothing here knows the task.
+//! one late: on the zoo's dev half `γ·cos(πs)` (`robot-arc`), `γ₁·cos(2πs)` (`robot-circle-3d`),
+//! `γ·e^(−4s)` (`robot-approach`) and `γ₁·sin(γ₂·t)` (`feynman-II.11.3-sin`, a frequency that is
+//! a task parameter) came from trained brackets or refinement after 32–100 s. With the scale
+//! fixed such a law is linear in its coefficients, so the rule here is the polynomial stage's
+//! with one more atom: for each argument and factor, the scale whose basis explains the inner
+//! demonstrations best (a geometric grid, then golden section) is kept where it leaves at most
+//! [`GATE`] of the plain monomials' residual; the factor's best argument then gives the basis
+//! ([`scaled_basis`]) that backward elimination and the best small subsets choose from, as for
+//! the plain monomials. The scale stays a free parameter of the network, so
+//! Levenberg–Marquardt moves it with the coefficients. Nothing here knows the task.
 
 use rayon::prelude::*;
 
