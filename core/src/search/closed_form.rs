@@ -248,7 +248,7 @@ pub(super) fn polynomial_finalists(
         entries.sort_by_key(|&(j, _, _)| j);
         entries.into_iter().map(|(_, g, e)| (g, e))
     };
-    // The scaled bases' scan of scales takes a second where the other closed forms take
+    // The scaled bases' scan adds tenths of a second where the other closed forms take
     // milliseconds, so they come second: a law those state is out before the scan starts.
     let mut entries: Vec<(usize, Option<FrontEntry>)> =
         run(networks.iter().map(|n| candidates(n, config)).collect()).collect();
@@ -329,6 +329,8 @@ mod tests {
             domain,
         }];
         let mut entries = polynomial_finalists(&networks, config, 6, None, &|| ());
+        // One list per network.
+        assert_eq!(entries.len(), 1);
         entries.remove(0)
     }
 
@@ -347,7 +349,6 @@ mod tests {
         let d = data(&law);
         let config = SearchConfig::standard();
         let entries = [finalists(&d, &[[-1.0, 2.0], [-1.0, 1.0]], &config)];
-        assert_eq!(entries.len(), 1);
         // The simplest entry at round-off is the law's network: γ·t³ in three layers of
         // products and carriers, and t.
         let best = simplest_at_round_off(&entries[0]);

@@ -228,9 +228,10 @@ fn scan_ranges(s: &Samples, factor: Factor, at: &Scaled) -> Vec<[f64; 2]> {
     }
 }
 
-/// The scale of `factor` on the argument of `argument` whose scan basis explains `s` best:
-/// the grid's best, refined by golden section between its neighbours.
-fn best_scale(s: &Samples, argument: Scaled, basis: &[Vec<i8>]) -> Option<Scaled> {
+/// The scale of `factor` on the argument of `argument` whose scan basis explains `s` best,
+/// with what it explains (−∞ where the factor overflows): the grid's best, refined by golden
+/// section between its neighbours.
+fn best_scale(s: &Samples, argument: Scaled, basis: &[Vec<i8>]) -> Option<(f64, Scaled)> {
     let at = |scale: f64| Scaled { scale, ..argument };
     // A scale whose factor overflows on the samples (an exponential of an input far from 0)
     // explains nothing.
@@ -282,7 +283,7 @@ fn best_scale(s: &Samples, argument: Scaled, basis: &[Vec<i8>]) -> Option<Scaled
             (top, scale) = (f, x);
         }
     }
-    Some(at(scale))
+    Some((top, at(scale)))
 }
 
 /// The factors worth a scaled basis on the inner demonstrations `s`: for each factor, its best
@@ -304,7 +305,6 @@ pub fn best_scales(s: &Samples, heartbeat: &(dyn Fn() + Sync)) -> Vec<Scaled> {
     let mut out = Vec::new();
     for factor in Factor::ALL {
         let basis = scaled_basis(s.inputs, factor, SCAN_DEGREE);
-        let residual = |c: &Scaled| total - explained_sum_of_squares(&basis, &extended(&s, c, 1));
         let k = s.inputs;
         let arguments = (0..k).flat_map(|i| {
             std::iter::once(None)
@@ -324,7 +324,7 @@ pub fn best_scales(s: &Samples, heartbeat: &(dyn Fn() + Sync)) -> Vec<Scaled> {
                 heartbeat();
                 found
             })
-            .map(|c| (residual(&c), c))
+            .map(|(explained, c)| (total - explained, c))
             .collect();
         let best = scanned.into_iter().min_by(|a, b| a.0.total_cmp(&b.0));
         if let Some((r, c)) = best {
