@@ -8,6 +8,7 @@
 
 use eqln_core::data::BuiltinTask;
 use eqln_core::model::Model;
+use eqln_core::search::allocator::SecondRound;
 use eqln_core::search::{merge, run_shard, search, Observer, SearchConfig, Shard, ShardResult};
 use proptest::prelude::*;
 
@@ -102,6 +103,34 @@ fn the_sibling_seeds_only_add_finalists_and_never_lose_the_best_score() {
         assert!(
             *w <= o,
             "the best score got worse with the seeds: {w:e} against {o:e}"
+        );
+    }
+}
+
+#[test]
+fn the_second_round_adds_finalists_and_merges_to_the_whole_search_bit_for_bit() {
+    // No closed forms, refinement or seeds, so that no network reaches the round-off floor
+    // before the round and the finalists differ by the round alone.
+    let mut with = config(false);
+    with.polynomial_degree = 0;
+    with.refine_candidates = 0;
+    with.multiply_candidates = 0;
+    with.second_round = Some(SecondRound { eta: 2, starts: 1 });
+    let whole = search(&BuiltinTask::Phi4.task(), &with, &[], &QUIET).unwrap();
+    let merged = merge(&shards(&with, 2)).unwrap();
+    assert_eq!(merged.to_json(), whole.to_json());
+    let mut without = with.clone();
+    without.second_round = None;
+    let first_only = merge(&shards(&without, 2)).unwrap();
+    let (more, fewer) = (finalists(&whole), finalists(&first_only));
+    assert!(
+        more.iter().sum::<usize>() > fewer.iter().sum(),
+        "the second round added nothing: {more:?} against {fewer:?}"
+    );
+    for (w, o) in best_scores(&whole).iter().zip(best_scores(&first_only)) {
+        assert!(
+            *w <= o,
+            "the second round lost the best score: {w:e} against {o:e}"
         );
     }
 }

@@ -17,7 +17,7 @@ fn config() -> SearchConfig {
             r#"{"space": {"unit_sets": [{"units": ["id", "sin", "mul"], "shapes": [[1, 1], [2, 1]]},
                 {"units": ["id", "mul"], "shapes": [[1, 1]]}],
                 "l1": [0.00004], "starts": 2}, "epochs": 20, "polish_iterations": [5, 10],
-                "term_attempts": 1}"#,
+                "term_attempts": 1, "second_round": {"eta": 3, "starts": 1}}"#,
         )
         .unwrap()
 }
@@ -120,12 +120,21 @@ fn checkpoints_come_with_each_closed_form_then_with_every_bracket() {
         .collect();
     assert!(closed.len() >= 2, "{closed:?}");
     assert!(closed.windows(2).all(|w| w[0] < w[1]), "{closed:?}");
-    // ... then one when they are all in, before the brackets, then one per bracket.
+    // ... then one when they are all in, before the brackets, then one per bracket ...
     let saved = &saved[closed.len()..];
-    assert_eq!(saved.len(), 10);
-    for (i, m) in saved.iter().enumerate() {
+    assert!(saved.len() >= 10, "{}", saved.len());
+    let (first, second) = saved.split_at(10);
+    for (i, m) in first.iter().enumerate() {
         assert_eq!(m.training["finished_brackets"], i, "{}", m.training);
         assert!(m.training.get("finished_closed_forms").is_none());
+        assert!(m.training.get("finished_second_round").is_none());
+    }
+    // ... then one per bracket of the second round (one family of three per network, but
+    // where a network already has a candidate at the round-off floor).
+    assert!((1..=3).contains(&second.len()), "{}", second.len());
+    for (i, m) in second.iter().enumerate() {
+        assert_eq!(m.training["finished_brackets"], 9, "{}", m.training);
+        assert_eq!(m.training["finished_second_round"], i + 1, "{}", m.training);
     }
     // Checkpoints do not change the search.
     assert_eq!(model.to_json(), run(None).to_json());

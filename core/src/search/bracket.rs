@@ -46,7 +46,8 @@ impl Tally<'_> {
         self.stop.is_some_and(|stop| stop())
     }
 
-    fn decided(&self, n: usize, score: f64) {
+    /// Counts `n` more candidates as decided, the best of them at `score`.
+    pub(super) fn decided(&self, n: usize, score: f64) {
         let done = self.done.fetch_add(n, Ordering::Relaxed) + n;
         let best = {
             let mut b = match self.best.lock() {
@@ -85,6 +86,10 @@ pub(super) struct BracketPlace<'a> {
     pub floor: f64,
     /// The model outputs of this network.
     pub outputs: &'a [usize],
+    /// Starts of the family that an earlier round ran (0 in the first round): this bracket's
+    /// starts are numbered from here, so that a second round's candidates are the ones a
+    /// bracket with more starts would have had, random streams included.
+    pub first_start: usize,
 }
 
 /// The validation score of a network: edge MSE if there is an edge, else the time-step MSE.
@@ -182,6 +187,7 @@ fn first_rung(
 ) -> Vec<Live> {
     let per = config.space.per_bracket(place.family);
     let starts = place.family.starts;
+    let all_starts = place.first_start + starts;
     let train_data = TrainData {
         fit: &data.fit,
         holdout: &data.steps,
@@ -192,8 +198,9 @@ fn first_rung(
     let first = config.polish_iterations.first().copied().unwrap_or(0);
     (0..per)
         .into_par_iter()
-        .filter_map(|index| {
-            let (li, start) = (index / starts, index % starts);
+        .filter_map(|j| {
+            let (li, start) = (j / starts, place.first_start + j % starts);
+            let index = li * all_starts + start;
             let l1 = config.space.l1[li];
             let tc = config.train_config(place.family, l1, data.fit.inputs);
             let restart = restart_of(place, index);

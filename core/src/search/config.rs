@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::allocator::SecondRound;
+use super::rule::SpaceRule;
 use super::space::{Family, SearchSpace, UnitSet};
 use crate::error::{Error, Result};
 use crate::train::{Schedule, TrainConfig, DEFAULT_INIT, PAPER_LEARNING_RATE, PAPER_PHASE_ENDS};
@@ -77,6 +79,11 @@ pub struct SearchConfig {
     /// files written before them).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub scaled_factors: bool,
+    /// The allocator's second round ([`super::allocator`]): more starts for each network's
+    /// best families after the brackets; `None` (what model files written before it read as)
+    /// runs the brackets only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub second_round: Option<SecondRound>,
 }
 
 fn is_zero(n: &usize) -> bool {
@@ -142,6 +149,20 @@ impl SearchConfig {
             polynomial_degree: 6,
             polynomial_terms: 8,
             scaled_factors: true,
+            second_round: None,
+        }
+    }
+
+    /// The `default` search over the space a rule generates ([`SpaceRule::standard`]) with the
+    /// allocator's second round ([`super::allocator`]): every family of the rule with one
+    /// start per L1 weight, then one more for each network's best third. Not the default:
+    /// docs/training.md gives what it was measured to do (`docs/configs/generated-space.json`
+    /// is this configuration's `--config` file).
+    pub fn generated() -> SearchConfig {
+        SearchConfig {
+            space: SpaceRule::standard().space(),
+            second_round: Some(SecondRound { eta: 3, starts: 1 }),
+            ..SearchConfig::standard()
         }
     }
 
@@ -261,6 +282,17 @@ impl SearchConfig {
                 "cancellation_limit",
                 format!("{limit} must be 0 (off) or at least 1"),
             );
+        }
+        if let Some(round) = self.second_round {
+            if round.eta < 2 || round.starts == 0 || round.starts > 256 {
+                return bad(
+                    "second_round",
+                    format!(
+                        "eta {} must be at least 2 and starts {} 1 to 256",
+                        round.eta, round.starts
+                    ),
+                );
+            }
         }
         if !(self.pick_window.is_finite() && self.pick_window >= 1.0) {
             return bad(

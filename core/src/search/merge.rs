@@ -2,7 +2,14 @@
 //! other ([`merge`]), the bracket finalists of every network, the sibling seeds, symbolic
 //! refinement, the polynomials, and the front and pick of each network ([`assemble`]).
 
+use std::sync::atomic::AtomicUsize;
+use std::sync::Mutex;
+
 use serde_json::json;
+
+use super::allocator::SecondRound;
+use super::allocator::{add_second_round, chosen_families, run_second_round, RoundInputs};
+use super::bracket::Tally;
 
 use super::data::{search_data, SearchData};
 use super::shard::{check_same_search, check_shard_contents, check_shard_set, shard_task};
@@ -30,7 +37,11 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     let families = config.space.families().len();
     let polynomials = config.fits_polynomials();
     if !complete {
-        // The closed-form finalists need no bracket: a budget-stopped search keeps them.
+        // The closed-form finalists need no bracket: a budget-stopped search keeps them, and
+        // the second-round brackets that finished.
+        if let Some(second) = &first.second_round {
+            add_second_round(first, &mut finalists, second);
+        }
         if polynomials {
             let data = || search_data(&task, &first.groups, config).1;
             add_polynomials(first, &mut finalists, data, families);
@@ -40,10 +51,23 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     let seeds = config.sibling_seeds && first.groups.len() > 1;
     let refines = config.refines();
     let multiplies = config.multiplies();
-    if !seeds && !refines && !multiplies && !polynomials {
+    if !seeds && !refines && !multiplies && !polynomials && config.second_round.is_none() {
         return assemble(first, finalists);
     }
     let (_, data) = search_data(&task, &first.groups, config);
+    // The whole search fitted its closed forms before the brackets; a sharded one fits them
+    // here, once (the second round reads them, and they join the finalists last).
+    let closed = polynomials.then(|| match &first.closed_form {
+        Some(fitted) => fitted.clone(),
+        None => closed_form_finalists(first, &data, families, None, &|| ()),
+    });
+    if let Some(round) = &config.second_round {
+        let second = match &first.second_round {
+            Some(second) => second.clone(),
+            None => merged_second_round(first, &by_bracket, &data, &task, round, closed.as_deref()),
+        };
+        add_second_round(first, &mut finalists, &second);
+    }
     let inputs = first.header.params.len() + 1;
     if seeds && !add_sibling_seeds(first, &mut finalists, &data, inputs, families) {
         // No finite candidate for some network: assemble says so.
@@ -58,10 +82,39 @@ pub fn merge(shards: &[ShardResult]) -> Result<Model> {
     }
     // After refinement, which edits the simplest points of the front: a polynomial of one or
     // two monomials is simple, and would take the place of the near miss a product fixes.
-    if polynomials {
-        add_polynomials(first, &mut finalists, || data, families);
+    for (mine, more) in finalists.iter_mut().zip(closed.into_iter().flatten()) {
+        mine.extend(more);
     }
     assemble(first, finalists)
+}
+
+/// The second round of a sharded search, run here from its shards' brackets and its closed
+/// forms `closed` (the same ones the whole search in one process runs).
+fn merged_second_round(
+    first: &ShardResult,
+    by_bracket: &[Option<&BracketResult>],
+    data: &[SearchData],
+    task: &Task,
+    round: &SecondRound,
+    closed: Option<&[Vec<crate::model::FrontEntry>]>,
+) -> Vec<BracketResult> {
+    let chosen = chosen_families(first, by_bracket, closed, round);
+    let done = AtomicUsize::new(0);
+    let best = Mutex::new(f64::INFINITY);
+    let tally = Tally {
+        done: &done,
+        best: &best,
+        report: &|_, _| {},
+        training: &|_| {},
+        stop: None,
+    };
+    let inputs = RoundInputs {
+        first,
+        data,
+        domain: &task.domain,
+        chosen: &chosen,
+    };
+    run_second_round(&inputs, round, &tally, &|_| ()).0
 }
 
 /// What the shards of one search hold once checked against each other.

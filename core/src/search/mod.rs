@@ -14,7 +14,9 @@
 //! 1. [`run_shard`] ([`run`]): the brackets of one shard, each trained, polished, pruned and
 //!    scored on its own ([`bracket`]); the whole search in one process fits its closed forms
 //!    (stage 4's polynomials) before them, so that its checkpoints and a budget-stopped
-//!    model hold them;
+//!    model hold them; then, where the configuration has one, the allocator's second round
+//!    ([`allocator`]: more starts for each network's best families), which a sharded search
+//!    runs in the merge;
 //! 2. [`merge`] ([`merge`](mod@merge)): the shards checked against each other and their
 //!    bracket finalists gathered per network;
 //! 3. the sibling seeds ([`seeded`]);
@@ -24,6 +26,7 @@
 //!    [`rational`] and, last, the scaled bases of [`scaled`]);
 //! 5. the front and pick of each network, and the model (`assemble`).
 
+pub mod allocator;
 mod bracket;
 mod closed_form;
 pub mod conditioning;
@@ -40,6 +43,7 @@ pub mod polynomial;
 pub mod prune;
 pub mod rational;
 mod refine;
+pub mod rule;
 mod run;
 pub mod scaled;
 mod seeded;

@@ -8,6 +8,8 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 use serde_json::json;
 
+use super::allocator::SecondRound;
+use super::allocator::{add_second_round, chosen_families, run_second_round, RoundInputs};
 use super::bracket::{run_bracket, BracketPlace, Tally};
 use super::data::{search_data, SearchData};
 use super::edge::EdgeSplit;
@@ -31,12 +33,20 @@ pub fn network_groups(task: &Task, groups: &[Vec<usize>]) -> Vec<Vec<usize>> {
 }
 
 /// Candidates one shard trains, over all its brackets.
+///
+/// The whole search counts its second round's most ([`SecondRound::candidates`]); a shard's
+/// second round runs where the shards are merged.
 pub fn shard_candidates(config: &SearchConfig, groups: usize, shard: Shard) -> usize {
     let families = config.space.families();
-    (0..groups * families.len())
+    let first: usize = (0..groups * families.len())
         .filter(|&b| shard.takes(b))
         .map(|b| config.space.per_bracket(&families[b % families.len()]))
-        .sum()
+        .sum();
+    let second = match config.second_round {
+        Some(round) if shard == Shard::WHOLE => groups * round.candidates(config),
+        _ => 0,
+    };
+    first + second
 }
 
 /// Validation scores below this fraction of the mean square of a network's validation outputs
@@ -112,6 +122,7 @@ pub fn run_shard(
                 domain: &task.domain,
                 floor: result.floors[g],
                 outputs: &groups[g],
+                first_start: 0,
             };
             // Out of time, a bracket still runs if it is its network's first and the network
             // has no closed-form candidate, so that every network has a candidate.
@@ -133,7 +144,60 @@ pub fn run_shard(
     let mut results: Vec<BracketResult> = results.into_iter().flatten().collect();
     results.sort_by_key(|r| r.bracket);
     result.brackets = results;
+    if let Some(round) = config.second_round.filter(|_| shard == Shard::WHOLE) {
+        if result.complete {
+            let (second, complete) = second_round(&result, &data, task, &round, &tally, checkpoint);
+            result.second_round = Some(second);
+            result.complete = complete;
+        }
+    }
     Ok(result)
+}
+
+/// The allocator's second round of the whole search ([`super::allocator`]), with a
+/// checkpoint after each of its brackets where `checkpoint` asks for them; the candidates of
+/// the families it does not train are counted as decided.
+fn second_round(
+    result: &ShardResult,
+    data: &[SearchData],
+    task: &Task,
+    round: &SecondRound,
+    tally: &Tally<'_>,
+    checkpoint: Option<&(dyn Fn(&Model) + Sync)>,
+) -> (Vec<BracketResult>, bool) {
+    let finished: Mutex<Vec<BracketResult>> = Mutex::new(Vec::new());
+    let done = |r: &BracketResult| {
+        if let Some(save) = checkpoint {
+            save_second_round_checkpoint(result, &finished, r, save);
+        }
+    };
+    let by_bracket = by_bracket(result);
+    let chosen = chosen_families(result, &by_bracket, result.closed_form.as_deref(), round);
+    let per_family = result.config.space.l1.len() * round.starts;
+    let skipped: usize = chosen
+        .iter()
+        .map(|c| (round.kept(by_bracket.len() / result.groups.len()) - c.len()) * per_family)
+        .sum();
+    tally.decided(skipped, f64::INFINITY);
+    let inputs = RoundInputs {
+        first: result,
+        data,
+        domain: &task.domain,
+        chosen: &chosen,
+    };
+    run_second_round(&inputs, round, tally, &done)
+}
+
+/// The first round's brackets of `result`, indexed by bracket (`None` where it has none).
+pub(super) fn by_bracket(result: &ShardResult) -> Vec<Option<&BracketResult>> {
+    let slots = result.groups.len() * result.config.space.families().len();
+    let mut by: Vec<Option<&BracketResult>> = vec![None; slots];
+    for b in &result.brackets {
+        if let Some(slot) = by.get_mut(b.bracket) {
+            *slot = Some(b);
+        }
+    }
+    by
 }
 
 /// Every network's closed-form finalists (stage 4's polynomials, Laurent polynomials,
@@ -155,7 +219,13 @@ fn fit_closed_forms(
                 "finished_brackets": 0,
                 "finished_closed_forms": finished,
             });
-            save_model(result, &no_brackets, closed, training, save);
+            save_model(
+                result,
+                bracket_finalists(result, &no_brackets),
+                closed,
+                training,
+                save,
+            );
         }
     };
     // Without a checkpoint to write, the closed forms are not gathered as they come.
@@ -259,6 +329,7 @@ fn shard_record(
             .collect(),
         complete: true,
         closed_form: None,
+        second_round: None,
     }
 }
 
@@ -282,19 +353,48 @@ fn save_checkpoint(
     }
     let closed = result.closed_form.as_deref().unwrap_or(&[]);
     let training = json!({ "checkpoint": true, "finished_brackets": all.len() });
-    save_model(result, &by_bracket, closed, training, save);
+    save_model(
+        result,
+        bracket_finalists(result, &by_bracket),
+        closed,
+        training,
+        save,
+    );
 }
 
-/// Passes the model of the brackets `by_bracket` and the closed-form finalists `closed` to
-/// `save`, its `training` record replaced, if every network has a candidate.
+/// Adds the second-round bracket `done` to the `finished` ones and passes the model they, the
+/// first round and the closed-form finalists give to `save`.
+fn save_second_round_checkpoint(
+    result: &ShardResult,
+    finished: &Mutex<Vec<BracketResult>>,
+    done: &BracketResult,
+    save: &(dyn Fn(&Model) + Sync),
+) {
+    let mut all = match finished.lock() {
+        Ok(f) => f,
+        Err(poisoned) => poisoned.into_inner(),
+    };
+    all.push(done.clone());
+    let mut finalists = bracket_finalists(result, &by_bracket(result));
+    add_second_round(result, &mut finalists, &all);
+    let closed = result.closed_form.as_deref().unwrap_or(&[]);
+    let training = json!({
+        "checkpoint": true,
+        "finished_brackets": result.brackets.len(),
+        "finished_second_round": all.len(),
+    });
+    save_model(result, finalists, closed, training, save);
+}
+
+/// Passes the model of the bracket finalists `finalists` and the closed-form finalists `closed`
+/// to `save`, its `training` record replaced, if every network has a candidate.
 fn save_model(
     result: &ShardResult,
-    by_bracket: &[Option<&BracketResult>],
+    mut finalists: Vec<Vec<FrontEntry>>,
     closed: &[Vec<FrontEntry>],
     training: serde_json::Value,
     save: &(dyn Fn(&Model) + Sync),
 ) {
-    let mut finalists = bracket_finalists(result, by_bracket);
     for (mine, more) in finalists.iter_mut().zip(closed) {
         mine.extend(more.iter().cloned());
     }

@@ -131,6 +131,11 @@ pub struct ShardResult {
     /// demonstrations when they are absent, and gets the same ones.
     #[serde(skip)]
     pub closed_form: Option<Vec<Vec<FrontEntry>>>,
+    /// The allocator's second-round brackets ([`super::allocator`]), where this process ran
+    /// them (the whole search in one process). Never written to a shard file: the merge runs
+    /// them when they are absent, and gets the same ones.
+    #[serde(skip)]
+    pub second_round: Option<Vec<BracketResult>>,
 }
 
 pub(super) fn complete_by_default() -> bool {
