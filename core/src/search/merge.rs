@@ -10,7 +10,6 @@ use serde_json::json;
 use super::allocator::SecondRound;
 use super::allocator::{add_second_round, chosen_families, run_second_round, RoundInputs};
 use super::bracket::Tally;
-
 use super::data::{search_data, SearchData};
 use super::shard::{check_same_search, check_shard_contents, check_shard_set, shard_task};
 use super::shard::{BracketResult, ShardResult};

@@ -92,7 +92,6 @@ pub fn run_shard(
     });
     let mut result = shard_record(task, &config, &groups, shard, split.as_ref(), &data, floors);
     let checkpoint = observer.checkpoint.filter(|_| shard == Shard::WHOLE);
-    let slots = groups.len() * families.len();
     // The whole search in one process fits its closed forms first (they need no bracket, and
     // take seconds): its checkpoints and a budget-stopped model then hold them from the start,
     // and a checkpoint follows each one, so that a law of few terms is out at once.
@@ -109,7 +108,7 @@ pub fn run_shard(
         .map(|_| std::sync::atomic::AtomicBool::new(false))
         .collect();
     if let Some(save) = checkpoint {
-        save_checkpoint(&result, &finished, None, slots, save);
+        save_checkpoint(&result, &finished, None, save);
     }
     let results: Vec<Option<BracketResult>> = brackets
         .par_iter()
@@ -135,7 +134,7 @@ pub fn run_shard(
                 finalists: run_bracket(&data[g], &place, &config, &tally),
             };
             if let Some(save) = checkpoint {
-                save_checkpoint(&result, &finished, Some(&done), slots, save);
+                save_checkpoint(&result, &finished, Some(&done), save);
             }
             Some(done)
         })
@@ -171,14 +170,15 @@ fn second_round(
             save_second_round_checkpoint(result, &finished, r, save);
         }
     };
-    let by_bracket = by_bracket(result);
+    let by_bracket = by_bracket(result, &result.brackets);
     let chosen = chosen_families(result, &by_bracket, result.closed_form.as_deref(), round);
+    // The progress total counted every network's most (`shard_candidates`).
     let per_family = result.config.space.l1.len() * round.starts;
-    let skipped: usize = chosen
-        .iter()
-        .map(|c| (round.kept(by_bracket.len() / result.groups.len()) - c.len()) * per_family)
-        .sum();
-    tally.decided(skipped, f64::INFINITY);
+    let trained = chosen.iter().map(Vec::len).sum::<usize>() * per_family;
+    tally.decided(
+        result.groups.len() * round.candidates(&result.config) - trained,
+        f64::INFINITY,
+    );
     let inputs = RoundInputs {
         first: result,
         data,
@@ -188,11 +188,15 @@ fn second_round(
     run_second_round(&inputs, round, tally, &done)
 }
 
-/// The first round's brackets of `result`, indexed by bracket (`None` where it has none).
-pub(super) fn by_bracket(result: &ShardResult) -> Vec<Option<&BracketResult>> {
+/// The first-round `brackets` of the search `result` records, indexed by bracket (`None`
+/// where there is none).
+fn by_bracket<'a>(
+    result: &ShardResult,
+    brackets: &'a [BracketResult],
+) -> Vec<Option<&'a BracketResult>> {
     let slots = result.groups.len() * result.config.space.families().len();
     let mut by: Vec<Option<&BracketResult>> = vec![None; slots];
-    for b in &result.brackets {
+    for b in brackets {
         if let Some(slot) = by.get_mut(b.bracket) {
             *slot = Some(b);
         }
@@ -339,7 +343,6 @@ fn save_checkpoint(
     result: &ShardResult,
     finished: &Mutex<Vec<BracketResult>>,
     done: Option<&BracketResult>,
-    slots: usize,
     save: &(dyn Fn(&Model) + Sync),
 ) {
     let mut all = match finished.lock() {
@@ -347,10 +350,7 @@ fn save_checkpoint(
         Err(poisoned) => poisoned.into_inner(),
     };
     all.extend(done.cloned());
-    let mut by_bracket: Vec<Option<&BracketResult>> = vec![None; slots];
-    for r in all.iter() {
-        by_bracket[r.bracket] = Some(r);
-    }
+    let by_bracket = by_bracket(result, &all);
     let closed = result.closed_form.as_deref().unwrap_or(&[]);
     let training = json!({ "checkpoint": true, "finished_brackets": all.len() });
     save_model(
@@ -375,7 +375,7 @@ fn save_second_round_checkpoint(
         Err(poisoned) => poisoned.into_inner(),
     };
     all.push(done.clone());
-    let mut finalists = bracket_finalists(result, &by_bracket(result));
+    let mut finalists = bracket_finalists(result, &by_bracket(result, &result.brackets));
     add_second_round(result, &mut finalists, &all);
     let closed = result.closed_form.as_deref().unwrap_or(&[]);
     let training = json!({
