@@ -1,6 +1,8 @@
-//! `docs/configs/generated-space.json`, the `--config` file of the search over the space a
-//! rule generates, is that search's configuration: the rule's space and the allocator's
-//! second round, as `SearchConfig::generated` builds them. `EQLN_BLESS=1` rewrites it.
+//! The committed `--config` files of the searches the `default` one is measured against are
+//! those searches' configurations: `docs/configs/generated-space.json` the first rule's (with
+//! pairs of groups, `SearchConfig::pairs`), `docs/configs/menu-space.json` the menu's (the
+//! `default` before the rule, `SearchConfig::menu`): their spaces and second rounds, read over
+//! the `default` search. `EQLN_BLESS=1` rewrites them.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -30,12 +32,11 @@ fn config_text(config: &SearchConfig) -> String {
     )
 }
 
-#[test]
-fn the_committed_config_file_is_the_generated_search() {
-    let generated = SearchConfig::generated();
-    let text = config_text(&generated);
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../docs/configs/generated-space.json");
+/// Checks (or, with `EQLN_BLESS=1`, writes) `docs/configs/{file}` as `config`'s text, and
+/// that it patches the `default` search into `config`.
+fn check_config_file(file: &str, config: &SearchConfig) {
+    let text = config_text(config);
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../docs/configs/{file}"));
     if std::env::var_os("EQLN_BLESS").is_some() {
         std::fs::write(&path, &text).unwrap();
     }
@@ -47,9 +48,18 @@ fn the_committed_config_file_is_the_generated_search() {
         "{} is stale (EQLN_BLESS=1 rewrites it)",
         path.display()
     );
-    // Read back over the standard search, it gives the generated one.
     let patched = SearchConfig::standard()
         .with_json_patch(&committed)
         .unwrap();
-    assert_eq!(patched, generated);
+    assert_eq!(&patched, config, "{file}");
+}
+
+#[test]
+fn the_committed_config_file_of_the_rule_with_pairs_is_that_search() {
+    check_config_file("generated-space.json", &SearchConfig::pairs());
+}
+
+#[test]
+fn the_committed_config_file_of_the_menu_is_that_search() {
+    check_config_file("menu-space.json", &SearchConfig::menu());
 }

@@ -102,8 +102,24 @@ pub const WIDE_UNITS: &[&str] = &[
 ];
 
 impl SearchConfig {
-    /// The `default` preset's search (docs/training.md gives the measurements behind it).
+    /// The `default` preset's search: the space the rule generates ([`SpaceRule::standard`]:
+    /// every family of the unit library's groups at the same training cost) with the
+    /// allocator's second round ([`super::allocator`]: one more start for each network's best
+    /// third of the families), and [`SearchConfig::menu`]'s schedule and stages
+    /// (docs/training.md gives the measurements behind them).
     pub fn standard() -> SearchConfig {
+        SearchConfig {
+            space: SpaceRule::standard().space(),
+            second_round: Some(SecondRound { eta: 3, starts: 1 }),
+            ..SearchConfig::menu()
+        }
+    }
+
+    /// The `default` search before the rule: a menu of six unit sets, each added after
+    /// diagnosing one built-in task (docs/training.md), without the second round. The
+    /// committed models `generated/models/*.json` and the zoo runs before issue 25's rule came
+    /// from it; `docs/configs/menu-space.json` is its `--config` file.
+    pub fn menu() -> SearchConfig {
         SearchConfig {
             space: SearchSpace {
                 unit_sets: vec![
@@ -153,23 +169,20 @@ impl SearchConfig {
         }
     }
 
-    /// The `default` search over the space a rule generates ([`SpaceRule::standard`]) with the
-    /// allocator's second round ([`super::allocator`]): every family of the rule with one
-    /// start per L1 weight, then one more for each network's best third. Not the default:
-    /// docs/training.md gives what it was measured to do (`docs/configs/generated-space.json`
-    /// is this configuration's `--config` file).
-    pub fn generated() -> SearchConfig {
+    /// The first rule measured, with pairs of groups and one start per family and weight
+    /// ([`SpaceRule::pairs`]), with the second round. Not adopted: docs/training.md gives what
+    /// it was measured to do (`docs/configs/generated-space.json` is its `--config` file).
+    pub fn pairs() -> SearchConfig {
         SearchConfig {
-            space: SpaceRule::standard().space(),
-            second_round: Some(SecondRound { eta: 3, starts: 1 }),
+            space: SpaceRule::pairs().space(),
             ..SearchConfig::standard()
         }
     }
 
     /// The smaller search of `eqln demo`: one hidden layer, the paper's units with and without
-    /// sech, two L1 weights, eight starts each.
+    /// sech, two L1 weights, eight starts each, no second round.
     pub fn demo() -> SearchConfig {
-        let mut c = SearchConfig::standard();
+        let mut c = SearchConfig::menu();
         c.space = SearchSpace {
             unit_sets: vec![
                 UnitSet::new(PAPER_UNITS, &[[1, 1]]),

@@ -1,18 +1,21 @@
-//! The rule that generates a candidate space from the unit library, in place of a menu of
-//! unit sets each added for one task ([`crate::search::SearchConfig::generated`];
+//! The rule that generates the `default` search's candidate space from the unit library, in
+//! place of the menu of unit sets each added for one task ([`crate::search::SearchConfig`];
 //! docs/training.md, "The candidate space").
 //!
 //! Every unit set holds the two *carriers*, `id` (a linear form passes on) and `mul` (two
-//! linear forms multiply), and one or two *groups* of the library's other trainable kinds; two
-//! more sets are the paper's six units (§3.2) and every trainable kind at once. The one-group
-//! sets are tried at every shape of one list, with pass-through identity units wherever a
-//! network has more than one hidden layer; the two-group sets at its one-layer shapes; the
-//! paper's and the whole library's at its shapes of at most [`MIXED_DEPTH`] layers, without
-//! pass-through. Every family gets the same starts and L1 weights. Which family fits is left
-//! to the allocator ([`super::allocator`]) and the demonstrations.
+//! linear forms multiply), and one *group* of the library's other trainable kinds (or, in the
+//! rule with pairs that was measured first, two); two more sets are the paper's six units
+//! (§3.2) and every trainable kind at once. The one-group sets are tried at every shape of one
+//! list, with pass-through identity units wherever a network has more than one hidden layer;
+//! the two-group sets at its one-layer shapes; the paper's and the whole library's at its
+//! shapes of at most [`MIXED_DEPTH`] layers, without pass-through. Every family gets the same
+//! L1 weights and, in the standard rule, the same training cost: a family's starts fall as its
+//! parameters grow ([`Starts::EqualCost`]). Which family fits is left to the allocator
+//! ([`super::allocator`]) and the demonstrations.
 
 use super::config::PAPER_UNITS;
 use super::space::{SearchSpace, UnitSet};
+use crate::network::Architecture;
 use crate::units::UnitKind;
 
 /// Most hidden layers of the paper's set and of the whole library's (the pairs of groups have
@@ -25,7 +28,7 @@ use crate::units::UnitKind;
 /// networks). Deeper mixtures are left to the one-group sets and the products refinement adds.
 pub const MIXED_DEPTH: usize = 2;
 
-/// The parameters of the rule; [`SpaceRule::standard`] is the one `SearchConfig::generated` uses.
+/// The parameters of the rule; [`SpaceRule::standard`] is the one the `default` search uses.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpaceRule {
     /// Units of every set.
@@ -37,15 +40,43 @@ pub struct SpaceRule {
     /// L1 weights of every family.
     pub l1: Vec<f64>,
     /// Starts per family and L1 weight.
-    pub starts: usize,
+    pub starts: Starts,
+    /// Whether the carriers are also tried with each pair of groups (at depth 1).
+    pub pairs: bool,
 }
 
+/// How many starts each family of a rule gets per L1 weight.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Starts {
+    /// The same number for every family.
+    Each(usize),
+    /// The same training cost for every family: `parameters / p` starts (rounded, at least
+    /// one) for a family of `p` parameters in a network of [`REFERENCE_INPUTS`] inputs and one
+    /// output. Adam's cost per epoch grows with the parameters, so each family gets about
+    /// `parameters` parameter-starts: a small family many starts, the whole library one.
+    EqualCost {
+        /// Parameter-starts per family and L1 weight.
+        parameters: usize,
+    },
+}
+
+/// Inputs of the network [`Starts::EqualCost`] counts a family's parameters in: two task
+/// parameters and time (the rule is fixed before the demonstrations are read).
+pub const REFERENCE_INPUTS: usize = 3;
+
+/// Parameter-starts per family and L1 weight of [`SpaceRule::standard`]: the menu's Adam cost
+/// spread over the rule's families. The menu ([`crate::search::SearchConfig::menu`]) trains
+/// 19 280 parameter-starts in a network of [`REFERENCE_INPUTS`] inputs; over the rule's 38
+/// families and 4 weights that is 126.8 each. The first value tried; no other was run.
+pub const EQUAL_COST_PARAMETERS: usize = 127;
+
 impl SpaceRule {
-    /// The rule of `SearchConfig::generated`: the carriers `id` and `mul`; one group per
-    /// trainable kind of the library but `sin` and `cos`, which are one group (a sinusoid of
-    /// any phase is their sum); depth 1 at widths 1 and 2, depths 2 and 3 at width 1; the L1 weights 0,
-    /// 4e-6, 4e-5 and 4e-4 (docs/training.md); one start per family and weight, since the
-    /// allocator's second round gives the leading families more.
+    /// The rule of the `default` search (`SearchConfig::standard`): the carriers `id` and
+    /// `mul`; one group per trainable kind of the library but `sin` and `cos`, which are one
+    /// group (a sinusoid of any phase is their sum); depth 1 at widths 1 and 2, depths 2 and
+    /// 3 at width 1; the L1 weights 0, 4e-6, 4e-5 and 4e-4 (docs/training.md); no pairs of
+    /// groups; every family the same training cost ([`Starts::EqualCost`] at
+    /// [`EQUAL_COST_PARAMETERS`]).
     pub fn standard() -> SpaceRule {
         use UnitKind::*;
         SpaceRule {
@@ -62,7 +93,20 @@ impl SpaceRule {
             ],
             shapes: vec![[1, 1], [1, 2], [2, 1], [3, 1]],
             l1: vec![0.0, 4e-6, 4e-5, 4e-4],
-            starts: 1,
+            starts: Starts::EqualCost {
+                parameters: EQUAL_COST_PARAMETERS,
+            },
+            pairs: false,
+        }
+    }
+
+    /// The first rule measured (`SearchConfig::pairs`, not adopted): [`SpaceRule::standard`]'s
+    /// groups, shapes and weights with the pairs of groups, one start per family and weight.
+    pub fn pairs() -> SpaceRule {
+        SpaceRule {
+            starts: Starts::Each(1),
+            pairs: true,
+            ..SpaceRule::standard()
         }
     }
 
@@ -86,15 +130,41 @@ impl SpaceRule {
             .copied()
             .collect();
         let mut unit_sets = Vec::new();
+        let starts = self.starts;
         let mut add = |units: Vec<String>, shapes: &[[usize; 2]], pass_through: bool| {
-            if !shapes.is_empty() {
-                let units: Vec<&str> = units.iter().map(String::as_str).collect();
+            let units: Vec<&str> = units.iter().map(String::as_str).collect();
+            let set = |shapes: &[[usize; 2]]| {
                 let set = UnitSet::new(&units, shapes);
-                unit_sets.push(if pass_through {
+                if pass_through {
                     set.with_pass_through()
                 } else {
                     set
-                });
+                }
+            };
+            match starts {
+                Starts::Each(_) if !shapes.is_empty() => unit_sets.push(set(shapes)),
+                Starts::Each(_) => {}
+                Starts::EqualCost { parameters } => {
+                    for shape in shapes {
+                        let set = set(&[*shape]);
+                        let one = SearchSpace {
+                            unit_sets: vec![set.clone()],
+                            l1: Vec::new(),
+                            starts: 1,
+                        };
+                        let hidden = one
+                            .families()
+                            .first()
+                            .map_or_else(Vec::new, |f| f.hidden(REFERENCE_INPUTS));
+                        let arch = Architecture {
+                            inputs: REFERENCE_INPUTS,
+                            hidden,
+                            outputs: 1,
+                        };
+                        let n = (parameters as f64 / arch.parameter_count() as f64).round();
+                        unit_sets.push(set.with_starts((n as usize).max(1)));
+                    }
+                }
             }
         };
         let paper: Vec<String> = PAPER_UNITS.iter().map(|s| s.to_string()).collect();
@@ -104,7 +174,7 @@ impl SpaceRule {
             add(units.clone(), &shallow, false);
             add(units, &deep, true);
         }
-        for (i, a) in self.groups.iter().enumerate() {
+        for (i, a) in self.groups.iter().enumerate().filter(|_| self.pairs) {
             for b in &self.groups[i + 1..] {
                 let units = [carriers.clone(), names(&mut a.iter().chain(b))].concat();
                 add(units, &shallow, false);
@@ -115,7 +185,10 @@ impl SpaceRule {
         SearchSpace {
             unit_sets,
             l1: self.l1.clone(),
-            starts: self.starts,
+            starts: match self.starts {
+                Starts::Each(n) => n,
+                Starts::EqualCost { .. } => 1,
+            },
         }
     }
 }
@@ -123,10 +196,11 @@ impl SpaceRule {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::search::space::Family;
 
     #[test]
-    fn the_standard_rule_gives_every_group_at_every_shape() {
-        let space = SpaceRule::standard().space();
+    fn the_rule_with_pairs_gives_every_group_at_every_shape() {
+        let space = SpaceRule::pairs().space();
         assert!(space.check().is_ok());
         let families = space.families();
         // 8 groups at 4 shapes, their 28 pairs at 2, the paper's set and the whole library
@@ -166,5 +240,46 @@ mod tests {
                 .any(|f| f.units.iter().any(|u| u == kind.name()));
             assert_eq!(used, kind != UnitKind::Recip, "{}", kind.name());
         }
+    }
+    #[test]
+    fn the_equal_cost_rule_gives_small_families_more_starts() {
+        let parameters = EQUAL_COST_PARAMETERS;
+        let space = SpaceRule::standard().space();
+        assert!(space.check().is_ok());
+        let families = space.families();
+        // 8 groups at 4 shapes, the paper's set and the whole library at 3; no pairs.
+        assert_eq!(families.len(), 8 * 4 + 2 * 3);
+        let cost = |f: &Family| {
+            Architecture {
+                inputs: REFERENCE_INPUTS,
+                hidden: f.hidden(REFERENCE_INPUTS),
+                outputs: 1,
+            }
+            .parameter_count()
+        };
+        for f in &families {
+            let p = cost(f);
+            let spent = (p * f.starts) as f64;
+            // Within half a start of the budget, or one start for a family larger than it.
+            assert!(
+                (spent - parameters as f64).abs() <= p as f64 / 2.0 + 1e-9
+                    || (f.starts == 1 && p > parameters),
+                "{}: {} starts of {p} parameters",
+                f.label(),
+                f.starts
+            );
+        }
+        let starts = |label: &str| {
+            families
+                .iter()
+                .find(|f| f.label() == label)
+                .map(|f| f.starts)
+        };
+        assert_eq!(starts("1×{id, sin, cos, sigmoid, mul, sech}×1"), Some(4));
+        assert_eq!(starts("1×{id, mul, gauss}×1"), Some(6));
+        assert_eq!(
+            starts("1×{id, sin, cos, sigmoid, mul, sech, tanh, exp, square, div, gauss}×2"),
+            Some(1)
+        );
     }
 }

@@ -102,7 +102,7 @@ impl Family {
         vec![c; self.depth]
     }
 
-    /// `{id, sin, …} × depth × width`, as in reports, with `, pass-through` if it has them.
+    /// `width×{id, sin, …}×depth`, as in reports, with `, pass-through` if it has them.
     pub fn label(&self) -> String {
         format!(
             "{}×{{{}}}×{}{}",
