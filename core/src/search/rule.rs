@@ -147,21 +147,7 @@ impl SpaceRule {
                 Starts::EqualCost { parameters } => {
                     for shape in shapes {
                         let set = set(&[*shape]);
-                        let one = SearchSpace {
-                            unit_sets: vec![set.clone()],
-                            l1: Vec::new(),
-                            starts: 1,
-                        };
-                        let hidden = one
-                            .families()
-                            .first()
-                            .map_or_else(Vec::new, |f| f.hidden(REFERENCE_INPUTS));
-                        let arch = Architecture {
-                            inputs: REFERENCE_INPUTS,
-                            hidden,
-                            outputs: 1,
-                        };
-                        let n = (parameters as f64 / arch.parameter_count() as f64).round();
+                        let n = (parameters as f64 / reference_parameters(&set) as f64).round();
                         unit_sets.push(set.with_starts((n as usize).max(1)));
                     }
                 }
@@ -191,6 +177,26 @@ impl SpaceRule {
             },
         }
     }
+}
+
+/// Parameters of a network of `set`'s (one) family with [`REFERENCE_INPUTS`] inputs and one
+/// output.
+fn reference_parameters(set: &UnitSet) -> usize {
+    let one = SearchSpace {
+        unit_sets: vec![set.clone()],
+        l1: Vec::new(),
+        starts: 1,
+    };
+    let hidden = one
+        .families()
+        .first()
+        .map_or_else(Vec::new, |f| f.hidden(REFERENCE_INPUTS));
+    Architecture {
+        inputs: REFERENCE_INPUTS,
+        hidden,
+        outputs: 1,
+    }
+    .parameter_count()
 }
 
 #[cfg(test)]
@@ -241,6 +247,7 @@ mod tests {
             assert_eq!(used, kind != UnitKind::Recip, "{}", kind.name());
         }
     }
+
     #[test]
     fn the_equal_cost_rule_gives_small_families_more_starts() {
         let parameters = EQUAL_COST_PARAMETERS;
