@@ -14,7 +14,7 @@
 //! ([`super::allocator`]) and the demonstrations.
 
 use super::config::PAPER_UNITS;
-use super::space::{SearchSpace, UnitSet};
+use super::space::{Family, SearchSpace, UnitSet};
 use crate::network::Architecture;
 use crate::units::UnitKind;
 
@@ -145,10 +145,16 @@ impl SpaceRule {
                 Starts::Each(_) if !shapes.is_empty() => unit_sets.push(set(shapes)),
                 Starts::Each(_) => {}
                 Starts::EqualCost { parameters } => {
-                    for shape in shapes {
-                        let set = set(&[*shape]);
-                        let n = (parameters as f64 / reference_parameters(&set) as f64).round();
-                        unit_sets.push(set.with_starts((n as usize).max(1)));
+                    for &[depth, width] in shapes {
+                        let family = Family {
+                            units: units.iter().map(|u| u.to_string()).collect(),
+                            depth,
+                            width,
+                            starts: 1,
+                            pass_through,
+                        };
+                        let n = (parameters as f64 / reference_parameters(&family) as f64).round();
+                        unit_sets.push(set(&[[depth, width]]).with_starts((n as usize).max(1)));
                     }
                 }
             }
@@ -179,21 +185,11 @@ impl SpaceRule {
     }
 }
 
-/// Parameters of a network of `set`'s (one) family with [`REFERENCE_INPUTS`] inputs and one
-/// output.
-fn reference_parameters(set: &UnitSet) -> usize {
-    let one = SearchSpace {
-        unit_sets: vec![set.clone()],
-        l1: Vec::new(),
-        starts: 1,
-    };
-    let hidden = one
-        .families()
-        .first()
-        .map_or_else(Vec::new, |f| f.hidden(REFERENCE_INPUTS));
+/// Parameters of a network of `family` with [`REFERENCE_INPUTS`] inputs and one output.
+fn reference_parameters(family: &Family) -> usize {
     Architecture {
         inputs: REFERENCE_INPUTS,
-        hidden,
+        hidden: family.hidden(REFERENCE_INPUTS),
         outputs: 1,
     }
     .parameter_count()
@@ -202,7 +198,6 @@ fn reference_parameters(set: &UnitSet) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::search::space::Family;
 
     #[test]
     fn the_rule_with_pairs_gives_every_group_at_every_shape() {
@@ -256,16 +251,8 @@ mod tests {
         let families = space.families();
         // 8 groups at 4 shapes, the paper's set and the whole library at 3; no pairs.
         assert_eq!(families.len(), 8 * 4 + 2 * 3);
-        let cost = |f: &Family| {
-            Architecture {
-                inputs: REFERENCE_INPUTS,
-                hidden: f.hidden(REFERENCE_INPUTS),
-                outputs: 1,
-            }
-            .parameter_count()
-        };
         for f in &families {
-            let p = cost(f);
+            let p = reference_parameters(f);
             let spent = (p * f.starts) as f64;
             // Within half a start of the budget, or one start for a family larger than it.
             assert!(
